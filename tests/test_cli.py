@@ -91,6 +91,24 @@ def test_bad_input_exits_2_with_one_clear_message_and_writes_nothing(tmp_path):
     assert not (tmp_path / "out").exists()
 
 
+def test_a_rule_across_keys_is_refused_by_check_as_by_run(tmp_path):
+    """Giving one forcing only is a rule on two keys: check finds it without running."""
+    bad = tmp_path / "two_forcings.toml"
+    bad.write_text(
+        MODEL + '[[analysis]]\nkind = "harmonic"\nfrequency = "10 rad/s"\n'
+        'force_amplitude = "1 N"\nunbalance = "1 kg mm"\n'
+    )
+    line = (
+        f"{bad}: [analysis.1].unbalance: give one forcing only "
+        "(force_amplitude and unbalance are both given)"
+    )
+    for command in ("check", "run"):
+        r = aerovib(command, str(bad), cwd=tmp_path)
+        assert r.returncode == 2
+        assert r.stderr.strip() == line
+    assert not (tmp_path / "out").exists()
+
+
 def test_missing_file_exits_2(tmp_path):
     r = aerovib("run", "nothing.toml", cwd=tmp_path)
     assert r.returncode == 2 and "nothing.toml: no such file" in r.stderr

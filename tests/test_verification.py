@@ -18,13 +18,45 @@ def test_reference_case(case):
     )
 
 
+AREAS = {
+    "harmonic motion": 5,
+    "elements": 5,
+    "sdof free": 5,
+    "sdof forced": 5,
+    "sdof instruments": 3,
+    "sdof transient": 5,
+    "mdof modes": 10,
+    "mdof response": 3,
+    "absorbers": 5,
+    "strings, rods, shafts": 5,
+    "beams": 10,
+    "Lagrange (symbolic)": 8,
+    "approximate methods": 10,
+    "Theodorsen function": 8,
+    "typical section": 5,
+    "wing": 8,
+    "gusts": 5,
+    "servo": 2,
+}
+"""Every area the manual must cover, and the fewest cases each must have."""
+
+
 def test_the_list():
-    assert len(CASES) >= 40
+    assert len(CASES) >= 190
     assert len({c.id for c in CASES}) == len(CASES)
     assert all(c.source and c.problem and c.tolerance >= 0 for c in CASES)
-    areas = {c.area for c in CASES}
-    assert {"harmonic motion", "elements", "sdof free", "sdof forced", "sdof instruments",
-            "sdof transient", "Theodorsen function", "typical section"} <= areas  # fmt: skip
+    counts = {area: sum(c.area == area for c in CASES) for area in AREAS}
+    assert {area: min(n, AREAS[area]) for area, n in counts.items()} == AREAS
+    assert {c.area for c in CASES} == set(AREAS)  # no stray area names
+    # no relative tolerance is looser than the loosest published reference (Goland's 1945
+    # flutter speed and frequency, 1.5 %)
+    loose = [c.id for c in CASES if not c.absolute and c.tolerance > 0.015]
+    assert loose == [], loose
+
+
+def test_the_areas_appear_in_the_order_of_the_course():
+    order = list(dict.fromkeys(c.area for c in CASES))
+    assert order == list(AREAS)
 
 
 def test_a_failing_or_broken_case_is_reported_not_raised():

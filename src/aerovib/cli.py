@@ -80,7 +80,7 @@ def run(
 
 @app.command()
 def check(model: Annotated[Path, typer.Argument(help="The model file (TOML).")]) -> None:
-    """Validate MODEL without running it."""
+    """Validate MODEL without running it: every key, and each analysis's rules across keys."""
     from .model.loader import load
 
     loaded = load(model)
@@ -114,11 +114,18 @@ def sweep(
     resume: Annotated[
         bool, typer.Option("--resume", help="Compute only the points missing from DIR.")
     ] = False,
+    records_format: Annotated[
+        str | None,
+        typer.Option(
+            "--format", help="Records as jsonl (DIR/sweep.jsonl, the default) or parquet."
+        ),
+    ] = None,
 ) -> None:
     """Run the [sweep] of MODEL: DIR/sweep.jsonl as points finish, then DIR/report.html."""
     from .model.loader import load
     from .sweep import default_out, spec_of
-    from .sweep.run import RECORDS, read_records, run_sweep
+    from .sweep.run import read_records, run_sweep
+    from .sweep.store import stored_format, where
 
     loaded = load(model)
     if loaded.sweep is None:
@@ -126,15 +133,18 @@ def sweep(
         raise ModelError(Problem("[sweep]", text), file=str(model))
     if scheduler is not None and backend is None:
         backend = "dask"
-    spec = spec_of(loaded, backend=backend, workers=workers, scheduler=scheduler)
+    spec = spec_of(
+        loaded, backend=backend, workers=workers, scheduler=scheduler, format=records_format
+    )
     out_dir = out if out is not None else default_out(model)
     signal.signal(signal.SIGTERM, _interrupt)  # a polite kill stops like Ctrl-C
     try:
         result = run_sweep(loaded, spec, out=out_dir, resume=resume, progress=True)
     except KeyboardInterrupt:
-        done = len(read_records(out_dir / RECORDS))
+        done = len(read_records(out_dir))
+        stored = where(out_dir, stored_format(out_dir) or spec.format or "jsonl")
         typer.echo(
-            f"interrupted: {done:,} of {spec.size:,} points are in {out_dir / RECORDS}; "
+            f"interrupted: {done:,} of {spec.size:,} points are in {stored}; "
             f"'aerovib sweep {model} --resume' computes the rest",
             err=True,
         )
@@ -145,7 +155,7 @@ def sweep(
     for key, text, _ in result.summary():
         table.add_row(key, text)
     console.print(table)
-    console.print(f"[green]wrote[/] {out_dir / 'report.html'} and {out_dir / RECORDS}")
+    console.print(f"[green]wrote[/] {out_dir / 'report.html'} and {where(out_dir, result.format)}")
     if result.succeeded == 0:
         raise AnalysisError(f"every point failed; the first: {result.failed[0]['error']}")
 

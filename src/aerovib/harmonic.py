@@ -53,6 +53,7 @@ Frequencies take units; a frequency in hertz is cycles per second:
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Annotated, Any
 
@@ -506,7 +507,19 @@ class Beats(Result):
         return ax
 
 
-@analysis
+def _beats_problems(motion: HarmonicMotion, settings: Mapping[str, Any]) -> list[Problem]:
+    """A second frequency different from the first (else there are no beats)."""
+    w1, w2 = _check_motion(motion).frequency, settings["frequency"]
+    if math.isclose(w1, w2, rel_tol=1e-12, abs_tol=0.0):
+        text = (
+            f"must differ from the system's frequency ({w1:.6g} rad/s) for beats "
+            f"(got {w2:.6g} rad/s); for equal frequencies use the harmonic sum"
+        )
+        return [Problem("frequency", text)]
+    return []
+
+
+@analysis(check=_beats_problems)
 def beats(
     motion: HarmonicMotion, *, frequency: Frequency, amplitude: Magnitude | None = None
 ) -> Beats:
@@ -553,16 +566,6 @@ def beats(
     motion = _check_motion(motion)
     w1 = motion.frequency
     w2 = frequency
-    if math.isclose(w1, w2, rel_tol=1e-12, abs_tol=0.0):
-        raise ModelError(
-            [
-                Problem(
-                    "frequency",
-                    f"must differ from the system's frequency ({w1:.6g} rad/s) for beats "
-                    f"(got {w2:.6g} rad/s); for equal frequencies use the harmonic sum",
-                )
-            ]
-        )
     x1 = math.hypot(motion.cos_amplitude, motion.sin_amplitude)
     x2 = x1 if amplitude is None else amplitude
     dw = abs(w1 - w2)

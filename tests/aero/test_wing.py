@@ -117,8 +117,8 @@ def test_coupled_frequencies_converge_to_the_exact_solution():
     assert np.all(ritz >= exact * (1 - 1e-12))  # Rayleigh-Ritz: from above
     coarse = Wing(**GOLAND).properties().natural_frequencies_rad_s[:3]
     assert coarse == pytest.approx(exact, rel=2e-5)
-    # the Goland wing's 7.66, 15.23, 38.79 Hz
-    assert exact / (2 * math.pi) == pytest.approx([7.6637, 15.2317, 38.7920], abs=5e-4)
+    # the Goland wing's exact 7.6637, 15.2315, 38.7916 Hz
+    assert exact / (2 * math.pi) == pytest.approx([7.6637, 15.2315, 38.7916], abs=1e-4)
 
 
 def single_mode_integrals(length):
@@ -414,7 +414,7 @@ def test_wing_methods_are_the_analyses():
         ),
         ({"stations": {"position": [0, 0.5]}}, "stations.position", "must end at 1"),
         ({"stations": {"position": [0, 1], "chord": [1, 1]}}, "chord", "not both"),
-        ({"modes": [0, 3]}, "modes", "at least 1"),
+        ({"modes": [0, 3]}, "modes", "1 to 40 each"),
     ],
 )
 def test_bad_input_names_the_key_and_the_rule(changes, key, message):
@@ -454,3 +454,36 @@ def test_many_modes_track_by_the_hungarian_method():
     assert _injective_maps(8, 8) is None
     r = wing_flutter(Wing(**GOLAND, modes=(4, 4)), speed_max=200, convergence=False)
     assert r.flutter_speed == pytest.approx(136.9504, abs=5e-4)
+
+
+@pytest.mark.parametrize("semispan", [6.096, "20 ft"])  # the same length, round-off apart
+def test_a_heavily_damped_root_without_a_p_k_match_is_aperiodic(semispan):
+    # At 170 m/s the first root of this wing is so damped (zeta ~ 0.85) that
+    # f(k) = |Im s(k)| b / U - k stays below zero for every k (its maximum, about -2e-4 near
+    # k = 0.17, only grazes zero): the p-k equation has no oscillatory solution there. The
+    # fixed-point iteration crawls through that bottleneck; the bracketing search must report
+    # the root as aperiodic instead of a convergence failure, whatever the round-off.
+    from aerovib.aero.flutter import _eig_candidates, _pk_state
+
+    wing = Wing(
+        **(GOLAND | {"semispan": semispan, "inertia_per_length": None}),
+        inertia_per_length_cg=7.4645,
+        modes=(2, 2),
+        aileron_start=0.5,
+        aileron_end=1.0,
+        aileron_chord=0.25,
+    )
+    r = wing_flutter(wing, speed_max=200, points=41)  # warnings are errors here
+    assert r.unconverged_points == 0
+    assert r.flutter_speed == pytest.approx(136.80739223, rel=1e-9)
+    i = int(np.argmin(np.abs(r.speeds - 170.0)))
+    assert np.asarray(r.frequencies_rad_s)[0, i] == 0.0  # aperiodic
+    # independently: f(k) < 0 for the heavily damped root
+    aero = wing.aeroelastic_system()
+    k = np.linspace(0.12, 0.24, 200)  # where f has its maximum; the root's Im s < 45 rad/s
+    u = np.full(k.size, 170.0)
+    lam, _, mask = _eig_candidates(_pk_state(aero, u, k), aero.coordinate_scales)
+    lam = np.where(mask & (lam.imag > 0) & (lam.imag < 45), lam, np.inf)
+    root = lam[np.arange(k.size), np.argmin(lam.real, axis=1)]
+    f = root.imag * aero.semichord / u - k
+    assert np.all(f < 0) and f.max() > -1e-3  # it grazes zero, never crosses

@@ -364,7 +364,75 @@ def _pk_iterate(
         k_prev[act], g_prev[act] = ka, g
         k[act] = np.where(use, secant, g)
         done[act] = ok
+    if not done.all():
+        _pk_bracket(
+            system, u, k0, v0, s, v, k_out, done, tolerance, max_iterations, prefer_unstable
+        )
     return s, v, k_out, done
+
+
+BRACKET_GRID = np.geomspace(1e-4, 4.0, 81)
+"""Grid of k / k_start on which a stalled p-k entry looks for a sign change of g(k) - k."""
+
+
+def _pk_bracket(
+    system, u, k0, v0, s, v, k_out, done, tolerance, max_iterations, prefer_unstable
+) -> None:
+    """Entries whose fixed-point iteration stalled, in place: a bracketing search.
+
+    The iteration k <- g(k) = |Im s(k)| b / U crawls, or cycles, where f(k) = g(k) - k only
+    touches zero: a heavily damped root whose p-k solution is about to vanish into a pair of
+    real (aperiodic) roots. Here f is sampled on a grid from 1e-4 to 4 times the starting k
+    (each sample the root continuing the entry's shape); the sign change nearest the start
+    is bisected to the tolerance (in at most ``max_iterations`` halvings). Without one,
+    f < 0 down to k -> 0 and the root is aperiodic at this speed: it is taken at k = K_FLOOR,
+    as the iteration would after many steps.
+    """
+    bad = np.flatnonzero(~done)
+    b = system.semichord
+    scales = system.coordinate_scales
+    start = np.maximum(np.where(np.isfinite(k0[bad]), k0[bad], 1.0), 1e-3)
+    grid = start[:, None] * BRACKET_GRID  # (E, G)
+    e, g_n = bad.size, BRACKET_GRID.size
+    ref = np.repeat(np.asarray(v0)[bad], g_n, axis=0)
+    uu = np.repeat(u[bad], g_n)
+
+    def roots(uk: np.ndarray, kk: np.ndarray, shapes: np.ndarray) -> tuple:
+        lam, vec, mask = _eig_candidates(_pk_state(system, uk, kk), scales)
+        root, shape = _take(lam, vec, _choose(lam, vec, mask, shapes, prefer_unstable))
+        return root, shape, np.abs(root.imag) * b / uk - kk
+
+    root, shape, f = roots(uu, grid.ravel(), ref)
+    root, shape, f = root.reshape(e, g_n), shape.reshape(e, g_n, -1), f.reshape(e, g_n)
+    change = (np.sign(f[:, :-1]) != np.sign(f[:, 1:])) & (f[:, :-1] != 0)
+    nearest = np.argmin(
+        np.where(change, np.abs(np.log(BRACKET_GRID[:-1] * BRACKET_GRID[1:]) / 2), np.inf), axis=1
+    )
+    found = change[np.arange(e), nearest]
+    rows = np.flatnonzero(found)
+    lo, hi = grid[rows, nearest[rows]], grid[rows, nearest[rows] + 1]
+    f_lo = f[rows, nearest[rows]]
+    ref_b = shape[rows, nearest[rows]]
+    for _ in range(max_iterations):
+        if rows.size == 0 or np.all(hi - lo <= tolerance * hi):
+            break
+        mid = 0.5 * (lo + hi)
+        r_m, v_m, f_m = roots(u[bad[rows]], mid, ref_b)
+        left = np.sign(f_m) == np.sign(f_lo)
+        lo, f_lo = np.where(left, mid, lo), np.where(left, f_m, f_lo)
+        hi = np.where(left, hi, mid)
+        ref_b = v_m
+    if rows.size:
+        r_m, v_m, f_m = roots(u[bad[rows]], 0.5 * (lo + hi), ref_b)
+        idx = bad[rows]
+        s[idx], v[idx], k_out[idx] = r_m, v_m, f_m + 0.5 * (lo + hi)
+        done[idx] = hi - lo <= tolerance * hi
+    aperiodic = np.flatnonzero(~found & np.all(f < 0, axis=1))
+    if aperiodic.size:
+        idx = bad[aperiodic]
+        r_0, v_0, f_0 = roots(u[idx], np.full(idx.size, K_FLOOR), shape[aperiodic, 0])
+        s[idx], v[idx], k_out[idx] = r_0, v_0, f_0 + K_FLOOR
+        done[idx] = np.abs(f_0) <= K_FLOOR
 
 
 def _pk_from(system, speed, s_start, v_start, tolerance, max_iterations, prefer_unstable=False):

@@ -62,6 +62,7 @@ converge exponentially, and an SDOF under white noise gives Crandall's closed fo
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Annotated, Any, Literal
 
@@ -69,7 +70,7 @@ import numpy as np
 import scipy.special
 from pydantic import Field
 
-from ..errors import AnalysisError, ModelError, Problem
+from ..errors import AnalysisError, Problem
 from ..model.schema import analysis
 from ..results import Result, new_axes, value
 from ..units import quantity
@@ -648,9 +649,10 @@ def wing_gust(
     return _gust(plant, speed, spectrum, intensity, scale_length, sears)
 
 
-def _buffet(plant, speed, frequencies, psd, psd_unit, center_of_pressure) -> BuffetResponse:
-    f = np.asarray(frequencies, dtype=float)
-    p = np.asarray(psd, dtype=float)
+def _buffet_problems(system: TypicalSection | Wing, settings: Mapping[str, Any]) -> list[Problem]:
+    """A buffet PSD table: increasing frequencies >= 0, one finite value >= 0 at each."""
+    f = np.asarray(settings["frequencies"], dtype=float)
+    p = np.asarray(settings["psd"], dtype=float)
     problems = []
     if f.size < 2 or np.any(np.diff(f) <= 0) or f[0] < 0:
         problems.append(Problem("frequencies", "must be at least two increasing values >= 0"))
@@ -658,8 +660,12 @@ def _buffet(plant, speed, frequencies, psd, psd_unit, center_of_pressure) -> Buf
         problems.append(Problem("psd", f"must have one value per frequency ({f.size})"))
     elif np.any(p < 0) or not np.all(np.isfinite(p)):
         problems.append(Problem("psd", "must be finite values >= 0"))
-    if problems:
-        raise ModelError(problems)
+    return problems
+
+
+def _buffet(plant, speed, frequencies, psd, psd_unit, center_of_pressure) -> BuffetResponse:
+    f = np.asarray(frequencies, dtype=float)
+    p = np.asarray(psd, dtype=float)
     if psd_unit == "Pa^2/Hz":
         p = p / (2 * math.pi)  # per rad/s
     q = 0.5 * plant.system.air_density * speed**2
@@ -687,7 +693,7 @@ def _buffet(plant, speed, frequencies, psd, psd_unit, center_of_pressure) -> Buf
     )
 
 
-@analysis
+@analysis(check=_buffet_problems)
 def section_buffet(
     system: TypicalSection,
     *,
@@ -728,7 +734,7 @@ def section_buffet(
     return _buffet(plant, speed, frequencies, psd, psd_unit, center_of_pressure)
 
 
-@analysis
+@analysis(check=_buffet_problems)
 def wing_buffet(
     system: Wing,
     *,

@@ -48,6 +48,7 @@ chapter 5); ``quasi_steady``: C = 1; ``unsteady``: Theodorsen's C(k) (or an appr
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Annotated, Any, Literal
 
@@ -61,7 +62,13 @@ from ..units import quantity
 from .flutter import Aerodynamics, AeroelasticSystem, FlutterResult, solve_flutter
 from .theodorsen import FlapGeometry, theodorsen
 
-__all__ = ["SectionProperties", "TypicalSection", "aerodynamic_terms", "flutter_analysis"]
+__all__ = [
+    "SectionProperties",
+    "TypicalSection",
+    "aerodynamic_terms",
+    "flutter_analysis",
+    "flutter_setting_problems",
+]
 
 CONVENTIONS = (
     "h plunge down, theta pitch nose up, beta flap trailing edge down; lift L up; "
@@ -564,7 +571,53 @@ def _default_speed_max(section: TypicalSection) -> float:
     return 3.0 * section.reference_speed * math.sqrt(section.mu_value * section.r2_value)
 
 
-@analysis
+def flutter_setting_problems(
+    settings: Mapping[str, Any], speed_max: float, damping: str | None = None
+) -> list[Problem]:
+    """The cross-key rules of a flutter analysis's settings, for any system (model.schema).
+
+    ``method = "p"`` needs aerodynamics without C(k) (steady or quasi-steady), ``"k"`` forces
+    that depend on k, and no structural damping (``damping`` names the system's, when it has
+    some); ``speed_max`` (the one used: given, or the system's default) exceeds
+    ``speed_min``.
+    """
+    method, aerodynamics = settings["method"], settings["aerodynamics"]
+    problems = []
+    if method == "p" and aerodynamics == "unsteady":
+        problems.append(
+            Problem("method", "'p' needs aerodynamics = 'steady' or 'quasi_steady' (use 'pk')")
+        )
+    if method == "k" and aerodynamics == "steady":
+        problems.append(
+            Problem("method", "'k' needs forces that depend on k ('quasi_steady', 'unsteady')")
+        )
+    if method == "k" and damping is not None:
+        problems.append(Problem("method", f"'k' takes no {damping} (use 'pk')"))
+    low = settings["speed_min"]
+    if speed_max <= low:
+        problems.append(Problem("speed_max", f"must exceed speed_min ({low:g} m/s)"))
+    return problems
+
+
+def _speed_max(section: TypicalSection, speed_max: float | None) -> float:
+    """The end of the sweep: given, or 3 b omega_theta sqrt(mu r2)."""
+    return speed_max if speed_max is not None else _default_speed_max(section)
+
+
+def _flutter_problems(system: TypicalSection, settings: Mapping[str, Any]) -> list[Problem]:
+    """The flutter settings (:func:`flutter_setting_problems`), and a flap inertia for a
+    flexible flap."""
+    damping = "structural damping ratios" if np.any(system.damping_matrix) else None
+    top = _speed_max(system, settings["speed_max"])
+    problems = flutter_setting_problems(settings, top, damping)
+    if system.flexible_flap and system.flap_inertia is None:
+        problems.append(
+            Problem("flap_inertia", "is required for flutter with a flexible flap (flap_stiffness)")
+        )
+    return problems
+
+
+@analysis(check=_flutter_problems)
 def flutter_analysis(
     system: TypicalSection,
     *,
@@ -620,26 +673,7 @@ def flutter_analysis(
     >>> round(r.flutter_speed_ratio, 4), round(r.divergence_speed_ratio, 4)
     (1.8425, 2.8284)
     """
-    problems = []
-    if method == "p" and aerodynamics == "unsteady":
-        problems.append(
-            Problem("method", "'p' needs aerodynamics = 'steady' or 'quasi_steady' (use 'pk')")
-        )
-    if method == "k" and aerodynamics == "steady":
-        problems.append(
-            Problem("method", "'k' needs forces that depend on k ('quasi_steady', 'unsteady')")
-        )
-    if method == "k" and np.any(system.damping_matrix):
-        problems.append(Problem("method", "'k' takes no structural damping ratios (use 'pk')"))
-    top = speed_max if speed_max is not None else _default_speed_max(system)
-    if top <= speed_min:
-        problems.append(Problem("speed_max", f"must exceed speed_min ({speed_min:g} m/s)"))
-    if system.flexible_flap and system.flap_inertia is None:
-        problems.append(
-            Problem("flap_inertia", "is required for flutter with a flexible flap (flap_stiffness)")
-        )
-    if problems:
-        raise ModelError(problems)
+    top = _speed_max(system, speed_max)
     aero = system.aeroelastic_system(
         model=aerodynamics, apparent_mass=apparent_mass, theodorsen_function=theodorsen_function
     )

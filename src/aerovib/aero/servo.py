@@ -48,7 +48,7 @@ x_{k+1} = Phi x_k + Gamma_0 u_k + Gamma_1 (u_{k+1} - u_k) / dt.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, fields
 from typing import Annotated, Any, Literal
 
@@ -225,8 +225,6 @@ def control_plant(
         full = system.aerodynamics(control=True, theodorsen_function=theodorsen_function)
         rows = system.outputs(sensor_position)
         sensor = np.stack([rows["tip_displacement"][0], rows["tip_twist"][0]])
-        from .wing import _default_speed_max
-
         return ControlPlant(
             mass=system.mass_matrix,
             stiffness=system.stiffness_matrix,
@@ -239,17 +237,14 @@ def control_plant(
             sensor=sensor,
             outputs=system.outputs(),
             flutter_system=system.aeroelastic_system(theodorsen_function=theodorsen_function),
-            default_speed_max=_default_speed_max(system),
-            has_control=system.has_aileron,
+            default_speed_max=_flutter_speed_max(system),
+            has_control=_has_control(system),
         )
-    if system.flexible_flap:
-        raise ModelError(
-            [Problem("flap_stiffness", "must be absent: the flap is driven by the actuator")]
-        )
+    problems = _surface_problems(system)
+    if problems:
+        raise ModelError(problems)
     full = system.aerodynamics("unsteady", coordinates=3, theodorsen_function=theodorsen_function)
     r = system.aerodynamic_terms()["r"][:2]
-    from .section import _default_speed_max
-
     return ControlPlant(
         mass=system.mass_matrix,
         stiffness=system.stiffness_matrix,
@@ -262,18 +257,66 @@ def control_plant(
         sensor=np.eye(2),
         outputs={"plunge": (np.array([1.0, 0.0]), "m"), "pitch": (np.array([0.0, 1.0]), "rad")},
         flutter_system=system.aeroelastic_system(theodorsen_function=theodorsen_function),
-        default_speed_max=_default_speed_max(system),
-        has_control=system.flap_hinge is not None,
+        default_speed_max=_flutter_speed_max(system),
+        has_control=_has_control(system),
     )
 
 
-def _check_control(plant: ControlPlant, gains: Any, controller: Any) -> None:
-    if not plant.has_control:
+def _has_control(system: TypicalSection | Wing) -> bool:
+    """A control surface: a wing's aileron, a section's flap."""
+    return system.has_aileron if isinstance(system, Wing) else system.flap_hinge is not None
+
+
+def _surface_problems(system: TypicalSection | Wing) -> list[Problem]:
+    """A section's flap is rigid: the actuator drives it."""
+    if isinstance(system, TypicalSection) and system.flexible_flap:
+        return [Problem("flap_stiffness", "must be absent: the flap is driven by the actuator")]
+    return []
+
+
+def _law_problems(has_control: bool, gains: Any, controller: Any) -> list[Problem]:
+    """A feedback law needs a control surface to act on."""
+    if not has_control:
         for key, law in (("gains", gains), ("controller", controller)):
             if law is not None:
-                raise ModelError(
-                    [Problem(key, "needs a control surface (flap_hinge, or aileron_start ...)")]
-                )
+                return [Problem(key, "needs a control surface (flap_hinge, or aileron_start ...)")]
+    return []
+
+
+def _check_control(plant: ControlPlant, gains: Any, controller: Any) -> None:
+    problems = _law_problems(plant.has_control, gains, controller)
+    if problems:
+        raise ModelError(problems)
+
+
+def _flutter_speed_max(system: TypicalSection | Wing) -> float:
+    """The flutter analysis's default end of the sweep, for a section or a wing."""
+    if isinstance(system, Wing):
+        from .wing import _default_speed_max as default
+    else:
+        from .section import _default_speed_max as default
+    return default(system)
+
+
+def _control_problems(system: TypicalSection | Wing, settings: Mapping[str, Any]) -> list[Problem]:
+    """The cross-key rules of the servo and simulate analyses (see model.schema): a rigid flap,
+    a control surface for a feedback law."""
+    problems = _surface_problems(system)
+    return problems + _law_problems(_has_control(system), settings["gains"], settings["controller"])
+
+
+def _servo_problems(system: TypicalSection | Wing, settings: Mapping[str, Any]) -> list[Problem]:
+    """The control rules, and speed_max (given or the flutter default) above speed_min (given
+    or speed_max / 100)."""
+    problems = _control_problems(system, settings)
+    if problems:
+        return problems
+    top = settings["speed_max"]
+    top = top if top is not None else _flutter_speed_max(system)
+    low = settings["speed_min"] if settings["speed_min"] is not None else top / 100
+    if top <= low:
+        problems.append(Problem("speed_max", f"must exceed speed_min ({low:g} m/s)"))
+    return problems
 
 
 # -- Roger's approximation --------------------------------------------------------------------
@@ -656,7 +699,7 @@ def _actuator(plant: ControlPlant, frequency: float | None) -> float:
     return 10.0 * float(w.max())
 
 
-@analysis
+@analysis(check=_servo_problems)
 def servo_analysis(
     system: TypicalSection | Wing,
     *,
@@ -718,12 +761,9 @@ def servo_analysis(
         ``rfa_flutter_error``, ``fit_error`` and the root loci.
     """
     plant = control_plant(system, sensor_position, theodorsen_function)
-    _check_control(plant, gains, controller)
     rfa = roger_fit(plant, lag_roots or LAG_ROOTS, reduced_frequency_max)
     top = speed_max if speed_max is not None else plant.default_speed_max
     low = speed_min if speed_min is not None else top / 100
-    if top <= low:
-        raise ModelError([Problem("speed_max", f"must exceed speed_min ({low:g} m/s)")])
     wa = _actuator(plant, actuator_frequency)
     speeds = np.linspace(low, top, points)
 
@@ -915,7 +955,7 @@ def simulate(ss: StateSpace, u: np.ndarray, dt: float, x0: np.ndarray | None = N
     return x
 
 
-@analysis
+@analysis(check=_control_problems)
 def simulate_analysis(
     system: TypicalSection | Wing,
     *,
@@ -983,7 +1023,6 @@ def simulate_analysis(
         ``time``, ``responses`` (each output), ``control_deflection``, ``gust_velocity``.
     """
     plant = control_plant(system, sensor_position, theodorsen_function)
-    _check_control(plant, gains, controller)
     rfa = roger_fit(plant, lag_roots or LAG_ROOTS, reduced_frequency_max)
     ss, states, _, outputs = state_space(
         plant,
@@ -1006,7 +1045,7 @@ def simulate_analysis(
     x0 = np.zeros(ss.A.shape[0])
     n = plant.n
     if isinstance(system, Wing):
-        x0[0], x0[system.modes[0]] = initial_displacement, initial_angle
+        x0[:n] = system.disturbance(initial_displacement, initial_angle)
     else:
         x0[0], x0[1] = initial_displacement, initial_angle
     x = simulate(ss, u, float(t[1] - t[0]), x0)

@@ -32,6 +32,7 @@ flutter joins the inertial forces to them.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Annotated, Any
 
@@ -39,7 +40,7 @@ import numpy as np
 import scipy.linalg
 from pydantic import Field
 
-from ..errors import ModelError, Problem
+from ..errors import Problem
 from ..model.schema import analysis
 from ..results import Result, new_axes, value
 from ..units import quantity
@@ -249,7 +250,14 @@ def divergence(
     )
 
 
-@analysis
+def _reversal_problems(system: TypicalSection, settings: Mapping[str, Any]) -> list[Problem]:
+    """A flap, whose lift is reversed."""
+    if system.flap is None:
+        return [Problem("flap_hinge", "is required for the reversal analysis")]
+    return []
+
+
+@analysis(check=_reversal_problems)
 def reversal(
     system: TypicalSection,
     *,
@@ -280,8 +288,6 @@ def reversal(
     >>> round(r.reversal_speed_ratio, 6)
     2.545065
     """
-    if system.flap is None:
-        raise ModelError([Problem("flap_hinge", "is required for the reversal analysis")])
     full = system.aerodynamics("steady", coordinates=3).polynomial[0]
     lift_row = -full[0]
     if system.flexible_flap:

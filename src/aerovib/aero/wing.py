@@ -64,7 +64,9 @@ Q(k); the same Ritz basis with fewer modes gives the convergence of the flutter 
 
 from __future__ import annotations
 
+import abc
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, fields
 from functools import cached_property
 from typing import Annotated, Any, Literal
@@ -72,8 +74,14 @@ from typing import Annotated, Any, Literal
 import numpy as np
 import pydantic
 import scipy.linalg
-from pydantic import Field
+from pydantic import BeforeValidator, Field
 
+from ..continuous.bending_torsion import (
+    BendingTorsionModel,
+    PointInertia,
+    bending_torsion_model,
+    mesh_nodes,
+)
 from ..errors import ModelError, Problem
 from ..model.schema import CONFIG, analysis, system
 from ..results import Result, new_axes, value
@@ -85,11 +93,12 @@ from .flutter import (
     divergence_pressures,
     solve_flutter,
 )
-from .section import aerodynamic_terms
+from .section import aerodynamic_terms, flutter_setting_problems
 from .static import reversal_pressures
 from .theodorsen import FlapGeometry, theodorsen
 
 __all__ = [
+    "PointMass",
     "Stations",
     "Wing",
     "WingDivergenceResult",
@@ -126,6 +135,23 @@ Fraction = Annotated[float, Field(ge=0, le=1)]
 
 def _nested(cls: type) -> type:
     return pydantic.dataclasses.dataclass(cls, frozen=True, kw_only=True, config=CONFIG)
+
+
+def _mode_counts(value: Any) -> Any:
+    """``modes``: [bending, torsion] assumed modes (1 to 40 each), or one integer, the coupled
+    finite-element modes kept (1 to 60)."""
+    rule = "must be [bending, torsion] (1 to 40 each) or a number of FE modes (1 to 60)"
+    if value is None:
+        return None
+    if isinstance(value, int) and not isinstance(value, bool) and 1 <= value <= 60:
+        return value
+    if (
+        isinstance(value, list | tuple)
+        and len(value) == 2
+        and all(isinstance(v, int) and not isinstance(v, bool) and 1 <= v <= 40 for v in value)
+    ):
+        return tuple(value)
+    raise ModelError([Problem("", f"{rule} (got {value!r})")])
 
 
 @_nested
@@ -191,6 +217,28 @@ class Stations:
         return v[np.clip(np.searchsorted(p, xi, side="right") - 1, 0, p.size - 1)]
 
 
+@_nested
+class PointMass:
+    """A point mass on the wing: a tip store, an engine, a balance weight.
+
+    Parameters
+    ----------
+    position : float
+        Span fraction (0 root, 1 tip).
+    mass : float or str [kg]
+    inertia : float or str [kg m^2]
+        Pitch inertia about its own centre of gravity (default 0).
+    offset : float or str [m]
+        Chordwise distance of its centre of gravity aft of the elastic axis (negative:
+        ahead of it; default 0).
+    """
+
+    position: Fraction
+    mass: quantity("mass", "positive")
+    inertia: quantity("inertia", "nonnegative") = 0.0
+    offset: quantity("length") = 0.0
+
+
 @system
 class Wing:
     """A straight cantilever wing in bending and torsion, with strip-theory aerodynamics.
@@ -221,14 +269,24 @@ class Wing:
         a_0 [1/rad] of the strips (default 2 pi, thin-airfoil theory).
     tip_loss : bool
         Scale the circulatory lift by sqrt(1 - (y/L)^2) (elliptic loading, zero at the tip).
-    modes : list of two int
-        Assumed modes: [bending, torsion] (default [4, 3]).
+    structure : {"assumed_modes", "finite_elements"}
+        Structural coordinates: uncoupled assumed modes (the uniform clamped-free beam and
+        shaft modes, Rayleigh-Ritz), or the lowest coupled in-vacuo modes of a bending-torsion
+        finite-element model (:mod:`aerovib.continuous.bending_torsion`, h^4 convergence; the
+        choice for stepped wings and point masses).
+    modes : list of two int, or int
+        Assumed modes [bending, torsion] (default [4, 3]); with finite elements the number of
+        coupled modes kept (default 6).
+    elements : int
+        Finite elements along the span (default 40; a node at every station and point mass).
     damping_ratio : float
         Structural damping ratio of every coupled in-vacuo mode (default 0).
     aileron_start, aileron_end : float
         Span fractions where a part-span aileron (trailing-edge flap) begins and ends.
     aileron_chord : float
         Aileron chord as a fraction of the chord (hinge at 1 - aileron_chord from the LE).
+    point_masses : list of tables, optional
+        Tip stores and other point masses (see :class:`PointMass`).
     stations : table, optional
         Spanwise variation: ``position`` (span fractions) and lists of any of the keys above
         (see :class:`Stations`).
@@ -259,11 +317,14 @@ class Wing:
     air_density: quantity("density", "positive") = 1.225
     lift_curve_slope: quantity("dimensionless", "positive") = 2 * math.pi
     tip_loss: bool = False
-    modes: tuple[Annotated[int, Field(ge=1, le=40)], Annotated[int, Field(ge=1, le=40)]] = (4, 3)
+    structure: Literal["assumed_modes", "finite_elements"] = "assumed_modes"
+    modes: Annotated[tuple[int, int] | int | None, BeforeValidator(_mode_counts)] = None
+    elements: Annotated[int, Field(ge=2, le=2000)] | None = None
     damping_ratio: quantity("dimensionless", "nonnegative") = 0.0
     aileron_start: Fraction | None = None
     aileron_end: Fraction | None = None
     aileron_chord: Annotated[float, Field(gt=0, lt=1)] | None = None
+    point_masses: list[PointMass] | None = None
     stations: Stations | None = None
 
     def __post_init__(self) -> None:
@@ -293,6 +354,16 @@ class Wing:
             problems.append(
                 Problem("inertia_per_length_cg", "give inertia_per_length or this, not both")
             )
+        if self.finite_elements and isinstance(self.modes, tuple):
+            problems.append(
+                Problem("modes", "with finite_elements give the number of coupled modes (an int)")
+            )
+        if not self.finite_elements and isinstance(self.modes, int):
+            problems.append(
+                Problem("modes", "with assumed_modes give [bending, torsion] (two integers)")
+            )
+        if not self.finite_elements and self.elements is not None:
+            problems.append(Problem("elements", "needs structure = 'finite_elements'"))
         ail = [self.aileron_start, self.aileron_end, self.aileron_chord]
         if any(v is not None for v in ail) and any(v is None for v in ail):
             missing = [
@@ -305,9 +376,13 @@ class Wing:
             problems.append(
                 Problem("aileron_end", f"must exceed aileron_start ({self.aileron_start:g})")
             )
+        if self.finite_elements and not problems and self.n > 4 * self.mesh_elements:
+            problems.append(
+                Problem("modes", f"must not exceed the model's {4 * self.mesh_elements} DOFs")
+            )
         if not problems:
-            s = self.strips
-            if np.any(s.inertia_cg <= 0):
+            xi, _ = self._quadrature
+            if np.any(self.section(xi * self.semispan)["inertia_cg"] <= 0):
                 problems.append(
                     Problem(
                         given[0],
@@ -336,23 +411,60 @@ class Wing:
         return self.aileron_start is not None
 
     @property
-    def bending_modes(self) -> int:
-        return self.modes[0]
-
-    @property
-    def torsion_modes(self) -> int:
-        return self.modes[1]
+    def finite_elements(self) -> bool:
+        """Structural modes from finite elements (else assumed modes)."""
+        return self.structure == "finite_elements"
 
     @property
     def n(self) -> int:
-        return self.modes[0] + self.modes[1]
+        """Number of structural coordinates."""
+        if self.finite_elements:
+            return int(self.modes or FE_MODES)
+        return sum(self.modes or ASSUMED_MODES)
+
+    @property
+    def bending_modes(self) -> int:
+        """Assumed bending modes, or the coupled FE modes named bending."""
+        if self.finite_elements:
+            return _count(self.mode_names(), "bending")
+        return (self.modes or ASSUMED_MODES)[0]
+
+    @property
+    def torsion_modes(self) -> int:
+        """Assumed torsion modes, or the coupled FE modes named torsion."""
+        if self.finite_elements:
+            return _count(self.mode_names(), "torsion")
+        return (self.modes or ASSUMED_MODES)[1]
+
+    @property
+    def mesh_elements(self) -> int | None:
+        """Finite elements along the span (None with assumed modes)."""
+        return (self.elements or FE_ELEMENTS) if self.finite_elements else None
+
+    def _breaks(self) -> np.ndarray:
+        """Span fractions where the structure has a node: ends, stations, point masses."""
+        breaks = [np.array([0.0, 1.0])]
+        if self.stations is not None:
+            breaks.append(np.asarray(self.stations.position, dtype=float))
+        if self.point_masses:
+            breaks.append(np.array([p.position for p in self.point_masses]))
+        return np.unique(np.concatenate(breaks))
+
+    @cached_property
+    def nodes(self) -> np.ndarray | None:
+        """Finite-element nodes as span fractions (None with assumed modes)."""
+        if not self.finite_elements:
+            return None
+        return mesh_nodes(self._breaks(), self.mesh_elements)
 
     def _edges(self) -> np.ndarray:
-        """Panel edges (span fractions): stations, aileron ends, a quarter wave apart."""
-        panels = max(8, 2 * (max(self.modes) + 1))
-        edges = [np.linspace(0.0, 1.0, panels + 1)]
-        if self.stations is not None:
-            edges.append(np.asarray(self.stations.position, dtype=float))
+        """Panel edges (span fractions): stations, aileron ends, point masses, element ends,
+        and a quarter wave of the highest assumed mode apart."""
+        if self.finite_elements:
+            edges = [self.nodes]
+        else:
+            panels = max(8, 2 * (max(self.modes or ASSUMED_MODES) + 1))
+            edges = [np.linspace(0.0, 1.0, panels + 1), self._breaks()]
         if self.has_aileron:
             edges.append(np.array([self.aileron_start, self.aileron_end]))
         if self.tip_loss:  # sqrt(1 - xi^2) at the tip: panels halving towards it
@@ -361,61 +473,94 @@ class Wing:
         return e[np.concatenate([[True], np.diff(e) > 1e-12])]
 
     @cached_property
-    def strips(self) -> WingStrips:
-        """The properties and assumed modes at the Gauss points of the spanwise quadrature."""
+    def _quadrature(self) -> tuple[np.ndarray, np.ndarray]:
+        """Span fractions and weights [m] of the spanwise Gauss-Legendre quadrature."""
         x, w = np.polynomial.legendre.leggauss(GAUSS_POINTS)
         edges = self._edges()
         half = np.diff(edges)[:, None] / 2
         xi = (edges[:-1, None] + half * (x[None, :] + 1)).ravel()
-        weight = (half * w[None, :]).ravel() * self.semispan
-        return self._strips_at(xi, weight)
+        return xi, (half * w[None, :]).ravel() * self.semispan
 
-    def _strips_at(self, xi: np.ndarray, weight: np.ndarray) -> WingStrips:
-        L = self.semispan
+    def section(self, y: np.ndarray) -> dict[str, np.ndarray]:
+        """The section properties at positions y [m]: chord, mass, static moment S = m d,
+        inertia about the elastic axis and the centre of gravity, EI, GJ, x_ea, a."""
+        xi = np.asarray(y, dtype=float) / self.semispan
         chord = self._spanwise("chord", xi)
         m = self._spanwise("mass_per_length", xi)
         x_ea = self._spanwise("elastic_axis", xi)
-        x_cg = self._spanwise("center_of_gravity", xi)
-        d = (x_cg - x_ea) * chord
+        d = (self._spanwise("center_of_gravity", xi) - x_ea) * chord
         i_ea = self._spanwise("inertia_per_length", xi)
         if i_ea is None:
             i_cg = self._spanwise("inertia_per_length_cg", xi)
             i_ea = i_cg + m * d * d
         else:
             i_cg = i_ea - m * d * d
+        return {
+            "chord": chord,
+            "mass": m,
+            "static_moment": m * d,
+            "inertia": i_ea,
+            "inertia_cg": i_cg,
+            "bending_stiffness": self._spanwise("bending_stiffness", xi),
+            "torsional_stiffness": self._spanwise("torsional_stiffness", xi),
+            "elastic_axis": x_ea,
+        }
+
+    @property
+    def reference_semichord(self) -> float:
+        """b_ref, the mean semichord [m]: the length of k = omega b_ref / U."""
+        xi, weight = self._quadrature
+        return float(weight @ self._spanwise("chord", xi) / (2 * self.semispan))
+
+    @cached_property
+    def basis(self) -> Basis:
+        """The structural coordinates: assumed modes, or coupled finite-element modes."""
+        if not self.finite_elements:
+            return AssumedModes(self.semispan, *(self.modes or ASSUMED_MODES))
+        L = self.semispan
+        inertias = [
+            PointInertia(p.position * L, p.mass, p.inertia, p.offset)
+            for p in self.point_masses or ()
+        ]
+        model = bending_torsion_model(self.nodes * L, self.section, inertias)
+        return FiniteElementModes.build(model, self.n, self.reference_semichord)
+
+    @cached_property
+    def strips(self) -> WingStrips:
+        """The properties and structural shapes at the Gauss points of the spanwise quadrature."""
+        return self._strips_at(*self._quadrature)
+
+    def _strips_at(
+        self, xi: np.ndarray, weight: np.ndarray, basis: Basis | None = None
+    ) -> WingStrips:
+        y = xi * self.semispan
+        p = self.section(y)
         slope = self._spanwise("lift_curve_slope", xi) / (2 * math.pi)
         if self.tip_loss:
             slope = slope * np.sqrt(np.clip(1.0 - xi * xi, 0.0, None))
         aileron = np.zeros(xi.shape, bool)
         if self.has_aileron:
             aileron = (xi >= self.aileron_start) & (xi <= self.aileron_end)
-        phi, phi2 = bending_shapes(self.modes[0], L, xi * L)
-        psi, psi1 = torsion_shapes(self.modes[1], L, xi * L)
+        w, w2, theta, theta1 = (basis or self.basis).fields(y)
         return WingStrips(
-            y=xi * L,
+            y=y,
             weight=weight,
-            chord=chord,
-            a=2 * x_ea - 1,
-            elastic_axis=x_ea,
-            mass=m,
-            static_moment=m * d,
-            inertia=i_ea,
-            inertia_cg=i_cg,
-            ei=self._spanwise("bending_stiffness", xi),
-            gj=self._spanwise("torsional_stiffness", xi),
+            chord=p["chord"],
+            a=2 * p["elastic_axis"] - 1,
+            elastic_axis=p["elastic_axis"],
+            mass=p["mass"],
+            static_moment=p["static_moment"],
+            inertia=p["inertia"],
+            inertia_cg=p["inertia_cg"],
+            ei=p["bending_stiffness"],
+            gj=p["torsional_stiffness"],
             lift_scale=slope,
             aileron=aileron,
-            phi=phi,
-            phi2=phi2,
-            psi=psi,
-            psi1=psi1,
+            w=w,
+            w2=w2,
+            theta=theta,
+            theta1=theta1,
         )
-
-    @property
-    def reference_semichord(self) -> float:
-        """b_ref, the mean semichord [m]: the length of k = omega b_ref / U."""
-        s = self.strips
-        return float(s.weight @ s.chord / (2 * self.semispan))
 
     @property
     def hinge(self) -> float | None:
@@ -425,23 +570,26 @@ class Wing:
     # -- structural matrices -------------------------------------------------------------
     @cached_property
     def mass_matrix(self) -> np.ndarray:
+        """M = int T^T [[m, S], [S, I_EA]] T dy plus the point masses (module docstring)."""
         s = self.strips
-        nb = self.modes[0]
-        mat = np.empty((self.n, self.n))
-        mat[:nb, :nb] = (s.phi * (s.weight * s.mass)[:, None]).T @ s.phi
-        mat[:nb, nb:] = (s.phi * (s.weight * s.static_moment)[:, None]).T @ s.psi
-        mat[nb:, :nb] = mat[:nb, nb:].T
-        mat[nb:, nb:] = (s.psi * (s.weight * s.inertia)[:, None]).T @ s.psi
+        sm = (s.w * (s.weight * s.static_moment)[:, None]).T @ s.theta
+        mat = (
+            (s.w * (s.weight * s.mass)[:, None]).T @ s.w
+            + sm
+            + sm.T
+            + (s.theta * (s.weight * s.inertia)[:, None]).T @ s.theta
+        )
+        for p in self.point_masses or ():
+            w, _, t, _ = self.basis.fields(np.array([p.position * self.semispan]))
+            w, t = w[0], t[0]
+            mat += p.mass * np.outer(w, w) + p.mass * p.offset * (np.outer(w, t) + np.outer(t, w))
+            mat += (p.inertia + p.mass * p.offset**2) * np.outer(t, t)
         return mat
 
     @cached_property
     def stiffness_matrix(self) -> np.ndarray:
-        s = self.strips
-        nb = self.modes[0]
-        mat = np.zeros((self.n, self.n))
-        mat[:nb, :nb] = (s.phi2 * (s.weight * s.ei)[:, None]).T @ s.phi2
-        mat[nb:, nb:] = (s.psi1 * (s.weight * s.gj)[:, None]).T @ s.psi1
-        return mat
+        """K = int (EI w''^T w'' + GJ theta'^T theta') dy."""
+        return _stiffness(self.strips)
 
     @cached_property
     def _vacuum(self) -> tuple[np.ndarray, np.ndarray]:
@@ -454,33 +602,53 @@ class Wing:
 
     @property
     def coordinates(self) -> tuple[str, ...]:
-        nb, nt = self.modes
-        return tuple(f"w_{i + 1}" for i in range(nb)) + tuple(f"theta_{j + 1}" for j in range(nt))
+        return self.basis.coordinates
 
     @property
     def scales(self) -> np.ndarray:
-        """Typical sizes: tip deflections in reference semichords, twists in radians."""
-        nb, nt = self.modes
-        return np.concatenate([np.full(nb, self.reference_semichord), np.ones(nt)])
+        """Typical sizes: assumed tip deflections in reference semichords, twists in radians;
+        1 for the FE modes (each scaled to max(|w|/b_ref, |theta|) = 1)."""
+        return self.basis.scales(self.reference_semichord)
+
+    def strain_energies(self, phi: np.ndarray, columns: np.ndarray | None = None) -> tuple:
+        """Bending and torsion strain energies (x2) of the coordinate vectors phi (n', m) on
+        the coordinates ``columns`` (default all): int EI w''^2 and int GJ theta'^2."""
+        s = self.strips
+        cols = slice(None) if columns is None else columns
+        bend = (s.w2[:, cols] @ phi) ** 2
+        twist = (s.theta1[:, cols] @ phi) ** 2
+        return (s.weight * s.ei) @ bend, (s.weight * s.gj) @ twist
 
     def mode_names(self) -> list[str]:
         """Each coupled in-vacuo mode named by its larger strain energy, bending or torsion."""
-        return _mode_names(self.stiffness_matrix, self._vacuum[1], self.modes[0])
+        return _mode_names(*self.strain_energies(self._vacuum[1]))
 
     @property
     def reference_frequency(self) -> float:
         """omega_ref [rad/s]: the lowest coupled mode with more torsion than bending energy."""
-        w = self._vacuum[0]
-        names = self.mode_names()
-        torsion = [j for j, name in enumerate(names) if name.startswith("torsion")]
-        return float(w[torsion[0]] if torsion else w[-1])
+        return _reference_frequency(self._vacuum[0], self.mode_names())
+
+    def disturbance(self, displacement: float, angle: float) -> np.ndarray:
+        """Coordinates of a tip deflection in the first bending shape plus a tip twist in the
+        first torsion shape (assumed modes: coordinates w_1 and theta_1; FE: the lowest
+        coupled modes named bending and torsion, scaled by their tip values)."""
+        x = np.zeros(self.n)
+        if not self.finite_elements:
+            x[0], x[self.bending_modes] = displacement, angle
+            return x
+        w, _, t, _ = self.basis.fields(np.array([self.semispan]))
+        names = self.mode_names()  # the FE coordinates are the in-vacuo modes, in order
+        for kind, size, tip in (("bending", displacement, w[0]), ("torsion", angle, t[0])):
+            j = next((i for i, name in enumerate(names) if name.startswith(kind)), None)
+            if size and j is not None:
+                x[j] += size / tip[j]
+        return x
 
     # -- aerodynamics ----------------------------------------------------------------------
     @cached_property
     def _aero(self) -> StripAerodynamics:
-        s = self.strips
         return StripAerodynamics.build(
-            s, self.modes[0], self.reference_semichord, self.hinge if self.has_aileron else None
+            self.strips, self.reference_semichord, self.hinge if self.has_aileron else None
         )
 
     def aerodynamics(
@@ -529,36 +697,50 @@ class Wing:
     def outputs(self, position: float | None = None) -> dict[str, tuple[np.ndarray, str]]:
         """Rows c with output = c . x: tip (or ``position``) deflection and twist, and the
         root bending moment EI w''(0) and torque GJ theta'(0) (mode-displacement method)."""
-        nb, nt = self.modes
         L = self.semispan
         y = np.array([L if position is None else position * L])
         root = self._strips_at(np.zeros(1), np.zeros(1))
         tip = self._strips_at(y / L, np.zeros(1))
-        z_b, z_t = np.zeros(nb), np.zeros(nt)
         return {
-            "tip_displacement": (np.concatenate([tip.phi[0], z_t]), "m"),
-            "tip_twist": (np.concatenate([z_b, tip.psi[0]]), "rad"),
-            "root_moment": (np.concatenate([root.ei[0] * root.phi2[0], z_t]), "N m"),
-            "root_torque": (np.concatenate([z_b, root.gj[0] * root.psi1[0]]), "N m"),
+            "tip_displacement": (tip.w[0], "m"),
+            "tip_twist": (tip.theta[0], "rad"),
+            "root_moment": (root.ei[0] * root.w2[0], "N m"),
+            "root_torque": (root.gj[0] * root.theta1[0], "N m"),
         }
 
     def shapes(self, x: np.ndarray, y: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
         """Deflection w(y) [m] and twist theta(y) [rad] of coordinate vectors x (..., n)."""
-        L = self.semispan
-        y = np.linspace(0.0, L, 41) if y is None else np.asarray(y, dtype=float)
-        phi, _ = bending_shapes(self.modes[0], L, y)
-        psi, _ = torsion_shapes(self.modes[1], L, y)
-        nb = self.modes[0]
+        y = np.linspace(0.0, self.semispan, 41) if y is None else np.asarray(y, dtype=float)
+        w, _, theta, _ = self.basis.fields(y)
         x = np.asarray(x)
-        return x[..., :nb] @ phi.T, x[..., nb:] @ psi.T
+        return x @ w.T, x @ theta.T
 
     # -- static aeroelasticity ---------------------------------------------------------------
     def steady(self) -> dict[str, np.ndarray]:
-        """Steady pieces: A0 (n, n+1), lift and rolling-moment rows (n+1), rigid-angle terms."""
+        """Steady pieces on the modal coordinates: A0 (n, n+1), lift and rolling-moment rows."""
         return self._aero.steady()
 
+    @cached_property
+    def static(self) -> StaticModel:
+        """The model of the static analyses (divergence, reversal): the assumed modes, or with
+        finite elements every DOF of the mesh, so that no modal truncation enters them."""
+        if not self.finite_elements:
+            strips, aero, basis = self.strips, self._aero, self.basis
+        else:
+            model = self.basis.model
+            free = np.zeros((model.dofs, model.dofs - 3))
+            free[3:] = np.eye(model.dofs - 3)
+            basis = FiniteElementModes(model, free, np.zeros(0))
+            strips = self._strips_at(*self._quadrature, basis)
+            aero = StripAerodynamics.build(strips, self.reference_semichord, self.hinge)
+        tip = basis.fields(np.array([self.semispan]))[2][0]
+        alpha = np.einsum("g,gan,ga->n", strips.weight, aero.t2, _pitch_column(strips))
+        return StaticModel(_stiffness(strips), aero.steady(), alpha, tip, basis)
+
     def divergence_dynamic_pressure(self) -> float | None:
-        qs = divergence_pressures(self.stiffness_matrix, self.steady()["a0"][:, : self.n])
+        """q_D: the lowest positive root of det(K - q A0) = 0 (the static model)."""
+        st = self.static
+        qs = divergence_pressures(st.stiffness, st.steady["a0"][:, : st.n])
         return float(qs[0]) if qs.size else None
 
     def closed_form_divergence(self) -> float | None:
@@ -592,9 +774,11 @@ class Wing:
             semispan=self.semispan,
             reference_semichord=b,
             aspect_ratio=float(4 * self.semispan**2 / (s.weight @ s.chord) / 2),
-            mass=float(s.weight @ s.mass),
-            bending_modes=self.modes[0],
-            torsion_modes=self.modes[1],
+            mass=float(s.weight @ s.mass) + sum(p.mass for p in self.point_masses or ()),
+            structure=self.structure,
+            elements=self.mesh_elements,
+            bending_modes=self.bending_modes,
+            torsion_modes=self.torsion_modes,
             coordinates=list(self.coordinates),
             mode_names=self.mode_names(),
             natural_frequencies_rad_s=w,
@@ -624,6 +808,11 @@ class Wing:
             aileron=(
                 [self.aileron_start, self.aileron_end, self.aileron_chord]
                 if self.has_aileron
+                else None
+            ),
+            point_masses=(
+                [[p.position * self.semispan, p.mass, p.offset] for p in self.point_masses]
+                if self.point_masses
                 else None
             ),
         )
@@ -675,16 +864,152 @@ def _modal_damping(mass, w, phi, zeta) -> np.ndarray:
     return (mp * (2 * zeta * w)) @ mp.T
 
 
-def _mode_names(stiffness: np.ndarray, phi: np.ndarray, nb: int) -> list[str]:
-    energy_b = np.einsum("im,ij,jm->m", phi[:nb], stiffness[:nb, :nb], phi[:nb])
-    energy_t = np.einsum("im,ij,jm->m", phi[nb:], stiffness[nb:, nb:], phi[nb:])
-    kinds = np.where(energy_b >= energy_t, "bending", "torsion")
+def _mode_names(energy_bending: np.ndarray, energy_torsion: np.ndarray) -> list[str]:
+    kinds = np.where(energy_bending >= energy_torsion, "bending", "torsion")
     return [f"{kind} {list(kinds[: j + 1]).count(kind)}" for j, kind in enumerate(kinds)]
+
+
+def _stiffness(s: WingStrips) -> np.ndarray:
+    """K = int (EI w''^T w'' + GJ theta'^T theta') dy on the strips' coordinates."""
+    return (s.w2 * (s.weight * s.ei)[:, None]).T @ s.w2 + (
+        s.theta1 * (s.weight * s.gj)[:, None]
+    ).T @ s.theta1
+
+
+@dataclass(frozen=True, eq=False)
+class StaticModel:
+    """The wing for steady aeroelasticity: K, the steady strip forces (A0 with the aileron
+    column, lift and rolling-moment rows), the forces of a unit rigid angle of attack, the
+    tip-twist row and the basis of its coordinates."""
+
+    stiffness: np.ndarray
+    steady: dict[str, np.ndarray]
+    forces_per_angle: np.ndarray
+    tip_twist: np.ndarray
+    basis: Basis
+
+    @property
+    def n(self) -> int:
+        return self.stiffness.shape[0]
+
+    def twist(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        return np.asarray(x) @ self.basis.fields(y)[2].T
+
+
+def _count(names: list[str], kind: str) -> int:
+    return sum(name.startswith(kind) for name in names)
+
+
+def _reference_frequency(w: np.ndarray, names: list[str]) -> float:
+    torsion = [j for j, name in enumerate(names) if name.startswith("torsion")]
+    return float(w[torsion[0]] if torsion else w[-1])
+
+
+ASSUMED_MODES = (4, 3)
+"""Default assumed modes: [bending, torsion]."""
+FE_MODES = 6
+"""Default number of coupled finite-element modes kept."""
+FE_ELEMENTS = 40
+"""Default number of finite elements along the span."""
+
+
+class Basis(abc.ABC):
+    """Structural coordinates of the wing: w, w'', theta, theta' of each at any y."""
+
+    coordinates: tuple[str, ...]
+
+    @abc.abstractmethod
+    def fields(self, y: np.ndarray) -> tuple[np.ndarray, ...]:
+        """w, w'', theta, theta' of every coordinate at y [m], each (len(y), n)."""
+
+    @abc.abstractmethod
+    def scales(self, semichord: float) -> np.ndarray:
+        """Typical sizes of the coordinates (for the flutter solver's shape tracking)."""
+
+    @abc.abstractmethod
+    def subsets(self) -> list[np.ndarray]:
+        """Nested smaller coordinate sets for the convergence of the flutter speed."""
+
+    def counts(self, idx: np.ndarray, names: list[str]) -> tuple[int, int]:
+        """Bending and torsion coordinates among ``idx`` (FE: modes by ``names``)."""
+        return _count(names, "bending"), _count(names, "torsion")
+
+
+@dataclass(frozen=True, eq=False)
+class AssumedModes(Basis):
+    """Uncoupled clamped-free bending modes and fixed-free torsion modes (module docstring)."""
+
+    length: float
+    bending: int
+    torsion: int
+
+    @property
+    def coordinates(self) -> tuple[str, ...]:
+        return tuple(f"w_{i + 1}" for i in range(self.bending)) + tuple(
+            f"theta_{j + 1}" for j in range(self.torsion)
+        )
+
+    def fields(self, y: np.ndarray) -> tuple[np.ndarray, ...]:
+        phi, phi2 = bending_shapes(self.bending, self.length, y)
+        psi, psi1 = torsion_shapes(self.torsion, self.length, y)
+        zb, zt = np.zeros_like(phi), np.zeros_like(psi)
+        return (
+            np.hstack([phi, zt]),
+            np.hstack([phi2, zt]),
+            np.hstack([zb, psi]),
+            np.hstack([zb, psi1]),
+        )
+
+    def scales(self, semichord: float) -> np.ndarray:
+        return np.concatenate([np.full(self.bending, semichord), np.ones(self.torsion)])
+
+    def subsets(self) -> list[np.ndarray]:
+        nb, nt = self.bending, self.torsion
+        sets = sorted({(min(i, nb), min(i, nt)) for i in range(1, max(nb, nt))})
+        return [np.concatenate([np.arange(b), nb + np.arange(t)]) for b, t in sets]
+
+    def counts(self, idx: np.ndarray, names: list[str]) -> tuple[int, int]:
+        return int(np.sum(idx < self.bending)), int(np.sum(idx >= self.bending))
+
+
+@dataclass(frozen=True, eq=False)
+class FiniteElementModes(Basis):
+    """The lowest coupled in-vacuo modes of the bending-torsion finite-element model
+    (:mod:`aerovib.continuous.bending_torsion`), each scaled to max(|w|/b_ref, |theta|) = 1
+    with its tip w + b_ref theta positive."""
+
+    model: BendingTorsionModel
+    vectors: np.ndarray
+    frequencies_rad_s: np.ndarray
+
+    @classmethod
+    def build(cls, model: BendingTorsionModel, count: int, semichord: float) -> FiniteElementModes:
+        w, v = model.modes(count)
+        y = np.linspace(model.nodes[0], model.nodes[-1], 8 * model.elements + 1)
+        bend, _, twist, _ = model.fields(v, y)
+        size = np.maximum(np.max(np.abs(bend), axis=0) / semichord, np.max(np.abs(twist), axis=0))
+        tip = bend[-1] + semichord * twist[-1]
+        sign = np.where(tip < 0, -1.0, 1.0)
+        return cls(model, v * (sign / size), w)
+
+    @property
+    def coordinates(self) -> tuple[str, ...]:
+        return tuple(f"q_{j + 1}" for j in range(self.vectors.shape[1]))
+
+    def fields(self, y: np.ndarray) -> tuple[np.ndarray, ...]:
+        return self.model.fields(self.vectors, np.asarray(y, dtype=float))
+
+    def scales(self, semichord: float) -> np.ndarray:
+        return np.ones(self.vectors.shape[1])
+
+    def subsets(self) -> list[np.ndarray]:
+        return [np.arange(j) for j in range(2, self.vectors.shape[1])]
 
 
 @dataclass(frozen=True, eq=False)
 class WingStrips:
-    """The wing at the spanwise quadrature points: properties (G,) and assumed modes (G, n)."""
+    """The wing at the spanwise quadrature points: properties (G,) and the structural
+    coordinates' w, w'', theta, theta' (G, n)."""
 
     y: np.ndarray
     weight: np.ndarray
@@ -699,10 +1024,10 @@ class WingStrips:
     gj: np.ndarray
     lift_scale: np.ndarray
     aileron: np.ndarray
-    phi: np.ndarray
-    phi2: np.ndarray
-    psi: np.ndarray
-    psi1: np.ndarray
+    w: np.ndarray
+    w2: np.ndarray
+    theta: np.ndarray
+    theta1: np.ndarray
 
 
 @dataclass(frozen=True, eq=False)
@@ -728,12 +1053,11 @@ class StripAerodynamics:
     semichord: float
 
     @classmethod
-    def build(cls, s: WingStrips, nb: int, b_ref: float, hinge: float | None) -> StripAerodynamics:
-        n = s.phi.shape[1] + s.psi.shape[1]
-        G = s.y.size
+    def build(cls, s: WingStrips, b_ref: float, hinge: float | None) -> StripAerodynamics:
+        G, n = s.w.shape
         t3 = np.zeros((G, 3, n + 1))
-        t3[:, 0, :nb] = s.phi
-        t3[:, 1, nb:n] = s.psi
+        t3[:, 0, :n] = s.w
+        t3[:, 1, :n] = s.theta
         t3[:, 2, n] = 1.0
         t2 = t3[:, :2, :n]
         b = s.chord / 2
@@ -830,9 +1154,11 @@ class WingProperties(Result):
     semispan: float = value("m", "L")
     reference_semichord: float = value("m", "b_ref, the mean semichord (k = omega b_ref / U)")
     aspect_ratio: float = value("", "(2L)^2 / wing area of both halves")
-    mass: float = value("kg", "mass of the semispan")
-    bending_modes: int = value("", "assumed bending modes")
-    torsion_modes: int = value("", "assumed torsion modes")
+    mass: float = value("kg", "mass of the semispan, point masses included")
+    structure: str = value("", "assumed_modes or finite_elements")
+    elements: int | None = value("", "finite elements along the span (null: assumed modes)")
+    bending_modes: int = value("", "assumed bending modes (FE: coupled modes named bending)")
+    torsion_modes: int = value("", "assumed torsion modes (FE: coupled modes named torsion)")
     coordinates: list = value("", "the assumed-mode coordinates, in order")
     mode_names: list = value("", "coupled modes by their larger strain energy")
     natural_frequencies_rad_s: np.ndarray = value("rad/s", "coupled in-vacuo frequencies")
@@ -858,6 +1184,9 @@ class WingProperties(Result):
     elastic_axis_at_positions: np.ndarray = value("", "x_ea along the span", table=False)
     center_of_gravity_at_positions: np.ndarray = value("", "x_cg along the span", table=False)
     aileron: list | None = value("", "aileron start, end (span fractions), chord fraction")
+    point_masses: list | None = value(
+        "", "point masses: [position [m], mass [kg], offset aft of the elastic axis [m]]"
+    )
 
     def figures(self) -> dict[str, Any]:
         return {"planform": self.plot, "modes": self.plot_modes}
@@ -875,6 +1204,12 @@ class WingProperties(Result):
             ys = np.linspace(start, end, 20) * self.semispan
             cs = np.interp(ys, y, c)
             ax.fill_between(ys, -cs, -(1 - fraction) * cs, color="C1", alpha=0.4, label="aileron")
+        for j, (y_p, mass, offset) in enumerate(self.point_masses or []):
+            x_p = -(np.interp(y_p, y, self.elastic_axis_at_positions * c) + offset)
+            label = "point masses" if j == 0 else None
+            ax.plot(
+                y_p, x_p, "ks", ms=4 + 4 * math.sqrt(mass / max(self.mass, 1e-300)), label=label
+            )
         ax.axvline(0, color="0.3", lw=4)
         ax.set_aspect("equal")
         ax.set_xlabel("span y [m]")
@@ -1021,15 +1356,23 @@ def _mark(ax: Any, marks: list, top: float, y: float) -> None:
 class WingFlutterResult(FlutterResult):
     """Flutter of a wing: the flutter result, the flutter mode along the span, convergence."""
 
-    bending_modes: int = value("", "assumed bending modes", default=0)
-    torsion_modes: int = value("", "assumed torsion modes", default=0)
+    structure: str = value("", "assumed_modes or finite_elements", default="assumed_modes")
+    bending_modes: int = value(
+        "", "assumed bending modes (FE: coupled modes named bending)", default=0
+    )
+    torsion_modes: int = value(
+        "", "assumed torsion modes (FE: coupled modes named torsion)", default=0
+    )
     positions: np.ndarray | None = value("m", "spanwise positions of the flutter mode")
     flutter_deflection: np.ndarray | None = value(
         "m", "complex w(y) of the flutter mode (max(|w|/b_ref, |theta|) = 1)"
     )
     flutter_twist: np.ndarray | None = value("rad", "complex theta(y) of the flutter mode")
     convergence: list = value(
-        "", "flutter speed and frequency with [bending, torsion] modes", default=None
+        "",
+        "flutter speed and frequency with fewer modes: [bending, torsion] assumed modes, or "
+        "the lowest coupled FE modes (``modes``)",
+        default=None,
     )
     convergence_change: float | None = value(
         "", "relative change of U_F from the previous mode set to the full one"
@@ -1042,8 +1385,13 @@ class WingFlutterResult(FlutterResult):
             text = "none" if speed is None else f"{speed:.6g} m/s"
             if c["flutter_frequency_rad_s"] is not None:
                 text += f", {c['flutter_frequency_rad_s']:.6g} rad/s"
-            rows.append((f"modes {c['bending_modes']}+{c['torsion_modes']}", text, "convergence"))
+            rows.append((f"modes {self._label(c)}", text, "convergence"))
         return rows
+
+    def _label(self, row: dict[str, Any]) -> str:
+        if self.structure == "assumed_modes":
+            return f"{row['bending_modes']}+{row['torsion_modes']}"
+        return str(row["modes"])
 
     def figures(self) -> dict[str, Any]:
         figs = super().figures()
@@ -1072,11 +1420,15 @@ class WingFlutterResult(FlutterResult):
         """Flutter speed against the number of assumed modes."""
         ax = new_axes(ax)
         rows = [c for c in self.convergence if c["flutter_speed"] is not None]
-        n = [c["bending_modes"] + c["torsion_modes"] for c in rows]
+        n = [c["modes"] for c in rows]
         ax.plot(n, [c["flutter_speed"] for c in rows], "o-")
         for c, x in zip(rows, n, strict=True):
-            ax.annotate(f"{c['bending_modes']}+{c['torsion_modes']}", (x, c["flutter_speed"]))
-        ax.set_xlabel("assumed modes (bending + torsion)")
+            ax.annotate(self._label(c), (x, c["flutter_speed"]))
+        ax.set_xlabel(
+            "assumed modes (bending + torsion)"
+            if self.structure == "assumed_modes"
+            else "coupled finite-element modes"
+        )
         ax.set_ylabel("flutter speed [m/s]")
         ax.set_title("Convergence of the flutter speed")
         return ax
@@ -1129,10 +1481,9 @@ def wing_divergence(
         ``divergence_speed``, ``divergence_dynamic_pressure``, ``divergence_speed_ratio``,
         the closed form of the uniform wing, the lift effectiveness and the divergence shape.
     """
-    n = system.n
-    st = system.steady()
+    model = system.static
+    n, st, k = model.n, model.steady, model.stiffness
     a0 = st["a0"][:, :n]
-    k = system.stiffness_matrix
     lam, vec = scipy.linalg.eig(a0, k)
     ok = np.isfinite(lam) & (np.abs(lam.imag) <= 1e-12 * np.abs(lam)) & (lam.real > 0)
     q_d, shape = None, None
@@ -1140,17 +1491,16 @@ def wing_divergence(
     if ok.any():
         j = np.flatnonzero(ok)[np.argmax(lam.real[ok])]
         q_d = float(1.0 / lam.real[j])
-        twist = system.shapes(vec[:, j].real, y)[1]
+        twist = model.twist(vec[:, j].real, y)
         shape = twist / twist[-1] if twist[-1] != 0 else twist / np.max(np.abs(twist))
     speeds, q = _static_speeds(system, speed_max, [q_d], points)
-    s = system.strips  # a rigid angle alpha_0 = 1 rad everywhere: forces of the pitch column
-    f_alpha = np.einsum("g,gan,ga->n", s.weight, system._aero.t2, _pitch_column(system))
+    s = system.strips  # a rigid angle alpha_0 = 1 rad everywhere
     lift_alpha = float(np.sum(s.weight * 4 * math.pi * (s.chord / 2) * s.lift_scale))
-    x = _solve(k - q[:, None, None] * a0, q[:, None] * f_alpha)
+    x = _solve(k - q[:, None, None] * a0, q[:, None] * model.forces_per_angle)
     lift = q * (x @ st["lift"][:n] + lift_alpha)
     with np.errstate(invalid="ignore", divide="ignore"):
         eff = np.where(q > 0, lift / (q * lift_alpha), 1.0)
-    tip = system.outputs()["tip_twist"][0]
+    tip = model.tip_twist
     u_d = math.sqrt(2 * q_d / system.air_density) if q_d else None
     u_ref = system.reference_semichord * system.reference_frequency
     return WingDivergenceResult(
@@ -1168,15 +1518,20 @@ def wing_divergence(
     )
 
 
-def _pitch_column(wing: Wing) -> np.ndarray:
+def _pitch_column(s: WingStrips) -> np.ndarray:
     """Each strip's steady (-L, M_EA) per unit q for a unit rigid angle of attack, (G, 2)."""
-    s = wing.strips
     b = s.chord / 2
     lift = 4 * math.pi * b * s.lift_scale  # 2 pi c, times a0 / 2 pi
     return np.stack([-lift, lift * b * (s.a + 0.5)], axis=1)
 
 
-@analysis
+def _reversal_problems(wing: Wing, settings: Mapping[str, Any]) -> list[Problem]:
+    if wing.has_aileron:
+        return []
+    return [Problem("aileron_start", "is required for the reversal analysis")]
+
+
+@analysis(check=_reversal_problems)
 def wing_reversal(
     system: Wing,
     *,
@@ -1206,12 +1561,9 @@ def wing_reversal(
         ``reversal_speed``, ``reversal_dynamic_pressure``, ``aileron_effectiveness`` and
         ``lift_effectiveness`` curves.
     """
-    if not system.has_aileron:
-        raise ModelError([Problem("aileron_start", "is required for the reversal analysis")])
-    n = system.n
-    st = system.steady()
+    model = system.static
+    n, st, k = model.n, model.steady, model.stiffness
     a0, f_beta = st["a0"][:, :n], st["a0"][:, n]
-    k = system.stiffness_matrix
 
     def pressures(row: np.ndarray) -> float | None:
         big_a = np.zeros((n + 1, n + 1))
@@ -1252,9 +1604,8 @@ def wing_reversal(
     )
 
 
-def _subsystem(full: AeroelasticSystem, wing: Wing, nb: int, nt: int) -> AeroelasticSystem:
-    """The Ritz model with the first nb bending and nt torsion modes (nested bases)."""
-    idx = np.concatenate([np.arange(nb), wing.modes[0] + np.arange(nt)])
+def _subsystem(full: AeroelasticSystem, wing: Wing, idx: np.ndarray) -> AeroelasticSystem:
+    """The Ritz model on the coordinates ``idx`` (nested bases)."""
     m = full.mass[np.ix_(idx, idx)]
     k = full.stiffness[np.ix_(idx, idx)]
     w2, phi = scipy.linalg.eigh(k, m)
@@ -1266,9 +1617,8 @@ def _subsystem(full: AeroelasticSystem, wing: Wing, nb: int, nt: int) -> Aeroela
         aero.label,
         apparent_mass=aero.still_air()[np.ix_(idx, idx)],
     )
-    names = _mode_names(k, phi, nb)
+    names = _mode_names(*wing.strain_energies(phi, idx))
     w = np.sqrt(np.clip(w2, 0, None))
-    torsion = [j for j, name in enumerate(names) if name.startswith("torsion")]
     return AeroelasticSystem(
         mass=m,
         stiffness=k,
@@ -1278,12 +1628,19 @@ def _subsystem(full: AeroelasticSystem, wing: Wing, nb: int, nt: int) -> Aeroela
         air_density=full.air_density,
         coordinates=tuple(np.asarray(full.coordinates)[idx]),
         scales=full.coordinate_scales[idx],
-        reference_frequency=float(w[torsion[0]] if torsion else w[-1]),
+        reference_frequency=_reference_frequency(w, names),
         mode_names=tuple(names),
     )
 
 
-@analysis
+def _flutter_problems(wing: Wing, settings: Mapping[str, Any]) -> list[Problem]:
+    top = settings["speed_max"]
+    top = top if top is not None else _default_speed_max(wing)
+    damping = "structural damping_ratio" if wing.damping_ratio else None
+    return flutter_setting_problems(settings, top, damping)
+
+
+@analysis(check=_flutter_problems)
 def wing_flutter(
     system: Wing,
     *,
@@ -1330,22 +1687,7 @@ def wing_flutter(
         The keys of the typical section's flutter result, the flutter mode along the span
         (``positions``, ``flutter_deflection``, ``flutter_twist``) and ``convergence``.
     """
-    problems = []
-    if method == "p" and aerodynamics == "unsteady":
-        problems.append(
-            Problem("method", "'p' needs aerodynamics = 'steady' or 'quasi_steady' (use 'pk')")
-        )
-    if method == "k" and aerodynamics == "steady":
-        problems.append(
-            Problem("method", "'k' needs forces that depend on k ('quasi_steady', 'unsteady')")
-        )
-    if method == "k" and system.damping_ratio:
-        problems.append(Problem("method", "'k' takes no structural damping_ratio (use 'pk')"))
     top = speed_max if speed_max is not None else _default_speed_max(system)
-    if top <= speed_min:
-        problems.append(Problem("speed_max", f"must exceed speed_min ({speed_min:g} m/s)"))
-    if problems:
-        raise ModelError(problems)
     full = system.aeroelastic_system(
         model=aerodynamics, apparent_mass=apparent_mass, theodorsen_function=theodorsen_function
     )
@@ -1368,14 +1710,12 @@ def wing_flutter(
         )
 
     result = solve(full)
-    nb, nt = system.modes
     table = []
     if convergence:
-        sets = sorted({(min(i, nb), min(i, nt)) for i in range(1, max(nb, nt))})
-        for b_i, t_i in sets:
-            r = solve(_subsystem(full, system, b_i, t_i))
-            table.append(_convergence_row(b_i, t_i, r))
-    table.append(_convergence_row(nb, nt, result))
+        for idx in system.basis.subsets():
+            sub = _subsystem(full, system, idx)
+            table.append(_convergence_row(system, idx, sub.mode_names, solve(sub)))
+    table.append(_convergence_row(system, np.arange(system.n), full.mode_names, result))
     change = None
     if len(table) > 1 and table[-1]["flutter_speed"] and table[-2]["flutter_speed"]:
         change = abs(table[-1]["flutter_speed"] / table[-2]["flutter_speed"] - 1)
@@ -1388,8 +1728,9 @@ def wing_flutter(
     base = {f.name: getattr(result, f.name) for f in fields(FlutterResult)}
     return WingFlutterResult(
         **base,
-        bending_modes=nb,
-        torsion_modes=nt,
+        structure=system.structure,
+        bending_modes=system.bending_modes,
+        torsion_modes=system.torsion_modes,
         positions=y,
         flutter_deflection=deflection,
         flutter_twist=twist,
@@ -1398,10 +1739,14 @@ def wing_flutter(
     )
 
 
-def _convergence_row(nb: int, nt: int, r: FlutterResult) -> dict[str, Any]:
+def _convergence_row(
+    wing: Wing, idx: np.ndarray, names: tuple[str, ...], r: FlutterResult
+) -> dict[str, Any]:
+    bending, torsion = wing.basis.counts(idx, list(names))
     return {
-        "bending_modes": nb,
-        "torsion_modes": nt,
+        "modes": len(names),
+        "bending_modes": bending,
+        "torsion_modes": torsion,
         "flutter_speed": r.flutter_speed,
         "flutter_frequency_rad_s": r.flutter_frequency_rad_s,
     }

@@ -16,19 +16,20 @@ shape on a system with rigid-body modes) is listed with the reason.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Annotated, Any, Literal
 
 import numpy as np
 from pydantic import Field
 
-from ..errors import AerovibError, ModelError
+from ..errors import AerovibError, ModelError, Problem
 from ..model.schema import analysis
 from ..results import Result, new_axes, value
 from .dunkerley import dunkerley
 from .iteration import matrix_iteration
 from .rayleigh import rayleigh
-from .ritz import check_system, fundamental_reference, rayleigh_ritz, rigid_body_count
+from .ritz import fundamental_reference, rayleigh_ritz, rigid_body_count, system_problems
 
 __all__ = ["ComparisonResult", "compare_methods"]
 
@@ -106,7 +107,12 @@ def _fundamental(result: Any) -> tuple[float, float]:
     return float(w[i]), math.nan if err is None else float(err[i])
 
 
-@analysis
+def _compare_problems(system: Any, settings: Mapping[str, Any]) -> list[Problem]:
+    """An mdof system or an Euler-Bernoulli member."""
+    return system_problems(system, "compare_methods")
+
+
+@analysis(check=_compare_problems)
 def compare_methods(
     system: Any,
     *,
@@ -141,7 +147,6 @@ def compare_methods(
     >>> [round(float(w), 4) for w in r.natural_frequency_rad_s], r.bound
     ([0.4082, 0.4472, 0.445, 0.445], ['lower', 'upper', 'upper', None])
     """
-    check_system(system, "compare_methods")
     is_mdof = not hasattr(system, "intervals")
     wanted = rigid_body_count(system) + 1  # Ritz: up to the first elastic frequency
     ritz = {"terms": min(terms, system.dof) if is_mdof else terms}

@@ -46,7 +46,7 @@ supports, steps and springs.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -59,7 +59,7 @@ from ..errors import AnalysisError, ModelError, Problem
 from ..mdof import MDOF
 from ..model.schema import analysis
 from ..results import Result, new_axes, value
-from .ritz import check_system, fundamental_reference, rigid_body_count
+from .ritz import fundamental_reference, rigid_body_count, system_problems
 
 __all__ = [
     "MAX_DOF",
@@ -310,14 +310,6 @@ class DunkerleyResult(Result):
 
 def _mdof_terms(system: MDOF) -> tuple[list[str], np.ndarray, np.ndarray]:
     n = system.dof
-    if n > MAX_DOF:
-        raise ModelError(
-            Problem(
-                "kind",
-                f"dunkerley needs the diagonal of K^-1 M: at most {MAX_DOF:,} DOFs "
-                f"(got {n:,}; use matrix_iteration or modes)",
-            )
-        )
     solve = stiffness_solver(system, "dunkerley")
     M = system.mass_matrix
     a = np.empty(n)  # the influence coefficients a_ii = (K^-1)_ii
@@ -366,7 +358,19 @@ def _member_terms(system: Any) -> tuple[list[str], np.ndarray, np.ndarray]:
     return names, np.array(a), np.array(d)
 
 
-@analysis
+def _dunkerley_problems(system: Any, settings: Mapping[str, Any]) -> list[Problem]:
+    """The system, and (mdof) at most MAX_DOF DOFs: the diagonal of K^-1 M is n solves."""
+    problems = system_problems(system, "dunkerley")
+    if not problems and isinstance(system, MDOF) and system.dof > MAX_DOF:
+        text = (
+            f"dunkerley needs the diagonal of K^-1 M: at most {MAX_DOF:,} DOFs "
+            f"(got {system.dof:,}; use matrix_iteration or modes)"
+        )
+        problems.append(Problem("kind", text))
+    return problems
+
+
+@analysis(check=_dunkerley_problems)
 def dunkerley(system: Any) -> DunkerleyResult:
     r"""Dunkerley's lower bound on the fundamental frequency, from the influence coefficients.
 
@@ -390,7 +394,6 @@ def dunkerley(system: Any) -> DunkerleyResult:
     >>> round(r.natural_frequency_rad_s, 6), round(r.exact_natural_frequency_rad_s, 6)
     (0.408248, 0.445042)
     """
-    check_system(system, "dunkerley")
     if isinstance(system, MDOF):
         names, a, d = _mdof_terms(system)
     else:

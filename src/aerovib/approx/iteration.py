@@ -34,7 +34,7 @@ converged in ``max_iterations`` steps (nearly equal frequencies: a rate near 1).
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Annotated, Any
 
@@ -50,7 +50,7 @@ from ..mdof import MDOF
 from ..model.schema import analysis
 from ..results import Result, new_axes, value
 from .dunkerley import require_supported
-from .ritz import check_system, padded, reference_modes, relative_errors
+from .ritz import padded, reference_modes, relative_errors, system_problems
 
 __all__ = ["SEPARATION", "IterationResult", "matrix_iteration", "sturm_count"]
 
@@ -275,7 +275,34 @@ def _member_problem(system: Any, elements: int) -> tuple[_Problem, Any]:
     return problem, model
 
 
-@analysis
+def _size_problems(modes: int, start: list[float] | None, n: int) -> list[Problem]:
+    """At most n modes; a start vector of n values."""
+    problems = []
+    if modes > n:
+        problems.append(Problem("modes", f"must be at most the {n} DOFs (got {modes})"))
+    if start is not None and len(start) != n:
+        problems.append(Problem("start", f"must have {n} values, one per DOF (got {len(start)})"))
+    return problems
+
+
+def _iteration_problems(system: Any, settings: Mapping[str, Any]) -> list[Problem]:
+    """The system; ``start`` for mdof only, finite and not all zero; modes within the DOFs
+    (a member's: those of its finite-element model, known when it is built)."""
+    problems = system_problems(system, "matrix_iteration")
+    if problems:
+        return problems
+    start = settings["start"]
+    if not isinstance(system, MDOF):
+        if start is not None:
+            problems.append(Problem("start", "is for mdof systems (a member starts from ones)"))
+        return problems
+    problems += _size_problems(settings["modes"], start, system.dof)
+    if start is not None and (not np.all(np.isfinite(start)) or not np.any(start)):
+        problems.append(Problem("start", "must be finite and not all zero"))
+    return problems
+
+
+@analysis(check=_iteration_problems)
 def matrix_iteration(
     system: Any,
     *,
@@ -330,7 +357,6 @@ def matrix_iteration(
     >>> np.round(r.natural_frequencies_rad_s, 6)
     array([0.445042, 1.24698 , 1.801938])
     """
-    check_system(system, "matrix_iteration")
     require_supported(system, "matrix_iteration")
     mdof = isinstance(system, MDOF)
     if mdof:
@@ -339,20 +365,13 @@ def matrix_iteration(
         n = system.dof
         model = None
     else:
-        if start is not None:
-            raise ModelError(Problem("start", "is for mdof systems (a member starts from ones)"))
         problem, model = _member_problem(system, elements)
         n = model.free.size
-    if modes > n:
-        raise ModelError(Problem("modes", f"must be at most the {n} DOFs (got {modes})"))
+        problems = _size_problems(modes, None, n)  # the DOFs of the finite-element model
+        if problems:
+            raise ModelError(problems)
     if start is not None:
         start_vector = np.asarray(start, float)
-        if start_vector.size != n:
-            raise ModelError(
-                Problem("start", f"must have {n} values, one per DOF (got {start_vector.size})")
-            )
-        if not np.all(np.isfinite(start_vector)) or not np.any(start_vector):
-            raise ModelError(Problem("start", "must be finite and not all zero"))
     generic = np.random.default_rng(20_240_607).uniform(0.5, 1.5, n)
     found: list[np.ndarray] = []
     omegas, counts, f_hist, c_hist = [], [], [], []

@@ -31,7 +31,7 @@ equivalent mass M + 33/140 m L at the tip (Rao section 2.5).
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Annotated, Any
 
@@ -50,9 +50,9 @@ from .ritz import (
     Reference,
     _monomial_derivatives,
     admissible_functions,
-    check_system,
     fundamental_reference,
     member_forms,
+    system_problems,
 )
 
 __all__ = ["RayleighResult", "rayleigh", "rayleigh_quotient"]
@@ -143,22 +143,11 @@ def _mdof(system: MDOF, shape: Any, reference: Reference) -> dict[str, Any]:
     K, M, n = system.stiffness_matrix, system.mass_matrix, system.dof
     rigid = reference.rigid_body_modes
     if isinstance(shape, str):
-        if shape != "static":
-            raise ModelError(
-                Problem(
-                    "shape",
-                    f"an mdof system takes 'static' or a list of {n} DOF values (got {shape!r})",
-                )
-            )
         require_supported(system, "the static shape", key="shape", hint="give a shape")
         x = stiffness_solver(system, "rayleigh")(M @ np.ones(n))
         text = "static deflection under the weights, K^-1 M 1"
     else:
         x = np.asarray(shape, float)
-        if x.size != n:
-            raise ModelError(Problem("shape", f"must have {n} values, one per DOF (got {x.size})"))
-        if not np.all(np.isfinite(x)) or not np.any(x):
-            raise ModelError(Problem("shape", "must be finite and not all zero"))
         x = x / np.max(np.abs(x))  # the quotient does not depend on the scale
         text = "the given vector"
     R = reference.shapes[:rigid].T  # M-normalized rigid-body modes
@@ -237,14 +226,6 @@ def _rigid_functions(forms: Any, rigid: int) -> Callable[[np.ndarray, int], np.n
 def _member(system: Any, shape: Any, reference: Reference, positions: np.ndarray) -> dict:
     forms = member_forms(system)
     rigid = reference.rigid_body_modes
-    if isinstance(shape, list):
-        raise ModelError(
-            Problem(
-                "shape",
-                "a list of values is for mdof systems; give a member 'static' or an expression "
-                "in x, like 'x^2*(3*L - x)'",
-            )
-        )
     if shape == "static":
         require_supported(system, "the static shape", key="shape", hint="give a shape")
         w = static_deflection(system)
@@ -257,7 +238,6 @@ def _member(system: Any, shape: Any, reference: Reference, positions: np.ndarray
         panels = [1]
     else:
         evaluate = _expression(shape, forms)
-        _check_shape(evaluate, forms, shape)
         text = shape
         extra = np.array([a.position for a in forms.attachments])
         panels = [8, 16, 32, 64, 128, 256, 512, 1024]
@@ -285,7 +265,37 @@ def _member(system: Any, shape: Any, reference: Reference, positions: np.ndarray
     return {"omega2": k / m, "k": k, "m": m, "samples": samples, "text": text}
 
 
-@analysis
+def _shape_problems(system: Any, settings: Mapping[str, Any]) -> list[Problem]:
+    """The system, and a shape of its kind: mdof ``static`` or one finite value per DOF, not
+    all zero; a member ``static`` or an expression that meets the geometric boundary
+    conditions."""
+    problems = system_problems(system, "rayleigh")
+    shape = settings["shape"]
+    if problems or shape == "static":
+        return problems
+    if isinstance(system, MDOF):
+        n = system.dof
+        if isinstance(shape, str):
+            text = f"an mdof system takes 'static' or a list of {n} DOF values (got {shape!r})"
+            return [Problem("shape", text)]
+        x = np.asarray(shape, float)
+        if x.size != n:
+            return [Problem("shape", f"must have {n} values, one per DOF (got {x.size})")]
+        if not np.all(np.isfinite(x)) or not np.any(x):
+            return [Problem("shape", "must be finite and not all zero")]
+        return []
+    if isinstance(shape, list):
+        text = (
+            "a list of values is for mdof systems; give a member 'static' or an expression "
+            "in x, like 'x^2*(3*L - x)'"
+        )
+        return [Problem("shape", text)]
+    forms = member_forms(system)
+    _check_shape(_expression(shape, forms), forms, shape)  # raises a ModelError
+    return []
+
+
+@analysis(check=_shape_problems)
 def rayleigh(
     system: Any,
     *,
@@ -319,7 +329,6 @@ def rayleigh(
     >>> round(r.natural_frequency_rad_s, 6), round(r.exact_natural_frequency_rad_s, 6)
     (22.449944, 22.373285)
     """
-    check_system(system, "rayleigh")
     mdof = isinstance(system, MDOF)
     reference = fundamental_reference(system, points)
     if mdof:

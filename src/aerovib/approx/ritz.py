@@ -58,7 +58,7 @@ from __future__ import annotations
 import itertools
 import math
 import warnings
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Annotated, Any, Literal
 
@@ -118,22 +118,24 @@ def is_member(system: Any) -> bool:
     return hasattr(system, "intervals") and hasattr(system, "attachments")
 
 
-def check_system(system: Any, method: str) -> None:
-    """A ModelError unless ``system`` is an mdof system or an Euler-Bernoulli member."""
+def system_problems(system: Any, method: str) -> list[Problem]:
+    """Empty when ``system`` is an mdof system or an Euler-Bernoulli member, else why not.
+
+    Every approximate method's cross-key check starts with it (:mod:`aerovib.model.schema`).
+    """
     if isinstance(system, MDOF):
-        return
+        return []
     if not is_member(system):
-        raise ModelError(
-            Problem("kind", f"{method} is for mdof systems, strings, rods, shafts and beams")
-        )
+        return [Problem("kind", f"{method} is for mdof systems, strings, rods, shafts and beams")]
     if getattr(system, "theory", "euler_bernoulli") != "euler_bernoulli":
-        raise ModelError(
+        return [
             Problem(
                 "kind",
                 f"{method} uses Euler-Bernoulli beam theory "
                 f"(the beam has theory = {system.theory!r})",
             )
-        )
+        ]
+    return []
 
 
 @dataclass(frozen=True)
@@ -681,14 +683,55 @@ def _krylov(system: MDOF, terms: int) -> np.ndarray:
     return np.column_stack(vectors)
 
 
+def _vector_problems(system: MDOF, vectors: list[list[float]]) -> list[Problem]:
+    """At least one Ritz vector, each of one value per DOF, finite."""
+    if not vectors:
+        return [Problem("vectors", "must hold at least one vector")]
+    if any(len(v) != system.dof for v in vectors):
+        return [Problem("vectors", f"each vector must have {system.dof} values (one per DOF)")]
+    if not np.all(np.isfinite(np.array(vectors, float))):
+        return [Problem("vectors", "must hold finite numbers")]
+    return []
+
+
+def _count_problems(count: int | None, n: int) -> list[Problem]:
+    """At most as many frequencies as terms."""
+    if count is not None and count > n:
+        return [Problem("count", f"must be at most the {n} terms (got {count})")]
+    return []
+
+
+def _ritz_problems(system: Any, settings: Mapping[str, Any]) -> list[Problem]:
+    """The system; a family (or vectors) of its kind; terms and count within the DOFs."""
+    problems = system_problems(system, "rayleigh_ritz")
+    if problems:
+        return problems
+    family, vectors, terms = settings["family"], settings["vectors"], settings["terms"]
+    if isinstance(system, MDOF):
+        if family not in (None, "krylov"):
+            problems.append(Problem("family", f"{family!r} is for members; an mdof uses krylov"))
+        if vectors is not None and family is not None:
+            problems.append(Problem("vectors", "give vectors or family, not both"))
+        if problems:
+            return problems
+        if vectors is not None:
+            problems += _vector_problems(system, vectors)
+        elif terms > system.dof:
+            problems.append(
+                Problem("terms", f"must be at most the {system.dof} DOFs (got {terms})")
+            )
+    else:
+        if family == "krylov":
+            problems.append(Problem("family", "krylov is for mdof systems"))
+        if vectors is not None:
+            problems.append(Problem("vectors", "are for mdof systems (a member takes family)"))
+    if not problems:
+        problems += _count_problems(settings["count"], terms if vectors is None else len(vectors))
+    return problems
+
+
 def _given_vectors(system: MDOF, vectors: list[list[float]]) -> np.ndarray:
-    X = np.array(vectors, float).T if vectors else np.zeros((system.dof, 0))
-    if X.ndim != 2 or X.shape[0] != system.dof:
-        raise ModelError(
-            Problem("vectors", f"each vector must have {system.dof} values (one per DOF)")
-        )
-    if not np.all(np.isfinite(X)):
-        raise ModelError(Problem("vectors", "must hold finite numbers"))
+    X = np.array(vectors, float).T
     G = X.T @ (system.mass_matrix @ X)
     eig = np.linalg.eigvalsh((G + G.T) / 2)
     if eig[0] <= 1e-12 * eig[-1]:
@@ -696,7 +739,7 @@ def _given_vectors(system: MDOF, vectors: list[list[float]]) -> np.ndarray:
     return X
 
 
-@analysis
+@analysis(check=_ritz_problems)
 def rayleigh_ritz(
     system: Any,
     *,
@@ -738,29 +781,11 @@ def rayleigh_ritz(
     >>> [round(float(w), 4) for w in r.natural_frequencies_rad_s]  # exact 3.5160, 22.0345
     [3.5327, 34.8069]
     """
-    check_system(system, "rayleigh_ritz")
-    problems = []
     mdof = isinstance(system, MDOF)
-    if mdof:
-        if family not in (None, "krylov"):
-            problems.append(Problem("family", f"{family!r} is for members; an mdof uses krylov"))
-        if vectors is not None and family is not None:
-            problems.append(Problem("vectors", "give vectors or family, not both"))
-    else:
-        if family == "krylov":
-            problems.append(Problem("family", "krylov is for mdof systems"))
-        if vectors is not None:
-            problems.append(Problem("vectors", "are for mdof systems (a member takes family)"))
-    if problems:
-        raise ModelError(problems)
     if mdof:
         if vectors is not None:
             X, name = _given_vectors(system, vectors), "vectors"
         else:
-            if terms > system.dof:
-                raise ModelError(
-                    Problem("terms", f"must be at most the {system.dof} DOFs (got {terms})")
-                )
             X, name = _krylov(system, terms), "krylov"
         K = X.T @ (system.stiffness_matrix @ X)
         M = X.T @ (system.mass_matrix @ X)
@@ -780,8 +805,9 @@ def rayleigh_ritz(
         description, conditions = functions.description, functions.conditions
         positions = np.linspace(0.0, forms.length, points)
     n = K.shape[0]
-    if count is not None and count > n:
-        raise ModelError(Problem("count", f"must be at most the {n} terms (got {count})"))
+    problems = _count_problems(count, n)  # fewer than asked: the Krylov space was exhausted
+    if problems:
+        raise ModelError(problems)
     count = count or n
     omega, q, table = ritz_solution(K, M, count)
     shapes = (X @ q).T if mdof else q.T @ functions(positions, 0)

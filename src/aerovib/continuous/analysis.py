@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import math
 import warnings
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Annotated, Any, Literal
 
@@ -260,6 +261,22 @@ class _Basis:
     pairs: Any = None  # pairs(index, x) -> mode index[i] at x[i]
 
 
+def _method_problems(
+    system: Member, method: str | None, elements: int | None, tolerance: float | None, lumped: bool
+) -> list[Problem]:
+    """``method = "analytic"``: a closed form exists, and no finite-element settings."""
+    if method != "analytic":
+        return []
+    given = (("elements", elements), ("tolerance", tolerance), ("mass_matrix", lumped))
+    bad = [key for key, v in given if v]
+    if bad:
+        return [Problem(bad[0], "is used only with method = 'fem'")]
+    reason = system.analytic_reason()
+    if reason is not None:
+        return [Problem("method", f"'analytic': {reason}; use method = 'fem'")]
+    return []
+
+
 def _basis(
     system: Member,
     count: int,
@@ -272,15 +289,6 @@ def _basis(
     if method is None:
         method = "analytic" if reason is None and not (elements or tolerance or lumped) else "fem"
     if method == "analytic":
-        bad = [
-            k
-            for k, v in (("elements", elements), ("tolerance", tolerance), ("mass_matrix", lumped))
-            if v
-        ]
-        if bad:
-            raise ModelError(Problem(bad[0], "is used only with method = 'fem'"))
-        if reason is not None:
-            raise ModelError(Problem("method", f"'analytic': {reason}; use method = 'fem'"))
         m = system.analytic_modes(count)
         w = system.frequencies(m)
         return _Basis(
@@ -414,7 +422,18 @@ class MemberProperties(Result):
 Count = Annotated[int, Field(ge=1, le=100_000)]
 
 
-@analysis
+def _modes_problems(system: Member, settings: Mapping[str, Any]) -> list[Problem]:
+    """The method's settings (see _method_problems)."""
+    return _method_problems(
+        system,
+        settings["method"],
+        settings["elements"],
+        settings["tolerance"],
+        settings["mass_matrix"] == "lumped",
+    )
+
+
+@analysis(check=_modes_problems)
 def modes(
     system: Member,
     *,
@@ -537,7 +556,37 @@ def _static(system: Member, position: float, force: float, moment: float) -> Any
     return lambda x: model.interpolate(u[:, None], x)[0]
 
 
-@analysis
+def _response_problems(system: Member, settings: Mapping[str, Any]) -> list[Problem]:
+    """The load of this kind of member, one frequency or a range, positions on the member."""
+    problems = []
+    get = settings.__getitem__
+    force, moment, torque = get("force"), get("moment"), get("torque")
+    frequency, low, high = get("frequency"), get("frequency_min"), get("frequency_max")
+    shaft = system.kind == "shaft"
+    if shaft and force:
+        problems.append(Problem("force", "is not used by a shaft (give torque)"))
+    if not shaft and torque:
+        problems.append(Problem("torque", f"is for shafts; a {system.kind} takes force"))
+    if system.kind != "beam" and moment:
+        problems.append(Problem("moment", f"is for beams; a {system.kind} takes force"))
+    load = torque if shaft else force
+    if not load and not moment:
+        problems.append(Problem("torque" if shaft else "force", "give a nonzero load"))
+    if frequency is not None and (low is not None or high is not None):
+        problems.append(Problem("frequency", "give frequency or frequency_min/max, not both"))
+    if frequency is None and high is None:
+        problems.append(Problem("frequency", "is required (or frequency_min and frequency_max)"))
+    if high is not None and (low or 0.0) >= high:
+        problems.append(Problem("frequency_max", "must exceed frequency_min"))
+    length = system.total_length
+    for key in ("position", "response_position"):
+        x = get(key)
+        if x is not None and x > length * (1 + 1e-12):
+            problems.append(Problem(key, f"must lie on the member, 0 to {length:g} m (got {x:g})"))
+    return problems + _method_problems(system, get("method"), get("elements"), None, False)
+
+
+@analysis(check=_response_problems)
 def response(
     system: Member,
     *,
@@ -591,29 +640,9 @@ def response(
     -------
     MemberResponse
     """
-    problems = []
     shaft = system.kind == "shaft"
-    if shaft and force:
-        problems.append(Problem("force", "is not used by a shaft (give torque)"))
-    if not shaft and torque:
-        problems.append(Problem("torque", f"is for shafts; a {system.kind} takes force"))
-    if system.kind != "beam" and moment:
-        problems.append(Problem("moment", f"is for beams; a {system.kind} takes force"))
     load = torque if shaft else force
-    if not load and not moment:
-        problems.append(Problem("torque" if shaft else "force", "give a nonzero load"))
-    if frequency is not None and (frequency_min is not None or frequency_max is not None):
-        problems.append(Problem("frequency", "give frequency or frequency_min/max, not both"))
-    if frequency is None and frequency_max is None:
-        problems.append(Problem("frequency", "is required (or frequency_min and frequency_max)"))
-    if frequency_max is not None and (frequency_min or 0.0) >= frequency_max:
-        problems.append(Problem("frequency_max", "must exceed frequency_min"))
     length = system.total_length
-    for key, x in (("position", position), ("response_position", response_position)):
-        if x is not None and x > length * (1 + 1e-12):
-            problems.append(Problem(key, f"must lie on the member, 0 to {length:g} m (got {x:g})"))
-    if problems:
-        raise ModelError(problems)
     if frequency is not None:
         omega = np.array([frequency])
     else:

@@ -43,6 +43,7 @@ Z_a = -w^2 m_2 (k_2 + i w c_2) / (k_2 + i w c_2 - w^2 m_2), so H = 1 / (1/H_p + 
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Annotated, Any
 
@@ -221,7 +222,28 @@ def _bordered(matrix: Any, dof: int, element: float, own: float = 0.0) -> Any:
     return out + extra.toarray()
 
 
-@analysis
+def _absorber_problems(system: MDOF, settings: Mapping[str, Any]) -> list[Problem]:
+    """One way to size the absorber, a DOF of the system, force_amplitude where needed."""
+    n, dof = system.dof, settings["dof"]
+    problems = []
+    choices = ("mass_ratio", "absorber_mass", "absorber_amplitude")
+    given = [key for key in choices if settings[key] is not None]
+    if len(given) != 1:
+        key = given[1] if given else "mass_ratio"
+        problems.append(Problem(key, "give one of mass_ratio, absorber_mass or absorber_amplitude"))
+    if dof >= n:
+        problems.append(
+            Problem("dof", f"DOF {dof} is out of range: the system has {n} DOFs (0 to {n - 1})")
+        )
+    for key in ("absorber_amplitude", "amplitude_limit"):
+        if settings[key] is not None and settings["force_amplitude"] is None:
+            problems.append(Problem(key, "needs force_amplitude"))
+    if settings["absorber_amplitude"] is not None and settings["damped"]:
+        problems.append(Problem("absorber_amplitude", "is for the undamped absorber"))
+    return problems
+
+
+@analysis(check=_absorber_problems)
 def vibration_absorber(
     system: MDOF,
     *,
@@ -288,28 +310,6 @@ def vibration_absorber(
     [80.1088, 124.8302]
     """
     n = system.dof
-    problems = []
-    choices = {"mass_ratio": mass_ratio, "absorber_mass": absorber_mass,
-               "absorber_amplitude": absorber_amplitude}  # fmt: skip
-    given = [key for key, v in choices.items() if v is not None]
-    if len(given) != 1:
-        key = given[1] if given else "mass_ratio"
-        problems.append(Problem(key, "give one of mass_ratio, absorber_mass or absorber_amplitude"))
-    if dof >= n:
-        problems.append(
-            Problem("dof", f"DOF {dof} is out of range: the system has {n} DOFs (0 to {n - 1})")
-        )
-    for key, needed in [
-        ("absorber_amplitude", absorber_amplitude),
-        ("amplitude_limit", amplitude_limit),
-    ]:
-        if needed is not None and force_amplitude is None:
-            problems.append(Problem(key, "needs force_amplitude"))
-    if absorber_amplitude is not None and damped:
-        problems.append(Problem("absorber_amplitude", "is for the undamped absorber"))
-    if problems:
-        raise ModelError(problems)
-
     modes = _primary_modes(system, frequency)
     wr = np.asarray(modes.frequencies_rad_s, dtype=float)
     elastic = np.flatnonzero(wr > 0)

@@ -34,6 +34,7 @@ The API (stable; the response analyses build on it):
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Annotated, Any
 
@@ -115,6 +116,13 @@ def _default_count(system: MDOF) -> int | None:
     return min(DEFAULT_COUNT, system.dof) if sparse_big else None
 
 
+def count_problems(count: int | None, dof: int) -> list[Problem]:
+    """A mode count between 1 and the DOFs (None: the default count)."""
+    if count is not None and not 1 <= count <= dof:
+        return [Problem("count", f"must be between 1 and {dof} (got {count})")]
+    return []
+
+
 def undamped_modes(system: MDOF, count: int | None = None, sigma: float | None = None) -> Modes:
     """The undamped modes: all for a dense model, the lowest ``count`` for a big sparse one.
 
@@ -145,10 +153,11 @@ def undamped_modes(system: MDOF, count: int | None = None, sigma: float | None =
     >>> np.round(undamped_modes(s).frequencies_rad_s ** 2, 9)  # Rao, 6th ed., example 5.3
     array([2.5, 6. ])
     """
+    problems = count_problems(count, system.dof)
+    if problems:
+        raise ModelError(problems)
     if count is None:
         count = _default_count(system)
-    elif not 1 <= count <= system.dof:
-        raise ModelError([Problem("count", f"must be between 1 and {system.dof} (got {count})")])
     key = ("modes", count, sigma)
     cache = system._cache
     if key not in cache:
@@ -533,7 +542,12 @@ def plot_mode_shapes(
 Count = Annotated[int, Field(ge=1)]
 
 
-@analysis
+def _modes_problems(system: MDOF, settings: Mapping[str, Any]) -> list[Problem]:
+    """At most as many modes as DOFs."""
+    return count_problems(settings["count"], system.dof)
+
+
+@analysis(check=_modes_problems)
 def modal_analysis(
     system: MDOF,
     *,

@@ -6,6 +6,13 @@ both arrive as the SI float 10.0. An *analysis* is a plain function declared wit
 :func:`analysis`; the keyword parameters after the system are its model-file keys, and the
 same pydantic model validates a Python call and an ``[[analysis]]`` table.
 
+A rule that ties several keys together, or a key to the system ("give one forcing, not
+two", "speed_max must exceed speed_min", "method 'k' takes no structural damping"), is the
+analysis's *check*: ``@analysis(check=rules)`` with ``rules(system, settings) -> list[Problem]``.
+It runs in :meth:`Analysis.validate`, after every key has passed on its own, so that
+``aerovib check``, ``aerovib run``, a sweep point and a Python call all apply it, from one
+place; the analysis body then works on settings known to be consistent.
+
 Whatever the route, bad input raises :class:`aerovib.errors.ModelError` listing every
 problem, each with its key and the rule it breaks.
 """
@@ -19,7 +26,8 @@ import os
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import fields as dataclass_fields
 from pathlib import Path
-from typing import Annotated, Any, TypeVar
+from types import MappingProxyType
+from typing import Annotated, Any, TypeVar, overload
 
 import pydantic
 from pydantic import BeforeValidator, ConfigDict, ValidationError, ValidationInfo, WithJsonSchema
@@ -28,6 +36,7 @@ from pydantic_core import PydanticCustomError
 from ..errors import ModelError, Problem
 
 __all__ = [
+    "Check",
     "DataFile",
     "analysis",
     "fail",
@@ -38,6 +47,14 @@ __all__ = [
 ]
 
 T = TypeVar("T")
+
+Check = Callable[[Any, Mapping[str, Any]], list[Problem]]
+"""A cross-key rule of an analysis: ``check(system, settings) -> list[Problem]``.
+
+``settings`` is a read-only mapping of every setting, validated and in SI (defaults filled
+in); each problem names the setting it concerns, relative to the analysis table
+(``Problem("speed_max", "must exceed speed_min (10 m/s)")``), or ``""`` for the analysis as a
+whole (a rule on the system). It may also raise :class:`ModelError` (e.g. from a parser)."""
 
 CONFIG = ConfigDict(extra="forbid", arbitrary_types_allowed=True, validate_default=True)
 
@@ -174,13 +191,15 @@ def system_keys(cls: type) -> list[str]:
 class Analysis:
     """An analysis function with the settings model derived from its signature.
 
-    Calling it validates the keyword settings (numbers or ``"value unit"`` strings), then
-    runs the function on SI floats. :meth:`validate` checks a model-file table without running.
+    Calling it validates the keyword settings (numbers or ``"value unit"`` strings) and its
+    cross-key rules (``check``), then runs the function on SI floats. :meth:`validate` does
+    the same for a model-file table without running.
     """
 
-    def __init__(self, function: Callable[..., Any]):
+    def __init__(self, function: Callable[..., Any], check: Check | None = None):
         functools.update_wrapper(self, function)
         self.function = function
+        self.check = check
         params = list(inspect.signature(function).parameters.values())[1:]
         hints = inspect.get_annotations(function, eval_str=True)
         definitions = {
@@ -204,9 +223,11 @@ class Analysis:
     ) -> dict[str, Any]:
         """The settings in SI, or a ModelError listing every problem of ``table``.
 
-        The ``system`` (when known) gives the context: a rotational system takes angles
-        where a translational one takes lengths. ``base_dir`` (the model file's folder) is
-        where a relative :data:`DataFile` path is looked for.
+        Each key is validated on its own first; when all pass and the ``system`` is known,
+        the analysis's cross-key rules (``check``) run on the SI settings. The ``system``
+        also gives the context: a rotational system takes angles where a translational one
+        takes lengths. ``base_dir`` (the model file's folder) is where a relative
+        :data:`DataFile` path is looked for.
         """
         problems = unknown_keys(table, self.keys)
         context = {"coordinate": getattr(system, "coordinate", None), "base_dir": base_dir}
@@ -218,7 +239,21 @@ class Analysis:
             problems += problems_from(error)
         if problems:
             raise ModelError(problems)
-        return dict(settings)
+        values = dict(settings)
+        if system is not None:
+            problems = self.problems(system, values)
+            if problems:
+                raise ModelError(problems)
+        return values
+
+    def problems(self, system: Any, settings: Mapping[str, Any]) -> list[Problem]:
+        """The cross-key rules of ``settings`` (valid keys, in SI) that ``system`` breaks."""
+        if self.check is None:
+            return []
+        try:
+            return list(self.check(system, MappingProxyType(dict(settings))))
+        except ModelError as error:
+            return list(error.problems)
 
     def __call__(self, system: Any, /, **settings: Any) -> Any:
         return self.function(system, **self.validate(settings, system))
@@ -227,10 +262,46 @@ class Analysis:
         return self if instance is None else functools.partial(self, instance)
 
 
-def analysis(function: Callable[..., T]) -> Callable[..., T]:
+@overload
+def analysis(function: Callable[..., T], /) -> Callable[..., T]: ...
+
+
+@overload
+def analysis(
+    function: None = None, /, *, check: Check | None = None
+) -> Callable[[Callable[..., T]], Callable[..., T]]: ...
+
+
+def analysis(function: Callable[..., T] | None = None, /, *, check: Check | None = None) -> Any:
     """Declare an analysis: ``def free(system, *, initial_displacement: Length = 0.0, ...)``.
 
     Keyword-only parameters are the settings (model-file keys); their annotations are
     quantity types from :func:`aerovib.units.quantity` or plain Python types.
+
+    ``@analysis(check=rules)`` adds the rules that involve several settings, or a setting
+    and the system: ``rules(system, settings) -> list[Problem]`` (see :data:`Check`). They
+    run wherever the settings are validated (a Python call, ``aerovib check``, ``aerovib
+    run``, each sweep point), so the function body need not, and should not, repeat them.
+
+    Examples
+    --------
+    >>> from aerovib import SDOF
+    >>> from aerovib.errors import Problem
+    >>> def ordered(system, settings):
+    ...     low = settings["frequency_min"]
+    ...     if settings["frequency_max"] <= low:
+    ...         return [Problem("frequency_max", f"must exceed frequency_min ({low:g} rad/s)")]
+    ...     return []
+    >>> @analysis(check=ordered)
+    ... def band(system, *, frequency_min: float = 0.0, frequency_max: float = 1.0):
+    ...     return frequency_max - frequency_min
+    >>> band(SDOF(mass=1, stiffness=1), frequency_max=3.0)
+    3.0
+    >>> band(SDOF(mass=1, stiffness=1), frequency_min=2.0)
+    Traceback (most recent call last):
+    ...
+    aerovib.errors.ModelError: frequency_max: must exceed frequency_min (2 rad/s)
     """
-    return Analysis(function)  # type: ignore[return-value]
+    if function is None:
+        return lambda f: Analysis(f, check=check)
+    return Analysis(function, check=check)

@@ -56,13 +56,14 @@ F < pi F0 / 4; at resonance without viscous damping it is unbounded.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Annotated, Any, Literal
 
 import numpy as np
 from pydantic import Field
 
-from ..errors import AnalysisError, ModelError, Problem
+from ..errors import AnalysisError, Problem
 from ..model.schema import analysis
 from ..results import Result, new_axes, value
 from ..units import quantity
@@ -238,10 +239,10 @@ def _half_power(wn: float, zeta: float) -> tuple[float, float]:
     return wn / s, wn * s
 
 
-# -- input checks shared by the analyses ----------------------------------------------------
-def _forcing(system: SDOF, given: dict[str, float | None]) -> tuple[str, float]:
-    """(excitation, its amplitude) from the three forcing keys; ModelError unless exactly one."""
-    keys = [key for key, v in given.items() if v is not None]
+# -- input checks shared by the analyses (their cross-key rules, see model.schema) ----------
+def _forcing_problems(system: SDOF, settings: Mapping[str, Any]) -> list[Problem]:
+    """Exactly one of the three forcing keys, and a system with a steady state for it."""
+    keys = [key for key in FORCINGS if settings[key] is not None]
     problems = []
     if not keys:
         problems.append(
@@ -266,18 +267,63 @@ def _forcing(system: SDOF, given: dict[str, float | None]) -> tuple[str, float]:
                 f"there is no steady state (got c = {system.c:g})",
             )
         )
-    if given.get("unbalance") is not None and system.coordinate == "rotation":
+    if settings["unbalance"] is not None and system.coordinate == "rotation":
         problems.append(Problem("unbalance", "needs coordinate = 'translation'"))
-    if given.get("base_amplitude") is not None and system.friction > 0:
+    if settings["base_amplitude"] is not None and system.friction > 0:
         problems.append(
             Problem(
                 "base_amplitude",
                 "is not supported with Coulomb friction: give force_amplitude or unbalance",
             )
         )
-    if problems:
-        raise ModelError(problems)
-    return FORCINGS[keys[0]], float(given[keys[0]])
+    return problems
+
+
+def _forcing(settings: Mapping[str, Any]) -> tuple[str, float]:
+    """(excitation, its amplitude) of the one forcing given (checked by _forcing_problems)."""
+    key = next(key for key in FORCINGS if settings[key] is not None)
+    return FORCINGS[key], float(settings[key])
+
+
+def _harmonic_problems(system: SDOF, settings: Mapping[str, Any]) -> list[Problem]:
+    """The forcing, and no initial conditions with friction (the result is the steady state)."""
+    problems = _forcing_problems(system, settings)
+    if system.friction > 0:
+        for key in ("initial_displacement", "initial_velocity"):
+            if settings[key] != 0:
+                message = "is not used with Coulomb friction: the result is the steady state alone"
+                problems.append(Problem(key, message))
+                break
+    return problems
+
+
+def _sweep_range(system: SDOF, settings: Mapping[str, Any]) -> tuple[float, float]:
+    """(low, high) of a frequency sweep: given, or 0 (0.1 w_n log) to 3 w_n (10 w_n log)."""
+    wn, log = system.natural_frequency_rad_s, settings["spacing"] == "log"
+    low, high = settings["frequency_min"], settings["frequency_max"]
+    low = low if low is not None else (0.1 * wn if log else 0.0)
+    high = high if high is not None else (10.0 * wn if log else 3.0 * wn)
+    return low, high
+
+
+def _sweep_problems(system: SDOF, settings: Mapping[str, Any]) -> list[Problem]:
+    """The forcing, and a frequency range low < high (low > 0 when log-spaced)."""
+    problems = _forcing_problems(system, settings)
+    if system.k <= 0:
+        return problems  # no w_n: the default range does not exist
+    low, high = _sweep_range(system, settings)
+    if settings["spacing"] == "log" and low <= 0:
+        problems.append(
+            Problem("frequency_min", f"must be positive with spacing = 'log' (got {low:g} rad/s)")
+        )
+    if high <= low:
+        problems.append(
+            Problem(
+                "frequency_max",
+                f"must be greater than frequency_min ({low:.6g} rad/s) (got {high:.6g} rad/s)",
+            )
+        )
+    return problems
 
 
 # -- time response ---------------------------------------------------------------------------
@@ -432,7 +478,7 @@ def _forcing_keys(force_amplitude: Any, base_amplitude: Any, unbalance: Any) -> 
     }
 
 
-@analysis
+@analysis(check=_harmonic_problems)
 def harmonic_response(
     system: SDOF,
     *,
@@ -506,13 +552,9 @@ def harmonic_response(
     >>> round(r.amplitude, 4), round(r.displacement_transmissibility, 4)
     (0.055, 1.101)
     """
-    excitation, size = _forcing(system, _forcing_keys(force_amplitude, base_amplitude, unbalance))
+    excitation, size = _forcing(_forcing_keys(force_amplitude, base_amplitude, unbalance))
     friction = system.friction
     x0, v0 = initial_displacement, initial_velocity
-    if friction > 0 and (x0 != 0 or v0 != 0):
-        key = "initial_displacement" if x0 != 0 else "initial_velocity"
-        message = "is not used with Coulomb friction: the result is the steady state alone"
-        raise ModelError([Problem(key, message)])
     m, c, k = system.m, system.c, system.k
     wn, zeta, w = system.natural_frequency_rad_s, system.zeta, frequency
     r = w / wn
@@ -731,7 +773,7 @@ def _plot_curves(ax: Any, r: np.ndarray, curves: np.ndarray, zetas: np.ndarray, 
         ax.set_ylim(top=top) if log else ax.set_ylim(0.0, top)
 
 
-@analysis
+@analysis(check=_sweep_problems)
 def frequency_sweep(
     system: SDOF,
     *,
@@ -791,25 +833,12 @@ def frequency_sweep(
     >>> s.magnification_factor[:, 2].tolist()  # 1 / (2 zeta) at r = 1
     [5.0, 1.0]
     """
-    excitation, size = _forcing(system, _forcing_keys(force_amplitude, base_amplitude, unbalance))
+    excitation, size = _forcing(_forcing_keys(force_amplitude, base_amplitude, unbalance))
     wn, k = system.natural_frequency_rad_s, system.k
     log = spacing == "log"
-    low = frequency_min if frequency_min is not None else (0.1 * wn if log else 0.0)
-    high = frequency_max if frequency_max is not None else (10.0 * wn if log else 3.0 * wn)
-    problems = []
-    if log and low <= 0:
-        problems.append(
-            Problem("frequency_min", f"must be positive with spacing = 'log' (got {low:g} rad/s)")
-        )
-    if high <= low:
-        problems.append(
-            Problem(
-                "frequency_max",
-                f"must be greater than frequency_min ({low:.6g} rad/s) (got {high:.6g} rad/s)",
-            )
-        )
-    if problems:
-        raise ModelError(problems)
+    low, high = _sweep_range(
+        system, {"spacing": spacing, "frequency_min": frequency_min, "frequency_max": frequency_max}
+    )
     w = np.geomspace(low, high, points) if log else np.linspace(low, high, points)
     family = damping_ratios is not None
     zetas = np.asarray(damping_ratios if family else [system.zeta], float)

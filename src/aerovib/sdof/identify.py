@@ -50,6 +50,7 @@ from __future__ import annotations
 import csv
 import io
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Annotated, Any, Literal
@@ -904,7 +905,14 @@ def fit_file(
         raise error.within(file=str(path)) from None
 
 
-@analysis
+def _identification_problems(system: SDOF, settings: Mapping[str, Any]) -> list[Problem]:
+    """``cycles`` only with a decay."""
+    if settings["cycles"] is not None and settings["type"] != "decay":
+        return [Problem("cycles", "is used with type = 'decay' only")]
+    return []
+
+
+@analysis(check=_identification_problems)
 def identification(
     system: SDOF,
     *,
@@ -936,8 +944,6 @@ def identification(
     Identification
         :class:`DecayFit` or :class:`FrfFit`.
     """
-    if cycles is not None and type != "decay":
-        raise ModelError(Problem("cycles", "is used with type = 'decay' only"))
     try:
         result = fit_file(data, type, mass=system.m, cycles=cycles)
     except ModelError as error:

@@ -32,6 +32,7 @@ smaller zeta leaves the band over the peak sooner, any larger one falls below it
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Annotated, Any, Literal
 
@@ -128,14 +129,16 @@ def optimal_damping_ratio(max_error: float) -> float:
     return math.sqrt(0.5 * (1.0 - s))
 
 
-def _check(system: SDOF) -> None:
+def _instrument_problems(system: SDOF, settings: Mapping[str, Any]) -> list[Problem]:
+    """An instrument with w_n and zeta (k > 0, c >= 0); a recorded amplitude with its frequency."""
     problems = []
     if system.k <= 0:
         problems.append(Problem("", f"needs a system with a positive stiffness (got {system.k:g})"))
     if system.c < 0:
         problems.append(Problem("", f"needs non-negative damping (got c = {system.c:g})"))
-    if problems:
-        raise ModelError(problems)
+    if settings["recorded_amplitude"] is not None and settings["frequency"] is None:
+        problems.append(Problem("recorded_amplitude", "needs the frequency it was recorded at"))
+    return problems
 
 
 @dataclass(frozen=True)
@@ -237,7 +240,7 @@ class InstrumentResponse(Result):
         return ax
 
 
-@analysis
+@analysis(check=_instrument_problems)
 def instrument_response(
     system: SDOF,
     *,
@@ -293,14 +296,8 @@ def instrument_response(
     >>> round(r.vibration_amplitude * 1000, 3)
     3.963
     """
-    _check(system)
     wn, zeta = system.natural_frequency_rad_s, system.zeta
     seismometer = type == "seismometer"
-    problems = []
-    if recorded_amplitude is not None and frequency is None:
-        problems.append(Problem("recorded_amplitude", "needs the frequency it was recorded at"))
-    if problems:
-        raise ModelError(problems)
 
     def ratio(r: Any) -> np.ndarray:
         m = magnification_factor(r, zeta)
@@ -385,7 +382,29 @@ class InstrumentDesign(Result):
         return self.instrument.plot(ax)
 
 
-@analysis
+def _design_problems(system: SDOF, settings: Mapping[str, Any]) -> list[Problem]:
+    """The one frequency the design needs: a seismometer's lowest, an accelerometer's highest."""
+    type = settings["type"]
+    needed, other = (
+        ("frequency_min", "frequency_max")
+        if type == "seismometer"
+        else ("frequency_max", "frequency_min")
+    )
+    problems = []
+    if settings[needed] is None:
+        problems.append(Problem(needed, f"is required for a {type}"))
+    if settings[other] is not None:
+        problems.append(
+            Problem(
+                other,
+                f"is not used for a {type}: it is usable "
+                + ("up to any frequency" if type == "seismometer" else "from 0"),
+            )
+        )
+    return problems
+
+
+@analysis(check=_design_problems)
 def design_instrument(
     system: SDOF,
     *,
@@ -435,29 +454,11 @@ def design_instrument(
     >>> round(d.damping_ratio, 4), round(d.natural_frequency_hz, 1)
     (0.6556, 1714.0)
     """
-    needed, other = (
-        ("frequency_min", "frequency_max")
-        if type == "seismometer"
-        else ("frequency_max", "frequency_min")
-    )
-    given = {"frequency_min": frequency_min, "frequency_max": frequency_max}
-    problems = []
-    if given[needed] is None:
-        problems.append(Problem(needed, f"is required for a {type}"))
-    if given[other] is not None:
-        problems.append(
-            Problem(
-                other,
-                f"is not used for a {type}: it is usable "
-                + ("up to any frequency" if type == "seismometer" else "from 0"),
-            )
-        )
-    if problems:
-        raise ModelError(problems)
+    required = frequency_min if type == "seismometer" else frequency_max
     best = optimal_damping_ratio(max_error)
     zeta = best if damping_ratio is None else damping_ratio
     limit = usable_frequency_ratio(type, zeta, max_error)
-    wn = given[needed] / limit
+    wn = required / limit
     m = system.m
     rotation = system.coordinate == "rotation"
     designed = SDOF(
@@ -469,7 +470,7 @@ def design_instrument(
     return InstrumentDesign(
         type=type,
         max_error=max_error,
-        required_frequency_rad_s=given[needed],
+        required_frequency_rad_s=required,
         damping_ratio=zeta,
         optimal=damping_ratio is None or math.isclose(zeta, best, rel_tol=1e-12),
         usable_frequency_ratio=limit,

@@ -23,6 +23,7 @@ rectangular pulse it is 2 when t_d >= T/2 and 2 sin(pi t_d / T) below (Rao secti
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Annotated, Any, Literal
 
@@ -194,7 +195,26 @@ def _spectrum(
     return out
 
 
-@analysis
+def _shock_problems(system: SDOF, settings: Mapping[str, Any]) -> list[Problem]:
+    """One excitation, a damping ratio (given or the system's), an increasing range."""
+    problems = []
+    if (settings["base_acceleration"] is None) == (settings["force"] is None):
+        problems.append(
+            Problem("base_acceleration", "give base_acceleration or force (exactly one)")
+        )
+    if settings["damping_ratio"] is None and (system.zeta is None or system.zeta < 0):
+        problems.append(
+            Problem("damping_ratio", "is required: the system has no damping ratio >= 0")
+        )
+    low, high = settings["frequency_min"], settings["frequency_max"]
+    if low and high and low >= high:
+        problems.append(
+            Problem("frequency_max", f"must be above frequency_min (got {high:g} rad/s)")
+        )
+    return problems
+
+
+@analysis(check=_shock_problems)
 def shock_spectrum(
     system: SDOF,
     *,
@@ -246,23 +266,8 @@ def shock_spectrum(
     >>> round(r.system_amplification, 6)
     2.0
     """
-    problems = []
-    if (base_acceleration is None) == (force is None):
-        problems.append(
-            Problem("base_acceleration", "give base_acceleration or force (exactly one)")
-        )
     if damping_ratio is None:
         damping_ratio = system.zeta
-        if damping_ratio is None or damping_ratio < 0:
-            problems.append(
-                Problem("damping_ratio", "is required: the system has no damping ratio >= 0")
-            )
-    if frequency_min and frequency_max and frequency_min >= frequency_max:
-        problems.append(
-            Problem("frequency_max", f"must be above frequency_min (got {frequency_max:g} rad/s)")
-        )
-    if problems:
-        raise ModelError(problems)
     base = base_acceleration is not None
     unit = "m/s^2" if base else ("N m" if system.coordinate == "rotation" else "N")
     exc = excitation(base_acceleration if base else force, unit)

@@ -700,7 +700,14 @@ def _settling_duration(system: SDOF) -> float:
     return 10 * (p.period or p.time_constant or 1.0)
 
 
-@analysis
+def _step_problems(system: SDOF, settings: Mapping[str, Any]) -> list[Problem]:
+    """A positive stiffness: the response tends to F0 / k."""
+    if system.k <= 0:
+        return [Problem("stiffness", "must be positive for a step response (x -> F0/k)")]
+    return []
+
+
+@analysis(check=_step_problems)
 def step_response(
     system: SDOF,
     *,
@@ -741,8 +748,6 @@ def step_response(
     (0.729248, 0.315742)
     """
     m, c, k = system.m, system.c, system.k
-    if k <= 0:
-        raise ModelError(Problem("stiffness", "must be positive for a step response (x -> F0/k)"))
     f0 = force_amplitude
     final = f0 / k
     t = np.linspace(0.0, duration or _settling_duration(system), points)
@@ -925,7 +930,20 @@ def _periodic_response(
     )
 
 
-@analysis
+def _forced_problems(system: SDOF, settings: Mapping[str, Any]) -> list[Problem]:
+    """No initial conditions with a periodic force (its response is the steady state)."""
+    if "periodic" in settings["force"]:
+        for key in ("initial_displacement", "initial_velocity"):
+            if settings[key] is not None:
+                message = (
+                    "is not used with a periodic force: the response is its steady "
+                    "state (give the force as a table for the start-up)"
+                )
+                return [Problem(key, message)]
+    return []
+
+
+@analysis(check=_forced_problems)
 def forced_response(
     system: SDOF,
     *,
@@ -980,15 +998,6 @@ def forced_response(
     2.0
     """
     if "periodic" in force:
-        if initial_displacement is not None or initial_velocity is not None:
-            key = "initial_displacement" if initial_displacement is not None else "initial_velocity"
-            raise ModelError(
-                Problem(
-                    key,
-                    "is not used with a periodic force: the response is its steady "
-                    "state (give the force as a table for the start-up)",
-                )
-            )
         return _periodic_response(system, force["periodic"], duration, time_step)
     exc = excitation(force, "N m" if system.coordinate == "rotation" else "N")
     scale = _period(system)

@@ -60,6 +60,7 @@ import math
 import numbers
 import re
 import warnings
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Annotated, Any, Literal
 
@@ -72,6 +73,7 @@ from pydantic import Field, PlainValidator, WithJsonSchema
 
 from ..errors import AnalysisError, ModelError, Problem
 from ..mdof import MDOF, ModalResult, modal_analysis
+from ..mdof.modal import count_problems
 from ..mdof.statespace import propagate
 from ..model.schema import analysis, fail, suggest, system
 from ..results import Result, new_axes, value
@@ -1261,7 +1263,31 @@ class _NotFinite(Exception):
     pass
 
 
-@analysis
+def _positive_frequencies(system: LagrangeSystem) -> list[float]:
+    """The linearization's natural frequencies above 0 (none without a linearization)."""
+    lin = system._linear
+    return [] if lin is None else [w for w in lin.natural_frequencies if w > 0]
+
+
+def _simulate_problems(system: LagrangeSystem, settings: Mapping[str, Any]) -> list[Problem]:
+    """Initial values of coordinates and velocities only; a duration unless one follows."""
+    coords = list(system.coordinates)
+    names = coords + [c + VELOCITY for c in coords]
+    problems = [
+        Problem(
+            f"initial.{name}", f"{name!r} is not a coordinate or velocity{suggest(name, names)}"
+        )
+        for name in settings["initial"] or {}
+        if name not in names
+    ]
+    if settings["duration"] is None and not _positive_frequencies(system):
+        problems.append(
+            Problem("duration", "is required (the system has no natural frequency to use)")
+        )
+    return problems
+
+
+@analysis(check=_simulate_problems)
 def simulate(
     system: LagrangeSystem,
     *,
@@ -1323,12 +1349,7 @@ def simulate(
     y0 = _initial_state(system, initial or {})
     lin = system._linear
     if duration is None:
-        positive = [] if lin is None else [w for w in lin.natural_frequencies if w > 0]
-        if not positive:
-            raise ModelError(
-                Problem("duration", "is required (the system has no natural frequency to use)")
-            )
-        duration = 10 * 2 * math.pi / min(positive)
+        duration = 10 * 2 * math.pi / min(_positive_frequencies(system))
     t_eval = np.linspace(0.0, duration, points)
 
     values = p.tolist()
@@ -1428,16 +1449,6 @@ def _accelerations(out: list[float], n: int) -> list[float]:
 def _initial_state(system: LagrangeSystem, initial: dict[str, float]) -> np.ndarray:
     coords = list(system.coordinates)
     velocities = [c + VELOCITY for c in coords]
-    problems = [
-        Problem(
-            f"initial.{name}",
-            f"{name!r} is not a coordinate or velocity{suggest(name, coords + velocities)}",
-        )
-        for name in initial
-        if name not in coords and name not in velocities
-    ]
-    if problems:
-        raise ModelError(problems)
     start = system._equilibrium if system._equilibrium is not None else np.zeros(len(coords))
     q0 = [initial.get(c, float(start[i])) for i, c in enumerate(coords)]
     v0 = [initial.get(v, 0.0) for v in velocities]
@@ -1489,7 +1500,12 @@ def _linear_response(
     return equilibrium[:, None] + sol.y[:n]
 
 
-@analysis
+def _modes_problems(system: LagrangeSystem, settings: Mapping[str, Any]) -> list[Problem]:
+    """At most as many modes as coordinates."""
+    return count_problems(settings["count"], len(system.coordinates))
+
+
+@analysis(check=_modes_problems)
 def lagrange_modes(
     system: LagrangeSystem,
     *,

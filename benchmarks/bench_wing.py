@@ -1,0 +1,209 @@
+"""The cantilever wing: its finite-element structure, and the p-k sweep on strip theory.
+
+1. Structure. A stepped wing with a tip store, its lowest coupled bending-torsion modes from
+   finite elements. The baseline is what a user writes: the same elements (Hermite bending,
+   quadratic torsion, 5-point Gauss) assembled element by element in a Python loop into dense
+   matrices, then ``scipy.linalg.eigh`` on the lowest modes. Accuracy against the exact
+   frequencies of the stepped beam (transfer matrices, tests/aero/test_wing_fe.py) and, for
+   scale, the same wing's assumed modes (Rayleigh-Ritz, smooth shapes: 1/n convergence).
+2. Flutter. A p-k sweep of the Goland wing on its coupled FE modes with Theodorsen strips.
+   The baseline integrates strip theory afresh at every iteration (vectorized over the strips
+   with numpy, C(k) from ``scipy.special.hankel2``), for each speed and each mode, with one
+   ``scipy.linalg.eig`` per iteration and the root kept by MAC; aerovib splits Q(k) once into
+   k-independent matrices and solves all speeds and modes as stacked arrays.
+"""
+
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+import scipy.linalg
+from run import Row, best_of
+from scipy.special import hankel2
+
+from aerovib.aero import Wing
+from aerovib.aero.flutter import pk_sweep
+from aerovib.continuous.bending_torsion import GAUSS_POINTS, _element_rows
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "aero"))
+from test_wing_fe import STEPPED, STORE, exact_frequencies, stepped_pieces
+
+GOLAND = {
+    "semispan": 6.096,
+    "chord": 1.8288,
+    "mass_per_length": 35.71,
+    "inertia_per_length": 8.64,
+    "bending_stiffness": 9.77e6,
+    "torsional_stiffness": 0.987e6,
+    "elastic_axis": 0.33,
+    "center_of_gravity": 0.43,
+}
+TOLERANCE = 1e-10
+
+
+def loop_assembly(wing: Wing, count: int) -> np.ndarray:
+    """The user's finite-element code: one element at a time, dense matrices, eigh."""
+    nodes = wing.nodes * wing.semispan
+    n = 4 * (nodes.size - 1) + 3
+    K, M = np.zeros((n, n)), np.zeros((n, n))
+    x, weights = np.polynomial.legendre.leggauss(GAUSS_POINTS)
+    for e in range(nodes.size - 1):
+        h = nodes[e + 1] - nodes[e]
+        for xg, wg in zip(x, weights, strict=True):
+            s = (xg + 1) / 2
+            p = wing.section(np.array([nodes[e] + h * s]))
+            w, w2, t, t1 = (r[0] for r in _element_rows(np.array([s]), np.array([h])))
+            c = wg * h / 2
+            dofs = slice(4 * e, 4 * e + 7)
+            M[dofs, dofs] += c * (
+                p["mass"][0] * np.outer(w, w)
+                + p["static_moment"][0] * (np.outer(w, t) + np.outer(t, w))
+                + p["inertia"][0] * np.outer(t, t)
+            )
+            K[dofs, dofs] += c * (
+                p["bending_stiffness"][0] * np.outer(w2, w2)
+                + p["torsional_stiffness"][0] * np.outer(t1, t1)
+            )
+    for pm in wing.point_masses or ():
+        node = int(np.argmin(np.abs(nodes - pm.position * wing.semispan)))
+        i, j = 4 * node, 4 * node + 2
+        M[i, i] += pm.mass
+        M[i, j] += pm.mass * pm.offset
+        M[j, i] += pm.mass * pm.offset
+        M[j, j] += pm.inertia + pm.mass * pm.offset**2
+    w2 = scipy.linalg.eigh(K[3:, 3:], M[3:, 3:], eigvals_only=True, subset_by_index=[0, count - 1])
+    return np.sqrt(w2)
+
+
+def structure_rows(quick: bool) -> list[Row]:
+    elements = 100 if quick else 400
+    count = 5
+    masses = [(8.0, STORE["mass"], STORE["offset"], STORE["inertia"])]
+
+    def ours() -> np.ndarray:
+        wing = Wing(
+            **STEPPED,
+            structure="finite_elements",
+            modes=count,
+            elements=elements,
+            point_masses=[STORE],
+        )
+        return wing.basis.frequencies_rad_s
+
+    t_ours, w = best_of(ours)
+    wing = Wing(
+        **STEPPED, structure="finite_elements", modes=count, elements=elements, point_masses=[STORE]
+    )
+    t_base, w_base = best_of(lambda: loop_assembly(wing, count), repeat=1)
+    exact = exact_frequencies(w, stepped_pieces(), masses)
+    err = np.max(np.abs(w / exact - 1))
+    err_base = np.max(np.abs(w_base / exact - 1))
+    t_ritz, ritz = best_of(
+        lambda: Wing(**STEPPED, modes=(16, 16), point_masses=[STORE]).properties(), repeat=1
+    )
+    err_ritz = np.max(np.abs(ritz.natural_frequencies_rad_s[:count] / exact - 1))
+    return [
+        Row(
+            f"stepped wing + tip store, {elements} FE, lowest {count} coupled modes",
+            t_ours,
+            "element loop, dense eigh",
+            t_base,
+            f"vs exact: {err:.0e} (loop {err_base:.0e})",
+        ),
+        Row(
+            f"same wing, {elements} FE against assumed modes",
+            t_ours,
+            "assumed modes 16+16 (Rayleigh-Ritz)",
+            t_ritz,
+            f"vs exact: FE {err:.0e}, Ritz {err_ritz:.0e}",
+        ),
+    ]
+
+
+def strip_loads(wing: Wing, u: float, w: float) -> np.ndarray:
+    """Generalized aerodynamic forces at speed u and frequency w, integrated over the strips:
+    each strip's Theodorsen loads (H&P eq. 5.311-5.312, as in bench_flutter) for unit h and
+    unit theta, projected on the coordinates."""
+    s = wing.strips
+    rho, b, a = wing.air_density, s.chord / 2, s.a
+    kk = w * b / u
+    h1, h0 = hankel2(1, kk), hankel2(0, kk)
+    c = h1 / (h1 + 1j * h0)
+    q = np.empty((s.y.size, 2, 2), complex)
+    for col, (h, th) in enumerate([(1.0, 0.0), (0.0, 1.0)]):
+        hd, thd, hdd, thdd = 1j * w * h, 1j * w * th, -w * w * h, -w * w * th
+        lift = 2 * math.pi * rho * u * b * c * (hd + u * th + b * (0.5 - a) * thd)
+        lift = lift + math.pi * rho * b * b * (hdd + u * thd - b * a * thdd)
+        m4 = -math.pi * rho * b**3 * (hdd / 2 + u * thd + b * (1 / 8 - a / 2) * thdd)
+        q[:, 0, col], q[:, 1, col] = -lift, m4 + b * (0.5 + a) * lift
+    t = np.stack([s.w, s.theta], axis=1)  # (G, 2, n)
+    return np.einsum("g,gai,gab,gbj->ij", s.weight, t, q, t)
+
+
+def loop_pk(wing: Wing, speeds: np.ndarray) -> np.ndarray:
+    m, k_s = wing.mass_matrix, wing.stiffness_matrix
+    b = wing.reference_semichord
+    n = m.shape[0]
+    w2, phi = scipy.linalg.eigh(k_s, m)
+    omega, shapes = list(np.sqrt(w2)), [phi[:, j] for j in range(n)]
+    roots = np.empty((speeds.size, n), complex)
+    for i, u in enumerate(speeds):
+        for j in range(n):
+            kk = max(omega[j] * b / u, 1e-6)
+            for _ in range(100):
+                w = kk * u / b
+                q = strip_loads(wing, u, w)
+                keff = k_s - q.real
+                ceff = -q.imag / w
+                state = np.block(
+                    [
+                        [np.zeros((n, n)), np.eye(n)],
+                        [-np.linalg.solve(m, keff), -np.linalg.solve(m, ceff)],
+                    ]
+                )
+                lam, vec = scipy.linalg.eig(state)
+                best, pick = -1.0, 0
+                for p in range(2 * n):
+                    if lam[p].imag < 0:
+                        continue
+                    x = vec[:n, p]
+                    mac = abs(np.vdot(shapes[j], x)) ** 2 / (
+                        np.vdot(x, x).real * np.vdot(shapes[j], shapes[j]).real
+                    )
+                    if mac > best:
+                        best, pick = mac, p
+                s = lam[pick]
+                k_new = abs(s.imag) * b / u
+                done = abs(k_new - kk) <= TOLERANCE * max(k_new, 1e-6)
+                kk = max(k_new, 1e-6)
+                if done:
+                    break
+            roots[i, j] = s
+            omega[j], shapes[j] = abs(s.imag), vec[:n, pick]
+    return roots
+
+
+def flutter_rows(quick: bool) -> list[Row]:
+    points = 20 if quick else 100
+    wing = Wing(**GOLAND, structure="finite_elements", modes=6)
+    system = wing.aeroelastic_system(apparent_mass=True)
+    speeds = np.linspace(20.0, 180.0, points)
+    t_ours, ours = best_of(lambda: pk_sweep(system, speeds, tolerance=TOLERANCE))
+    t_base, base = best_of(lambda: loop_pk(wing, speeds), repeat=1)
+    periodic = np.abs(base.imag) > 1e-3 * np.max(np.abs(base))
+    error = np.max(np.abs(np.sort_complex(ours.roots) - np.sort_complex(base))[periodic])
+    error /= np.max(np.abs(base))
+    return [
+        Row(
+            f"wing p-k sweep, {points} speeds x 6 FE modes, Theodorsen strips",
+            t_ours,
+            "per-speed, per-mode loop, Q(k) re-integrated",
+            t_base,
+            f"roots agree to {error:.0e} of max |s|",
+        )
+    ]
+
+
+def run(quick: bool = False) -> list[Row]:
+    return structure_rows(quick) + flutter_rows(quick)
