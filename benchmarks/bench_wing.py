@@ -27,18 +27,8 @@ from aerovib.aero.flutter import pk_sweep
 from aerovib.continuous.bending_torsion import GAUSS_POINTS, _element_rows
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "aero"))
-from test_wing_fe import STEPPED, STORE, exact_frequencies, stepped_pieces
+from test_wing_fe import GOLAND, STEPPED, STORE, exact_frequencies, stepped_pieces
 
-GOLAND = {
-    "semispan": 6.096,
-    "chord": 1.8288,
-    "mass_per_length": 35.71,
-    "inertia_per_length": 8.64,
-    "bending_stiffness": 9.77e6,
-    "torsional_stiffness": 0.987e6,
-    "elastic_axis": 0.33,
-    "center_of_gravity": 0.43,
-}
 TOLERANCE = 1e-10
 
 
@@ -191,9 +181,12 @@ def flutter_rows(quick: bool) -> list[Row]:
     speeds = np.linspace(20.0, 180.0, points)
     t_ours, ours = best_of(lambda: pk_sweep(system, speeds, tolerance=TOLERANCE))
     t_base, base = best_of(lambda: loop_pk(wing, speeds), repeat=1)
-    periodic = np.abs(base.imag) > 1e-3 * np.max(np.abs(base))
-    error = np.max(np.abs(np.sort_complex(ours.roots) - np.sort_complex(base))[periodic])
-    error /= np.max(np.abs(base))
+    # each oscillatory root of ours against the nearest root of the baseline at its speed
+    # (the two track modes differently where roots cross or turn aperiodic)
+    scale = np.max(np.abs(base))
+    distance = np.min(np.abs(ours.roots[:, :, None] - base[:, None, :]), axis=2)
+    periodic = np.abs(ours.roots.imag) > 1e-3 * scale
+    error = np.max(distance[periodic]) / scale
     return [
         Row(
             f"wing p-k sweep, {points} speeds x 6 FE modes, Theodorsen strips",

@@ -12,11 +12,19 @@ import math
 
 import numpy as np
 import pytest
+import scipy.linalg
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from aerovib import ModelError
-from aerovib.discretize import modal_response, peak, second_order_response, settling_time
+from aerovib.discretize import (
+    block_diagonalize,
+    modal_response,
+    peak,
+    second_order_response,
+    settling_time,
+    state_space_response,
+)
 from aerovib.sdof import free_response
 
 
@@ -238,3 +246,217 @@ def test_settling_time_cases():
     assert settling_time(x, v, 0.01, 1.0, 0.02) == pytest.approx(math.log(50), rel=1e-9)
     assert settling_time(x[:300], v[:300], 0.01, 1.0, 0.02) is None  # not settled by t = 3
     assert settling_time(np.ones(5), np.zeros(5), 0.1, 1.0, 0.02, t0=2.0) == 2.0
+
+
+# -- coupled first-order systems: z' = A z + B u ------------------------------------------------
+# References: exactness of the holds for z' = A z + B u and Van Loan's block exponential (Franklin,
+# Powell & Workman, sections 4.3 and 6.3.2; Van Loan, IEEE Trans. Autom. Control 23, 1978); the
+# exponential of a Jordan block, e^{J t} = e^{lambda t} sum_k (N t)^k / k! (Golub & Van Loan,
+# Matrix Computations, 4th ed., section 9.1); block diagonalization (Bavely & Stewart, SIAM J.
+# Numer. Anal. 16, 1979). The independent references are scipy.signal.lsim (the same holds,
+# its own implementation) and scipy.linalg.expm.
+
+
+def lsim_reference(a, b, u, t, z0, c, interp):
+    import scipy.signal
+
+    d = np.zeros((c.shape[0], b.shape[1]))
+    _, y, _ = scipy.signal.lsim((a, b, c, d), u.T, t, X0=z0, interp=interp)
+    return np.atleast_2d(y.T) if c.shape[0] > 1 else y[None]
+
+
+@pytest.mark.parametrize("hold, interp", [("foh", True), ("zoh", False)])
+def test_state_space_equals_lsim_for_both_holds(hold, interp):
+    rng = np.random.default_rng(11)
+    a = rng.standard_normal((7, 7)) - 2.5 * np.eye(7)
+    b, c = rng.standard_normal((7, 2)), rng.standard_normal((3, 7))
+    t = np.linspace(0.0, 4.0, 1601)
+    u = rng.standard_normal((2, t.size))
+    z0 = rng.standard_normal(7)
+    y = state_space_response(a, b, u, t[1], z0, c, hold=hold)
+    ref = lsim_reference(a, b, u, t, z0, c, interp)
+    np.testing.assert_allclose(y, ref, rtol=0, atol=1e-10 * np.abs(ref).max())
+
+
+def test_state_space_is_exact_for_a_ramp_and_a_step():
+    # z' = A z + b (p + q t): z = -A^-1 b (p + q t) - A^-2 b q + e^{At}(z0 + A^-1 b p + A^-2 b q)
+    # (the particular solution of a linear input plus the free part); FOH is exact for it
+    a = np.array([[0.0, 1.0, 0.0], [-40.0, -0.4, 2.0], [1.0, 0.0, -3.0]])
+    b = np.array([[0.0], [1.0], [0.5]])
+    p, q, z0 = 2.0, -0.7, np.array([0.1, 0.0, -0.2])
+    t = np.linspace(0.0, 3.0, 61)
+    y = state_space_response(a, b, (p + q * t)[None], t[1], z0)
+    ai = np.linalg.inv(a)
+    part = -(ai @ b) * (p + q * t) - (ai @ ai @ b) * q
+    start = z0 + (ai @ b)[:, 0] * p + (ai @ ai @ b)[:, 0] * q
+    free = np.array([scipy.linalg.expm(a * x) @ start for x in t]).T
+    np.testing.assert_allclose(y, part + free, rtol=0, atol=1e-13)
+
+
+@pytest.mark.parametrize("lam", [-2.0, 0.0, 0.3])
+def test_a_jordan_block_is_one_block_and_exact(lam):
+    # A = S J S^-1, J a 3 x 3 Jordan block:
+    # z = S e^{lam t} [[1, t, t^2/2], [0, 1, t], [0, 0, 1]] S^-1 z0
+    rng = np.random.default_rng(5)
+    s = rng.standard_normal((3, 3)) + 2 * np.eye(3)
+    j = lam * np.eye(3) + np.diag([1.0, 1.0], 1)
+    a = s @ j @ np.linalg.inv(s)
+    dec = block_diagonalize(a)
+    assert dec.blocks == ((0, 3),)  # never split across a defective eigenvalue
+    t = np.linspace(0.0, 4.0, 81)
+    z0 = np.array([1.0, -2.0, 0.5])
+    y = state_space_response(a, None, None, t[1], z0, n_steps=t.size)
+    w = np.linalg.solve(s, z0)
+    ejt = np.exp(lam * t) * np.array(
+        [w[0] + w[1] * t + w[2] * t**2 / 2, w[1] + w[2] * t, w[2] + 0 * t]
+    )
+    expected = s @ ejt
+    np.testing.assert_allclose(y, expected, rtol=0, atol=1e-12 * np.abs(expected).max())
+
+
+def test_critically_damped_oscillator_and_its_step():
+    # x'' + 2 w x' + w^2 x = f: free x = (x0 + (v0 + w x0) t) e^{-w t}; unit step
+    # x = (1 - (1 + w t) e^{-w t}) / w^2 (Rao section 2.6 and 4.7)
+    w, x0, v0 = 7.0, 0.02, -0.3
+    a = np.array([[0.0, 1.0], [-(w**2), -2 * w]])
+    t = np.linspace(0.0, 2.0, 401)
+    y = state_space_response(a, [[0.0], [1.0]], np.ones((1, t.size)), t[1], [x0, v0])
+    free = (x0 + (v0 + w * x0) * t) * np.exp(-w * t)
+    step = (1 - (1 + w * t) * np.exp(-w * t)) / w**2
+    np.testing.assert_allclose(y[0], free + step, rtol=0, atol=1e-15)
+    assert [size for _, size in block_diagonalize(a).blocks] == [2]
+
+
+@pytest.mark.parametrize("zeta", [1 - 1e-12, 1 - 1e-6, 1 - 1e-3, 0.3, 1 + 1e-6])
+def test_nearly_critical_pairs_equal_the_closed_form(zeta):
+    # a pair of poles close to coalescing (nearly real, ill-conditioned eigenvectors) or
+    # just split on the real axis: free motion plus a unit step, against sdof.free_response
+    # (exact through zeta = 1), Rao sections 2.6 and 4.7
+    w, x0, v0 = 7.0, 0.02, -0.3
+    a = np.array([[0.0, 1.0], [-(w**2), -2 * zeta * w]])
+    t = np.linspace(0.0, 2.0, 401)
+    y = state_space_response(a, [[0.0], [1.0]], np.ones((1, t.size)), t[1], [x0, v0])
+    x, v = free_response(1.0, 2 * zeta * w, w * w, x0 - 1 / w**2, v0, t)
+    np.testing.assert_allclose(y[0], x + 1 / w**2, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(y[1], v, rtol=0, atol=1e-14)
+
+
+def test_repeated_semisimple_eigenvalues_two_equal_oscillators():
+    # two identical uncoupled oscillators (a double complex pair with two eigenvectors), mixed
+    # by a rotation of coordinates: each stays x = e^{-zeta w t}(cos wd t + ...) exactly
+    w, zeta = 5.0, 0.1
+    osc = np.array([[0.0, 1.0], [-(w**2), -2 * zeta * w]])
+    a0 = scipy.linalg.block_diag(osc, osc)
+    rot = np.array([[0.6, -0.8], [0.8, 0.6]])
+    # (x_a, v_a, x_b, v_b) -> (x_1, x_2, v_1, v_2) = (R [x_a, x_b], R [v_a, v_b])
+    s = np.kron(np.eye(2), rot) @ np.eye(4)[[0, 2, 1, 3]]
+    a = s @ a0 @ s.T
+    t = np.linspace(0.0, 6.0, 601)
+    z0 = s @ np.array([1.0, 0.0, 0.5, -1.0])
+    y = state_space_response(a, None, None, t[1], z0, n_steps=t.size)
+    x_a, v_a = free_response(1.0, 2 * zeta * w, w * w, 1.0, 0.0, t)
+    x_b, v_b = free_response(1.0, 2 * zeta * w, w * w, 0.5, -1.0, t)
+    expected = s @ np.array([x_a, v_a, x_b, v_b])
+    np.testing.assert_allclose(y, expected, rtol=0, atol=1e-13 * np.abs(expected).max())
+
+
+def test_rigid_body_and_unstable_modes():
+    # a free mass under a unit force: x = t^2/2 (the double zero eigenvalue, defective);
+    # x'' = x from x = 1: x = cosh t (an eigenvalue +1)
+    t = np.linspace(0.0, 3.0, 31)
+    y = state_space_response([[0.0, 1.0], [0.0, 0.0]], [[0.0], [1.0]], np.ones((1, 31)), t[1])
+    np.testing.assert_allclose(y, [t**2 / 2, t], rtol=0, atol=1e-14)
+    y = state_space_response([[0.0, 1.0], [1.0, 0.0]], None, None, t[1], [1.0, 0.0], n_steps=31)
+    np.testing.assert_allclose(y, [np.cosh(t), np.sinh(t)], rtol=1e-13, atol=1e-15)
+
+
+def test_state_space_long_record_keeps_its_accuracy():
+    # 200,000 steps at w dt = 1e-3, light damping: the unit-step closed form to 1e-8
+    w, zeta, dt, n = 10.0, 0.01, 1e-4, 200_000
+    a = np.array([[0.0, 1.0], [-(w**2), -2 * zeta * w]])
+    y = state_space_response(a, [[0.0], [1.0]], np.ones((1, n)), dt, output=[[1.0, 0.0]])
+    expected = step_closed_form(w, zeta, dt * np.arange(n))
+    assert np.max(np.abs(y[0] - expected)) < 1e-8 * np.abs(expected).max()
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    entries=st.lists(st.integers(-3, 3), min_size=16, max_size=16),
+    dt=st.floats(0.01, 0.3),
+)
+def test_free_motion_of_any_matrix_is_its_exponential(entries, dt):
+    """Small integer matrices: many have repeated, defective or zero eigenvalues."""
+    a = np.array(entries, dtype=float).reshape(4, 4) * 0.5
+    z0 = np.array([1.0, -0.5, 0.25, 2.0])
+    y = state_space_response(a, None, None, dt, z0, n_steps=21)
+    ref = np.array([scipy.linalg.expm(a * dt * k) @ z0 for k in range(21)]).T
+    np.testing.assert_allclose(y, ref, rtol=0, atol=1e-9 * np.abs(ref).max())
+
+
+def test_block_diagonalization_reproduces_the_matrix():
+    # clusters and a defective pair among distinct eigenvalues: V T V^-1 = A, V V^-1 = I,
+    # T block diagonal, V well conditioned
+    rng = np.random.default_rng(2)
+    d = scipy.linalg.block_diag(
+        [[-1.0, 1.0], [0.0, -1.0]], [[-0.5, 3.0], [-3.0, -0.5]], [[-4.0]], [[2.0]], [[-1.0 + 1e-12]]
+    )
+    s = rng.standard_normal((7, 7)) + 3 * np.eye(7)
+    a = s @ d @ np.linalg.inv(s)
+    dec = block_diagonalize(a)
+    v, t, w = dec.vectors, dec.schur, dec.inverse
+    np.testing.assert_allclose(v @ t @ w, a, rtol=0, atol=1e-12 * np.abs(a).max())
+    np.testing.assert_allclose(w @ v, np.eye(7), rtol=0, atol=1e-12)
+    mask = np.zeros((7, 7), dtype=bool)
+    for p, size in dec.blocks:
+        mask[p : p + size, p : p + size] = True
+    assert np.all(t[~mask] == 0)
+    # the defective pair at -1 shares a block (two real poles near -1 together)
+    eig = [np.linalg.eigvals(t[p : p + k, p : p + k]) for p, k in dec.blocks]
+    assert any(e.size >= 2 and np.all(np.abs(e + 1) < 1e-5) for e in eig)
+    assert np.linalg.cond(v) < 1e4
+    # and the free motion is e^{At} z0
+    z0 = np.arange(1.0, 8.0)
+    y = state_space_response(dec, None, None, 0.1, z0, n_steps=31)
+    ref = np.array([scipy.linalg.expm(a * 0.1 * k) @ z0 for k in range(31)]).T
+    np.testing.assert_allclose(y, ref, rtol=0, atol=1e-11 * np.abs(ref).max())
+    np.testing.assert_allclose(
+        np.sort_complex(dec.poles), np.sort_complex(np.linalg.eigvals(d)), atol=1e-4
+    )
+
+
+@pytest.mark.parametrize(
+    "kwargs, key",
+    [
+        ({"a": np.ones((2, 3))}, "a"),
+        ({"a": [[np.nan, 0.0], [0.0, 1.0]]}, "a"),
+        ({"b": np.ones((3, 1))}, "b"),
+        ({"force": np.ones((2, 5))}, "force"),
+        ({"force": np.full((1, 5), np.inf)}, "force"),
+        ({"dt": 0.0}, "dt"),
+        ({"initial_state": [1.0]}, "initial_state"),
+        ({"output": np.ones((1, 3))}, "output"),
+        ({"hold": "cubic"}, "hold"),
+        ({"b": None, "n_steps": None}, "n_steps"),
+    ],
+)
+def test_state_space_bad_arguments_name_the_key(kwargs, key):
+    args = {"a": [[0.0, 1.0], [-1.0, 0.0]], "b": [[0.0], [1.0]], "force": np.ones((1, 5))}
+    args.update({"dt": 0.1, **kwargs})
+    with pytest.raises(ModelError) as info:
+        state_space_response(**args)
+    assert info.value.problems[0].key == key
+
+
+def test_import_does_not_load_scipy_signal():
+    # scipy.signal costs ~0.4 s to import: only the filters that use it load it, not the
+    # integrator's module nor the modules that use it, nor the public API
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, aerovib, aerovib.discretize, aerovib.mdof.response, aerovib.sdof.shock; "
+        "[getattr(aerovib, name) for name in aerovib.__all__]; "
+        "print('scipy.signal' in sys.modules)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"

@@ -137,3 +137,21 @@ def test_flap_at_the_leading_edge_is_the_whole_airfoil():
     assert f.T3 == pytest.approx(-(1 / 8 + 1) * pi**2)
     with pytest.raises(ValueError, match="flap hinge"):
         FlapGeometry(1.0, 0.0)
+
+
+def test_large_k_asymptotics_have_no_nan():
+    # Abramowitz & Stegun 9.7.2: K_nu(z) ~ sqrt(pi/2z) e^-z (1 + (4 nu^2 - 1)/(8z) + ...), so
+    # C(k) = 1/(1 + K_0/K_1) -> 1/2 - i/(8k) + O(1/k^2); scipy's K_nu(ik) is NaN past 1e9,
+    # which the tail of a gust-response integral reaches. Continuous at the switch (1e4)
+    # with the Hankel form C = H1(2)/(H1(2) + i H0(2)).
+    from scipy.special import hankel2
+
+    from aerovib.aero.theodorsen import ASYMPTOTIC_ABOVE, theodorsen
+
+    k = ASYMPTOTIC_ABOVE * np.array([1 - 1e-12, 1 + 1e-12, 1e2])
+    hankel = hankel2(1, k) / (hankel2(1, k) + 1j * hankel2(0, k))
+    assert theodorsen(k) == pytest.approx(hankel, rel=1e-14)
+    far = np.array([1e9, 1e12, 1e300, np.inf])
+    c = theodorsen(far)
+    assert np.all(np.isfinite(c))
+    assert c == pytest.approx(0.5 - 1j / (8 * far), rel=1e-15, abs=0)

@@ -312,34 +312,6 @@ def test_stations_equal_to_the_uniform_wing_give_the_same_model():
         assert other.steady()["a0"] == pytest.approx(a0, rel=1e-12, abs=1e-12 * abs(a0).max())
 
 
-def test_stepped_torsional_stiffness_divergence():
-    # GJ_1 on [0, L/2], GJ_2 on [L/2, L]: theta'' + lam_i^2 theta = 0 with theta and GJ theta'
-    # continuous (theta = A sin lam1 y, then B cos lam2 (L - y)): the divergence condition is
-    # GJ2 lam2 sin(lam1 L/2) sin(lam2 L/2) = GJ1 lam1 cos(lam1 L/2) cos(lam2 L/2)
-    L, c, a0 = 6.096, 1.8288, 2 * math.pi
-    e = 0.08 * c
-    gj1, gj2 = 1.2e6, 0.6e6
-
-    def f(q):
-        l1, l2 = math.sqrt(q * c * e * a0 / gj1), math.sqrt(q * c * e * a0 / gj2)
-        h = L / 2
-        return gj2 * l2 * math.sin(l1 * h) * math.sin(l2 * h) - gj1 * l1 * math.cos(
-            l1 * h
-        ) * math.cos(l2 * h)
-
-    q_exact = scipy.optimize.brentq(f, 1000, 40000)  # the one root below the next mode
-    stations = {"position": [0, 0.5], "torsional_stiffness": [gj1, gj2], "interpolation": "step"}
-    rest = {k: v for k, v in GOLAND.items() if k != "torsional_stiffness"}
-    errors = []
-    for n in (20, 40):
-        wing = Wing(**rest, modes=(1, n), stations=stations)
-        errors.append(wing.divergence_dynamic_pressure() / q_exact - 1)
-    # smooth assumed modes cannot follow the kink of theta at the step (GJ theta' is
-    # continuous, theta' is not): Rayleigh-Ritz converges from above like 1/n
-    assert 0 < errors[1] < 2e-3
-    assert errors[0] / errors[1] == pytest.approx(2.0, rel=0.05)
-
-
 def test_model_file_round_trip_and_figures():
     text = """
 [model]

@@ -206,8 +206,9 @@ def test_stepped_wing_flutter_and_divergence_converge_with_the_mesh():
     assert q[1] == pytest.approx(q[0], rel=1e-6)
 
 
-def test_stepped_torsional_stiffness_divergence_with_finite_elements():
-    # the exact q_D of tests/aero/test_wing.py::test_stepped_torsional_stiffness_divergence:
+def test_stepped_torsional_stiffness_divergence():
+    # GJ_1 on [0, L/2], GJ_2 on [L/2, L]: theta'' + lam_i^2 theta = 0 with theta and GJ theta'
+    # continuous (theta = A sin lam1 y, then B cos lam2 (L - y)): the divergence condition is
     # GJ2 lam2 sin(lam1 L/2) sin(lam2 L/2) = GJ1 lam1 cos(lam1 L/2) cos(lam2 L/2)
     L, c, a0 = 6.096, 1.8288, 2 * math.pi
     e = 0.08 * c
@@ -220,11 +221,19 @@ def test_stepped_torsional_stiffness_divergence_with_finite_elements():
             l1 * h
         ) * math.cos(l2 * h)
 
-    q_exact = scipy.optimize.brentq(f, 1000, 40000)
+    q_exact = scipy.optimize.brentq(f, 1000, 40000)  # the one root below the next mode
     stations = {"position": [0, 0.5], "torsional_stiffness": [gj1, gj2], "interpolation": "step"}
     rest = {k: v for k, v in GOLAND.items() if k != "torsional_stiffness"}
+    # smooth assumed modes cannot follow the kink of theta at the step (GJ theta' is
+    # continuous, theta' is not): Rayleigh-Ritz converges from above like 1/n
+    ritz = [
+        Wing(**rest, modes=(1, n), stations=stations).divergence_dynamic_pressure() / q_exact - 1
+        for n in (20, 40)
+    ]
+    assert 0 < ritz[1] < 2e-3
+    assert ritz[0] / ritz[1] == pytest.approx(2.0, rel=0.05)
     # with finite elements the static analyses use every DOF of the mesh (no modal
-    # truncation): h^4 convergence with a node at the step, where assumed modes go like 1/n
+    # truncation): h^4 convergence with a node at the step
     errors = []
     for n in (10, 20):
         wing = Wing(**rest, structure="finite_elements", elements=n, stations=stations)
@@ -378,3 +387,20 @@ def test_aerovib_check_sees_the_wing_analysis_rules(tmp_path, capsys, monkeypatc
         cli.main()
     assert info.value.code == 2
     assert capsys.readouterr().err.strip().endswith(line)
+
+
+def test_gust_response_is_the_same_with_either_structure():
+    # von Karman gust on the uniform Goland wing: the RMS tip deflection and root moment of
+    # the two structural models converge to the same values (both Ritz bases of one beam).
+    # (6, 5) assumed modes reach gust reduced frequencies past 1e9 in the integral's tail,
+    # where C(k) takes its asymptotic form (tests/aero/test_theodorsen.py).
+    from aerovib.aero.gust import wing_gust
+
+    results = [
+        wing_gust(Wing(**GOLAND, damping_ratio=0.02, **st), speed=100, scale_length=762)
+        for st in ({"modes": (6, 5)}, {"structure": "finite_elements", "modes": 10})
+    ]
+    tip = [r.rms_tip_displacement for r in results]
+    moment = [r.rms_root_moment for r in results]
+    assert np.all(np.isfinite(tip)) and tip[1] == pytest.approx(tip[0], rel=1e-3)
+    assert moment[1] == pytest.approx(moment[0], rel=2e-2)  # curvature: slower in the modes

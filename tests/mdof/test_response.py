@@ -11,11 +11,15 @@ flexibility).
 
 import json
 import math
+import os
+import subprocess
 import sys
 
 import numpy as np
 import pytest
+import scipy.integrate
 import scipy.linalg
+import scipy.signal
 import scipy.sparse as sp
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -530,8 +534,11 @@ def test_modal_method_with_general_damping_is_refused():
     )
     with pytest.raises(ModelError, match=r"method: modal superposition needs proportional damping"):
         frequency_response(s, method="modal", frequency_max=3)
-    with pytest.raises(ModelError, match=r"time_response uses modal coordinates"):
-        time_response(s, duration=1)
+    with pytest.raises(
+        ModelError, match=r"method: modal superposition needs proportional damping.*state_space"
+    ):
+        time_response(s, duration=1, method="modal")
+    assert time_response(s, duration=1).method == "state_space"  # auto
 
 
 def test_model_file_keys_are_checked_before_running():
@@ -630,3 +637,338 @@ def test_two_storey_building_response_example():
     # the example gives w1, w2 to 6 digits for the fit: 1e-6 of the amplitude
     np.testing.assert_allclose(free.displacement, np.outer([0.005, 0.01], shape), rtol=0, atol=1e-8)
     assert pulse.peak_displacement[1] > pulse.peak_displacement[0] > 0
+
+
+# -- time response with general (non-proportional) damping ---------------------------------------
+# The state form z = [x; x'], z' = A z + B f with A = [[0, I], [-M^-1 K, -M^-1 C]] (Inman,
+# Engineering Vibration, 4th ed., section 4.10), built here by hand; its exact solution for a
+# constant force is x_s + [I 0] e^{At} (z0 - z_s) with K x_s = F; for F sin(w t) it is the
+# steady state Im(X e^{i w t}), (K - w^2 M + i w C) X = F (Rao section 5.6), plus e^{At} of the
+# difference of the initial states. Independent references: scipy.linalg.expm,
+# scipy.signal.lsim (the same first-order hold of the samples) and scipy.integrate.solve_ivp.
+
+
+def state_form(M, C, K):
+    M, C, K = (np.asarray(x, dtype=float) for x in (M, C, K))
+    n = M.shape[0]
+    return np.block(
+        [[np.zeros((n, n)), np.eye(n)], [-np.linalg.solve(M, K), -np.linalg.solve(M, C)]]
+    )
+
+
+def char_roots(M, C, K):
+    """The roots of det(M s^2 + C s + K) for 2 x 2 matrices, from its polynomial coefficients."""
+    entry = [
+        [np.array([M[i][j], C[i][j], K[i][j]], dtype=float) for j in range(2)] for i in range(2)
+    ]
+    det = np.polysub(np.polymul(entry[0][0], entry[1][1]), np.polymul(entry[0][1], entry[1][0]))
+    return np.roots(det)
+
+
+def sort_poles(p):
+    p = np.asarray(p, dtype=complex)
+    return p[np.lexsort((-p.imag, np.abs(p)))]
+
+
+DAMPER_ON_FIRST = {  # a damper between ground and the first mass only (DOF 0)
+    "M": np.diag([1.0, 2.0]),
+    "K": np.array([[300.0, -100.0], [-100.0, 100.0]]),
+    "C": np.array([[8.0, 0.0], [0.0, 0.0]]),
+}
+
+
+def damper_on_first():
+    d = DAMPER_ON_FIRST
+    return MDOF(mass_matrix=d["M"], stiffness_matrix=d["K"], damping_matrix=d["C"])
+
+
+def test_damper_on_the_first_mass_poles_are_the_characteristic_roots():
+    # det(M s^2 + C s + K) = (s^2 + 8 s + 300)(2 s^2 + 100) - 100^2 = 0: two complex pairs
+    s = damper_on_first()
+    assert s.damping_kind == "general"
+    r = time_response(s, initial_displacement=[0.01, 0.0], duration=1.0, points=11)
+    assert r.method == "state_space" and r.modes == 2
+    d = DAMPER_ON_FIRST
+    roots = sort_poles(char_roots(d["M"], d["C"], d["K"]))
+    np.testing.assert_allclose(r.poles, roots, rtol=1e-12)
+    np.testing.assert_allclose(
+        sort_poles(np.roots([2.0, 16.0, 700.0, 800.0, 20000.0])), roots, rtol=1e-12
+    )
+    assert np.all(roots.real < 0) and np.all(roots.imag != 0)
+
+
+def test_general_damping_step_and_initial_conditions_closed_form():
+    # a constant force from (x0, v0): x = x_s + [I 0] e^{At} (z0 - z_s), exact for FOH
+    d = DAMPER_ON_FIRST
+    s = damper_on_first()
+    F, x0, v0 = np.array([0.0, 5.0]), np.array([0.02, -0.01]), np.array([0.3, 0.0])
+    r = time_response(
+        s,
+        force=[step_table(1, 5.0, 4.0)],
+        initial_displacement=x0,
+        initial_velocity=v0,
+        points=401,
+    )
+    a = state_form(d["M"], d["C"], d["K"])
+    xs = np.linalg.solve(d["K"], F)
+    dz = np.concatenate([x0 - xs, v0])
+    z = np.array([scipy.linalg.expm(a * t) @ dz for t in r.time]).T
+    np.testing.assert_allclose(r.displacement, xs[:, None] + z[:2], rtol=0, atol=1e-13)
+    np.testing.assert_allclose(r.velocity, z[2:], rtol=0, atol=1e-12)
+
+
+def test_general_damping_arbitrary_forces_equal_lsim():
+    # three DOFs, dampers on two of them, polyline forces at two DOFs and initial conditions:
+    # scipy.signal.lsim of the same samples (first-order hold, its own discretization)
+    M = np.diag([2.0, 1.0, 1.5])
+    K = np.array([[900.0, -400, 0], [-400, 700, -300], [0, -300, 300]])
+    C = np.array([[3.0, -3.0, 0.0], [-3.0, 3.0, 0.0], [0.0, 0.0, 0.4]])
+    s = MDOF(mass_matrix=M, stiffness_matrix=K, damping_matrix=C)
+    assert s.damping_kind == "general"
+    loads = [
+        {"dof": 0, "time": [0, 0.1, 0.3, 0.35, 2], "value": [0, 40, -10, 5, 5]},
+        {"dof": 2, "time": [0, 1, 1.5], "value": [0, 0, 25]},
+    ]
+    x0, v0 = np.array([0.01, 0.0, -0.02]), np.array([0.0, 0.5, 0.0])
+    r = time_response(
+        s, force=loads, initial_displacement=x0, initial_velocity=v0, duration=3, points=3001
+    )
+    a = state_form(M, C, K)
+    b = np.vstack([np.zeros((3, 2)), np.linalg.inv(M)[:, [0, 2]]])
+    ss = (a, b, np.eye(6), np.zeros((6, 2)))
+    _, z, _ = scipy.signal.lsim(ss, r.force.T, r.time, X0=np.concatenate([x0, v0]))
+    scale = np.abs(z[:, :3]).max()
+    np.testing.assert_allclose(r.displacement, z[:, :3].T, rtol=0, atol=1e-10 * scale)
+    np.testing.assert_allclose(r.velocity, z[:, 3:].T, rtol=0, atol=1e-10 * np.abs(z[:, 3:]).max())
+
+
+def test_general_damping_harmonic_force_closed_form_and_solve_ivp():
+    # F sin(w t) at DOF 1 from x0: steady state Im(X e^{iwt}) plus e^{At} of the rest. The force
+    # is given as samples, linear between them: the error is O((w dt)^2) = 1e-8 here
+    d = DAMPER_ON_FIRST
+    s = damper_on_first()
+    w, F = 9.0, np.array([0.0, 20.0])
+    t = np.linspace(0.0, 4.0, 40001)  # w dt = 9e-4
+    table = [{"dof": 1, "time": t, "value": F[1] * np.sin(w * t)}]
+    x0 = np.array([0.0, 0.01])
+    r = time_response(s, force=table, initial_displacement=x0, points=t.size)
+    X = np.linalg.solve(d["K"] - w**2 * d["M"] + 1j * w * d["C"], F)
+    xss = (X[:, None] * np.exp(1j * w * t)).imag
+    vss = (1j * w * X[:, None] * np.exp(1j * w * t)).imag
+    a = state_form(d["M"], d["C"], d["K"])
+    dz = np.concatenate([x0 - xss[:, 0], -vss[:, 0]])
+    z = np.array([scipy.linalg.expm(a * ti) @ dz for ti in t[::100]]).T
+    exact = xss[:, ::100] + z[:2]
+    scale = np.abs(exact).max()
+    np.testing.assert_allclose(r.displacement[:, ::100], exact, rtol=0, atol=1e-6 * scale)
+
+    def rhs(ti, zi):
+        return a @ zi + np.concatenate([[0.0, 0.0], np.linalg.solve(d["M"], F)]) * np.sin(w * ti)
+
+    z0 = np.concatenate([x0, [0, 0]])
+    sol = scipy.integrate.solve_ivp(
+        rhs, (0, 4), z0, method="DOP853", t_eval=t[::100], rtol=1e-12, atol=1e-15
+    )
+    np.testing.assert_allclose(sol.y[:2], exact, rtol=0, atol=1e-9 * scale)
+    np.testing.assert_allclose(r.displacement[:, ::100], sol.y[:2], rtol=0, atol=1e-6 * scale)
+
+
+def test_state_space_method_equals_modal_for_proportional_damping():
+    # C = 0.3 M + 0.002 K: the coupled path has a diagonal modal damping matrix and must give
+    # the modal path's numbers; dense with all modes, and a sparse chain truncated to 20 modes
+    # with the static correction
+    M = np.diag([2.0, 1.0, 1.5])
+    K = np.array([[900.0, -400, 0], [-400, 700, -300], [0, -300, 300]])
+    s = MDOF(mass_matrix=M, stiffness_matrix=K, damping_matrix=0.3 * M + 0.002 * K)
+    kw = {
+        "force": [{"dof": 1, "time": [0, 0.2, 0.4], "value": [0, 50, 0]}],
+        "initial_displacement": [0.01, 0.0, -0.01],
+        "initial_velocity": [0.0, 0.2, 0.0],
+        "duration": 2.0,
+        "points": 2001,
+    }
+    modal = time_response(s, **kw)
+    coupled = time_response(s, method="state_space", **kw)
+    assert (modal.method, coupled.method) == ("modal", "state_space")
+    for key in ("displacement", "velocity"):
+        ref = getattr(modal, key)
+        np.testing.assert_allclose(getattr(coupled, key), ref, rtol=0, atol=1e-10 * abs(ref).max())
+    np.testing.assert_allclose(coupled.poles, modal.poles, rtol=1e-10)
+    n = 120
+    c = chain(n, damping=2.0)
+    kw = {"force": [{"dof": n - 1, "time": [0, 4, 5], "value": [0, 100, 100]}], "points": 501}
+    modal, coupled = time_response(c, **kw), time_response(c, method="state_space", **kw)
+    assert coupled.modes == 20 and coupled.residual
+    ref = modal.displacement
+    np.testing.assert_allclose(coupled.displacement, ref, rtol=0, atol=1e-10 * abs(ref).max())
+
+
+def test_critically_damped_and_overdamped_modes_in_a_general_system():
+    # DOFs 0-1: a damper on DOF 0 only (non-proportional); DOF 2: m = 1, k = 100, c = 20,
+    # exactly critical (a defective double pole -10); DOF 3: c = 60 (zeta = 3, poles
+    # -10 (3 -+ sqrt 8)). Under a unit step at 2 and 3 from (x0, v0) (Rao sections 2.6, 4.7):
+    # x2 = 1/k + e^{-w t} (d + (v0 + w d) t), d = x0 - 1/k; x3 = 1/k + A e^{s1 t} + B e^{s2 t}
+    M = np.eye(4)
+    K = np.diag([300.0, 100.0, 100.0, 100.0])
+    K[0, 1] = K[1, 0] = -100.0
+    C = np.diag([8.0, 0.0, 20.0, 60.0])
+    s = MDOF(mass_matrix=M, stiffness_matrix=K, damping_matrix=C)
+    assert s.damping_kind == "general"
+    x0, v0 = np.array([0.01, 0.0, 0.05, 0.05]), np.array([0.0, 0.0, -1.0, 2.0])
+    r = time_response(
+        s,
+        force=[step_table(2, 1.0, 1.0), step_table(3, 1.0, 1.0)],
+        initial_displacement=x0,
+        initial_velocity=v0,
+        duration=3.0,
+        points=601,
+    )
+    t, w = r.time, 10.0
+    dx = x0[2] - 0.01
+    critical = 0.01 + np.exp(-w * t) * (dx + (v0[2] + w * dx) * t)
+    s1, s2 = -10 * (3 - math.sqrt(8)), -10 * (3 + math.sqrt(8))
+    dx = x0[3] - 0.01
+    A = (v0[3] - s2 * dx) / (s1 - s2)
+    over = 0.01 + A * np.exp(s1 * t) + (dx - A) * np.exp(s2 * t)
+    np.testing.assert_allclose(r.displacement[2], critical, rtol=0, atol=1e-14)
+    np.testing.assert_allclose(r.displacement[3], over, rtol=0, atol=1e-14)
+    coupled, _ = expm_free(M[:2, :2], C[:2, :2], K[:2, :2], x0[:2], v0[:2], t)
+    np.testing.assert_allclose(r.displacement[:2], coupled, rtol=0, atol=1e-14)
+    expected = np.concatenate([char_roots(M[:2, :2], C[:2, :2], K[:2, :2]), [-10, -10, s1, s2]])
+    np.testing.assert_allclose(r.poles, sort_poles(expected), rtol=1e-7)  # defective: sqrt(eps)
+
+
+def test_a_coupled_critically_damped_mode():
+    # the damper on the first mass tuned so that one mode of the coupled, non-proportional
+    # system is critically damped: det(M s^2 + C s + K) = p0(s) + c p1(s) has a double root
+    # where p0' p1 - p0 p1' = 0, at c = -p0/p1 (a polynomial in s: its real negative roots)
+    M, K = np.diag([1.0, 2.0]), np.array([[300.0, -100.0], [-100.0, 100.0]])
+    p0 = np.polysub(np.polymul([1.0, 0.0, 300.0], [2.0, 0.0, 100.0]), [1e4])
+    p1 = np.polymul([1.0, 0.0], [2.0, 0.0, 100.0])
+    h = np.polysub(np.polymul(np.polyder(p0), p1), np.polymul(p0, np.polyder(p1)))
+    cands = [z.real for z in np.roots(h) if abs(z.imag) < 1e-9 and z.real < 0]
+    c_star, s_star = max((-np.polyval(p0, z) / np.polyval(p1, z), z) for z in cands)
+    assert c_star > 0
+    C = np.array([[c_star, 0.0], [0.0, 0.0]])
+    s = MDOF(mass_matrix=M, stiffness_matrix=K, damping_matrix=C)
+    x0, v0 = np.array([0.02, -0.01]), np.array([0.0, 0.4])
+    r = time_response(
+        s,
+        force=[{"dof": 1, "time": [0, 0.5, 1], "value": [0, 30, 0]}],
+        initial_displacement=x0,
+        initial_velocity=v0,
+        duration=4.0,
+        points=801,
+    )
+    a = state_form(M, C, K)
+    b = np.vstack([np.zeros((2, 1)), np.linalg.inv(M)[:, [1]]])
+    ss = (a, b, np.eye(4), np.zeros((4, 1)))
+    _, z, _ = scipy.signal.lsim(ss, r.force.T, r.time, X0=np.concatenate([x0, v0]))
+    np.testing.assert_allclose(r.displacement, z[:, :2].T, rtol=0, atol=1e-11)
+    np.testing.assert_allclose(r.velocity, z[:, 2:].T, rtol=0, atol=1e-10)
+    double = r.poles[np.abs(r.poles - s_star) < 1e-4 * abs(s_star)]
+    assert double.size == 2  # the two poles of the critically damped mode, s* to sqrt(eps)
+    np.testing.assert_allclose(double, s_star, rtol=1e-6)
+
+
+def test_general_damping_sparse_chain_truncated_with_residual():
+    # a 120-DOF sparse chain with one light damper at its tip (non-proportional), a tip load
+    # ramped up slowly: the default 20 modes coupled by Phi^T C Phi + static correction
+    # R_0 f(t) against all 120 modes coupled (the damping coupling to the modes left out is
+    # neglected: the error is that of the truncation, and the correction cuts it 20-fold)
+    n = 120
+    s = MDOF(
+        chain={"count": n, "mass": 1.0, "stiffness": 1e4},
+        dampers=[{"between": [n - 1, "ground"], "damping": 2.0}],
+    )
+    assert s.is_sparse and s.damping_kind == "general"
+    kw = {
+        "force": [{"dof": n - 1, "time": [0, 4, 5], "value": [0, 100, 100]}],
+        "points": 501,
+        "output": [n - 1, n // 2],
+    }
+    cut = time_response(s, **kw)
+    full = time_response(s, modes=n, **kw)
+    assert (cut.modes, cut.residual, full.residual) == (20, True, False)
+    assert cut.method == full.method == "state_space"
+    modes = s.undamped_modes(count=20)
+    r0, _ = residual_flexibility(
+        s.mass_matrix,
+        s.stiffness_matrix,
+        modes.frequencies_rad_s,
+        modes.shapes,
+        np.array([n - 1]),
+        np.array([n - 1, n // 2]),
+    )
+    bare = cut.displacement - r0 @ cut.force
+    scale = np.max(np.abs(full.displacement))
+    err = [np.max(np.abs(x - full.displacement)) / scale for x in (bare, cut.displacement)]
+    assert err[1] < 1e-3 and err[1] < err[0] / 20
+    # free vibration: all modes coupled equals the exact exponential of the full state space
+    x0 = np.zeros(n)
+    x0[-1] = 0.01
+    exact = free_vibration(s, initial_displacement=x0, duration=0.5, points=51, output=[n - 1])
+    coupled = free_vibration(
+        s, initial_displacement=x0, duration=0.5, points=51, output=[n - 1], modes=n
+    )
+    assert exact.method == coupled.method == "state_space" and coupled.modes == n
+    np.testing.assert_allclose(coupled.displacement, exact.displacement, rtol=0, atol=1e-12)
+
+
+def test_nonproportional_damping_example():
+    # examples/mdof_nonproportional_damping.toml: Den Hartog's optimum absorber (section 3.3),
+    # its dashpot between the masses: m1 = 100 kg, k1 = 100 kN/m, m2 = 10 kg, k2 = 8264.5 N/m,
+    # c2 = 106.16 N s/m
+    model = run(examples_dir() / "mdof_nonproportional_damping.toml")
+    modes, harmonic, step, release = (a.result for a in model.analyses)
+    m1, k1, m2, k2, c2 = 100.0, 1e5, 10.0, 8264.5, 106.16
+    M = np.diag([m1, m2])
+    K = np.array([[k1 + k2, -k2], [-k2, k2]])
+    C = c2 * np.array([[1.0, -1.0], [-1.0, 1.0]])
+    roots = sort_poles(char_roots(M, C, K))
+    assert step.method == "state_space"
+    np.testing.assert_allclose(step.poles, roots, rtol=1e-10)
+    np.testing.assert_allclose(modes.poles, roots[roots.imag > 0], rtol=1e-10)
+    # Den Hartog at g = w/w1 = 1: X1 k1/F = sqrt(4 zeta^2 + (1 - f^2)^2) / (mu sqrt(4 zeta^2 + f^4))
+    w1 = math.sqrt(k1 / m1)
+    mu, f, zeta = m2 / m1, math.sqrt(k2 / m2) / w1, c2 / (2 * m2 * w1)
+    ratio = math.sqrt(4 * zeta**2 + (1 - f**2) ** 2) / (mu * math.sqrt(4 * zeta**2 + f**4))
+    assert harmonic.amplitudes[0] * k1 / 1e3 == pytest.approx(ratio, rel=1e-6)
+    assert ratio == pytest.approx(4.2366, abs=1e-4)
+    # the step: x_s + [I 0] e^{At} (z0 - z_s) with x_s = (F/k1, F/k1); settled by 10 s
+    xs = np.full(2, 1e3 / k1)
+    a = state_form(M, C, K)
+    z = np.array([scipy.linalg.expm(a * t) @ np.r_[-xs, 0, 0] for t in step.time[::50]]).T
+    np.testing.assert_allclose(step.displacement[:, ::50], xs[:, None] + z[:2], rtol=0, atol=1e-13)
+    np.testing.assert_allclose(step.displacement[:, -1], xs, rtol=1e-6)
+    # the release is its mirror image (free vibration by e^{At} itself)
+    np.testing.assert_allclose(release.displacement, xs[:, None] - step.displacement, atol=1e-13)
+
+
+def test_nonproportional_damping_example_from_the_cli(tmp_path):
+    path = examples_dir() / "mdof_nonproportional_damping.toml"
+    out = subprocess.run(
+        [sys.executable, "-m", "aerovib", "run", str(path), "--json", "--out", str(tmp_path)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        env={**os.environ, "MPLBACKEND": "Agg"},
+    )
+    assert out.returncode == 0, out.stderr
+    step = json.loads(out.stdout)["analyses"][2]
+    assert step["kind"] == "time_response" and step["results"]["method"] == "state_space"
+    assert np.array(step["results"]["poles"]).shape == (4, 2)  # [re, im] pairs
+    assert step["results"]["displacement"][0][-1] == pytest.approx(0.01, rel=1e-6)
+
+
+def test_general_damping_beyond_the_dense_state_space_is_a_clear_error():
+    # the coupled modal equations are dense: more than 2000 modes is refused before any solve
+    n = 2500
+    s = MDOF(
+        chain={"count": n, "mass": 1.0, "stiffness": 1e4},
+        dampers=[{"between": [n - 1, "ground"], "damping": 2.0}],
+    )
+    with pytest.raises(ModelError, match=r"modes: general damping couples the modes .* 2000"):
+        time_response(s, modes=2100, duration=1.0)
+    with pytest.raises(ModelError, match=r"modes: general damping couples the modes"):
+        free_vibration(s, modes=2100, duration=1.0)

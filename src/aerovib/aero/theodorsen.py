@@ -48,6 +48,10 @@ __all__ = [
 
 SERIES_BELOW = 1e-8
 """Below this k, K_0(ik)/K_1(ik) is its two-term series (relative error < 1e-15)."""
+ASYMPTOTIC_ABOVE = 1e4
+"""Above this k, K_0(ik)/K_1(ik) is the ratio of their asymptotic series: scipy's K_nu of
+an imaginary argument loses all digits past k ~ 1e9 (NaN), which a gust integral's tail
+reaches; C(k) -> 1/2 - i/(8k) there."""
 
 APPROXIMATIONS = {
     "rt_jones": ((0.165, 0.0455), (0.335, 0.3)),
@@ -96,10 +100,25 @@ def theodorsen(
     big = x >= SERIES_BELOW
     z = 1j * x[tiny]
     ratio[tiny] = z * (-np.log(z / 2) - np.euler_gamma)
-    z = 1j * x[big]
-    ratio[big] = scipy.special.kv(0, z) / scipy.special.kv(1, z)
+    z = 1j * x[big & (x < ASYMPTOTIC_ABOVE)]
+    ratio[big & (x < ASYMPTOTIC_ABOVE)] = scipy.special.kv(0, z) / scipy.special.kv(1, z)
+    far = x[x >= ASYMPTOTIC_ABOVE]
+    inv = np.where(np.isinf(far), 0.0, -1j / np.where(np.isinf(far), 1.0, far))  # 1/z
+    ratio[x >= ASYMPTOTIC_ABOVE] = _asymptotic(0, inv) / _asymptotic(1, inv)
     c = 1.0 / (1.0 + ratio)
     return np.where(k < 0, np.conj(c), c)
+
+
+def _asymptotic(order: int, inv: np.ndarray) -> np.ndarray:
+    """sqrt(2z/pi) e^z K_nu(z) for large |z|: 1 + sum_j prod_i (4 nu^2 - (2i - 1)^2) /
+    (j! (8z)^j) (Abramowitz & Stegun 9.7.2), to (1/z)^5: error below 1e-20 at |z| >= 1e4."""
+    mu = 4.0 * order * order
+    term = np.ones_like(inv)
+    total = np.ones_like(inv)
+    for j in range(1, 6):
+        term = term * (mu - (2 * j - 1) ** 2) * inv / (8 * j)
+        total = total + term
+    return total
 
 
 def theodorsen_rt_jones(k: float | np.ndarray) -> np.ndarray:

@@ -43,6 +43,13 @@ equations when the damping is proportional (Phi^T C Phi diagonal, c_r = 2 zeta_r
   (:func:`aerovib.discretize.second_order_response` with k = w_r^2, c = c_r, so that a
   damped rigid-body mode is exact too; force linear between samples), plus R_0 f(t)
   for the truncated modes (the mode-acceleration correction).
+* General (non-proportional) damping: the modal equations stay coupled through the full
+  modal damping matrix Phi^T C Phi; their first-order form is discretized exactly as a whole
+  (:func:`coupled_modal_response`, :func:`aerovib.discretize.state_space_response`: a
+  well-conditioned block diagonalization, so that critically damped and repeated poles are
+  exact too). Dense systems keep every mode (exact); a sparse model keeps the lowest
+  ``modes`` (default 20), with the static correction of the others and without their
+  damping coupling.
 """
 
 from __future__ import annotations
@@ -61,6 +68,7 @@ import scipy.sparse
 import scipy.sparse.linalg
 from pydantic import AfterValidator, BeforeValidator, ConfigDict, Field, WithJsonSchema
 
+from ..discretize import block_diagonalize, second_order_response, state_space_response
 from ..eigen import DENSE_SIZE, factorize
 from ..elements import _Problems, _value_in
 from ..errors import AnalysisError, ModelError, Problem
@@ -68,6 +76,7 @@ from ..model.schema import DataFile, analysis, fail
 from ..results import Result, new_axes, value
 from ..sdof.free import free_response
 from ..units import QuantitySpec, format_value, quantity
+from .statespace import DENSE_LIMIT as STATE_SPACE_LIMIT
 from .system import MDOF
 
 __all__ = [
@@ -469,6 +478,14 @@ def modal_basis(system: MDOF, modes: int | None = None, frequency: float = 0.0) 
     lowest ones up to COVER x ``frequency`` (at least :data:`MODAL_START`, doubling, at most
     :data:`MODAL_MAX`).
     """
+    wr, shapes, complete, shift = _undamped_basis(system, modes, frequency)
+    return ModalBasis(wr, shapes, _modal_damping(system, wr, shapes), complete, shift)
+
+
+def _undamped_basis(
+    system: MDOF, modes: int | None = None, frequency: float = 0.0
+) -> tuple[np.ndarray, np.ndarray, bool, float]:
+    """The frequencies, shapes, completeness and shift of :func:`modal_basis`, any damping."""
     from .modal import undamped_modes
 
     n = system.dof
@@ -491,7 +508,7 @@ def modal_basis(system: MDOF, modes: int | None = None, frequency: float = 0.0) 
     if rigid.any():
         elastic = wr[~rigid]
         shift = -(float(elastic.min()) ** 2) if elastic.size else -1.0
-    return ModalBasis(wr, shapes, _modal_damping(system, wr, shapes), wr.size == n, shift)
+    return wr, shapes, wr.size == n, shift
 
 
 def _rigid(wr: np.ndarray) -> np.ndarray:
@@ -541,8 +558,8 @@ def modal_free_response(
 
 
 def _default_duration(system: MDOF, periods: float = 10.0) -> float:
-    basis = modal_basis(system, modes=min(system.dof, 6) if system.is_sparse else None)
-    elastic = basis.frequencies[~_rigid(basis.frequencies)]
+    wr, _, _, _ = _undamped_basis(system, min(system.dof, 6) if system.is_sparse else None)
+    elastic = wr[~_rigid(wr)]
     return periods * 2 * math.pi / float(elastic.min()) if elastic.size else periods
 
 
@@ -632,7 +649,9 @@ def free_vibration(
     MDOFFreeResponse
         ``time``, ``displacement`` and ``velocity`` (one list per output DOF). Proportional
         damping (or none): exact closed form per mode; general damping: the exact state-space
-        solution e^{At} z(0).
+        solution e^{At} z(0), or, with ``modes`` (default 20 beyond
+        :data:`aerovib.mdof.statespace.DENSE_LIMIT` DOFs), the lowest modes coupled by their
+        damping matrix Phi^T C Phi (:func:`coupled_modal_response`).
 
     Examples
     --------
@@ -648,7 +667,16 @@ def free_vibration(
     outputs = dof_indices(output, n, "output")
     _check_size(outputs.size, points)
     t = np.linspace(0.0, duration or _default_duration(system), points)
-    if system.damping_kind == "general" and modes is None:
+    general = system.damping_kind == "general"
+    if general and (modes is not None or system.dof > STATE_SPACE_LIMIT):
+        count = modes if modes is not None else MODAL_START
+        _check_coupled(min(count, n))
+        wr, shapes, _, _ = _undamped_basis(system, count)
+        unforced = np.zeros(0, dtype=int), np.zeros((0, points))
+        dt = float(t[1] - t[0])
+        x, v, _ = coupled_modal_response(system, wr, shapes, *unforced, dt, x0, v0, outputs, points)
+        return MDOFFreeResponse("state_space", wr.size, outputs, t, x, v, _peaks(x))
+    if general:
         from .statespace import state_space_free_response
 
         x, v = state_space_free_response(
@@ -1070,7 +1098,11 @@ def _read_csv(path: Path, column: str) -> tuple[np.ndarray, np.ndarray]:
 class TimeResponse(Result):
     """Response to force histories (DESIGN.md section 5, mdof ``time_response``)."""
 
-    method: str = value("", "modal: exact discretization of each modal equation")
+    method: str = value(
+        "",
+        "modal: exact discretization of each modal equation; state_space: of the coupled "
+        "modal equations' state-space form (general damping)",
+    )
     modes: int = value("", "modes superposed")
     residual: bool = value("", "static correction of the truncated modes added")
     output: np.ndarray = value("", "the DOFs reported, one row each", table=False)
@@ -1080,6 +1112,12 @@ class TimeResponse(Result):
     forced: np.ndarray = value("", "the DOFs with a force, one row each", table=False)
     force: np.ndarray = value("N", "f_j(t) at the forced DOFs, one list each", table=False)
     peak_displacement: np.ndarray = value("m", "max |x_j(t)| over the samples, per output DOF")
+    poles: np.ndarray = value(
+        "1/s",
+        "eigenvalues lambda of the modes superposed (two per mode, conjugates adjacent, upper "
+        "first), by increasing |lambda|",
+        table=False,
+    )
 
     def summary(self) -> list[tuple[str, str, str]]:
         return super().summary() + _peak_rows(self.output, self.peak_displacement)
@@ -1100,6 +1138,7 @@ def time_response(
     initial_velocity: dof_values("velocity") = None,
     output: DofSelection = "all",
     modes: Count | None = None,
+    method: Literal["auto", "modal", "state_space"] = "auto",
 ) -> TimeResponse:
     """Response to arbitrary force histories by exact discretization in modal coordinates.
 
@@ -1122,11 +1161,21 @@ def time_response(
     modes : int, optional
         Modes superposed (default all for a dense system, 20 for a sparse one); the static
         response of the others is added (mode-acceleration correction).
+    method : {"auto", "modal", "state_space"}
+        ``modal``: each modal equation on its own (proportional damping or none).
+        ``state_space``: the modal equations coupled by the modal damping matrix
+        Phi^T C Phi, q'' + Phi^T C Phi q' + Omega^2 q = Phi^T f, exactly discretized in
+        their first-order form as a whole, for any damping matrix (critically damped and
+        repeated poles included). ``auto`` (default): ``state_space`` for general
+        (non-proportional) damping, else ``modal``. With all the modes (a dense system) both
+        are exact for a force linear between samples; for a truncated basis (a sparse
+        model) the damping coupling to the modes left out is neglected and their static
+        response added.
 
     Returns
     -------
     TimeResponse
-        ``time``, ``displacement`` and ``velocity`` (one list per output DOF).
+        ``time``, ``displacement`` and ``velocity`` (one list per output DOF), ``poles``.
 
     Examples
     --------
@@ -1137,8 +1186,6 @@ def time_response(
     >>> (np.round(r.displacement[0], 9) + 0.0).tolist()  # 1 - cos t
     [0.0, 1.0, 2.0]
     """
-    from ..discretize import second_order_response
-
     n = system.dof
     forces = force or []
     problems = []
@@ -1150,13 +1197,16 @@ def time_response(
                     f"DOF {entry['dof']} is out of range: the system has {n} DOFs (0 to {n - 1})",
                 )
             )
+    if method == "modal" and system.damping_kind == "general":
+        problems.append(
+            Problem(
+                "method",
+                "modal superposition needs proportional damping; this system's damping is "
+                "general (non-proportional): use method = 'state_space' (or 'auto')",
+            )
+        )
     if problems:
         raise ModelError(problems)
-    if system.damping_kind == "general":
-        raise ModelError(
-            "time_response uses modal coordinates and needs proportional damping (or none); "
-            "this system's damping is general (non-proportional)"
-        )
     histories = []
     for i, entry in enumerate(forces):
         try:
@@ -1179,35 +1229,44 @@ def time_response(
         load[np.searchsorted(forced, entry["dof"])] += np.interp(t, times, values)
 
     count = modes if modes is not None else (MODAL_START if system.is_sparse else None)
-    basis = modal_basis(system, count)
-    wr = basis.frequencies
-    mass = system.mass_matrix
-    q, qd = second_order_response(
-        wr**2,
-        basis.damping,
-        basis.shapes[forced].T @ load,
-        dt,
-        initial_displacement=basis.shapes.T @ (mass @ x0),
-        initial_velocity=basis.shapes.T @ (mass @ v0),
-    )
-    rows = basis.shapes[outputs]
-    x, v = rows @ q, rows @ qd
-    correct = not basis.complete and forced.size > 0
+    coupled = method == "state_space" or (method == "auto" and system.damping_kind == "general")
+    if coupled:
+        _check_coupled(min(count or n, n))
+        wr, shapes, complete, shift = _undamped_basis(system, count)
+        x, v, poles = coupled_modal_response(
+            system, wr, shapes, forced, load, dt, x0, v0, outputs, t.size
+        )
+    else:
+        basis = modal_basis(system, count)
+        wr, shapes, complete, shift = basis.frequencies, basis.shapes, basis.complete, basis.shift
+        mass = system.mass_matrix
+        q, qd = second_order_response(
+            wr**2,
+            basis.damping,
+            shapes[forced].T @ load,
+            dt,
+            initial_displacement=shapes.T @ (mass @ x0),
+            initial_velocity=shapes.T @ (mass @ v0),
+        )
+        rows = shapes[outputs]
+        x, v = rows @ q, rows @ qd
+        poles = _mode_poles(wr, basis.damping)
+    correct = not complete and forced.size > 0
     if correct:
         r = residual_flexibility(
-            mass,
+            system.mass_matrix,
             system.stiffness_matrix,
             wr,
-            basis.shapes,
+            shapes,
             forced,
             outputs,
-            basis.shift,
-            _solver(system, basis.shift),
+            shift,
+            _solver(system, shift),
         )
         x += r[0] @ load
         v += r[0] @ np.gradient(load, dt, axis=1)
     return TimeResponse(
-        method="modal",
+        method="state_space" if coupled else "modal",
         modes=wr.size,
         residual=correct,
         output=outputs,
@@ -1217,7 +1276,109 @@ def time_response(
         forced=forced,
         force=load,
         peak_displacement=_peaks(x),
+        poles=poles,
     )
+
+
+def coupled_modal_response(
+    system: MDOF,
+    frequencies: np.ndarray,
+    shapes: np.ndarray,
+    forced: np.ndarray,
+    load: np.ndarray,
+    dt: float,
+    x0: np.ndarray,
+    v0: np.ndarray,
+    outputs: np.ndarray,
+    steps: int,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    r"""x, x' at ``outputs`` and the poles, from the modal equations coupled by their damping.
+
+    With x = Phi q (mass-normalized undamped modes, the columns of ``shapes``), any damping
+    matrix C gives q'' + C_q q' + Omega^2 q = Phi^T f with the full C_q = Phi^T C Phi
+    (diagonal only for proportional damping; Chopra, *Dynamics of Structures*, 4th ed.,
+    chapter 14, nonclassically damped systems). Its state form z = [q; q'],
+
+    .. math::
+
+        z' = \begin{bmatrix} 0 & I \\ -\Omega^2 & -C_q \end{bmatrix} z
+             + \begin{bmatrix} 0 \\ \Phi_f^T \end{bmatrix} f(t),
+
+    is similar (by x = Phi q) to A = [[0, I], [-M^-1 K, -M^-1 C]] when every mode is kept, and
+    is discretized exactly for a force linear between samples
+    (:func:`aerovib.discretize.state_space_response`).
+
+    Parameters
+    ----------
+    system : MDOF
+    frequencies, shapes : ndarray
+        omega_r [rad/s] (m,) and Phi (n, m).
+    forced : array of int
+        DOFs of the rows of ``load``.
+    load : ndarray, shape (len(forced), steps)
+        f(t_k) [N].
+    dt : float
+        Sample interval [s].
+    x0, v0 : ndarray, shape (n,)
+        x(0), x'(0).
+    outputs : array of int
+    steps : int
+        Number of samples.
+
+    Returns
+    -------
+    displacement, velocity : ndarray, shape (len(outputs), steps)
+    poles : ndarray, complex, shape (2 m,)
+        The eigenvalues of the state matrix (see :class:`TimeResponse`).
+    """
+    from .statespace import state_matrices
+
+    m = frequencies.size
+    damping = system.damping_matrix
+    modal_damping = np.zeros((m, m)) if damping is None else shapes.T @ np.asarray(damping @ shapes)
+    a = state_matrices(np.eye(m), modal_damping, np.diag(frequencies**2)).A
+    decoupled = block_diagonalize(a)
+    b = np.vstack([np.zeros((m, forced.size)), shapes[forced].T])
+    rows = shapes[outputs]
+    c = scipy.linalg.block_diag(rows, rows)
+    mass = system.mass_matrix
+    z0 = np.concatenate([shapes.T @ (mass @ x0), shapes.T @ (mass @ v0)])
+    given = forced.size > 0
+    y = state_space_response(
+        decoupled, b if given else None, load if given else None, dt, z0, c, n_steps=steps
+    )
+    return y[: outputs.size], y[outputs.size :], _sorted_poles(decoupled.poles)
+
+
+def _check_coupled(count: int) -> None:
+    if count > STATE_SPACE_LIMIT:
+        raise ModelError(
+            Problem(
+                "modes",
+                f"general damping couples the modes in a dense state space of twice their "
+                f"number: at most {STATE_SPACE_LIMIT} modes (this would take {count}); "
+                "give modes = ... (the static correction covers the rest)",
+            )
+        )
+
+
+def _sorted_poles(poles: np.ndarray) -> np.ndarray:
+    """By increasing |lambda|, a conjugate pair adjacent with its upper member first."""
+    poles = np.asarray(poles, dtype=complex)
+    return poles[np.lexsort((-poles.imag, np.abs(poles)))]
+
+
+def _mode_poles(frequencies: np.ndarray, damping: np.ndarray) -> np.ndarray:
+    """The roots of s^2 + c_r s + w_r^2 for every mode (the real ones without cancellation)."""
+    w2, half = np.asarray(frequencies, float) ** 2, 0.5 * np.asarray(damping, float)
+    disc = half * half - w2
+    root = np.sqrt(np.abs(disc))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        far = -(half + np.copysign(root, half))  # the larger real root in size
+        near = np.where(far != 0, w2 / far, 0.0)
+    upper = np.where(disc < 0, -half + 1j * root, far + 0j)
+    lower = np.where(disc < 0, -half - 1j * root, near + 0j)
+    return _sorted_poles(np.concatenate([upper, lower]))
 
 
 def _peaks(x: np.ndarray) -> np.ndarray:

@@ -1,0 +1,99 @@
+"""Time response of an mdof chain with non-proportional damping: aerovib's state-space path
+(``time_response``, exact discretization of the block-diagonalized first-order form) against
+``solve_ivp`` (RK45, rtol 1e-8) and ``scipy.signal.lsim`` on the same state matrices.
+
+A 200-DOF fixed-free chain (1 kg, 10 kN/m) with two dampers that make the damping general: the
+tip to ground (50 N s/m) and between the first two masses (5 N s/m); a 100 N step at the tip
+held for 20 s, 100,001 samples, the tip and mid-chain DOFs reported. The reference is the exact
+solution for a constant force, x_s + [I 0] e^{At} (z0 - z_s), with ``scipy.linalg.expm`` at 41
+of the sample times: every method's error is measured against it, not against another method.
+"""
+
+import numpy as np
+import scipy.linalg
+import scipy.signal
+from run import Row, best_of
+from scipy.integrate import solve_ivp
+
+from aerovib.mdof import MDOF
+from aerovib.mdof.response import time_response
+from aerovib.mdof.statespace import state_matrices
+
+FORCE = 100.0  # N, at the tip
+DURATION = 20.0  # s
+
+
+def chain(n: int) -> MDOF:
+    springs = [{"between": [0, "ground"], "stiffness": 1e4}]
+    springs += [{"between": [i, i + 1], "stiffness": 1e4} for i in range(n - 1)]
+    dampers = [
+        {"between": [n - 1, "ground"], "damping": 50.0},
+        {"between": [0, 1], "damping": 5.0},
+    ]
+    return MDOF(masses=[1.0] * n, springs=springs, dampers=dampers)
+
+
+def run(quick: bool = False) -> list[Row]:
+    n, points = (50, 10_001) if quick else (200, 100_001)
+    system = chain(n)
+    assert system.damping_kind == "general"
+    outputs = [n - 1, n // 2]
+    t = np.linspace(0.0, DURATION, points)
+    ss = state_matrices(system.mass_matrix, system.damping_matrix, system.stiffness_matrix, [n - 1])
+    a, b = ss.A, ss.B[:, 0]
+
+    # the exact solution at a few times: x_s + [I 0] e^{At} (z0 - z_s)
+    f = np.zeros(n)
+    f[-1] = FORCE
+    xs = np.linalg.solve(system.stiffness_matrix, f)
+    check = np.linspace(0, points - 1, 41).astype(int)
+    dz = np.concatenate([-xs, np.zeros(n)])
+    reference = np.array([scipy.linalg.expm(a * t[k]) @ dz for k in check]).T[outputs]
+    reference += xs[outputs, None]
+    scale = np.max(np.abs(reference))
+
+    def error(x: np.ndarray) -> str:
+        return f"{np.max(np.abs(x[:, check] - reference)) / scale:.1e}"
+
+    def ours():
+        step = [{"dof": n - 1, "time": [0.0, DURATION], "value": [FORCE, FORCE]}]
+        # a new system each time: its modes are not cached between calls
+        return time_response(chain(n), force=step, duration=DURATION, points=points, output=outputs)
+
+    def ivp():
+        forcing = b * FORCE
+        return solve_ivp(
+            lambda _, z: a @ z + forcing,
+            (0.0, DURATION),
+            np.zeros(2 * n),
+            t_eval=t,
+            rtol=1e-8,
+            atol=1e-12 * scale,
+        )
+
+    def lsim():
+        c = np.eye(2 * n)[outputs]
+        u = np.full(points, FORCE)
+        return scipy.signal.lsim((a, b[:, None], c, np.zeros((2, 1))), u, t)
+
+    t_ours, r = best_of(ours)
+    t_ivp, sol = best_of(ivp, repeat=1)
+    t_lsim, (_, y_lsim, _) = best_of(lsim, repeat=1)
+    task = f"mdof {n}-DOF chain, general damping, {points - 1:,} steps"
+    ours_error = error(r.displacement)
+    return [
+        Row(
+            task,
+            t_ours,
+            "solve_ivp RK45 rtol 1e-8",
+            t_ivp,
+            f"max error: aerovib {ours_error}, solve_ivp {error(sol.y[outputs])} of peak",
+        ),
+        Row(
+            task,
+            t_ours,
+            f"scipy.signal.lsim ({2 * n} states)",
+            t_lsim,
+            f"max error: aerovib {ours_error}, lsim {error(y_lsim.T)} of peak",
+        ),
+    ]
