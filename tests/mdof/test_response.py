@@ -541,6 +541,32 @@ def test_modal_method_with_general_damping_is_refused():
     assert time_response(s, duration=1).method == "state_space"  # auto
 
 
+def test_frf_band_by_default_with_general_damping():
+    """frequency_max defaults to 1.5 x the highest undamped natural frequency for general
+    damping too. M = I, K = [[2, -1], [-1, 1]]: w^2 = (3 +- sqrt 5) / 2, so w_2 is the golden
+    ratio (1 + sqrt 5) / 2; with C = [[1, 0], [0, 0]] the driving-point receptance is
+    H_00 = (1 - w^2) / ((2 - w^2 + i w)(1 - w^2) - 1) (the 2 x 2 inverse of K - w^2 M + i w C)."""
+    s = MDOF(
+        mass_matrix=np.eye(2),
+        stiffness_matrix=[[2.0, -1], [-1, 1]],
+        damping_matrix=[[1.0, 0], [0, 0]],
+    )
+    assert s.damping_kind == "general"
+    r = frequency_response(s, points=41)
+    top = 1.5 * (1 + math.sqrt(5)) / 2
+    assert r.method == "direct"
+    assert r.frequency_rad_s[-1] == pytest.approx(top, rel=REL)
+    w = r.frequency_rad_s
+    exact = (1 - w**2) / ((2 - w**2 + 1j * w) * (1 - w**2) - 1)
+    np.testing.assert_allclose(r.values, exact, rtol=REL)
+    with pytest.raises(
+        ModelError,
+        match=r"^frequency_min: must not exceed frequency_max \(by default 1.5 x the highest of "
+        r"the lowest ten natural frequencies: 2.42705 rad/s\)$",
+    ):
+        frequency_response(s, frequency_min=10)
+
+
 def test_model_file_keys_are_checked_before_running():
     text = """
 [system]

@@ -30,6 +30,12 @@ UNSTABLE = "kind = 'sdof'\nmass = 1\nstiffness = 100\ndamping = -1"
 MOTION = "kind = 'harmonic_motion'\ncos_amplitude = 1\nfrequency = 20"
 MDOF = "kind = 'mdof'\nmasses = [1, 1]\nstiffness_matrix = [[2, -1], [-1, 1]]"
 CHAIN = "kind = 'mdof'\nchain = { count = 20001, mass = 1, stiffness = 1, ends = 'fixed-free' }"
+GENERAL = MDOF + "\ndamping_matrix = [[1, 0], [0, 0]]"  # C M^-1 K != K M^-1 C
+MODAL_CHAIN = (
+    "kind = 'mdof'\nchain = { count = 3, mass = 1, stiffness = 1 }\ndamping = { modal = [0.01] }"
+)
+LONG = "kind = 'mdof'\nchain = { count = 2001, mass = 1, stiffness = 1 }"
+LONG_GENERAL = LONG + "\ndampers = [{ between = [0, 'ground'], damping = 1 }]"
 BEAM = "kind = 'beam'\nlength = 1\nyoungs_modulus = 1\nsecond_moment = 1\nmass_per_length = 1"
 STEPPED = BEAM + "\npoint_masses = [{ position = 0.5, mass = 1 }]"
 THICK = (
@@ -63,6 +69,18 @@ PERIODIC = "is not used with a periodic force: the response is its steady state 
 PERIODIC += "force as a table for the start-up)"
 NO_CONTROL = "needs a control surface (flap_hinge, or aileron_start ...)"
 THEORY = "uses Euler-Bernoulli beam theory (the beam has theory = 'timoshenko')"
+SIZE = (
+    "20001 DOFs x 3000 points is more than 50,000,000 numbers: choose fewer DOFs "
+    "(output = [...]) or fewer points"
+)
+COUPLED = (
+    "general damping couples the modes in a dense state space of twice their number: at most "
+    "2000 modes (this would take 2001); give modes = ... (the static correction covers the rest)"
+)
+GENERAL_MODAL = (
+    "modal superposition needs proportional damping; this system's damping is general "
+    "(non-proportional): "
+)
 
 # (id, [system], [[analysis]] body after its kind, key, rule)
 CASES = [
@@ -137,6 +155,50 @@ CASES = [
     ("damped absorber from its amplitude", MDOF, "kind = 'absorber'\n"
      "absorber_amplitude = 0.01\nforce_amplitude = 10\ndamped = true", "absorber_amplitude",
      "is for the undamped absorber"),
+    # mdof free, harmonic, frf and time_response (Rao sections 6.12-6.14; Ewins 2.3-2.4)
+    ("free initial displacements", MDOF, "kind = 'free'\ninitial_displacement = [1, 2, 3]",
+     "initial_displacement", "must have one value per DOF (2), got 3"),
+    ("free initial velocities", MDOF, "kind = 'free'\ninitial_velocity = [1]",
+     "initial_velocity", "must have one value per DOF (2), got 1"),
+    ("free output of no DOF", MDOF, "kind = 'free'\ninitial_displacement = [1, 0]\n"
+     "output = [0, 2]", "output", "DOF 2 is out of range: the system has 2 DOFs (0 to 1)"),
+    ("free too many numbers", CHAIN, "kind = 'free'\nduration = 1\npoints = 3000", "output",
+     SIZE),
+    ("free coupled modes", LONG_GENERAL, "kind = 'free'\nduration = 1\nmodes = 2001",
+     "modes", COUPLED),
+    ("harmonic forces", MDOF, "kind = 'harmonic'\nforce = [1]\nfrequency = 1", "force",
+     "must have one value per DOF (2), got 1"),
+    ("frf input of no DOF", MDOF, "kind = 'frf'\ninput = 2", "input",
+     "DOF 2 is out of range: the system has 2 DOFs (0 to 1)"),
+    ("frf output of no DOF", MDOF, "kind = 'frf'\noutput = [0, 5]", "output",
+     "DOF 5 is out of range: the system has 2 DOFs (0 to 1)"),
+    ("frf range", MDOF, "kind = 'frf'\nfrequency_min = 10\nfrequency_max = 5",
+     "frequency_min", "must not exceed frequency_max"),
+    ("frf log sweep from 0", MDOF, "kind = 'frf'\nspacing = 'log'\nfrequency_min = 0",
+     "frequency_min", "must be positive with spacing = 'log'"),
+    ("frf too many numbers", CHAIN, "kind = 'frf'\noutput = 'all'\nfrequency_max = 1\n"
+     "points = 3000", "output", SIZE),
+    ("frf direct with modal damping", MODAL_CHAIN, "kind = 'frf'\nmethod = 'direct'",
+     "method", "direct needs a damping matrix; the modal damping of a sparse model is known "
+     "through its modes: use method = 'modal'"),
+    ("frf modal with general damping", GENERAL, "kind = 'frf'\nmethod = 'modal'\n"
+     "frequency_max = 3", "method", GENERAL_MODAL + "use method = 'direct'"),
+    ("time response force on no DOF", MDOF, "kind = 'time_response'\n"
+     "force = [{ dof = 2, time = [0, 1], value = [1, 1] }]", "force[0].dof",
+     "DOF 2 is out of range: the system has 2 DOFs (0 to 1)"),
+    ("time response modal with general damping", GENERAL, "kind = 'time_response'\n"
+     "method = 'modal'", "method", GENERAL_MODAL + "use method = 'state_space' (or 'auto')"),
+    ("time response initial displacements", MDOF, "kind = 'time_response'\n"
+     "initial_displacement = [1]", "initial_displacement",
+     "must have one value per DOF (2), got 1"),
+    ("time response initial velocities", MDOF, "kind = 'time_response'\n"
+     "initial_velocity = [1, 2, 3]", "initial_velocity", "must have one value per DOF (2), got 3"),
+    ("time response output of no DOF", MDOF, "kind = 'time_response'\noutput = 3", "output",
+     "DOF 3 is out of range: the system has 2 DOFs (0 to 1)"),
+    ("time response too many numbers", CHAIN, "kind = 'time_response'\nduration = 1\n"
+     "points = 3000", "output", SIZE),
+    ("time response coupled modes", LONG, "kind = 'time_response'\nmethod = 'state_space'\n"
+     "duration = 1\nmodes = 2001", "modes", COUPLED),
     # approximate methods on an mdof system (Rao sections 7.2-7.5)
     ("rayleigh shape by name", MDOF, "kind = 'rayleigh'\nshape = 'linear'", "shape",
      "an mdof system takes 'static' or a list of 2 DOF values (got 'linear')"),
@@ -323,6 +385,11 @@ def test_each_case_breaks_only_its_rule(tmp_path):
         "servo speed range": "speed_min = '100 m/s'",
         "more modes than DOFs": "count = 3",
         "initial value of no coordinate": "initial = { phi = 1 }",
+        "free output of no DOF": "output = [0, 2]",
+        "frf range": "frequency_min = 10",
+        "frf direct with modal damping": "method = 'direct'",
+        "time response modal with general damping": "method = 'modal'",
+        "time response coupled modes": "modes = 2001",
     }
     for case in CASES:
         if case[0] in fixed:
@@ -357,6 +424,40 @@ kind = "reversal"
         "m.toml: [analysis.0].speed_max: must exceed speed_min (100 m/s)",
         "m.toml: [analysis.1].points: must be at least 2 (got 1)",
         "m.toml: [analysis.2].flap_hinge: is required for the reversal analysis",
+    ]
+
+
+def test_every_rule_an_mdof_response_breaks_is_reported_at_once():
+    text = f"""
+[system]
+{GENERAL}
+
+[[analysis]]
+kind = "time_response"
+method = "modal"
+force = [{{ dof = 3, time = [0, 1], value = [1, 1] }}]
+initial_velocity = [1]
+output = [0, 4]
+
+[[analysis]]
+kind = "frf"
+input = 2
+output = 0
+frequency_min = 10
+frequency_max = 5
+method = "modal"
+"""
+    with pytest.raises(ModelError) as info:
+        loads(text, source="m.toml")
+    rule = "is out of range: the system has 2 DOFs (0 to 1)"
+    assert str(info.value).splitlines() == [
+        f"m.toml: [analysis.0].force[0].dof: DOF 3 {rule}",
+        f"m.toml: [analysis.0].method: {GENERAL_MODAL}use method = 'state_space' (or 'auto')",
+        "m.toml: [analysis.0].initial_velocity: must have one value per DOF (2), got 1",
+        f"m.toml: [analysis.0].output: DOF 4 {rule}",
+        f"m.toml: [analysis.1].input: DOF 2 {rule}",
+        "m.toml: [analysis.1].frequency_min: must not exceed frequency_max",
+        f"m.toml: [analysis.1].method: {GENERAL_MODAL}use method = 'direct'",
     ]
 
 

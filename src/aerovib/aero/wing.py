@@ -762,6 +762,9 @@ class Wing:
         w, phi = self._vacuum
         b = self.reference_semichord
         y = np.linspace(0.0, self.semispan, 41)
+        if self.stations is not None and self.stations.interpolation == "step":
+            steps = np.asarray(self.stations.position[1:]) * self.semispan  # drawn upright
+            y = np.unique(np.concatenate([y, steps, steps * (1 - 1e-9)]))
         bend, twist = self.shapes(phi.T, y)
         size = np.maximum(np.max(np.abs(bend), axis=1) / b, np.max(np.abs(twist), axis=1))
         sign = np.sign(bend[:, -1] + b * twist[:, -1])

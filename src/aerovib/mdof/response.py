@@ -57,6 +57,7 @@ from __future__ import annotations
 import csv
 import math
 import warnings
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, Any, Literal
@@ -198,18 +199,35 @@ def dof_indices(selection: Any, n: int, key: str, default: Any = None) -> np.nda
     indices = np.atleast_1d(np.asarray(selection, dtype=int))
     bad = indices[(indices < 0) | (indices >= n)]
     if bad.size:
-        raise ModelError(
-            Problem(key, f"DOF {bad[0]} is out of range: the system has {n} DOFs (0 to {n - 1})")
-        )
+        raise ModelError(Problem(key, _out_of_range(int(bad[0]), n)))
     return indices
 
 
-def _per_dof(values: np.ndarray | None, n: int, key: str) -> np.ndarray:
-    if values is None:
-        return np.zeros(n)
-    if values.size != n:
-        raise ModelError(Problem(key, f"must have one value per DOF ({n}), got {values.size}"))
-    return values
+def _out_of_range(dof: int, n: int) -> str:
+    return f"DOF {dof} is out of range: the system has {n} DOFs (0 to {n - 1})"
+
+
+def _selected(selection: Any, n: int, key: str, problems: list[Problem]) -> int | None:
+    """How many DOFs ``selection`` names, or None after adding its problem to ``problems``."""
+    try:
+        return dof_indices(selection, n, key).size
+    except ModelError as error:
+        problems += error.problems
+        return None
+
+
+def _per_dof_problems(settings: Mapping[str, Any], n: int, *keys: str) -> list[Problem]:
+    """A problem for each list of ``keys`` given without one value per DOF."""
+    return [
+        Problem(key, f"must have one value per DOF ({n}), got {settings[key].size}")
+        for key in keys
+        if settings[key] is not None and settings[key].size != n
+    ]
+
+
+def _per_dof(values: np.ndarray | None, n: int) -> np.ndarray:
+    """The per-DOF values (checked by the analysis's rules), zeros when not given."""
+    return np.zeros(n) if values is None else values
 
 
 Count = Annotated[int, Field(ge=1)]
@@ -388,6 +406,16 @@ def residual_flexibility(
     return first - shift * second, second
 
 
+_DIRECT_NEEDS_MATRIX = (
+    "direct needs a damping matrix; the modal damping of a sparse model is known through its "
+    "modes: use method = 'modal'"
+)
+_MODAL_NEEDS_PROPORTIONAL = (
+    "modal superposition needs proportional damping; this system's damping is general "
+    "(non-proportional): use method = "
+)
+
+
 def receptance(
     system: MDOF,
     frequencies: np.ndarray,
@@ -410,13 +438,7 @@ def receptance(
         method = "direct" if kind == "general" or (small and damped) else "modal"
     if method == "direct":
         if _operator(system.damping_matrix):
-            raise ModelError(
-                Problem(
-                    "method",
-                    "direct needs a damping matrix; the modal damping of a sparse model is "
-                    "known through its modes: use method = 'modal'",
-                )
-            )
+            raise ModelError(Problem("method", _DIRECT_NEEDS_MATRIX))
         h = receptance_direct(
             system.mass_matrix,
             system.damping_matrix,
@@ -427,13 +449,7 @@ def receptance(
         )
         return h, "direct", None
     if kind == "general":
-        raise ModelError(
-            Problem(
-                "method",
-                "modal superposition needs proportional damping; this system's damping is "
-                "general (non-proportional): use method = 'direct'",
-            )
-        )
+        raise ModelError(Problem("method", _MODAL_NEEDS_PROPORTIONAL + "'direct'"))
     w = np.asarray(frequencies, dtype=float)
     basis = modal_basis(system, modes, float(w.max()) if w.size else 0.0)
     residual = None
@@ -563,15 +579,17 @@ def _default_duration(system: MDOF, periods: float = 10.0) -> float:
     return periods * 2 * math.pi / float(elastic.min()) if elastic.size else periods
 
 
-def _check_size(rows: int, points: int) -> None:
-    if rows * points > MAX_NUMBERS:
-        raise ModelError(
-            Problem(
-                "output",
-                f"{rows} DOFs x {points} points is more than {MAX_NUMBERS:,} numbers: "
-                "choose fewer DOFs (output = [...]) or fewer points",
-            )
+def _size_problems(rows: int | None, points: int) -> list[Problem]:
+    """At most :data:`MAX_NUMBERS` numbers in a result array (``rows`` None: not known)."""
+    if rows is None or rows * points <= MAX_NUMBERS:
+        return []
+    return [
+        Problem(
+            "output",
+            f"{rows} DOFs x {points} points is more than {MAX_NUMBERS:,} numbers: "
+            "choose fewer DOFs (output = [...]) or fewer points",
         )
+    ]
 
 
 @dataclass(frozen=True)
@@ -614,7 +632,30 @@ def _plot_histories(ax: Any, t: np.ndarray, x: np.ndarray, dofs: np.ndarray, tit
     return ax
 
 
-@analysis
+def _free_coupled_modes(system: MDOF, modes: int | None) -> int | None:
+    """The modes :func:`free_vibration` couples by their damping matrix, None when it does not.
+
+    General damping with ``modes`` given, or on more DOFs than the dense state space takes
+    (then the lowest :data:`MODAL_START`); otherwise the closed form per mode or e^{At}.
+    """
+    if system.damping_kind != "general":
+        return None
+    if modes is None and system.dof <= STATE_SPACE_LIMIT:
+        return None
+    return min(modes if modes is not None else MODAL_START, system.dof)
+
+
+def _free_problems(system: MDOF, settings: Mapping[str, Any]) -> list[Problem]:
+    """Initial values one per DOF; outputs in range; the size limit; the coupled modes."""
+    n = system.dof
+    problems = _per_dof_problems(settings, n, "initial_displacement", "initial_velocity")
+    rows = _selected(settings["output"], n, "output", problems)
+    problems += _size_problems(rows, settings["points"])
+    problems += _coupled_problems(_free_coupled_modes(system, settings["modes"]))
+    return problems
+
+
+@analysis(check=_free_problems)
 def free_vibration(
     system: MDOF,
     *,
@@ -662,21 +703,18 @@ def free_vibration(
     [1.0, 1.0]
     """
     n = system.dof
-    x0 = _per_dof(initial_displacement, n, "initial_displacement")
-    v0 = _per_dof(initial_velocity, n, "initial_velocity")
+    x0 = _per_dof(initial_displacement, n)
+    v0 = _per_dof(initial_velocity, n)
     outputs = dof_indices(output, n, "output")
-    _check_size(outputs.size, points)
     t = np.linspace(0.0, duration or _default_duration(system), points)
-    general = system.damping_kind == "general"
-    if general and (modes is not None or system.dof > STATE_SPACE_LIMIT):
-        count = modes if modes is not None else MODAL_START
-        _check_coupled(min(count, n))
+    count = _free_coupled_modes(system, modes)
+    if count is not None:
         wr, shapes, _, _ = _undamped_basis(system, count)
         unforced = np.zeros(0, dtype=int), np.zeros((0, points))
         dt = float(t[1] - t[0])
         x, v, _ = coupled_modal_response(system, wr, shapes, *unforced, dt, x0, v0, outputs, points)
         return MDOFFreeResponse("state_space", wr.size, outputs, t, x, v, _peaks(x))
-    if general:
+    if system.damping_kind == "general":
         from .statespace import state_space_free_response
 
         x, v = state_space_free_response(
@@ -755,7 +793,12 @@ class HarmonicResponse(Result):
         return ax
 
 
-@analysis
+def _harmonic_problems(system: MDOF, settings: Mapping[str, Any]) -> list[Problem]:
+    """One force per DOF."""
+    return _per_dof_problems(settings, system.dof, "force")
+
+
+@analysis(check=_harmonic_problems)
 def harmonic_response(
     system: MDOF,
     *,
@@ -787,7 +830,7 @@ def harmonic_response(
     [0.666666666667, 0.333333333333]
     """
     n = system.dof
-    f = _per_dof(force, n, "force")
+    f = force
     if _operator(system.damping_matrix):  # modal damping of a sparse model: by its modes
         forced = np.flatnonzero(f)
         h, _, _ = receptance(system, np.array([frequency]), forced, np.arange(n), "modal")
@@ -913,7 +956,30 @@ def _two_panels(ax: Any) -> tuple[Any, Any]:
     return top, fig.add_subplot(grid[1], sharex=top)
 
 
-@analysis
+def _frf_problems(system: MDOF, settings: Mapping[str, Any]) -> list[Problem]:
+    """DOFs in range, an ordered band (positive for a log sweep), the size limit, a method
+    the damping allows."""
+    n, problems = system.dof, []
+    ins = _selected(settings["input"], n, "input", problems)
+    outs = (
+        ins if settings["output"] is None else _selected(settings["output"], n, "output", problems)
+    )
+    low, high = settings["frequency_min"], settings["frequency_max"]
+    if low is not None and high is not None and low > high:
+        problems.append(Problem("frequency_min", "must not exceed frequency_max"))
+    if settings["spacing"] == "log" and low is not None and low <= 0:
+        problems.append(Problem("frequency_min", "must be positive with spacing = 'log'"))
+    if ins is not None and outs is not None:
+        problems += _size_problems(ins * outs, settings["points"])
+    method = settings["method"]
+    if method == "direct" and _operator(system.damping_matrix):
+        problems.append(Problem("method", _DIRECT_NEEDS_MATRIX))
+    if method == "modal" and system.damping_kind == "general":
+        problems.append(Problem("method", _MODAL_NEEDS_PROPORTIONAL + "'direct'"))
+    return problems
+
+
+@analysis(check=_frf_problems)
 def frequency_response(
     system: MDOF,
     *,
@@ -969,20 +1035,23 @@ def frequency_response(
     n = system.dof
     ins = dof_indices(input, n, "input")
     outs = dof_indices(output, n, "output", default=input)
-    if frequency_max is None:
-        basis = modal_basis(system, modes=min(n, 10) if system.is_sparse else None)
-        frequency_max = 1.5 * float(np.sort(basis.frequencies)[: min(n, 10)].max())
+    if frequency_max is None:  # from the modes: the rules could not see it
+        wr, _, _, _ = _undamped_basis(system, min(n, 10) if system.is_sparse else None)
+        frequency_max = 1.5 * float(np.sort(wr)[: min(n, 10)].max())
         if frequency_max <= 0:
             raise ModelError(
                 Problem("frequency_max", "is required for a system with no elastic modes")
             )
+        if frequency_min is not None and frequency_min > frequency_max:
+            raise ModelError(
+                Problem(
+                    "frequency_min",
+                    "must not exceed frequency_max (by default 1.5 x the highest of the "
+                    f"lowest ten natural frequencies: {frequency_max:.6g} rad/s)",
+                )
+            )
     if frequency_min is None:
         frequency_min = frequency_max / 1000 if spacing == "log" else 0.0
-    if frequency_min > frequency_max:
-        raise ModelError(Problem("frequency_min", "must not exceed frequency_max"))
-    if spacing == "log" and frequency_min <= 0:
-        raise ModelError(Problem("frequency_min", "must be positive with spacing = 'log'"))
-    _check_size(outs.size * ins.size, points)
     if spacing == "log":
         w = np.geomspace(frequency_min, frequency_max, points)
     else:
@@ -1127,7 +1196,36 @@ class TimeResponse(Result):
         return _plot_histories(ax, self.time, self.displacement, self.output, "Time response")
 
 
-@analysis
+def _time_modes(system: MDOF, modes: int | None) -> int | None:
+    """The modes :func:`time_response` superposes: ``modes``, or 20 of a sparse model, or all."""
+    return modes if modes is not None else (MODAL_START if system.is_sparse else None)
+
+
+def _time_coupled(system: MDOF, method: str) -> bool:
+    """Whether :func:`time_response` couples the modal equations by their damping matrix."""
+    return method == "state_space" or (method == "auto" and system.damping_kind == "general")
+
+
+def _time_problems(system: MDOF, settings: Mapping[str, Any]) -> list[Problem]:
+    """Forces at DOFs in range; a method the damping allows; initial values one per DOF;
+    outputs in range; the size limit; the coupled modes."""
+    n, method = system.dof, settings["method"]
+    problems = [
+        Problem(f"force[{i}].dof", _out_of_range(entry["dof"], n))
+        for i, entry in enumerate(settings["force"] or [])
+        if entry["dof"] >= n
+    ]
+    if method == "modal" and system.damping_kind == "general":
+        problems.append(Problem("method", _MODAL_NEEDS_PROPORTIONAL + "'state_space' (or 'auto')"))
+    problems += _per_dof_problems(settings, n, "initial_displacement", "initial_velocity")
+    rows = _selected(settings["output"], n, "output", problems)
+    problems += _size_problems(rows, settings["points"])
+    if _time_coupled(system, method):
+        problems += _coupled_problems(min(_time_modes(system, settings["modes"]) or n, n))
+    return problems
+
+
+@analysis(check=_time_problems)
 def time_response(
     system: MDOF,
     *,
@@ -1188,35 +1286,15 @@ def time_response(
     """
     n = system.dof
     forces = force or []
-    problems = []
-    for i, entry in enumerate(forces):
-        if entry["dof"] >= n:
-            problems.append(
-                Problem(
-                    f"force[{i}].dof",
-                    f"DOF {entry['dof']} is out of range: the system has {n} DOFs (0 to {n - 1})",
-                )
-            )
-    if method == "modal" and system.damping_kind == "general":
-        problems.append(
-            Problem(
-                "method",
-                "modal superposition needs proportional damping; this system's damping is "
-                "general (non-proportional): use method = 'state_space' (or 'auto')",
-            )
-        )
-    if problems:
-        raise ModelError(problems)
     histories = []
     for i, entry in enumerate(forces):
         try:
             histories.append(_history(entry))
         except ModelError as error:
             raise error.within(f"force[{i}]") from None
-    x0 = _per_dof(initial_displacement, n, "initial_displacement")
-    v0 = _per_dof(initial_velocity, n, "initial_velocity")
+    x0 = _per_dof(initial_displacement, n)
+    v0 = _per_dof(initial_velocity, n)
     outputs = dof_indices(output, n, "output")
-    _check_size(outputs.size, points)
     if duration is None:
         end = max((float(h[0][-1]) for h in histories), default=0.0)
         duration = end if end > 0 else _default_duration(system)
@@ -1228,10 +1306,9 @@ def time_response(
     for entry, (times, values) in zip(forces, histories, strict=True):
         load[np.searchsorted(forced, entry["dof"])] += np.interp(t, times, values)
 
-    count = modes if modes is not None else (MODAL_START if system.is_sparse else None)
-    coupled = method == "state_space" or (method == "auto" and system.damping_kind == "general")
+    count = _time_modes(system, modes)
+    coupled = _time_coupled(system, method)
     if coupled:
-        _check_coupled(min(count or n, n))
         wr, shapes, complete, shift = _undamped_basis(system, count)
         x, v, poles = coupled_modal_response(
             system, wr, shapes, forced, load, dt, x0, v0, outputs, t.size
@@ -1350,16 +1427,18 @@ def coupled_modal_response(
     return y[: outputs.size], y[outputs.size :], _sorted_poles(decoupled.poles)
 
 
-def _check_coupled(count: int) -> None:
-    if count > STATE_SPACE_LIMIT:
-        raise ModelError(
-            Problem(
-                "modes",
-                f"general damping couples the modes in a dense state space of twice their "
-                f"number: at most {STATE_SPACE_LIMIT} modes (this would take {count}); "
-                "give modes = ... (the static correction covers the rest)",
-            )
+def _coupled_problems(count: int | None) -> list[Problem]:
+    """At most STATE_SPACE_LIMIT modes coupled by their damping (``count`` None: none)."""
+    if count is None or count <= STATE_SPACE_LIMIT:
+        return []
+    return [
+        Problem(
+            "modes",
+            f"general damping couples the modes in a dense state space of twice their "
+            f"number: at most {STATE_SPACE_LIMIT} modes (this would take {count}); "
+            "give modes = ... (the static correction covers the rest)",
         )
+    ]
 
 
 def _sorted_poles(poles: np.ndarray) -> np.ndarray:
