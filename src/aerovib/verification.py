@@ -857,6 +857,90 @@ def _aileron_reversal() -> float:
     return wing_reversal(wing, speed_max="300 m/s").reversal_dynamic_pressure
 
 
+_STEPPED_WING = {
+    "semispan": 8.0,
+    "elastic_axis": 0.35,
+    "center_of_gravity": 0.45,
+    "structure": "finite_elements",
+    "modes": 5,
+    "point_masses": [{"position": 1.0, "mass": 30.0, "inertia": 2.0, "offset": -0.1}],
+    "stations": {
+        "position": [0.0, 0.4, 0.75],
+        "interpolation": "step",
+        "chord": [2.0, 1.6, 1.2],
+        "mass_per_length": [60.0, 40.0, 25.0],
+        "inertia_per_length": [16.0, 9.0, 4.0],
+        "bending_stiffness": [2.0e7, 9.0e6, 3.0e6],
+        "torsional_stiffness": [3.0e6, 1.5e6, 6.0e5],
+    },
+}
+"""The stepped wing with a tip store of examples/wing_tip_store.toml."""
+
+
+@cache
+def _fe_goland() -> np.ndarray:
+    return _wing(structure="finite_elements").properties().natural_frequencies_rad_s
+
+
+@cache
+def _stepped_wing() -> np.ndarray:
+    return _aerovib().Wing(**_STEPPED_WING).properties().natural_frequencies_rad_s
+
+
+def _stepped_divergence_exact() -> float:
+    # GJ_1 on [0, L/2], GJ_2 on [L/2, L]: theta = A sin(l1 y), then B cos(l2 (L - y)), with
+    # theta and GJ theta' continuous: GJ2 l2 sin(l1 L/2) sin(l2 L/2) = GJ1 l1 cos cos
+    import scipy.optimize
+
+    length, c, a0, gj1, gj2 = 6.096, 1.8288, 2 * math.pi, 1.2e6, 0.6e6
+    e = 0.08 * c
+
+    def f(q: float) -> float:
+        l1, l2 = math.sqrt(q * c * e * a0 / gj1), math.sqrt(q * c * e * a0 / gj2)
+        h = length / 2
+        return gj2 * l2 * math.sin(l1 * h) * math.sin(l2 * h) - gj1 * l1 * math.cos(
+            l1 * h
+        ) * math.cos(l2 * h)
+
+    return scipy.optimize.brentq(f, 1000, 40000, xtol=1e-12, rtol=1e-15)
+
+
+def _stepped_divergence() -> float:
+    stations = {
+        "position": [0, 0.5],
+        "torsional_stiffness": [1.2e6, 0.6e6],
+        "interpolation": "step",
+    }
+    keys = {k: v for k, v in _GOLAND.items() if k != "torsional_stiffness"}
+    wing = _aerovib().Wing(**keys, structure="finite_elements", elements=20, stations=stations)
+    return wing.divergence_dynamic_pressure()
+
+
+_HALE = {
+    "semispan": 16.0,
+    "chord": 1.0,
+    "mass_per_length": 0.75,
+    "inertia_per_length": 0.1,
+    "bending_stiffness": 2e4,
+    "torsional_stiffness": 1e4,
+    "elastic_axis": 0.5,
+    "center_of_gravity": 0.5,
+    "air_density": 0.0889,
+}
+"""The HALE wing of Patil, Hodges & Cesnik (2001), at 20 km."""
+
+
+@cache
+def _hale_flutter() -> Any:
+    return _aerovib().wing_flutter(_aerovib().Wing(**_HALE), speed_max=45, convergence=False)
+
+
+def _hale_divergence() -> float:
+    from .aero import wing_divergence
+
+    return wing_divergence(_aerovib().Wing(**_HALE)).divergence_speed
+
+
 # -- gusts ----------------------------------------------------------------------------------
 def _gust() -> Any:
     from .aero import gust
@@ -2723,6 +2807,81 @@ CASES: tuple[Case, ...] = (
         0.05,
         "Pa",
         absolute=True,
+    ),
+    *(
+        Case(
+            f"wing-fe-goland-{n + 1}",
+            "wing",
+            f"the Goland wing in vacuo by 40 coupled bending-torsion finite elements: w_{n + 1}",
+            "the exact clamped-free frequency equation of the coupled beam (Banerjee, J. Sound "
+            "Vib. 129(3), 1989): 48.1523, 95.7026, 243.735 rad/s",
+            printed,
+            (lambda n=n: _fe_goland()[n]),
+            _digits(printed, digits),
+            "rad/s",
+            absolute=True,
+        )
+        for n, printed, digits in ((0, 48.1523, 6), (1, 95.7026, 6), (2, 243.735, 6))
+    ),
+    *(
+        Case(
+            f"wing-fe-stepped-{n + 1}",
+            "wing",
+            "a three-piece stepped wing with a 30 kg tip store (examples/wing_tip_store.toml), "
+            f"40 finite elements: w_{n + 1}; tolerance 2e-6, the h^4 error of that mesh",
+            "the exact frequencies of the stepped coupled cantilever with the store, from the "
+            "transfer matrices of its pieces (tests/aero/test_wing_fe.py; Bisplinghoff, Ashley "
+            "& Halfman, Aeroelasticity, 1955, section 3-4)",
+            exact,
+            (lambda n=n: _stepped_wing()[n]),
+            2e-6,
+            "rad/s",
+        )
+        for n, exact in ((0, 33.590215), (1, 104.913710), (2, 158.594752))
+    ),
+    Case(
+        "wing-fe-stepped-divergence",
+        "wing",
+        "the Goland wing with GJ stepping from 1.2e6 to 0.6e6 N m^2 at mid-span, 20 finite "
+        "elements (every DOF, no modal truncation): q_D; tolerance 1e-7 (h^4 at 20 elements)",
+        "GJ2 l2 sin(l1 L/2) sin(l2 L/2) = GJ1 l1 cos(l1 L/2) cos(l2 L/2), l_i^2 = q c e a0 / "
+        f"GJ_i ({HP}, chapter 3, piece by piece)",
+        _stepped_divergence_exact(),
+        _stepped_divergence,
+        1e-7,
+        "Pa",
+    ),
+    Case(
+        "wing-hale-flutter",
+        "wing",
+        "the HALE wing (L = 16 m, c = 1 m, EI = 2e4, GJ = 1e4 N m^2, rho = 0.0889 kg/m^3), "
+        "p-k with Theodorsen strips: flutter speed",
+        "Patil, Hodges & Cesnik, J. Aircraft 38(1), 2001: 32.21 m/s (finite-state inflow); "
+        "tolerance 1 % between the aerodynamic models",
+        32.21,
+        lambda: _hale_flutter().flutter_speed,
+        0.01,
+        "m/s",
+    ),
+    Case(
+        "wing-hale-flutter-frequency",
+        "wing",
+        "the same: flutter frequency",
+        "Patil, Hodges & Cesnik (2001): 22.61 rad/s; tolerance 1.2 %",
+        22.61,
+        lambda: _hale_flutter().flutter_frequency_rad_s,
+        0.012,
+        "rad/s",
+    ),
+    Case(
+        "wing-hale-divergence",
+        "wing",
+        "the same wing: divergence speed sqrt(2 q_D / rho), q_D = pi^2 GJ / (4 e c a0 L^2)",
+        "Patil, Hodges & Cesnik (2001): 37.29 m/s; tolerance 0.5 %",
+        37.29,
+        _hale_divergence,
+        0.005,
+        "m/s",
     ),
     # -- gusts -----------------------------------------------------------------------------
     Case(

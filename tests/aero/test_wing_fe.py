@@ -404,3 +404,40 @@ def test_gust_response_is_the_same_with_either_structure():
     moment = [r.rms_root_moment for r in results]
     assert np.all(np.isfinite(tip)) and tip[1] == pytest.approx(tip[0], rel=1e-3)
     assert moment[1] == pytest.approx(moment[0], rel=2e-2)  # curvature: slower in the modes
+
+
+def test_fine_meshes_take_the_sparse_static_path(monkeypatch):
+    # above STATIC_DENSE DOFs the static model is sparse (ARPACK on K^-1 A0, sparse LU per
+    # q); it must give what the dense solve of the same matrices gives (to the dense solver's
+    # own round-off on this stiff pencil, ~1e-9: DESIGN.md section 6) and the uniform wing's
+    # closed form q_D = pi^2 GJ / (4 e c a0 L^2) (H&P chapter 3)
+    import aerovib.aero.wing as wing_module
+
+    keys = GOLAND | {"aileron_start": 0.6, "aileron_end": 0.9, "aileron_chord": 0.2}
+    wing = Wing(**keys, structure="finite_elements", elements=150)  # 603 DOFs
+    assert wing.static.n > wing_module.STATIC_DENSE
+    sparse = wing_divergence(wing), wing_module.wing_reversal(wing)
+    q_closed = math.pi**2 * 0.987e6 / (4 * 0.08 * 1.8288**2 * 2 * math.pi * 6.096**2)
+    assert sparse[0].divergence_dynamic_pressure == pytest.approx(q_closed, rel=1e-9)
+    monkeypatch.setattr(wing_module, "STATIC_DENSE", 10_000)
+    dense_wing = Wing(**keys, structure="finite_elements", elements=150)
+    dense = wing_divergence(dense_wing), wing_module.wing_reversal(dense_wing)
+    assert sparse[0].divergence_dynamic_pressure == pytest.approx(
+        dense[0].divergence_dynamic_pressure, rel=1e-8
+    )
+    assert sparse[1].reversal_dynamic_pressure == pytest.approx(
+        dense[1].reversal_dynamic_pressure, rel=1e-8
+    )
+    finite = np.abs(dense[0].lift_effectiveness) < 50  # q_D's 2e-9 grows as 1/(1 - q/q_D)
+    assert sparse[0].lift_effectiveness[finite] == pytest.approx(
+        dense[0].lift_effectiveness[finite], rel=1e-6
+    )
+    finite = np.abs(dense[1].aileron_effectiveness) < 50
+    assert sparse[1].aileron_effectiveness[finite] == pytest.approx(
+        dense[1].aileron_effectiveness[finite], rel=1e-6, abs=1e-7
+    )
+    assert np.asarray(sparse[0].divergence_twist) == pytest.approx(
+        np.sin(math.pi * sparse[0].positions / (2 * 6.096)), abs=1e-8
+    )
+    # the aileron reversal of the exact solution (tests/aero/test_wing.py): 16914.24 Pa
+    assert sparse[1].reversal_dynamic_pressure == pytest.approx(16914.24, abs=0.01)

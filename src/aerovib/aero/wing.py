@@ -66,7 +66,7 @@ from __future__ import annotations
 
 import abc
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, fields
 from functools import cached_property
 from typing import Annotated, Any, Literal
@@ -74,6 +74,8 @@ from typing import Annotated, Any, Literal
 import numpy as np
 import pydantic
 import scipy.linalg
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
 from pydantic import BeforeValidator, Field
 
 from ..continuous.bending_torsion import (
@@ -90,11 +92,9 @@ from .flutter import (
     Aerodynamics,
     AeroelasticSystem,
     FlutterResult,
-    divergence_pressures,
     solve_flutter,
 )
 from .section import aerodynamic_terms, flutter_setting_problems
-from .static import reversal_pressures
 from .theodorsen import FlapGeometry, theodorsen
 
 __all__ = [
@@ -723,25 +723,72 @@ class Wing:
     @cached_property
     def static(self) -> StaticModel:
         """The model of the static analyses (divergence, reversal): the assumed modes, or with
-        finite elements every DOF of the mesh, so that no modal truncation enters them."""
-        if not self.finite_elements:
-            strips, aero, basis = self.strips, self._aero, self.basis
-        else:
-            model = self.basis.model
-            free = np.zeros((model.dofs, model.dofs - 3))
-            free[3:] = np.eye(model.dofs - 3)
-            basis = FiniteElementModes(model, free, np.zeros(0))
-            strips = self._strips_at(*self._quadrature, basis)
-            aero = StripAerodynamics.build(strips, self.reference_semichord, self.hinge)
-        tip = basis.fields(np.array([self.semispan]))[2][0]
-        alpha = np.einsum("g,gan,ga->n", strips.weight, aero.t2, _pitch_column(strips))
-        return StaticModel(_stiffness(strips), aero.steady(), alpha, tip, basis)
+        finite elements every DOF of the mesh (sparse), so that no modal truncation enters."""
+        if self.finite_elements:
+            return self._fe_static()
+        s, aero, n = self.strips, self._aero, self.n
+        steady = aero.steady()
+        return StaticModel(
+            stiffness=self.stiffness_matrix,
+            a0=steady["a0"][:, :n],
+            a0_aileron=steady["a0"][:, n],
+            lift=steady["lift"],
+            roll=steady["roll"],
+            forces_per_angle=np.einsum("g,gan,ga->n", s.weight, aero.t2, _pitch_column(s)),
+            tip_twist=self.basis.fields(np.array([self.semispan]))[2][0],
+            twist=lambda x, y: np.asarray(x) @ self.basis.fields(y)[2].T,
+        )
+
+    def _fe_static(self) -> StaticModel:
+        """Strip theory on every free DOF: A0 = T^T blockdiag(w_g A0_g) T with T (2G x N) the
+        sparse interpolation of (w, theta) at the strips."""
+        model = self.basis.model
+        xi, weight = self._quadrature
+        y = xi * self.semispan
+        s = self._strips_at(xi, weight)
+        dofs, (w, _, t, _) = model.local(y)
+        g = y.size
+        n = model.dofs - 3
+        cols = np.concatenate([dofs, dofs], axis=1) - 3  # free DOFs (the root's are < 0)
+        rows = np.repeat(np.stack([2 * np.arange(g), 2 * np.arange(g) + 1], axis=1), 7, axis=1)
+        vals = np.concatenate([w, t], axis=1)
+        keep = cols >= 0
+        T = sp.csr_array((vals[keep], (rows[keep], cols[keep])), shape=(2 * g, n))
+        n0, _, _, r, w0, _ = strip_terms(s, self.hinge)
+        a0 = (n0 + r[:, :, None] * w0[:, None, :]) * weight[:, None, None]  # (G, 2, 3)
+        i = 2 * np.arange(g)[:, None, None] + np.arange(2)[None, :, None]
+        j = 2 * np.arange(g)[:, None, None] + np.arange(2)[None, None, :]
+        i, j = np.broadcast_arrays(i, j)
+        blocks = sp.csr_array((a0[:, :, :2].ravel(), (i.ravel(), j.ravel())), shape=(2 * g,) * 2)
+        lift = -a0[:, 0, :]  # per strip, on (w, theta, beta), weighted
+
+        def row(values: np.ndarray) -> np.ndarray:  # (G, 3) -> [x, beta] row
+            return np.append(T.T @ values[:, :2].ravel(), values[:, 2].sum())
+
+        tip_dofs, (_, _, tip, _) = model.local(np.array([self.semispan]))
+        tip_twist = np.zeros(model.dofs)
+        np.add.at(tip_twist, tip_dofs[0], tip[0])
+
+        def twist(x: np.ndarray, at: np.ndarray) -> np.ndarray:
+            full = np.zeros(model.dofs)
+            full[3:] = x
+            return model.fields(full[:, None], at)[2][:, 0]
+
+        return StaticModel(
+            stiffness=model.stiffness,
+            a0=(T.T @ blocks @ T).tocsr(),
+            a0_aileron=T.T @ a0[:, :, 2].ravel(),
+            lift=row(lift),
+            roll=row(lift * y[:, None]),
+            forces_per_angle=T.T @ (weight[:, None] * _pitch_column(s)).ravel(),
+            tip_twist=tip_twist[3:],
+            twist=twist,
+        )
 
     def divergence_dynamic_pressure(self) -> float | None:
         """q_D: the lowest positive root of det(K - q A0) = 0 (the static model)."""
-        st = self.static
-        qs = divergence_pressures(st.stiffness, st.steady["a0"][:, : st.n])
-        return float(qs[0]) if qs.size else None
+        q, _ = self.static.divergence()
+        return float(q[0]) if q.size else None
 
     def closed_form_divergence(self) -> float | None:
         """q_D = pi^2 GJ / (4 e c a0 L^2) of the uniform wing (None: not uniform, no tip loss,
@@ -879,24 +926,80 @@ def _stiffness(s: WingStrips) -> np.ndarray:
     ).T @ s.theta1
 
 
+STATIC_DENSE = 400
+"""Static models up to this many DOFs are solved dense; larger (fine meshes) sparse."""
+
+
 @dataclass(frozen=True, eq=False)
 class StaticModel:
-    """The wing for steady aeroelasticity: K, the steady strip forces (A0 with the aileron
-    column, lift and rolling-moment rows), the forces of a unit rigid angle of attack, the
-    tip-twist row and the basis of its coordinates."""
+    """The wing for steady aeroelasticity on its static coordinates x (H&P chapter 3):
+    (K - q A0) x = q (A0_beta beta + f_alpha alpha_0), with the lift and rolling moment
+    L = q (lift . [x, beta] + ...), R = q (roll . [x, beta]).
 
-    stiffness: np.ndarray
-    steady: dict[str, np.ndarray]
+    K and A0 are dense on assumed modes and sparse on every DOF of a finite-element mesh;
+    ``twist(x, y)`` draws a solution along the span.
+    """
+
+    stiffness: Any
+    a0: Any
+    a0_aileron: np.ndarray
+    lift: np.ndarray
+    roll: np.ndarray
     forces_per_angle: np.ndarray
     tip_twist: np.ndarray
-    basis: Basis
+    twist: Callable[[np.ndarray, np.ndarray], np.ndarray]
 
     @property
     def n(self) -> int:
         return self.stiffness.shape[0]
 
-    def twist(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
-        return np.asarray(x) @ self.basis.fields(y)[2].T
+    def divergence(self) -> tuple[np.ndarray, np.ndarray]:
+        """Dynamic pressures q > 0 with det(K - q A0) = 0, ascending, and their shapes."""
+        return _static_roots(self.stiffness, self.a0, 1e-12)
+
+    def reversal(self, row: np.ndarray) -> float | None:
+        """The lowest q > 0 where the output ``row`` . [x, beta] of a rigid aileron angle
+        vanishes: a root of the bordered pencil [[K, 0], [row]] - q [[A0, A0_beta], [0, 0]]."""
+        n, dense = self.n, not sp.issparse(self.stiffness)
+        last = sp.csr_array(row[None, :])
+        a = sp.block_array([[sp.csr_array(self.stiffness), None], [last[:, :n], last[:, n:]]])
+        b = sp.block_array(
+            [
+                [sp.csr_array(self.a0), sp.csr_array(self.a0_aileron[:, None])],
+                [sp.csr_array((1, n)), sp.csr_array((1, 1))],
+            ]
+        )
+        q, _ = _static_roots(a.toarray() if dense else a, b.toarray() if dense else b, 1e-9)
+        return float(q[0]) if q.size else None
+
+    def solve(self, q: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+        """x with (K - q_i A0) x_i = rhs_i for every q_i (NaN rows where singular)."""
+        if not sp.issparse(self.stiffness):
+            return _solve(self.stiffness - q[:, None, None] * self.a0, rhs)
+        out = np.full(rhs.shape, np.nan)
+        for i, qi in enumerate(q):
+            try:
+                out[i] = spla.splu((self.stiffness - qi * self.a0).tocsc()).solve(rhs[i])
+            except RuntimeError:  # exactly singular: at a divergence pressure
+                pass
+        return out
+
+
+def _static_roots(a: Any, b: Any, tolerance: float) -> tuple[np.ndarray, np.ndarray]:
+    """q > 0 with det(a - q b) = 0, ascending, with their vectors: the real positive
+    eigenvalues mu = 1/q of a^-1 b (a nonsingular; b may be singular)."""
+    n = a.shape[0]
+    if sp.issparse(a) and n > STATIC_DENSE:
+        lu = spla.splu(sp.csc_array(a))
+        op = spla.LinearOperator((n, n), matvec=lambda x: lu.solve(b @ x), dtype=float)
+        mu, vec = spla.eigs(op, k=min(8, n - 2), which="LR")
+    else:
+        dense = [m.toarray() if sp.issparse(m) else np.asarray(m, dtype=float) for m in (a, b)]
+        mu, vec = scipy.linalg.eig(dense[1], dense[0])
+    ok = np.isfinite(mu) & (np.abs(mu.imag) <= tolerance * np.abs(mu)) & (mu.real > 0)
+    q = 1.0 / mu.real[ok]
+    order = np.argsort(q)
+    return q[order], vec[:, ok][:, order].real
 
 
 def _count(names: list[str], kind: str) -> int:
@@ -1033,6 +1136,19 @@ class WingStrips:
     theta1: np.ndarray
 
 
+def strip_terms(s: WingStrips, hinge: float | None) -> tuple[np.ndarray, ...]:
+    """Each strip's Theodorsen terms on its (w, theta, beta): N0, N1, N2 (G, 2, 3), the
+    circulatory lift vector r (G, 2, scaled by a0/2pi and the tip loss) and the downwash rows
+    w0, w1 (G, 3) of :func:`aerovib.aero.section.aerodynamic_terms`."""
+    terms = [
+        aerodynamic_terms(float(a), float(bb), FlapGeometry(hinge, float(a)) if on else None, True)
+        for a, bb, on in zip(s.a, s.chord / 2, s.aileron, strict=True)
+    ]
+    n0, n1, n2 = (np.stack([t[key][:2] for t in terms]) for key in ("n0", "n1", "n2"))
+    r = np.stack([t["r"][:2] for t in terms]) * s.lift_scale[:, None]
+    return n0, n1, n2, r, np.stack([t["w0"] for t in terms]), np.stack([t["w1"] for t in terms])
+
+
 @dataclass(frozen=True, eq=False)
 class StripAerodynamics:
     """Strip theory projected on the assumed modes, split by how each term depends on k.
@@ -1063,22 +1179,15 @@ class StripAerodynamics:
         t3[:, 1, :n] = s.theta
         t3[:, 2, n] = 1.0
         t2 = t3[:, :2, :n]
-        b = s.chord / 2
-        terms = [
-            aerodynamic_terms(
-                float(a), float(bb), FlapGeometry(hinge, float(a)) if on else None, True
-            )
-            for a, bb, on in zip(s.a, b, s.aileron, strict=True)
-        ]
-        n0, n1, n2 = (np.stack([t[key][:2] for t in terms]) for key in ("n0", "n1", "n2"))
-        r = np.stack([t["r"][:2] for t in terms]) * s.lift_scale[:, None]
-        w0 = np.stack([t["w0"] for t in terms])
-        w1 = np.stack([t["w1"] for t in terms])
-        beta = b / b_ref
+        n0, n1, n2, r, w0, w1 = strip_terms(s, hinge)
+        beta = s.chord / 2 / b_ref
         w = s.weight
+        rows = t2.transpose(2, 0, 1).reshape(n, 2 * G)  # T2^T, the strips' (w, theta) side by side
 
-        def project(mat, scale):
-            return np.einsum("g,gan,gab,gbm->nm", w * scale, t2, mat, t3)
+        def project(mat, scale):  # sum_g w_g T2_g^T mat_g T3_g, as one matrix product
+            return rows @ np.einsum("gab,gbm->gam", mat * (w * scale)[:, None, None], t3).reshape(
+                2 * G, n + 1
+            )
 
         u = np.einsum("gan,ga->gn", t2, r)  # T2^T r
         v0 = np.einsum("gam,ga->gm", t3, w0)
@@ -1485,22 +1594,18 @@ def wing_divergence(
         the closed form of the uniform wing, the lift effectiveness and the divergence shape.
     """
     model = system.static
-    n, st, k = model.n, model.steady, model.stiffness
-    a0 = st["a0"][:, :n]
-    lam, vec = scipy.linalg.eig(a0, k)
-    ok = np.isfinite(lam) & (np.abs(lam.imag) <= 1e-12 * np.abs(lam)) & (lam.real > 0)
+    qs, vectors = model.divergence()
     q_d, shape = None, None
     y = np.linspace(0.0, system.semispan, 41)
-    if ok.any():
-        j = np.flatnonzero(ok)[np.argmax(lam.real[ok])]
-        q_d = float(1.0 / lam.real[j])
-        twist = model.twist(vec[:, j].real, y)
+    if qs.size:
+        q_d = float(qs[0])
+        twist = model.twist(vectors[:, 0], y)
         shape = twist / twist[-1] if twist[-1] != 0 else twist / np.max(np.abs(twist))
     speeds, q = _static_speeds(system, speed_max, [q_d], points)
     s = system.strips  # a rigid angle alpha_0 = 1 rad everywhere
     lift_alpha = float(np.sum(s.weight * 4 * math.pi * (s.chord / 2) * s.lift_scale))
-    x = _solve(k - q[:, None, None] * a0, q[:, None] * model.forces_per_angle)
-    lift = q * (x @ st["lift"][:n] + lift_alpha)
+    x = model.solve(q, q[:, None] * model.forces_per_angle)
+    lift = q * (x @ model.lift[:-1] + lift_alpha)
     with np.errstate(invalid="ignore", divide="ignore"):
         eff = np.where(q > 0, lift / (q * lift_alpha), 1.0)
     tip = model.tip_twist
@@ -1565,26 +1670,15 @@ def wing_reversal(
         ``lift_effectiveness`` curves.
     """
     model = system.static
-    n, st, k = model.n, model.steady, model.stiffness
-    a0, f_beta = st["a0"][:, :n], st["a0"][:, n]
-
-    def pressures(row: np.ndarray) -> float | None:
-        big_a = np.zeros((n + 1, n + 1))
-        big_a[:n, :n], big_a[n] = k, row
-        big_b = np.zeros((n + 1, n + 1))
-        big_b[:n, :n], big_b[:n, n] = a0, f_beta
-        qs = reversal_pressures(big_a, big_b)
-        return float(qs[0]) if qs.size else None
-
-    q_r, q_l = pressures(st["roll"]), pressures(st["lift"])
+    q_r, q_l = model.reversal(model.roll), model.reversal(model.lift)
     q_d = system.divergence_dynamic_pressure()
     speeds, q = _static_speeds(system, speed_max, [q_r, q_d], points)
-    x = _solve(k - q[:, None, None] * a0, q[:, None] * f_beta)
-    roll = q * (x @ st["roll"][:n] + st["roll"][n])
-    lift = q * (x @ st["lift"][:n] + st["lift"][n])
+    x = model.solve(q, q[:, None] * model.a0_aileron)
+    roll = q * (x @ model.roll[:-1] + model.roll[-1])
+    lift = q * (x @ model.lift[:-1] + model.lift[-1])
     with np.errstate(invalid="ignore", divide="ignore"):
-        eff = np.where(q > 0, roll / (q * st["roll"][n]), 1.0)
-        lift_eff = np.where(q > 0, lift / (q * st["lift"][n]), 1.0)
+        eff = np.where(q > 0, roll / (q * model.roll[-1]), 1.0)
+        lift_eff = np.where(q > 0, lift / (q * model.lift[-1]), 1.0)
     rho = system.air_density
     u_r = math.sqrt(2 * q_r / rho) if q_r else None
     u_ref = system.reference_semichord * system.reference_frequency

@@ -157,13 +157,17 @@ class BendingTorsionModel:
         At a node the element to its right is used (the last element at the tip); w, w' and
         theta are continuous there, w'' and theta' jump where the section steps.
         """
+        dofs, rows = self.local(y)
+        gathered = vectors[dofs]  # (P, 7, m)
+        return tuple(np.einsum("pk,pkm->pm", r, gathered) for r in rows)
+
+    def local(self, y: np.ndarray) -> tuple[np.ndarray, tuple[np.ndarray, ...]]:
+        """The element DOFs at y (P, 7), of all 4 N + 3, and the rows over them of w, w'',
+        theta and theta' (each (P, 7)): the interpolation at y, sparse."""
         y = np.asarray(y, dtype=float)
         e = np.clip(np.searchsorted(self.nodes, y, side="right") - 1, 0, self.elements - 1)
         h = self.nodes[e + 1] - self.nodes[e]
-        rows = _element_rows((y - self.nodes[e]) / h, h)
-        dofs = 4 * e[:, None] + np.arange(7)
-        gathered = vectors[dofs]  # (P, 7, m)
-        return tuple(np.einsum("pk,pkm->pm", r, gathered) for r in rows)
+        return 4 * e[:, None] + np.arange(7), _element_rows((y - self.nodes[e]) / h, h)
 
 
 def bending_torsion_model(
