@@ -7,16 +7,30 @@ Two studies, each run on the three backends in this one run:
   the number of workers;
 - a Monte Carlo of an sdof system with a lognormal stiffness: 10,000 samples of about 0.1 ms
   each, where the per-point overhead (loading and validating each point's model, writing its
-  record) is what is measured.
+  record) and the start-up of the workers are what is measured.
 
 Each parallel row is timed against the serial sweep (speed-up) and checked against it record
-by record (bit-identical). The serial rows are timed against a plain Python loop over the same
-points that calls the analysis directly (no model file, no validation, no records): the ratio
-is what the sweep machinery costs, and the per-point overhead is given in microseconds.
-Times include starting the workers (the processes' forkserver, the Dask cluster).
+by record (bit-identical); its note gives the start-up of that backend (a two-point sweep
+timed just before) and the workers' time per point beyond the serial work and that start-up,
+``(workers x (t - start-up) - t_serial) / points``. The serial rows are timed against a plain
+Python loop over the same points that calls the analysis directly (no model file, no
+validation, no records): the difference per point is what the sweep machinery costs. The
+"ceiling" rows run that plain loop in two interpreters at once, each on half the points:
+the speed-up two workers can reach on this machine as loaded at the time, against which
+each parallel row's speed-up is also given (as a percentage of it).
+
+The first rows time the start-up in a fresh interpreter, as ``aerovib sweep`` pays it: the
+processes' forkserver imports aerovib once (the registry imports every analysis: numpy,
+scipy, sympy, pint, pydantic), the Dask LocalCluster starts a scheduler and forks its
+workers from that same server. Later sweeps in one process reuse the forkserver, so the
+study rows start warm. Every note carries the 1-minute load average of the machine when the
+row started: other work on the machine slows the parallel rows first.
 """
 
 import math
+import os
+import subprocess
+import sys
 import time
 
 from run import Row
@@ -74,6 +88,36 @@ mean = "4 kN/m"
 cov = 0.1
 """
 
+WORKERS = 2
+PARALLEL = ("processes", "dask")
+
+# the start-up of a backend in a fresh interpreter: a two-point sweep, timed inside it
+COLD = """
+import time, aerovib
+model = aerovib.loads('''{model}''', source="cold.toml")
+if __name__ == "__main__":
+    start = time.perf_counter()
+    aerovib.sweep(model, {{"system.mass": [9.0, 11.0]}}, backend="{backend}", workers={workers})
+    print(time.perf_counter() - start)
+"""
+
+
+# the machine's own ceiling: the plain loop in WORKERS independent interpreters at once, each
+# on its share of the points, all starting at one agreed time (their imports not counted)
+CEILING = """
+import gc, sys, time
+sys.path.insert(0, {here!r})
+import bench_sweep
+points = {points!r}
+bench_sweep.{loop}(points[:3])  # warm, and the imports out of the collector's way
+gc.collect()
+gc.freeze()
+while time.time() < {start!r}:
+    time.sleep(0.001)
+bench_sweep.{loop}(points)
+print(time.time())
+"""
+
 
 def flutter_loop(points):
     """The baseline: the analysis called directly for each point, results in a list."""
@@ -102,48 +146,135 @@ def timed(function):
     return time.perf_counter() - start, value
 
 
+def load() -> str:
+    return f"load {os.getloadavg()[0]:.1f}"
+
+
+def ceiling(loop, points) -> float:
+    """Seconds for the plain loop over ``points`` split over WORKERS interpreters at once."""
+    import tempfile
+    from pathlib import Path
+
+    here = str(Path(__file__).resolve().parent)
+    start = time.time() + 5.0  # time enough for every interpreter to import aerovib
+    with tempfile.TemporaryDirectory() as folder:
+        children = []
+        for k in range(WORKERS):
+            script = Path(folder) / f"ceiling_{k}.py"
+            share = points[k::WORKERS]
+            script.write_text(CEILING.format(here=here, points=share, start=start,
+                                             loop=loop.__name__))  # fmt: skip
+            children.append(subprocess.Popen(
+                [sys.executable, "-W", "ignore", str(script)], stdout=subprocess.PIPE, text=True
+            ))  # fmt: skip
+        ends = [float(child.communicate()[0].split()[-1]) for child in children]
+    return max(ends) - start
+
+
+def cold_start_rows(model_text: str) -> list[Row]:
+    """The start-up of each backend in a fresh interpreter, against serial there."""
+    import tempfile
+    from pathlib import Path
+
+    seconds = {}
+    with tempfile.TemporaryDirectory() as folder:
+        for backend in ("serial", *PARALLEL):
+            script = Path(folder) / f"cold_{backend}.py"
+            script.write_text(COLD.format(model=model_text, backend=backend, workers=WORKERS))
+            note = load()
+            done = subprocess.run(
+                [sys.executable, "-W", "ignore", str(script)],
+                capture_output=True, text=True, check=True, cwd=folder,
+            )  # fmt: skip
+            seconds[backend] = (float(done.stdout.split()[-1]), note)
+    rows = []
+    for backend in PARALLEL:
+        t, note = seconds[backend]
+        rows.append(
+            Row(
+                f"start-up, fresh interpreter: {backend}, {WORKERS} workers (2-point sweep)",
+                t,
+                "serial, 2-point sweep",
+                seconds["serial"][0],
+                f"{t:.2f} s before the first point; {note}",
+            )
+        )
+    return rows
+
+
+def two_points(model, spec, backend):
+    """A two-point sweep of ``model`` on ``backend``: the time is the start-up and close."""
+    if spec.design == "grid":
+        first = spec.points[0][0]
+        return aerovib.sweep(model, {spec.paths[0]: [first, first]}, backend=backend,
+                             workers=WORKERS)  # fmt: skip
+    return aerovib.sweep(model, backend=backend, workers=WORKERS, samples=2)
+
+
 def study(name, model, loop, baseline_share=1.0):
     """Rows for one study: serial against the plain loop, then processes and Dask."""
-    spec_points = spec_of(model).points
+    spec = spec_of(model)
+    spec_points = spec.points
     n = len(spec_points)
+    note = load()
     t_serial, serial = timed(lambda: aerovib.sweep(model, backend="serial"))
-    # the baseline on a share of the points (it is the slow reference for big studies)
-    share = spec_points[: max(1, int(n * baseline_share))]
+    # the baseline on every k-th point (it is the slow reference for big studies), k prime
+    # to the grid's sizes so that the share samples every value of every parameter
+    k = max(1, round(1 / baseline_share))
+    while any(math.gcd(k, size) > 1 for size in spec.shape or ()) and k > 1:
+        k += 1
+    share = spec_points[::k]
     t_loop, _ = timed(lambda: loop(share))
     t_loop *= n / len(share)
     overhead = (t_serial - t_loop) / n * 1e6
+    note_ceiling = load()
+    t_ceiling = ceiling(loop, share) * n / len(share)
+    best = t_loop / t_ceiling
     rows = [
         Row(
             f"{name}: {n:,} points, serial sweep",
             t_serial,
             "plain loop calling the analysis",
             t_loop,
-            f"{overhead:+.0f} us/point for loading, validating, recording",
-        )
+            f"{overhead:+.0f} us/point for loading, validating, recording; {note}",
+        ),
+        Row(
+            f"{name}: the machine's ceiling, plain loop in {WORKERS} interpreters at once",
+            t_ceiling,
+            "plain loop, one interpreter",
+            t_loop,
+            f"the most {WORKERS} workers can give here now; {note_ceiling}",
+        ),
     ]
-    for backend in ("processes", "dask"):
-        t, result = timed(lambda b=backend: aerovib.sweep(model, backend=b, workers=2))
+    for backend in PARALLEL:
+        # the start-up of a fresh pool or cluster (this process's forkserver is warm)
+        t_start, _ = timed(lambda b=backend: two_points(model, spec, b))
+        note = load()
+        t, result = timed(lambda b=backend: aerovib.sweep(model, backend=b, workers=WORKERS))
         same = result.records == serial.records
-        per_point = (2 * t - t_serial) / n * 1e6  # the two workers' time beyond the work
+        beyond = (WORKERS * (t - t_start) - t_serial) / n * 1e6
         rows.append(
             Row(
-                f"{name}: {backend}, 2 workers",
+                f"{name}: {backend}, {WORKERS} workers",
                 t,
                 "the serial sweep",
                 t_serial,
                 f"{'bit-identical' if same else 'DIFFERENT'} to serial; "
-                f"{per_point:+.0f} us/point (start-up included)",
+                f"{t_serial / t / best:.0%} of the ceiling's speed-up; start-up {t_start:.2f} s; "
+                f"{beyond:+.0f} us/point beyond it; {note}",
             )
         )
     return rows
 
 
 def run(quick: bool = False) -> list[Row]:
-    n_x, n_mu = (10, 10) if quick else (50, 40)  # 100 or 2,000 points
+    n_x, n_mu = (5, 6) if quick else (50, 40)  # 30 or 2,000 points
     flutter = aerovib.loads(FLUTTER.format(n_x=n_x, n_mu=n_mu), source="flutter_map.toml")
     samples = 1000 if quick else 10_000
     mc = aerovib.loads(MONTE_CARLO.format(n=samples), source="monte_carlo.toml")
-    rows = study("flutter map", flutter, flutter_loop, baseline_share=0.1)
+    rows = [] if quick else cold_start_rows(MONTE_CARLO.format(n=2).split("[sweep]")[0])
+    two_points(mc, spec_of(mc), "processes")  # this process's forkserver imports aerovib now
+    rows += study("flutter map", flutter, flutter_loop, baseline_share=1.0 if quick else 0.1)
     rows += study("sdof Monte Carlo", mc, sdof_loop)
     return rows
 

@@ -97,9 +97,12 @@ def finish(process: subprocess.Popen, timeout: float = 120) -> tuple[int, str, s
 
 
 def wait_for_records(path: Path, count: int, process: subprocess.Popen) -> None:
+    """Wait until ``path`` (a sweep.jsonl, or a sweep's folder) holds ``count`` records."""
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline:
-        if path.exists() and path.read_bytes().count(b"\n") >= count:
+        if path.is_file() and path.read_bytes().count(b"\n") >= count:
+            return
+        if path.is_dir() and len(read_records(path)) >= count:
             return
         assert process.poll() is None, process.communicate()
         time.sleep(0.02)
@@ -191,12 +194,18 @@ def test_check_and_run_tell_of_the_sweep(tmp_path, monkeypatch, capsys):
     assert "this model defines a [sweep]: run it with 'aerovib sweep m.toml'" in captured.out
 
 
-def test_a_killed_sweep_loses_nothing_and_resumes_what_is_missing(tmp_path):
+@pytest.mark.parametrize("records_format", ["jsonl", "parquet"])
+def test_a_killed_sweep_loses_nothing_and_resumes_what_is_missing(tmp_path, records_format):
+    if records_format == "parquet":
+        pytest.importorskip("pyarrow")
     (tmp_path / "slow.toml").write_text(SLOW)
-    records = tmp_path / "out" / "slow" / "sweep" / "sweep.jsonl"
-    process = start("sweep", "slow.toml", "--workers", "2", cwd=tmp_path)
+    folder = tmp_path / "out" / "slow" / "sweep"
+    records = folder / "sweep.jsonl"
+    watched = records if records_format == "jsonl" else folder
+    args = ("--workers", "2", "--format", records_format)
+    process = start("sweep", "slow.toml", *args, cwd=tmp_path)
     try:
-        wait_for_records(records, 3, process)
+        wait_for_records(watched, 3, process)
         os.kill(process.pid, signal.SIGKILL)  # a crash: no handler runs
         process.wait(timeout=30)
         deadline = time.monotonic() + 30
@@ -205,17 +214,30 @@ def test_a_killed_sweep_loses_nothing_and_resumes_what_is_missing(tmp_path):
         assert not session_alive(process.pid), "workers outlived the killed sweep"
     finally:
         finish(process)
-    before = records.read_bytes()
-    kept = before[: before.rfind(b"\n") + 1]
-    done = read_records(records)
+    if records_format == "jsonl":
+        before = records.read_bytes()
+        kept = before[: before.rfind(b"\n") + 1]
+    else:
+        assert not records.exists()
+        parts = sorted((folder / "records").glob("part-*.parquet"))
+        assert parts, "no part written before the kill"
+    done = read_records(folder)  # every part whole: each one reads
     assert 3 <= len(done) < 240, "the kill came too late to test anything"
     assert len({r["index"] for r in done}) == len(done)
 
+    # resumed without --format: in the format of the records there
     code, _, err = finish(start("sweep", "slow.toml", "--resume", "--workers", "2", cwd=tmp_path))
     assert code == 0, err
-    after = read_records(records)
-    assert records.read_bytes().startswith(kept)  # what was written stays as it was
+    after = read_records(folder)
+    if records_format == "jsonl":
+        assert records.read_bytes().startswith(kept)  # what was written stays as it was
+    else:
+        assert [p.name for p in (folder / "records").iterdir()] != [p.name for p in parts]
+        assert len(list((folder / "records").iterdir())) == 1  # merged, no temporary file
+        assert not records.exists()
     assert sorted(r["index"] for r in after) == list(range(240))  # each point exactly once
+    by_index = {r["index"]: r for r in after}
+    assert all(by_index[r["index"]] == r for r in done)  # the records from before, unchanged
     # the resumed points are the points themselves, to the bit
     model = aerovib.load(tmp_path / "slow.toml")
     spec = spec_of(model)
@@ -223,7 +245,6 @@ def test_a_killed_sweep_loses_nothing_and_resumes_what_is_missing(tmp_path):
 
     data = {k: v for k, v in tomllib.loads(model.text).items() if k != "sweep"}
     context = PointContext(data, model.text, model.source, spec.paths, spec.outputs)
-    by_index = {r["index"]: r for r in after}
     for i in (0, len(done), 239):
         assert by_index[i] == evaluate(context, i, spec.points[i])
 

@@ -250,7 +250,7 @@ def test_units_parsed_once_give_the_numbers_the_strings_give():
 class FlakyPool:
     """A stand-in for the process pool whose workers die on the submits listed in ``breaks``."""
 
-    name, workers = "processes", 1
+    name, workers, target = "processes", 1, 0.25
 
     def __init__(self, context, breaks=(), error=None):
         self.context, self.breaks, self.error = context, set(breaks), error
@@ -272,8 +272,10 @@ class FlakyPool:
             future.set_result(run_chunk(self.context, chunk))
         return future
 
-    def wait(self, futures):
-        return set(futures)
+    def collect(self, futures):
+        from aerovib.sweep.run import _outcomes
+
+        return _outcomes(futures)
 
     def restart(self):
         self.restarts += 1

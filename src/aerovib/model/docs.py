@@ -37,7 +37,8 @@ An optional `[sweep]` table turns the model into a parameter study (`aerovib swe
 `[[sweep.parameter]]` tables: `path` (e.g. `system.mass`, `analysis.0.frequency`) with
 `values`, or `start`/`stop`/`num` and `spacing` (`linear` | `log`), or `distribution`
 (`normal` | `lognormal` | `uniform`) and its parameters. Results go to `sweep.jsonl`, one
-record per point, written as they arrive; `--resume` computes only what is missing.
+record per point, written as they arrive (`format = "parquet"`: Parquet parts in
+`records/`, needs pyarrow); `--resume` computes only what is missing.
 """
 
 

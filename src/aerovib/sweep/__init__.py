@@ -20,7 +20,8 @@ model file as a ``[sweep]`` table (see :mod:`aerovib.sweep.spec`) and run with
     [20.0, 10.0]
 
 The backends (``serial``, ``processes``, ``dask``) give the same numbers to the bit; see
-:mod:`aerovib.sweep.run` for how the points are scheduled, recorded and resumed, and
+:mod:`aerovib.sweep.run` for how the points are scheduled and resumed,
+:mod:`aerovib.sweep.store` for how they are recorded (JSON Lines or Parquet) and
 :mod:`aerovib.sweep.report` for the report.
 """
 
@@ -35,7 +36,7 @@ from typing import Any
 
 from ..errors import ModelError
 from ..model.loader import Model, load
-from .run import SweepResult, read_records, run_sweep
+from .run import SweepResult, read_records, read_table, run_sweep
 from .spec import Parameter, SweepSpec, parse_sweep
 
 __all__ = [
@@ -45,6 +46,7 @@ __all__ = [
     "default_out",
     "parse_sweep",
     "read_records",
+    "read_table",
     "run_sweep",
     "spec_of",
     "sweep",
@@ -63,6 +65,7 @@ def sweep(
     workers: int | None = None,
     scheduler: str | None = None,
     out: str | os.PathLike[str] | None = None,
+    format: str | None = None,
     resume: bool = False,
     progress: bool = False,
 ) -> SweepResult:
@@ -91,7 +94,11 @@ def sweep(
     scheduler : str, optional
         The address of an existing Dask scheduler (``backend = "dask"``).
     out : path-like, optional
-        Folder for ``sweep.jsonl`` (written as points finish) and ``sweep.json``.
+        Folder for ``sweep.json`` and the records, written as points finish.
+    format : {"jsonl", "parquet"}, optional
+        How the records in ``out`` are stored: ``sweep.jsonl`` (JSON Lines, the default) or
+        Parquet parts in ``records/`` (needs pyarrow); default: the model file's, and on
+        resume the format of the records already there.
     resume : bool
         Compute only the points missing from ``out``.
     progress : bool
@@ -120,6 +127,7 @@ def sweep(
         seed=seed,
         workers=workers,
         scheduler=scheduler,
+        format=format,
     )
     return run_sweep(model, spec, out=out, resume=resume, progress=progress)
 

@@ -8,17 +8,21 @@ BLAS thread, from the same inputs):
 
 - ``serial``: in this process;
 - ``processes`` (the default): a :class:`concurrent.futures.ProcessPoolExecutor` on all
-  local cores;
-- ``dask``: a :mod:`dask.distributed` cluster, a ``LocalCluster`` started here or an existing
-  one at a scheduler address.
+  local cores, its workers forked from a forkserver that has imported aerovib once
+  (:data:`PRELOAD`), so that no worker pays for the imports again;
+- ``dask``: a :mod:`dask.distributed` cluster, a ``LocalCluster`` started here (its workers
+  forked from the same forkserver, without Dask's sampling profiler) or an existing one at a
+  scheduler address; results stream back as they finish (``as_completed``).
 
-Chunks are sized as the sweep goes (about a quarter of a second of work each), so that a
-sweep of cheap points is not swamped by messages and one of costly points still reports
-often. Records are appended to ``DIR/sweep.jsonl`` as chunks arrive, one JSON object per
-line, each batch with one ``write`` of whole lines, flushed and ``fsync``-ed: a sweep
-stopped by Ctrl-C, a crash or a killed worker loses no finished point. ``resume`` reads the
-file back (dropping a partial last line), checks that it belongs to the same sweep (the
-fingerprint in ``DIR/sweep.json``) and computes only the points that are missing.
+Chunks are sized as the sweep goes, to about :data:`TARGET_SECONDS` of work each (a second
+on Dask, whose messages cost some milliseconds per chunk), so that a sweep of cheap points
+is not swamped by messages and one of costly points still reports often. Records are
+written as chunks arrive, one record per point, each batch atomically (see
+:mod:`aerovib.sweep.store`): ``DIR/sweep.jsonl`` (JSON Lines, the default) or
+``DIR/records/part-*.parquet`` (``format = "parquet"``). A sweep stopped by Ctrl-C, a crash
+or a killed worker loses no finished point. ``resume`` reads the records back (dropping a
+partial last line), checks that they belong to the same sweep (the fingerprint in
+``DIR/sweep.json``) and computes only the points that are missing.
 
 A record::
 
@@ -51,13 +55,30 @@ from ..model.loader import Model, from_data, run
 from ..report.output import atomic_write
 from ..results import Result, jsonable, value
 from .spec import REDUCTIONS, SweepSpec
+from .store import PARTS, RECORDS, clear, pyarrow_modules, read_records, stored_format, writer
 
-__all__ = ["DEFINITION", "RECORDS", "SweepResult", "evaluate", "read_records", "run_sweep"]
+__all__ = [
+    "DEFINITION",
+    "PARTS",
+    "RECORDS",
+    "SweepResult",
+    "evaluate",
+    "read_records",
+    "read_table",
+    "run_sweep",
+]
 
-RECORDS = "sweep.jsonl"
 DEFINITION = "sweep.json"
 TARGET_SECONDS = 0.25
-"""Work per chunk the scheduler aims for."""
+"""Work per chunk the scheduler aims for (serial and processes)."""
+DASK_TARGET_SECONDS = 1.0
+"""Work per chunk on Dask: a chunk costs it some milliseconds of messages and scheduling
+(about 7 ms here, 4 of them CPU time of this process), against about 1 ms on processes."""
+PRELOAD = ("aerovib.sweep.run", "aerovib.model.registry", "threadpoolctl")
+"""What the forkserver imports once before it forks workers: the registry imports every
+analysis (numpy, scipy, sympy, pint, pydantic: about 2 s), which no worker then repeats.
+The last module it imports, :mod:`aerovib.sweep._preloaded`, freezes them for the garbage
+collector (``gc.freeze``), so that the workers do not copy them page by page."""
 MAX_CHUNK = 5000
 MAX_RESTARTS = 3
 """How often a process pool whose worker died is started again before the sweep stops."""
@@ -261,10 +282,30 @@ def parsed_once(data: Mapping[str, Any], model: Model) -> dict[str, Any]:
 
 
 # -- backends -----------------------------------------------------------------------------
+def _forkserver(*extra: str) -> Any:
+    """The forkserver context, its server importing :data:`PRELOAD` (and ``extra``) once
+    when it starts; None where there is no forkserver (Windows)."""
+    if "forkserver" not in multiprocessing.get_all_start_methods():
+        return None  # pragma: no cover - Windows
+    mp = multiprocessing.get_context("forkserver")
+    # no effect once the server runs; the freezing module last, after every import
+    mp.set_forkserver_preload([*PRELOAD, *extra, "aerovib.sweep._preloaded"])
+    return mp
+
+
+def _outcomes(done: Any) -> list[tuple[Any, Any, BaseException | None]]:
+    """``(future, result, error)`` of finished concurrent.futures futures."""
+    out = []
+    for future in done:
+        error = future.exception()
+        out.append((future, None if error is not None else future.result(), error))
+    return out
+
+
 class _Serial:
     """Points computed here, one chunk at a time."""
 
-    name = "serial"
+    name, target = "serial", TARGET_SECONDS
 
     def __init__(self, context: PointContext) -> None:
         self.context, self.workers = context, 1
@@ -274,8 +315,8 @@ class _Serial:
         future.set_result(run_chunk(self.context, chunk))
         return future
 
-    def wait(self, futures: Any) -> set:
-        return set(futures)
+    def collect(self, futures: Any) -> list[tuple[Any, Any, BaseException | None]]:
+        return _outcomes(futures)
 
     def restart(self) -> None:  # pragma: no cover - nothing can break
         pass
@@ -287,18 +328,14 @@ class _Serial:
 class _Processes:
     """A process pool on the local cores (forkserver where there is one, else spawn)."""
 
-    name = "processes"
+    name, target = "processes", TARGET_SECONDS
 
     def __init__(self, context: PointContext, workers: int) -> None:
         self.context, self.workers = context, workers
         self.executor = self._start()
 
     def _start(self) -> concurrent.futures.ProcessPoolExecutor:
-        if "forkserver" in multiprocessing.get_all_start_methods():
-            mp = multiprocessing.get_context("forkserver")
-            mp.set_forkserver_preload(["aerovib.sweep.run"])  # workers fork with it imported
-        else:  # pragma: no cover - Windows
-            mp = multiprocessing.get_context("spawn")
+        mp = _forkserver() or multiprocessing.get_context("spawn")
         # the workers hold the reading end: it closes for them when this process ends
         self._alive, keep = multiprocessing.Pipe(duplex=False)
         self._keep = keep
@@ -312,9 +349,9 @@ class _Processes:
     def submit(self, chunk: list) -> concurrent.futures.Future:
         return self.executor.submit(_run_in_worker, chunk)
 
-    def wait(self, futures: Any) -> set:
+    def collect(self, futures: Any) -> list[tuple[Any, Any, BaseException | None]]:
         done, _ = concurrent.futures.wait(futures, return_when=concurrent.futures.FIRST_COMPLETED)
-        return done
+        return _outcomes(done)
 
     def restart(self) -> None:
         self.close(cancel=True)
@@ -332,22 +369,34 @@ class _Processes:
 class _Dask:
     """A dask.distributed cluster: a LocalCluster started here, or one at an address."""
 
-    name = "dask"
+    name, target = "dask", DASK_TARGET_SECONDS
 
     def __init__(self, context: PointContext, workers: int, scheduler: str | None) -> None:
         import logging
 
-        from dask.distributed import Client, LocalCluster
+        import dask
+        from dask.distributed import Client, LocalCluster, as_completed
 
         self.cluster = None
         if scheduler is None:
-            self.cluster = LocalCluster(
-                n_workers=workers,
-                threads_per_worker=1,
-                processes=True,
-                dashboard_address=None,
-                silence_logs=logging.ERROR,
-            )
+            # workers forked from a server that has imported aerovib and distributed once
+            # (spawned ones import both, about 3 s each, before their first chunk), and
+            # without the sampling profiler, which takes the GIL every 10 ms for a
+            # dashboard that is not shown
+            settings: dict[str, Any] = {"distributed.worker.profile.enabled": False}
+            if _forkserver("distributed") is not None:
+                from multiprocessing import forkserver
+
+                forkserver.ensure_running()  # with this preload, whoever asks next
+                settings["distributed.worker.multiprocessing-method"] = "forkserver"
+            with dask.config.set(settings):
+                self.cluster = LocalCluster(
+                    n_workers=workers,
+                    threads_per_worker=1,
+                    processes=True,
+                    dashboard_address=None,
+                    silence_logs=logging.ERROR,
+                )
             self.client = Client(self.cluster)
         else:
             try:
@@ -357,14 +406,27 @@ class _Dask:
                 raise ModelError(problem) from None
         self.workers = max(1, len(self.client.scheduler_info().get("workers", {})) or workers)
         self.context = self.client.scatter(context, broadcast=True, hash=False)
+        # results come back with their futures as they finish: one message, not a round
+        # trip per chunk to ask for it
+        self.finished = as_completed(with_results=True, raise_errors=False)
 
     def submit(self, chunk: list) -> Any:
-        return self.client.submit(_run_dask_chunk, self.context, chunk, pure=False)
+        future = self.client.submit(_run_dask_chunk, self.context, chunk, pure=False)
+        self.finished.add(future)
+        return future
 
-    def wait(self, futures: Any) -> set:
-        from dask.distributed import wait
+    def collect(self, futures: Any) -> list[tuple[Any, Any, BaseException | None]]:
+        from concurrent.futures import CancelledError
 
-        return set(wait(list(futures), return_when="FIRST_COMPLETED").done)
+        out = []
+        for future, result in self.finished.next_batch(block=True):
+            if future.status == "error":
+                out.append((future, None, future.exception()))
+            elif future.status == "cancelled":
+                out.append((future, None, CancelledError(f"chunk {future.key} was cancelled")))
+            else:
+                out.append((future, result, None))
+        return out
 
     def restart(self) -> None:  # pragma: no cover - dask reschedules lost tasks itself
         pass
@@ -386,83 +448,52 @@ def _pool(backend: str, context: PointContext, workers: int | None, scheduler: s
 
 
 # -- records on disk ----------------------------------------------------------------------
-class _Appender:
-    """Appends batches of records to sweep.jsonl: whole lines, one write, flushed, fsync-ed."""
-
-    def __init__(self, path: Path) -> None:
-        self.fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o666)
-
-    def append(self, records: list[dict[str, Any]]) -> None:
-        text = "".join(
-            json.dumps(r, allow_nan=False, separators=(",", ":")) + "\n" for r in records
-        )
-        data = memoryview(text.encode("utf-8"))
-        while data:
-            data = data[os.write(self.fd, data) :]
-        os.fsync(self.fd)
-
-    def close(self) -> None:
-        os.close(self.fd)
-
-
-def read_records(path: str | os.PathLike[str], truncate: bool = False) -> list[dict[str, Any]]:
-    """The records of a sweep.jsonl, ignoring a partial last line (cut off when ``truncate``).
-
-    Raises
-    ------
-    ModelError
-        A complete line that is not a record (naming the file and the line).
-    """
-    path = Path(path)
-    try:
-        raw = path.read_bytes()
-    except FileNotFoundError:
-        return []
-    end = raw.rfind(b"\n") + 1
-    if truncate and end < len(raw):  # the write a crash interrupted
-        os.truncate(path, end)
-    records = []
-    for n, line in enumerate(raw[:end].splitlines(), 1):
-        if not line.strip():
-            continue
-        try:
-            record = json.loads(line)
-        except ValueError:
-            record = None
-        if not isinstance(record, dict) or not isinstance(record.get("index"), int):
-            raise ModelError(Problem(f"line {n}", "is not a sweep record"), file=str(path))
-        records.append(record)
-    return records
-
-
-def _definition(model: Model, spec: SweepSpec, data: Mapping[str, Any]) -> dict[str, Any]:
+def _definition(
+    model: Model, spec: SweepSpec, data: Mapping[str, Any], form: str
+) -> dict[str, Any]:
     return {
         "aerovib_version": __version__,
         "model": {"title": model.title, "source": model.source},
         "fingerprint": spec.fingerprint(data),
+        "format": form,
         "sweep": spec.definition(),
     }
 
 
-def _resume(out: Path, model: Model, spec: SweepSpec, data: Mapping[str, Any]) -> list[dict]:
-    """The records already computed for this sweep in ``out`` (checked to be this sweep's)."""
-    records_path, definition_path = out / RECORDS, out / DEFINITION
-    if not records_path.exists():
-        return []
+def _resume(
+    out: Path, model: Model, spec: SweepSpec, data: Mapping[str, Any]
+) -> tuple[list[dict], str]:
+    """The records already computed for this sweep in ``out`` (checked to be this sweep's),
+    and the format to go on in: the records', or the one asked for when there are none."""
+    stored, definition_path = stored_format(out), out / DEFINITION
+    if stored is None:
+        try:  # a sweep stopped before its first records: its format, unless one is asked
+            saved = json.loads(definition_path.read_text(encoding="utf-8")).get("format")
+        except (OSError, ValueError, AttributeError):
+            saved = None
+        return [], spec.format or (saved if saved in ("jsonl", "parquet") else "jsonl")
+    name = RECORDS if stored == "jsonl" else f"{PARTS}/"
     try:
         saved = json.loads(definition_path.read_text(encoding="utf-8"))
         fingerprint = saved["fingerprint"]
     except (OSError, ValueError, KeyError, TypeError):
-        problem = Problem("", f"no readable {DEFINITION} beside {RECORDS}: cannot resume")
+        problem = Problem("", f"no readable {DEFINITION} beside {name}: cannot resume")
         raise ModelError(problem, file=str(out)) from None
     if fingerprint != spec.fingerprint(data):
         text = (
-            f"{RECORDS} holds another sweep (the model or its [sweep] changed): "
+            f"{name} holds another sweep (the model or its [sweep] changed): "
             "run without --resume to start again, or choose another --out"
         )
         raise ModelError(text, file=str(out))
+    if spec.format is not None and spec.format != stored:
+        text = (
+            f"{out} holds the {stored} records of this sweep ({name}): resume with "
+            f"format = {stored!r}, or run without --resume to start again"
+        )
+        raise ModelError(Problem("[sweep].format", text))
     kept: dict[int, dict] = {}
     points = spec.points
+    records_path = out / (RECORDS if stored == "jsonl" else PARTS)
     for record in read_records(records_path, truncate=True):
         i = record["index"]
         if not 0 <= i < len(points):
@@ -473,7 +504,61 @@ def _resume(out: Path, model: Model, spec: SweepSpec, data: Mapping[str, Any]) -
             text = f"record of index {i} has other parameter values than the sweep gives"
             raise ModelError(text, file=str(records_path))
         kept.setdefault(i, record)
-    return list(kept.values())
+    return list(kept.values()), stored
+
+
+def _columns(
+    records: Sequence[Mapping[str, Any]], paths: Sequence[str], outputs: Sequence[str]
+) -> dict[str, list[Any]]:
+    """The table of records as plain lists: index, parameters, outputs, status, error."""
+    table: dict[str, list[Any]] = {"index": [r["index"] for r in records]}
+    for path in paths:
+        table[path] = [r["parameters"].get(path) for r in records]
+    for path in outputs:
+        name = f"{path} (output)" if path in table else path
+        table[name] = [r["outputs"].get(path) for r in records]
+    table["status"] = [r["status"] for r in records]
+    table["error"] = [r["error"] for r in records]
+    return table
+
+
+def _frame(columns: dict[str, list[Any]]) -> Any:
+    """A pandas DataFrame indexed by the points' index (the columns themselves without)."""
+    try:
+        import pandas as pd
+    except ImportError:
+        return columns
+    return pd.DataFrame(columns).set_index("index")
+
+
+def read_table(folder: str | os.PathLike[str]) -> Any:
+    """The table of the sweep written in ``folder``, as far as it has got.
+
+    Reads ``sweep.json`` (the parameters and outputs) and the records in either format
+    (``sweep.jsonl`` or the Parquet parts), during a sweep or after it; the same table as
+    :attr:`SweepResult.table`.
+
+    Returns
+    -------
+    pandas.DataFrame or dict
+        One row per recorded point, indexed by the point's index (a dict of columns when
+        pandas is not installed).
+
+    Raises
+    ------
+    ModelError
+        No readable ``sweep.json`` in ``folder``, or records that are not sweep records.
+    """
+    folder = Path(folder)
+    try:
+        definition = json.loads((folder / DEFINITION).read_text(encoding="utf-8"))["sweep"]
+        paths = [p["path"] for p in definition["parameters"]]
+        outputs = list(definition["outputs"])
+    except (OSError, ValueError, KeyError, TypeError):
+        problem = Problem("", f"no readable {DEFINITION}: not the folder of a sweep")
+        raise ModelError(problem, file=str(folder)) from None
+    records = sorted(read_records(folder), key=lambda r: r["index"])
+    return _frame(_columns(records, paths, outputs))
 
 
 # -- the sweep ------------------------------------------------------------------------------
@@ -498,7 +583,9 @@ class SweepResult(Result):
     failed_points: int = value("", "points recorded as failed (with their error)")
     computed: int = value("", "points computed in this run (the rest were resumed)")
     elapsed: float = value("s", "wall time of this run")
-    out: Path | None = value("", "the folder of sweep.jsonl", table=False)
+    out: Path | None = value("", "the folder of sweep.json and the records", table=False)
+    format: str | None = value("", "how the records in out are stored: jsonl or parquet",
+                               table=False)  # fmt: skip
 
     @property
     def failed(self) -> list[dict[str, Any]]:
@@ -517,24 +604,15 @@ class SweepResult(Result):
 
     def columns(self) -> dict[str, list[Any]]:
         """The table as plain lists: index, parameters, outputs, status, error."""
-        table: dict[str, list[Any]] = {"index": [r["index"] for r in self.records]}
-        for path in self.spec.paths:
-            table[path] = [r["parameters"].get(path) for r in self.records]
-        for path in self.spec.outputs:
-            name = f"{path} (output)" if path in table else path
-            table[name] = [r["outputs"].get(path) for r in self.records]
-        table["status"] = [r["status"] for r in self.records]
-        table["error"] = [r["error"] for r in self.records]
-        return table
+        return _columns(self.records, self.spec.paths, self.spec.outputs)
 
     @property
     def table(self) -> Any:
-        """A pandas DataFrame of the points (a dict of columns without pandas)."""
-        try:
-            import pandas as pd
-        except ImportError:
-            return self.columns()
-        return pd.DataFrame(self.columns()).set_index("index")
+        """A pandas DataFrame of the points (a dict of columns without pandas).
+
+        :func:`read_table` gives the same table from the records on disk.
+        """
+        return _frame(self.columns())
 
     def to_dict(self, path: str = "", arrays: dict | None = None) -> dict[str, Any]:
         """The sweep's definition, counts and table (columns), JSON-ready."""
@@ -603,10 +681,12 @@ def run_sweep(
     spec : SweepSpec
         The sweep (its backend, workers and scheduler say where it runs).
     out : path-like, optional
-        Folder for ``sweep.jsonl`` and ``sweep.json`` (created); None keeps the records in
+        Folder for ``sweep.json`` and the records (created): ``sweep.jsonl``, or the Parquet
+        parts in ``records/`` with ``spec.format = "parquet"``; None keeps the records in
         memory only.
     resume : bool
-        Keep the records already in ``out`` and compute only the missing points.
+        Keep the records already in ``out`` and compute only the missing points (in the
+        format of those records).
     progress : bool
         Show a progress bar (on stderr) with the rate and the time left.
 
@@ -617,7 +697,8 @@ def run_sweep(
     Raises
     ------
     ModelError
-        ``resume`` without ``out``, or records in ``out`` of another sweep.
+        ``resume`` without ``out``, records in ``out`` of another sweep or in another format
+        than ``spec.format``, or ``format = "parquet"`` without pyarrow.
     KeyboardInterrupt
         After stopping the workers and closing the records file: every finished point is
         in it.
@@ -634,15 +715,19 @@ def run_sweep(
     if resume and folder is None:
         raise ModelError(Problem("resume", "needs an output folder (out) to resume from"))
     done: list[dict[str, Any]] = []
-    appender = None
+    store, form = None, None
     if folder is not None:
+        form = spec.format or "jsonl"
+        if form == "parquet":
+            pyarrow_modules()  # a clear error before anything is written
         folder.mkdir(parents=True, exist_ok=True)
-        done = _resume(folder, model, spec, data) if resume else []
+        if resume:
+            done, form = _resume(folder, model, spec, data)
         if not done:
-            atomic_write(folder / RECORDS, b"")
-        text = json.dumps(_definition(model, spec, data), indent=1, default=str) + "\n"
+            clear(folder, form)
+        text = json.dumps(_definition(model, spec, data, form), indent=1, default=str) + "\n"
         atomic_write(folder / DEFINITION, text)
-        appender = _Appender(folder / RECORDS)
+        store = writer(folder, form, spec.paths, spec.outputs)
     finished = {r["index"] for r in done}
     todo = ((i, p) for i, p in enumerate(spec.points) if i not in finished)
     missing = spec.size - len(finished)
@@ -657,7 +742,9 @@ def run_sweep(
                 workers = pool.workers
                 blas = _single_blas_thread() if spec.backend == "serial" else _nothing()
                 with blas:
-                    _schedule(pool, todo, missing, records, appender, bar)
+                    _schedule(pool, todo, missing, records, store, bar)
+        if store is not None and len(records) == spec.size:
+            store.finish(records)  # every point is in: the store may tidy up (merge parts)
     except BaseException:
         if pool is not None:
             pool.close(cancel=True)
@@ -666,8 +753,8 @@ def run_sweep(
     finally:
         if pool is not None:
             pool.close()
-        if appender is not None:
-            appender.close()
+        if store is not None:
+            store.close()
     records.sort(key=lambda r: r["index"])
     ok = sum(r["status"] == "ok" for r in records)
     return SweepResult(
@@ -683,6 +770,7 @@ def run_sweep(
         computed=len(records) - len(done),
         elapsed=time.perf_counter() - started,
         out=folder,
+        format=form,
     )
 
 
@@ -699,10 +787,12 @@ def _schedule(
     todo: Iterator[tuple[int, Any]],
     missing: int,
     records: list[dict[str, Any]],
-    appender: _Appender | None,
+    store: Any,
     bar: _Bar,
 ) -> None:
-    """Keep two chunks per worker in flight, sized to about TARGET_SECONDS of work each."""
+    """Keep two chunks per worker in flight, each sized to about ``pool.target`` seconds of
+    work (:data:`TARGET_SECONDS`, :data:`DASK_TARGET_SECONDS`); write each batch to
+    ``store`` as it arrives."""
     window = 1 if pool.name == "serial" else 2 * pool.workers
     in_flight: dict[Any, list] = {}
     size, per_point, left, restarts, since_start = 1, None, missing, 0, 0
@@ -717,27 +807,26 @@ def _schedule(
         if not in_flight:
             return
         lost: list = []
-        for future in pool.wait(in_flight):
+        for future, result, error in pool.collect(in_flight):
             chunk = in_flight.pop(future)
-            try:
-                batch, seconds = future.result()
-            except BrokenProcessPool:
+            if isinstance(error, BrokenProcessPool):
                 lost.append(chunk)
                 continue
-            except Exception as error:  # the cluster, not a point: points catch their own
+            if error is not None:  # the cluster, not a point: points catch their own
                 raise AnalysisError(
                     f"the {pool.name} backend lost a chunk of {len(chunk)} points "
                     f"({type(error).__name__}: {error}); the finished points are recorded "
                     "and resume computes the rest"
                 ) from error
+            batch, seconds = result
             since_start += 1
-            if appender is not None:
-                appender.append(batch)
+            if store is not None:
+                store.append(batch)
             records.extend(batch)
             bar.advance(len(batch), sum(r["status"] != "ok" for r in batch))
             cost = seconds / len(batch)
             per_point = cost if per_point is None else 0.5 * (per_point + cost)
-            size = int(min(MAX_CHUNK, max(1, TARGET_SECONDS / max(per_point, 1e-9))))
+            size = int(min(MAX_CHUNK, max(1, pool.target / max(per_point, 1e-9))))
             size = max(1, min(size, math.ceil(left / window) if left else 1))
         if not lost:
             continue

@@ -8,6 +8,7 @@
     samples = 1000                   # points of a sampled design
     seed = 1                         # its seed (default 0: every sweep is reproducible)
     outputs = ["system.natural_frequency_rad_s", "analysis.0.amplitude"]
+    format = "jsonl"                 # how records are stored: jsonl (default) | parquet
 
     [[sweep.parameter]]
     path = "system.mass"
@@ -46,6 +47,7 @@ from __future__ import annotations
 import dataclasses
 import functools
 import hashlib
+import importlib.util
 import itertools
 import json
 import math
@@ -65,6 +67,7 @@ __all__ = [
     "BACKENDS",
     "DESIGNS",
     "DISTRIBUTIONS",
+    "FORMATS",
     "REDUCTIONS",
     "Parameter",
     "SweepSpec",
@@ -74,6 +77,8 @@ __all__ = [
 
 BACKENDS = ("serial", "processes", "dask")
 DESIGNS = ("grid", "latin_hypercube", "random")
+FORMATS = ("jsonl", "parquet")
+"""How the records of a sweep are stored: JSON Lines (``sweep.jsonl``) or Parquet parts."""
 SAMPLED = ("latin_hypercube", "random")
 DISTRIBUTIONS = {"normal": ("mean", "std", "cov"), "lognormal": ("mean", "std", "cov"),
                  "uniform": ("lower", "upper")}  # fmt: skip
@@ -89,6 +94,7 @@ SWEEP_KEYS = [
     "samples",
     "seed",
     "outputs",
+    "format",
     "parameter",
 ]
 PARAMETER_KEYS = ["path", "values", "start", "stop", "num", "spacing", "distribution",
@@ -217,6 +223,8 @@ class SweepSpec:
     backend: str = "processes"
     workers: int | None = None
     scheduler: str | None = None
+    format: str | None = None
+    """``jsonl`` or ``parquet``; None: ``jsonl``, or on resume the format of the records."""
     output_units: dict[str, str] = field(default_factory=dict, compare=False)
 
     @property
@@ -328,6 +336,13 @@ def _parse(
             problems.append(Problem("[sweep].scheduler", f"must be an address (got {scheduler!r})"))
         elif backend != "dask":
             problems.append(Problem("[sweep].scheduler", "needs backend = 'dask'"))
+    form = table.get("format")
+    if form is not None and form not in FORMATS:
+        problems.append(Problem("[sweep].format", _choose(form, FORMATS)))
+    elif form == "parquet" and importlib.util.find_spec("pyarrow") is None:
+        from .store import NEEDS_PYARROW
+
+        problems.append(Problem("[sweep].format", NEEDS_PYARROW))
     entries = table.get("parameter")
     if entries is None:
         problems.append(
@@ -405,6 +420,7 @@ def _parse(
         backend=backend,
         workers=workers,
         scheduler=scheduler,
+        format=form,
         output_units=units,
     )
     if spec.size > MAX_POINTS:

@@ -1,0 +1,58 @@
+"""``import aerovib`` is cheap, and every public name is still there (PEP 562 lazy attributes).
+
+The check is on what gets imported, not on a time: a bare ``import aerovib`` must load none
+of the heavy dependencies; the first use of a name loads its module.
+"""
+
+import subprocess
+import sys
+
+import pytest
+
+import aerovib
+
+HEAVY = ["numpy", "scipy", "sympy", "pint", "pydantic", "matplotlib", "dask", "aerovib.units"]
+
+
+def imported_after(code: str) -> set[str]:
+    """The modules of HEAVY that a fresh interpreter has imported after running ``code``."""
+    probe = f"import sys\n{code}\nprint(' '.join(m for m in {HEAVY!r} if m in sys.modules))"
+    done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, check=True)
+    return set(done.stdout.split())
+
+
+def test_import_loads_no_heavy_dependency():
+    assert imported_after("import aerovib; aerovib.__version__") == set()
+
+
+def test_a_name_loads_its_module_on_first_use():
+    assert {"numpy", "pint"} <= imported_after("import aerovib; aerovib.SDOF")
+    assert "sympy" not in imported_after("import aerovib; aerovib.ModelError")
+
+
+@pytest.mark.parametrize("name", aerovib.__all__)
+def test_every_public_name_resolves(name):
+    value = getattr(aerovib, name)
+    assert value is getattr(aerovib, name)  # kept after the first look-up
+    assert name in dir(aerovib)
+
+
+def test_the_names_are_those_of_their_modules():
+    from aerovib.model.loader import load
+    from aerovib.sdof import SDOF
+    from aerovib.sweep import sweep
+
+    assert aerovib.SDOF is SDOF and aerovib.load is load
+    model = aerovib.loads('[system]\nkind = "sdof"\nmass = 1\nstiffness = 4')
+    result = aerovib.sweep(model, {"system.mass": [1.0]}, backend="serial")  # the function,
+    # or the package, which calls it
+    assert result.records[0]["outputs"]["system.natural_frequency_rad_s"] == 2.0  # sqrt(4 / 1)
+    assert callable(sweep)
+
+
+def test_star_import_and_unknown_names():
+    namespace: dict = {}
+    exec("from aerovib import *", namespace)
+    assert set(aerovib.__all__) <= set(namespace)
+    with pytest.raises(AttributeError, match="module 'aerovib' has no attribute 'SDOFF'"):
+        aerovib.SDOFF  # noqa: B018
