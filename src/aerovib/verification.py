@@ -3049,12 +3049,12 @@ CASES: tuple[Case, ...] = (
 
 AREAS_LEFT = (
     "the test modules also check, outside this list: benchmark-size cases, too slow for a "
-    "manual that runs in seconds (modes of a million-DOF chain, 100 cantilever modes by "
-    "finite elements to 1e-6, a stepped beam against 40-digit transfer matrices); comparisons "
-    "with a second solution built inside a test rather than with a printed or closed-form "
-    "value (the gust RMS of the typical section and of the wing against the Lyapunov "
-    "equation, the closed-loop flutter speed against p-k with the ideal control law, time "
-    "responses against the matrix exponential or an ODE integration); identification from synthetic records "
+    "manual that runs in seconds (modes of a million-DOF chain, 100 cantilever modes by finite "
+    "elements to 1e-6, a stepped beam against 40-digit transfer matrices); comparisons with a "
+    "second solution built inside a test rather than with a printed or closed-form value (the "
+    "gust RMS of the typical section and of the wing against the Lyapunov equation, the "
+    "closed-loop flutter speed against p-k with the ideal control law, time responses against "
+    "the matrix exponential or an ODE integration); identification from synthetic records "
     "(tests/sdof/test_identify.py); the properties checked on random inputs (orthogonality, "
     "reciprocity, energy conservation, the bounds of the approximate methods); and the "
     "examples' regression values, which are aerovib's own results, not references"
