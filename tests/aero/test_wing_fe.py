@@ -441,3 +441,52 @@ def test_fine_meshes_take_the_sparse_static_path(monkeypatch):
     )
     # the aileron reversal of the exact solution (tests/aero/test_wing.py): 16914.24 Pa
     assert sparse[1].reversal_dynamic_pressure == pytest.approx(16914.24, abs=0.01)
+
+
+def test_linearly_tapered_wing_and_a_disturbance():
+    # properties linear inside the elements (integrated exactly by the 5-point rule): the
+    # frequencies converge like h^4 (observed rates of 10-20-40 elements) to the smooth
+    # wing's assumed-mode values (12 + 12 modes, converged to ~1e-6 for a smooth wing)
+    from aerovib.aero.servo import simulate_analysis
+
+    taper = {
+        "semispan": 8.0,
+        "elastic_axis": 0.35,
+        "center_of_gravity": 0.42,
+        "stations": {
+            "position": [0.0, 1.0],
+            "chord": [2.0, 1.0],
+            "mass_per_length": [60.0, 20.0],
+            "inertia_per_length": [16.0, 3.0],
+            "bending_stiffness": [2e7, 2e6],
+            "torsional_stiffness": [3e6, 4e5],
+        },
+    }
+    w = np.array(
+        [
+            Wing(**taper, structure="finite_elements", modes=4, elements=n)
+            .properties()
+            .natural_frequencies_rad_s
+            for n in (10, 20, 40)
+        ]
+    )
+    rates = np.log2((w[0] - w[1]) / (w[1] - w[2]))
+    assert np.all(rates > 3.6) and np.all(rates < 4.2)
+    ritz = Wing(**taper, modes=(12, 12)).properties().natural_frequencies_rad_s[:4]
+    assert w[2] == pytest.approx(ritz, rel=1e-5)
+    # an initial tip twist in the first torsion mode: the FE coordinates give that twist
+    wing = Wing(
+        **taper,
+        structure="finite_elements",
+        modes=6,
+        aileron_start=0.6,
+        aileron_end=0.9,
+        aileron_chord=0.2,
+        damping_ratio=0.02,
+    )
+    x0 = wing.disturbance(0.0, 0.01)
+    assert wing.outputs()["tip_twist"][0] @ x0 == pytest.approx(0.01, rel=1e-12)
+    r = simulate_analysis(
+        wing, speed=100, duration=1, points=1001, gust="none", initial_angle=0.01, closed_loop=False
+    )
+    assert r.responses["tip_twist"][0] == pytest.approx(0.01, rel=1e-12)
