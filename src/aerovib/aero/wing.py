@@ -34,8 +34,15 @@ T(y) = [[phi^T, 0], [0, psi^T]], mapping the coordinates to the strip's (w, thet
     K = \int_0^L \begin{bmatrix} EI\,\phi''\phi''^T & 0\\ 0 & GJ\,\psi'\psi'^T\end{bmatrix}dy
 
 (S = m d, d = (x_cg - x_ea) c: the centre of gravity aft of the elastic axis couples bending
-and torsion through the inertia; I_EA = I_cg + m d^2). Structural damping, when given, is a
-damping ratio on every coupled in-vacuo mode.
+and torsion through the inertia; I_EA = I_cg + m d^2; point masses add T^T M_p T at their
+stations). Structural damping, when given, is a damping ratio on every coupled in-vacuo mode.
+
+With ``structure = "finite_elements"`` the coordinates are instead the lowest coupled in-vacuo
+modes of the bending-torsion finite-element model (:mod:`aerovib.continuous.bending_torsion`,
+Hermite cubic w, quadratic theta, h^4 convergence, a node at every station and point mass),
+each scaled to max(|w|/b_ref, |theta|) = 1: T(y) holds their w and theta, and the same
+integrals give M and K (diagonal to round-off). The smooth assumed modes cannot follow the
+kinks of a stepped wing's exact shapes and converge like 1/n there; the elements can.
 
 **Aerodynamics** (strip theory): each strip carries the typical section's Theodorsen forces
 per unit span, Q_s(k_s; a, b), at its own reduced frequency k_s = k b / b_ref, so that
@@ -56,10 +63,13 @@ det(K - q A0) = 0, for the uniform wing the closed form
 
 (the first torsion mode is then the exact divergence shape); aileron reversal where the
 rolling moment about the root of the lift due to a rigid aileron deflection vanishes, a
-generalized eigenvalue of the bordered pencil as in :mod:`aerovib.aero.static`.
+generalized eigenvalue of the bordered pencil as in :mod:`aerovib.aero.static`. With finite
+elements both use every DOF of the mesh, not the truncated modes (:class:`StaticModel`:
+sparse beyond :data:`STATIC_DENSE` DOFs, ARPACK on K^-1 A0 and a sparse LU per q).
 
 **Flutter**: the one flutter solver, :func:`aerovib.aero.flutter.solve_flutter`, on M, K and
-Q(k); the same Ritz basis with fewer modes gives the convergence of the flutter speed.
+Q(k); the same Ritz basis with fewer modes (assumed: 1+1, 2+2, ...; FE: the lowest 2, 3, ...)
+gives the convergence of the flutter speed.
 """
 
 from __future__ import annotations
