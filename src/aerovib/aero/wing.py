@@ -647,7 +647,7 @@ class Wing:
             x[0], x[self.bending_modes] = displacement, angle
             return x
         w, _, t, _ = self.basis.fields(np.array([self.semispan]))
-        names = self.mode_names()  # the FE coordinates are the in-vacuo modes, in order
+        names = _mode_names(*self.strain_energies(np.eye(self.n)))  # each FE coordinate's
         for kind, size, tip in (("bending", displacement, w[0]), ("torsion", angle, t[0])):
             j = next((i for i, name in enumerate(names) if name.startswith(kind)), None)
             if size and j is not None:
