@@ -17,34 +17,26 @@ from aerovib.aero import TypicalSection, pk_sweep
 TOLERANCE = 1e-10
 
 
-def baseline(section: TypicalSection, speeds: np.ndarray) -> np.ndarray:
-    b, a, rho = section.b, section.a, section.air_density
-    m, k = section.mass_matrix, section.stiffness_matrix
-    w2, phi = scipy.linalg.eigh(k, m)
-    n = 2
-    omega, shapes = list(np.sqrt(w2)), [phi[:, j] / np.array([b, 1.0]) for j in range(n)]
+def pk_loop(mass, stiffness, loads, b: float, speeds: np.ndarray, scales: np.ndarray):
+    """The user's p-k loop: per speed, per mode, iterate k = |Im s| b / U with the loads
+    ``loads(u, w)`` (generalized forces of unit coordinates at frequency w), one
+    ``scipy.linalg.eig`` per iteration, the root kept by MAC with the previous speed's."""
+    n = mass.shape[0]
+    w2, phi = scipy.linalg.eigh(stiffness, mass)
+    omega, shapes = list(np.sqrt(w2)), [phi[:, j] / scales for j in range(n)]
     roots = np.empty((speeds.size, n), complex)
     for i, u in enumerate(speeds):
         for j in range(n):
             kk = max(omega[j] * b / u, 1e-6)
             for _ in range(100):
-                h1, h0 = hankel2(1, kk), hankel2(0, kk)
-                c = h1 / (h1 + 1j * h0)
                 w = kk * u / b
-                # H&P: L and M_EA for unit h and unit theta at frequency w
-                q_mat = np.empty((2, 2), complex)
-                for col, (h, th) in enumerate([(1.0, 0.0), (0.0, 1.0)]):
-                    hd, thd, hdd, thdd = 1j * w * h, 1j * w * th, -w * w * h, -w * w * th
-                    lift = 2 * math.pi * rho * u * b * c * (hd + u * th + b * (0.5 - a) * thd)
-                    lift += math.pi * rho * b * b * (hdd + u * thd - b * a * thdd)
-                    m4 = -math.pi * rho * b**3 * (hdd / 2 + u * thd + b * (1 / 8 - a / 2) * thdd)
-                    q_mat[:, col] = [-lift, m4 + b * (0.5 + a) * lift]
-                keff = k - q_mat.real
+                q_mat = loads(u, w)
+                keff = stiffness - q_mat.real
                 ceff = -q_mat.imag / w
                 state = np.block(
                     [
                         [np.zeros((n, n)), np.eye(n)],
-                        [-np.linalg.solve(m, keff), -np.linalg.solve(m, ceff)],
+                        [-np.linalg.solve(mass, keff), -np.linalg.solve(mass, ceff)],
                     ]
                 )
                 lam, vec = scipy.linalg.eig(state)
@@ -52,7 +44,7 @@ def baseline(section: TypicalSection, speeds: np.ndarray) -> np.ndarray:
                 for p in range(2 * n):
                     if lam[p].imag < 0:
                         continue
-                    x = vec[:n, p] / np.array([b, 1.0])
+                    x = vec[:n, p] / scales
                     mac = abs(np.vdot(shapes[j], x)) ** 2 / (
                         np.vdot(x, x).real * np.vdot(shapes[j], shapes[j]).real
                     )
@@ -65,8 +57,29 @@ def baseline(section: TypicalSection, speeds: np.ndarray) -> np.ndarray:
                 if done:
                     break
             roots[i, j] = s
-            omega[j], shapes[j] = abs(s.imag), vec[:n, pick] / np.array([b, 1.0])
+            omega[j], shapes[j] = abs(s.imag), vec[:n, pick] / scales
     return roots
+
+
+def baseline(section: TypicalSection, speeds: np.ndarray) -> np.ndarray:
+    b, a, rho = section.b, section.a, section.air_density
+
+    def loads(u: float, w: float) -> np.ndarray:
+        """H&P: L and M_EA for unit h and unit theta at frequency w."""
+        kk = w * b / u
+        h1, h0 = hankel2(1, kk), hankel2(0, kk)
+        c = h1 / (h1 + 1j * h0)
+        q_mat = np.empty((2, 2), complex)
+        for col, (h, th) in enumerate([(1.0, 0.0), (0.0, 1.0)]):
+            hd, thd, hdd, thdd = 1j * w * h, 1j * w * th, -w * w * h, -w * w * th
+            lift = 2 * math.pi * rho * u * b * c * (hd + u * th + b * (0.5 - a) * thd)
+            lift += math.pi * rho * b * b * (hdd + u * thd - b * a * thdd)
+            m4 = -math.pi * rho * b**3 * (hdd / 2 + u * thd + b * (1 / 8 - a / 2) * thdd)
+            q_mat[:, col] = [-lift, m4 + b * (0.5 + a) * lift]
+        return q_mat
+
+    m, k = section.mass_matrix, section.stiffness_matrix
+    return pk_loop(m, k, loads, b, speeds, np.array([b, 1.0]))
 
 
 def run(quick: bool = False) -> list[Row]:

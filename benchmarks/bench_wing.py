@@ -13,12 +13,14 @@
    k-independent matrices and solves all speeds and modes as stacked arrays.
 """
 
+import functools
 import math
 import sys
 from pathlib import Path
 
 import numpy as np
 import scipy.linalg
+from bench_flutter import TOLERANCE, pk_loop
 from run import Row, best_of
 from scipy.special import hankel2
 
@@ -28,8 +30,6 @@ from aerovib.continuous.bending_torsion import GAUSS_POINTS, _element_rows
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "aero"))
 from test_wing_fe import GOLAND, STEPPED, STORE, exact_frequencies, stepped_pieces
-
-TOLERANCE = 1e-10
 
 
 def loop_assembly(wing: Wing, count: int) -> np.ndarray:
@@ -132,46 +132,9 @@ def strip_loads(wing: Wing, u: float, w: float) -> np.ndarray:
 
 
 def loop_pk(wing: Wing, speeds: np.ndarray) -> np.ndarray:
-    m, k_s = wing.mass_matrix, wing.stiffness_matrix
-    b = wing.reference_semichord
-    n = m.shape[0]
-    w2, phi = scipy.linalg.eigh(k_s, m)
-    omega, shapes = list(np.sqrt(w2)), [phi[:, j] for j in range(n)]
-    roots = np.empty((speeds.size, n), complex)
-    for i, u in enumerate(speeds):
-        for j in range(n):
-            kk = max(omega[j] * b / u, 1e-6)
-            for _ in range(100):
-                w = kk * u / b
-                q = strip_loads(wing, u, w)
-                keff = k_s - q.real
-                ceff = -q.imag / w
-                state = np.block(
-                    [
-                        [np.zeros((n, n)), np.eye(n)],
-                        [-np.linalg.solve(m, keff), -np.linalg.solve(m, ceff)],
-                    ]
-                )
-                lam, vec = scipy.linalg.eig(state)
-                best, pick = -1.0, 0
-                for p in range(2 * n):
-                    if lam[p].imag < 0:
-                        continue
-                    x = vec[:n, p]
-                    mac = abs(np.vdot(shapes[j], x)) ** 2 / (
-                        np.vdot(x, x).real * np.vdot(shapes[j], shapes[j]).real
-                    )
-                    if mac > best:
-                        best, pick = mac, p
-                s = lam[pick]
-                k_new = abs(s.imag) * b / u
-                done = abs(k_new - kk) <= TOLERANCE * max(k_new, 1e-6)
-                kk = max(k_new, 1e-6)
-                if done:
-                    break
-            roots[i, j] = s
-            omega[j], shapes[j] = abs(s.imag), vec[:n, pick]
-    return roots
+    m, k = wing.mass_matrix, wing.stiffness_matrix
+    loads = functools.partial(strip_loads, wing)
+    return pk_loop(m, k, loads, wing.reference_semichord, speeds, np.ones(m.shape[0]))
 
 
 def flutter_rows(quick: bool) -> list[Row]:

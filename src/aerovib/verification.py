@@ -857,26 +857,6 @@ def _aileron_reversal() -> float:
     return wing_reversal(wing, speed_max="300 m/s").reversal_dynamic_pressure
 
 
-_STEPPED_WING = {
-    "semispan": 8.0,
-    "elastic_axis": 0.35,
-    "center_of_gravity": 0.45,
-    "structure": "finite_elements",
-    "modes": 5,
-    "point_masses": [{"position": 1.0, "mass": 30.0, "inertia": 2.0, "offset": -0.1}],
-    "stations": {
-        "position": [0.0, 0.4, 0.75],
-        "interpolation": "step",
-        "chord": [2.0, 1.6, 1.2],
-        "mass_per_length": [60.0, 40.0, 25.0],
-        "inertia_per_length": [16.0, 9.0, 4.0],
-        "bending_stiffness": [2.0e7, 9.0e6, 3.0e6],
-        "torsional_stiffness": [3.0e6, 1.5e6, 6.0e5],
-    },
-}
-"""The stepped wing with a tip store of examples/wing_tip_store.toml."""
-
-
 @cache
 def _fe_goland() -> np.ndarray:
     return _wing(structure="finite_elements").properties().natural_frequencies_rad_s
@@ -884,7 +864,10 @@ def _fe_goland() -> np.ndarray:
 
 @cache
 def _stepped_wing() -> np.ndarray:
-    return _aerovib().Wing(**_STEPPED_WING).properties().natural_frequencies_rad_s
+    from .cli import examples_dir
+
+    wing = _aerovib().load(examples_dir() / "wing_tip_store.toml").system
+    return wing.properties().natural_frequencies_rad_s
 
 
 def _stepped_divergence_exact() -> float:

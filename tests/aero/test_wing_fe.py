@@ -17,6 +17,7 @@ the 3 x 3 determinant of the tip (M, V, T) rows of the product of the pieces' ex
 jumps, on the root's (M, V, T) columns.
 """
 
+import dataclasses
 import math
 
 import numpy as np
@@ -334,29 +335,9 @@ def test_hale_wing_of_patil_hodges_and_cesnik():
     q_d = math.pi**2 * 1e4 / (4 * 0.25 * 1.0 * 2 * math.pi * 16**2)
     assert divergence.divergence_speed == pytest.approx(math.sqrt(2 * q_d / 0.0889), rel=1e-9)
     assert divergence.divergence_speed == pytest.approx(37.29, rel=0.005)
-    fe = wing_flutter(
-        Wing(
-            **{k: v for k, v in r.model.system.__dict__.items() if k in HALE_KEYS},
-            structure="finite_elements",
-            modes=8,
-        ),
-        speed_max=45,
-        convergence=False,
-    )
+    hale = dataclasses.replace(r.model.system, structure="finite_elements", modes=8)
+    fe = wing_flutter(hale, speed_max=45, convergence=False)
     assert fe.flutter_speed == pytest.approx(flutter.flutter_speed, rel=1e-5)
-
-
-HALE_KEYS = {
-    "semispan",
-    "chord",
-    "mass_per_length",
-    "inertia_per_length",
-    "bending_stiffness",
-    "torsional_stiffness",
-    "elastic_axis",
-    "center_of_gravity",
-    "air_density",
-}
 
 
 @pytest.mark.parametrize(

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 import scipy.linalg
 import scipy.optimize
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from threadpoolctl import threadpool_limits
 
@@ -157,6 +157,7 @@ def test_damped_half_sine_against_the_exact_solution():
     q=st.floats(-1, 1),
     v=st.floats(-20, 20),
 )
+@example(zeta=1.0, q=1.0, v=2.0**-8)  # the crest before the first sample
 def test_residual_peak_is_the_largest_excursion_of_free_vibration(zeta, q, v):
     w = 7.0
     (found,) = residual_peak(np.array([w]), zeta, np.array([q]), np.array([v]))
@@ -164,10 +165,11 @@ def test_residual_peak_is_the_largest_excursion_of_free_vibration(zeta, q, v):
     x, _ = free_response(1.0, 2 * zeta * w, w * w, q, v, t)
     i = int(np.argmax(np.abs(x)))
     best = abs(x[i])
-    if 0 < i < t.size - 1:
+    if i < t.size - 1:  # also at t = 0: a crest can sit before the first sample (zeta = 1,
+        # q = 1, v = 2^-8: t* = v / (w (v + w q)) = 8e-5 s, x(t*) = 1 + 1.6e-7)
         refined = scipy.optimize.minimize_scalar(
             lambda s: -abs(free_response(1.0, 2 * zeta * w, w * w, q, v, np.array([s]))[0][0]),
-            bounds=(t[i - 1], t[i + 1]),
+            bounds=(t[max(i - 1, 0)], t[i + 1]),
             method="bounded",
             options={"xatol": 1e-13},
         )

@@ -656,10 +656,13 @@ class Wing:
 
     # -- aerodynamics ----------------------------------------------------------------------
     @cached_property
+    def _strip_terms(self) -> tuple[np.ndarray, ...]:
+        """Each strip's Theodorsen terms (:func:`strip_terms`), for the modal and static models."""
+        return strip_terms(self.strips, self.hinge)
+
+    @cached_property
     def _aero(self) -> StripAerodynamics:
-        return StripAerodynamics.build(
-            self.strips, self.reference_semichord, self.hinge if self.has_aileron else None
-        )
+        return StripAerodynamics.build(self.strips, self.reference_semichord, self._strip_terms)
 
     def aerodynamics(
         self,
@@ -753,9 +756,8 @@ class Wing:
         """Strip theory on every free DOF: A0 = T^T blockdiag(w_g A0_g) T with T (2G x N) the
         sparse interpolation of (w, theta) at the strips."""
         model = self.basis.model
-        xi, weight = self._quadrature
-        y = xi * self.semispan
-        s = self._strips_at(xi, weight)
+        s = self.strips
+        y, weight = s.y, s.weight
         dofs, (w, _, t, _) = model.local(y)
         g = y.size
         n = model.dofs - 3
@@ -764,7 +766,7 @@ class Wing:
         vals = np.concatenate([w, t], axis=1)
         keep = cols >= 0
         T = sp.csr_array((vals[keep], (rows[keep], cols[keep])), shape=(2 * g, n))
-        n0, _, _, r, w0, _ = strip_terms(s, self.hinge)
+        n0, _, _, r, w0, _ = self._strip_terms
         a0 = (n0 + r[:, :, None] * w0[:, None, :]) * weight[:, None, None]  # (G, 2, 3)
         i = 2 * np.arange(g)[:, None, None] + np.arange(2)[None, :, None]
         j = 2 * np.arange(g)[:, None, None] + np.arange(2)[None, None, :]
@@ -1182,14 +1184,14 @@ class StripAerodynamics:
     semichord: float
 
     @classmethod
-    def build(cls, s: WingStrips, b_ref: float, hinge: float | None) -> StripAerodynamics:
+    def build(cls, s: WingStrips, b_ref: float, terms: tuple[np.ndarray, ...]) -> StripAerodynamics:
         G, n = s.w.shape
         t3 = np.zeros((G, 3, n + 1))
         t3[:, 0, :n] = s.w
         t3[:, 1, :n] = s.theta
         t3[:, 2, n] = 1.0
         t2 = t3[:, :2, :n]
-        n0, n1, n2, r, w0, w1 = strip_terms(s, hinge)
+        n0, n1, n2, r, w0, w1 = terms
         beta = s.chord / 2 / b_ref
         w = s.weight
         rows = t2.transpose(2, 0, 1).reshape(n, 2 * G)  # T2^T, the strips' (w, theta) side by side
