@@ -1,6 +1,9 @@
 """Every shipped example loads, runs, and gives the closed-form answers its comment names."""
 
+import json
 import math
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -9,7 +12,11 @@ from aerovib import run
 from aerovib.cli import examples_dir
 from aerovib.sdof import free_response
 
+sys.path.insert(0, str(Path(__file__).parent / "contract"))
+from result_contract import SNAPSHOT, result_key_paths
+
 EXAMPLES = sorted(examples_dir().glob("*.toml"))
+CONTRACT = json.loads(SNAPSHOT.read_text(encoding="utf-8"))
 
 
 def result(name: str):
@@ -19,8 +26,15 @@ def result(name: str):
 @pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.stem)
 def test_example_runs(path):
     r = run(path)
-    assert r.to_dict()["aerovib_version"]
+    doc = r.to_dict()
+    assert doc["aerovib_version"]
     assert r.model.reference, "each example names its source"
+    # The results.json contract: no key path of the snapshot may be lost (new ones are fine).
+    assert path.stem in CONTRACT, (
+        f"new example: refresh the snapshot (python {SNAPSHOT.parent}/result_contract.py)"
+    )
+    lost = sorted(set(CONTRACT[path.stem]) - result_key_paths(doc))
+    assert not lost, f"result keys lost: {lost}"
 
 
 def test_harmonic_motion_example():
