@@ -2,99 +2,152 @@
 
 Adding an analysis is one module (the function, declared with
 :func:`aerovib.model.schema.analysis`) plus one line here.
+
+The tables name each class and function by its import path (``"module:name"``) and import it
+the first time it is looked up, so that checking or running an ``sdof`` model imports the
+``sdof`` package only, not sympy, scipy.stats or the aeroelastic models. Listing the kinds
+(``in``, iteration over the keys, ``len``) imports nothing; :func:`load_all` imports
+everything (the sweep's forkserver does, once, before it forks its workers).
 """
 
 from __future__ import annotations
 
-from ..aero import TypicalSection, divergence, flutter_analysis, reversal
-from ..aero.gust import section_buffet, section_gust, wing_buffet, wing_gust
-from ..aero.servo import servo_analysis, simulate_analysis
-from ..aero.wing import Wing, wing_divergence, wing_flutter, wing_reversal
-from ..approx import compare_methods, dunkerley, matrix_iteration, rayleigh, rayleigh_ritz
-from ..continuous import Beam, Rod, Shaft, String, modes
-from ..continuous import response as member_response
-from ..harmonic import HarmonicMotion, beats, harmonic_sum
-from ..mdof import MDOF, absorber, modal_analysis, response
-from ..sdof import SDOF, free_vibration
-from ..sdof.forced import frequency_sweep, harmonic_response
-from ..sdof.identify import identification
-from ..sdof.instruments import design_instrument, instrument_response
-from ..sdof.shock import shock_spectrum
-from ..sdof.transient import forced_response, impulse_response, step_response
-from ..symbolic import LagrangeSystem, lagrange_modes, simulate
+import importlib
+from collections.abc import Iterator, Mapping
+from typing import Any
 
-SYSTEMS: dict[str, type] = {
-    "sdof": SDOF,
-    "harmonic_motion": HarmonicMotion,
-    "mdof": MDOF,
-    "lagrange": LagrangeSystem,
-    "typical_section": TypicalSection,
-    "wing": Wing,
-    "string": String,
-    "rod": Rod,
-    "shaft": Shaft,
-    "beam": Beam,
+__all__ = ["ANALYSES", "APPROXIMATE_METHODS", "SYSTEMS", "LazyTable", "load_all"]
+
+
+class LazyTable(Mapping[str, Any]):
+    """A read-only mapping from a name to an object given by its path ``"module:attribute"``,
+    imported on first lookup and kept."""
+
+    def __init__(self, paths: Mapping[str, str]) -> None:
+        self._paths = dict(paths)
+        self._loaded: dict[str, Any] = {}
+
+    def __getitem__(self, name: str) -> Any:
+        try:
+            return self._loaded[name]
+        except KeyError:
+            pass
+        module, _, attribute = self._paths[name].partition(":")
+        value = getattr(importlib.import_module(module), attribute)
+        self._loaded[name] = value
+        return value
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._paths)
+
+    def __len__(self) -> int:
+        return len(self._paths)
+
+    def __contains__(self, name: object) -> bool:
+        return name in self._paths
+
+    def path(self, name: str) -> str:
+        """The import path ``"module:attribute"`` of ``name``, without importing it."""
+        return self._paths[name]
+
+    def __repr__(self) -> str:
+        return f"LazyTable({self._paths!r})"
+
+
+SYSTEMS: LazyTable = LazyTable(
+    {
+        "sdof": "aerovib.sdof:SDOF",
+        "harmonic_motion": "aerovib.harmonic:HarmonicMotion",
+        "mdof": "aerovib.mdof:MDOF",
+        "lagrange": "aerovib.symbolic:LagrangeSystem",
+        "typical_section": "aerovib.aero:TypicalSection",
+        "wing": "aerovib.aero.wing:Wing",
+        "string": "aerovib.continuous:String",
+        "rod": "aerovib.continuous:Rod",
+        "shaft": "aerovib.continuous:Shaft",
+        "beam": "aerovib.continuous:Beam",
+    }
+)
+
+_APPROXIMATE = {
+    "rayleigh": "aerovib.approx:rayleigh",
+    "dunkerley": "aerovib.approx:dunkerley",
+    "rayleigh_ritz": "aerovib.approx:rayleigh_ritz",
+    "matrix_iteration": "aerovib.approx:matrix_iteration",
+    "compare_methods": "aerovib.approx:compare_methods",
 }
+APPROXIMATE_METHODS: LazyTable = LazyTable(_APPROXIMATE)
 
-ANALYSES: dict[str, dict[str, object]] = {
-    "sdof": {
-        "free": free_vibration,
-        "harmonic": harmonic_response,
-        "frequency_sweep": frequency_sweep,
-        "step": step_response,
-        "impulse": impulse_response,
-        "forcing": forced_response,
-        "shock_spectrum": shock_spectrum,
-        "instrument": instrument_response,
-        "instrument_design": design_instrument,
-        "identify": identification,
-    },
-    "harmonic_motion": {
-        "sum": harmonic_sum,
-        "beats": beats,
-    },
-    "mdof": {
-        "modes": modal_analysis,
-        "free": response.free_vibration,
-        "harmonic": response.harmonic_response,
-        "frf": response.frequency_response,
-        "time_response": response.time_response,
-        "absorber": absorber.vibration_absorber,
-    },
-    "lagrange": {
-        "modes": lagrange_modes,
-        "simulate": simulate,
-    },
-    "typical_section": {
-        "divergence": divergence,
-        "reversal": reversal,
-        "flutter": flutter_analysis,
-        "gust": section_gust,
-        "buffet": section_buffet,
-        "servo": servo_analysis,
-        "simulate": simulate_analysis,
-    },
-    "wing": {
-        "divergence": wing_divergence,
-        "reversal": wing_reversal,
-        "flutter": wing_flutter,
-        "gust": wing_gust,
-        "buffet": wing_buffet,
-        "servo": servo_analysis,
-        "simulate": simulate_analysis,
-    },
+_MEMBER = {"modes": "aerovib.continuous:modes", "response": "aerovib.continuous:response"}
+
+ANALYSES: dict[str, LazyTable] = {
+    "sdof": LazyTable(
+        {
+            "free": "aerovib.sdof:free_vibration",
+            "harmonic": "aerovib.sdof.forced:harmonic_response",
+            "frequency_sweep": "aerovib.sdof.forced:frequency_sweep",
+            "step": "aerovib.sdof.transient:step_response",
+            "impulse": "aerovib.sdof.transient:impulse_response",
+            "forcing": "aerovib.sdof.transient:forced_response",
+            "shock_spectrum": "aerovib.sdof.shock:shock_spectrum",
+            "instrument": "aerovib.sdof.instruments:instrument_response",
+            "instrument_design": "aerovib.sdof.instruments:design_instrument",
+            "identify": "aerovib.sdof.identify:identification",
+        }
+    ),
+    "harmonic_motion": LazyTable(
+        {
+            "sum": "aerovib.harmonic:harmonic_sum",
+            "beats": "aerovib.harmonic:beats",
+        }
+    ),
+    "mdof": LazyTable(
+        {
+            "modes": "aerovib.mdof:modal_analysis",
+            "free": "aerovib.mdof.response:free_vibration",
+            "harmonic": "aerovib.mdof.response:harmonic_response",
+            "frf": "aerovib.mdof.response:frequency_response",
+            "time_response": "aerovib.mdof.response:time_response",
+            "absorber": "aerovib.mdof.absorber:vibration_absorber",
+            **_APPROXIMATE,
+        }
+    ),
+    "lagrange": LazyTable(
+        {
+            "modes": "aerovib.symbolic:lagrange_modes",
+            "simulate": "aerovib.symbolic:simulate",
+        }
+    ),
+    "typical_section": LazyTable(
+        {
+            "divergence": "aerovib.aero:divergence",
+            "reversal": "aerovib.aero:reversal",
+            "flutter": "aerovib.aero:flutter_analysis",
+            "gust": "aerovib.aero.gust:section_gust",
+            "buffet": "aerovib.aero.gust:section_buffet",
+            "servo": "aerovib.aero.servo:servo_analysis",
+            "simulate": "aerovib.aero.servo:simulate_analysis",
+        }
+    ),
+    "wing": LazyTable(
+        {
+            "divergence": "aerovib.aero.wing:wing_divergence",
+            "reversal": "aerovib.aero.wing:wing_reversal",
+            "flutter": "aerovib.aero.wing:wing_flutter",
+            "gust": "aerovib.aero.gust:wing_gust",
+            "buffet": "aerovib.aero.gust:wing_buffet",
+            "servo": "aerovib.aero.servo:servo_analysis",
+            "simulate": "aerovib.aero.servo:simulate_analysis",
+        }
+    ),
     **{
-        member: {"modes": modes, "response": member_response}
+        member: LazyTable({**_MEMBER, **_APPROXIMATE})
         for member in ("string", "rod", "shaft", "beam")
     },
 }
 
-APPROXIMATE_METHODS = {
-    "rayleigh": rayleigh,
-    "dunkerley": dunkerley,
-    "rayleigh_ritz": rayleigh_ritz,
-    "matrix_iteration": matrix_iteration,
-    "compare_methods": compare_methods,
-}
-for _kind in ("mdof", "string", "rod", "shaft", "beam"):
-    ANALYSES[_kind] |= APPROXIMATE_METHODS
+
+def load_all() -> None:
+    """Import every system class and analysis function of the tables."""
+    for table in (SYSTEMS, APPROXIMATE_METHODS, *ANALYSES.values()):
+        list(table.values())
