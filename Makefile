@@ -1,25 +1,38 @@
 # aerovib: `make demo` and `make test` are all the set-up a newcomer needs.
-PYTHON ?= python3
-VENV   := .venv
-BIN    := $(VENV)/bin
-STAMP  := $(VENV)/.installed
+PYTHON   ?= python3
+VENV     := .venv
+BIN      := $(VENV)/bin
+STAMP    := $(VENV)/.installed
+CHROMIUM := /usr/bin/chromium
+# every optional extra of pyproject.toml (dev, parquet, ...), read from the file itself
+EXTRAS   := $(shell $(PYTHON) -c "import tomllib; print(','.join(tomllib.load(open('pyproject.toml', 'rb'))['project'].get('optional-dependencies', {})))")
 
-.PHONY: install demo test bench verify lint format docs clean
+.PHONY: install browser demo test bench verify lint format docs clean
 
 install: $(STAMP)
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e '.[dev]'
+	$(BIN)/python -m pip install --quiet -e '.[$(EXTRAS)]'
 	touch $(STAMP)
+
+# Headless Chromium for the browser tests: Debian's package, installed where we may (root
+# with apt-get). Elsewhere those tests are skipped with a line that says how to install it,
+# and under CI (CI=true) they fail.
+browser:
+	@if [ ! -x $(CHROMIUM) ] && [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then \
+	  echo "installing headless Chromium for the browser tests: apt-get install chromium"; \
+	  (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null) \
+	    || echo "could not install chromium: the browser tests will be skipped (failed under CI)"; \
+	fi
 
 demo: install
 	$(BIN)/aerovib run examples/goland_wing.toml --out out/demo
 	@echo "report: out/demo/report.html"
 
-test: install
-	$(BIN)/python -m pytest -q
+test: install browser
+	$(BIN)/python -m pytest -q -n auto --durations=15
 
 bench: install
 	$(BIN)/python benchmarks/run.py

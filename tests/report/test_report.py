@@ -27,7 +27,6 @@ from aerovib.report.output import atomic_write, write_json_only, write_outputs
 from aerovib.results import BIG_ARRAY, Result, value
 
 EVIL = "<script>alert(1)</script>"
-CHROMIUM = Path("/usr/bin/chromium")
 
 
 # --- small results, a fake system and a hand-made run -------------------------------------
@@ -399,14 +398,9 @@ def test_json_is_strict(tmp_path):
 # --- the page in a real browser -----------------------------------------------------------
 
 
-def chromium(tmp_path: Path, *args: str) -> subprocess.CompletedProcess:
-    if not CHROMIUM.is_file():
-        pytest.fail(
-            f"{CHROMIUM} not found: the browser test needs headless Chromium "
-            "(apt-get install chromium; .ci/run installs it)"
-        )
+def chromium(program: Path, tmp_path: Path, *args: str) -> subprocess.CompletedProcess:
     command = [
-        str(CHROMIUM),
+        str(program),
         "--headless",
         "--no-sandbox",
         "--disable-gpu",
@@ -423,12 +417,14 @@ def chromium(tmp_path: Path, *args: str) -> subprocess.CompletedProcess:
     return subprocess.run(command, capture_output=True, text=True, timeout=60, check=False)
 
 
-@pytest.mark.browser
-def test_report_in_browser(tmp_path):
+@pytest.mark.browser  # skipped where Chromium is missing, failed under CI (tests/conftest.py)
+def test_report_in_browser(tmp_path, chromium_program):
     written = write_outputs(make_run(title="Machine & isolator <v2>"), tmp_path / "out")
     url = written["report.html"].resolve().as_uri()
 
-    loaded = chromium(tmp_path, "--enable-logging=stderr", "--v=0", "--dump-dom", url)
+    loaded = chromium(
+        chromium_program, tmp_path, "--enable-logging=stderr", "--v=0", "--dump-dom", url
+    )
     assert loaded.returncode == 0, loaded.stderr[-2000:]
     dom = loaded.stdout
     assert "<h1>Machine &amp; isolator &lt;v2&gt;</h1>" in dom
@@ -439,7 +435,9 @@ def test_report_in_browser(tmp_path):
     assert console == [], "console messages:\n" + "\n".join(console)
 
     shot = tmp_path / "shot.png"
-    taken = chromium(tmp_path, f"--screenshot={shot}", "--window-size=1200,2000", url)
+    taken = chromium(
+        chromium_program, tmp_path, f"--screenshot={shot}", "--window-size=1200,2000", url
+    )
     assert taken.returncode == 0 and shot.is_file(), taken.stderr[-2000:]
     import matplotlib.image
 
