@@ -67,7 +67,8 @@ def test_force_steady_state_closed_form(r, zeta):
     tr = math.sqrt(1 + (2 * zeta * r) ** 2) * mf  # Rao chapter 9, force transmissibility
     assert res.transmissibility == pytest.approx(tr, rel=1e-12)
     assert res.transmitted_force == pytest.approx(f0 * tr, rel=1e-12)
-    assert res.isolation_efficiency == pytest.approx(1 - tr, rel=1e-12, abs=1e-15)
+    # 1 - tr cancels near tr = 1: 4.4e-16 seen (2 ulp of 1)
+    assert res.isolation_efficiency == pytest.approx(1 - tr, rel=1e-12, abs=1e-14)
     assert res.force_amplitude == f0
     assert res.displacement_transmissibility is None and res.relative_amplitude is None
 

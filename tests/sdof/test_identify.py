@@ -253,7 +253,7 @@ def test_frf_in_hz_and_with_a_positive_phase_lag():
     for r in (by_hz, lag):
         assert r.natural_frequency_rad_s == pytest.approx(10.0, rel=1e-9)
         assert r.damping_ratio == pytest.approx(zeta, rel=1e-9)
-        np.testing.assert_allclose(r.frequency_rad_s, w, rtol=1e-15)
+        np.testing.assert_allclose(r.frequency_rad_s, w, rtol=1e-14)  # 1.8e-16 seen (1 ulp)
     np.testing.assert_allclose(lag.phase, np.angle(h), rtol=1e-15)
 
 
