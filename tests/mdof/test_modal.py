@@ -441,11 +441,8 @@ def test_million_dof_chain_from_python_and_the_cli(tmp_path):
     n = 1_000_000
     w, _ = chain_closed_form(n, "fixed-free", modes=10)
     s = MDOF(chain={"count": n, "mass": "1 kg", "stiffness": "1 N/m"})
-    r = modal_analysis(s)
-    assert r.mode_count == 10 and r.method == "shift-invert"
-    assert r.natural_frequencies_rad_s == pytest.approx(w[:10], rel=1e-6)
-    assert r.residuals.shape == (10,) and np.all(r.residuals < 1e-3)  # ~ eps w_max^2 / w^2
     assert s.stiffness_matrix.nnz == 3 * n - 2  # memory linear in the DOFs
+    # the modes are solved once, through the command line (the same modal_analysis)
     model = tmp_path / "chain.toml"
     model.write_text(
         '[model]\ntitle = "1e6 chain"\n[system]\nkind = "mdof"\n'
@@ -463,6 +460,7 @@ def test_million_dof_chain_from_python_and_the_cli(tmp_path):
     )
     assert done.returncode == 0, done.stderr
     out = json.loads(done.stdout)["analyses"][0]["results"]
+    assert out["mode_count"] == 10 and out["method"] == "shift-invert" and out["dof"] == n
     assert out["natural_frequencies_rad_s"] == pytest.approx(w[:10], rel=1e-6)
     assert out["mode_shapes"]["npz"] == "arrays.npz" and out["mode_shapes"]["shape"] == [10, n]
-    assert len(out["residuals"]) == 10
+    assert len(out["residuals"]) == 10 and max(out["residuals"]) < 1e-3  # ~ eps w_max^2 / w^2

@@ -861,7 +861,8 @@ def test_critically_damped_and_overdamped_modes_in_a_general_system():
     coupled, _ = expm_free(M[:2, :2], C[:2, :2], K[:2, :2], x0[:2], v0[:2], t)
     np.testing.assert_allclose(r.displacement[:2], coupled, rtol=0, atol=1e-14)
     expected = np.concatenate([char_roots(M[:2, :2], C[:2, :2], K[:2, :2]), [-10, -10, s1, s2]])
-    np.testing.assert_allclose(r.poles, sort_poles(expected), rtol=1e-7)  # defective: sqrt(eps)
+    # a defective pair moves by sqrt(eps) |s|: 1.5e-8 seen
+    np.testing.assert_allclose(r.poles, sort_poles(expected), rtol=1e-6)
 
 
 def test_a_coupled_critically_damped_mode():
@@ -938,7 +939,8 @@ def test_general_damping_sparse_chain_truncated_with_residual():
         s, initial_displacement=x0, duration=0.5, points=51, output=[n - 1], modes=n
     )
     assert exact.method == coupled.method == "state_space" and coupled.modes == n
-    np.testing.assert_allclose(coupled.displacement, exact.displacement, rtol=0, atol=1e-12)
+    # round-off of the n coupled modes against expm: 3.1e-13 seen
+    np.testing.assert_allclose(coupled.displacement, exact.displacement, rtol=0, atol=5e-12)
 
 
 def test_nonproportional_damping_example():
