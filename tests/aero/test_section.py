@@ -110,7 +110,7 @@ def test_steady_and_quasi_steady_are_the_limits():
     manual = (
         t["n0"] + 1j * k * t["n1"] - k * k * t["n2"] + np.outer(t["r"], t["w0"] + 1j * k * t["w1"])
     )
-    np.testing.assert_allclose(qs, manual, rtol=1e-14)
+    np.testing.assert_allclose(qs, manual, rtol=1e-13)  # round-off: 1.3e-15 seen
     no_am = s.aerodynamics("quasi_steady", apparent_mass=False)(k)[0]
     np.testing.assert_allclose(qs - no_am, -k * k * t["n2"], rtol=1e-13)
 

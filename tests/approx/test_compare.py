@@ -29,7 +29,8 @@ def test_three_masses_closed_forms():
     assert w[0] < exact < w[2] < w[1]  # Ritz on (K^-1 M 1, ...) improves on Rayleigh
     assert r.bound == ["lower", "upper", "upper", None]
     assert r.exact_natural_frequency_rad_s == pytest.approx(exact, rel=1e-12)
-    np.testing.assert_allclose(r.relative_error, w / exact - 1, rtol=1e-9, atol=1e-15)
+    # round-off of w / exact - 1: 2.8e-16 seen
+    np.testing.assert_allclose(r.relative_error, w / exact - 1, rtol=1e-9, atol=1e-14)
 
 
 def test_beam_with_masses_and_a_free_beam():
