@@ -90,8 +90,8 @@ def test_timoshenko_moment_response_closed_form_against_fem():
         position=0.1,
         response_position=0.3,
         method="fem",
-        elements=400,
-        modes=200,
+        elements=100,  # 7e-7 from the closed form (400 elements and 200 modes: 6e-7)
+        modes=100,
     )
     assert fem.response_amplitude[0] == pytest.approx(exact.response_amplitude[0], rel=1e-4)
     # static limit of the closed-form sum: the exact static deflection
@@ -100,9 +100,9 @@ def test_timoshenko_moment_response_closed_form_against_fem():
         moment=100.0,
         position=0.1,
         response_position=0.3,
-        modes=400,
+        modes=100,
         method="fem",
-        elements=400,
+        elements=100,
     )
     assert static.static_correction
 
