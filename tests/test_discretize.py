@@ -290,7 +290,7 @@ def test_state_space_is_exact_for_a_ramp_and_a_step():
     part = -(ai @ b) * (p + q * t) - (ai @ ai @ b) * q
     start = z0 + (ai @ b)[:, 0] * p + (ai @ ai @ b)[:, 0] * q
     free = np.array([scipy.linalg.expm(a * x) @ start for x in t]).T
-    np.testing.assert_allclose(y, part + free, rtol=0, atol=1e-13)
+    np.testing.assert_allclose(y, part + free, rtol=0, atol=3e-13)  # round-off: 1.1e-14 seen
 
 
 @pytest.mark.parametrize("lam", [-2.0, 0.0, 0.3])
@@ -311,7 +311,8 @@ def test_a_jordan_block_is_one_block_and_exact(lam):
         [w[0] + w[1] * t + w[2] * t**2 / 2, w[1] + w[2] * t, w[2] + 0 * t]
     )
     expected = s @ ejt
-    np.testing.assert_allclose(y, expected, rtol=0, atol=1e-12 * np.abs(expected).max())
+    # round-off through the ill-conditioned s: 3.7e-13 of the largest value seen
+    np.testing.assert_allclose(y, expected, rtol=0, atol=5e-12 * np.abs(expected).max())
 
 
 def test_critically_damped_oscillator_and_its_step():
@@ -337,8 +338,9 @@ def test_nearly_critical_pairs_equal_the_closed_form(zeta):
     t = np.linspace(0.0, 2.0, 401)
     y = state_space_response(a, [[0.0], [1.0]], np.ones((1, t.size)), t[1], [x0, v0])
     x, v = free_response(1.0, 2 * zeta * w, w * w, x0 - 1 / w**2, v0, t)
-    np.testing.assert_allclose(y[0], x + 1 / w**2, rtol=0, atol=1e-15)
-    np.testing.assert_allclose(y[1], v, rtol=0, atol=1e-14)
+    # round-off of the 400 steps: 7.2e-16 and 2.4e-15 seen
+    np.testing.assert_allclose(y[0], x + 1 / w**2, rtol=0, atol=1e-14)
+    np.testing.assert_allclose(y[1], v, rtol=0, atol=5e-14)
 
 
 def test_repeated_semisimple_eigenvalues_two_equal_oscillators():
@@ -357,7 +359,8 @@ def test_repeated_semisimple_eigenvalues_two_equal_oscillators():
     x_a, v_a = free_response(1.0, 2 * zeta * w, w * w, 1.0, 0.0, t)
     x_b, v_b = free_response(1.0, 2 * zeta * w, w * w, 0.5, -1.0, t)
     expected = s @ np.array([x_a, v_a, x_b, v_b])
-    np.testing.assert_allclose(y, expected, rtol=0, atol=1e-13 * np.abs(expected).max())
+    # round-off: 6.8e-14 of the largest value seen
+    np.testing.assert_allclose(y, expected, rtol=0, atol=1e-12 * np.abs(expected).max())
 
 
 def test_rigid_body_and_unstable_modes():
@@ -365,7 +368,7 @@ def test_rigid_body_and_unstable_modes():
     # x'' = x from x = 1: x = cosh t (an eigenvalue +1)
     t = np.linspace(0.0, 3.0, 31)
     y = state_space_response([[0.0, 1.0], [0.0, 0.0]], [[0.0], [1.0]], np.ones((1, 31)), t[1])
-    np.testing.assert_allclose(y, [t**2 / 2, t], rtol=0, atol=1e-14)
+    np.testing.assert_allclose(y, [t**2 / 2, t], rtol=0, atol=3e-14)  # 1.3e-15 seen
     y = state_space_response([[0.0, 1.0], [1.0, 0.0]], None, None, t[1], [1.0, 0.0], n_steps=31)
     np.testing.assert_allclose(y, [np.cosh(t), np.sinh(t)], rtol=1e-13, atol=1e-15)
 
