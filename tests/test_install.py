@@ -64,7 +64,7 @@ def test_pip_install_then_run_an_example_elsewhere(tmp_path):
     outer = dict.fromkeys([sysconfig.get_paths()["purelib"], sysconfig.get_paths()["platlib"]])
     (Path(purelib) / "_aerovib_test_dependencies.pth").write_text("\n".join(outer) + "\n")
 
-    pip = [sys.executable, "-m", "pip", "--python", python, "install", "--quiet"]
+    pip = [sys.executable, "-m", "pip", "--python", python, "install", "--quiet", "--no-compile"]
     run(*pip, "--no-deps", "--no-build-isolation", "--no-index", ".", cwd=source, env=env)
 
     exe = python.with_name("aerovib.exe" if os.name == "nt" else "aerovib")

@@ -36,25 +36,28 @@ HEAVY = ("sympy", "scipy.stats", "aerovib.aero", "aerovib.symbolic", "aerovib.md
 PROBE = """
 import json, sys
 from aerovib.cli import main
-sys.argv = ["aerovib", *sys.argv[2:]]
-try:
-    main()
-except SystemExit as stop:
-    code = stop.code
-else:
-    code = 0
+seen = []
+for command in json.loads(sys.argv[1]):
+    sys.argv = ["aerovib", *command]
+    try:
+        main()
+    except SystemExit as stop:
+        code = stop.code
+    else:
+        code = 0
+    seen.append({{"code": code, "modules": sorted(sys.modules)}})
 with open({out!r}, "w") as file:
-    json.dump({{"code": code, "modules": sorted(sys.modules)}}, file)
+    json.dump(seen, file)
 """
 
 
-def imported_by(tmp_path: Path, *args: str) -> tuple[int, set[str]]:
-    """The exit code of ``aerovib ARGS`` in a fresh interpreter and the modules it imported."""
+def imported_by(tmp_path: Path, *commands: list[str]) -> list[tuple[int, set[str]]]:
+    """Run the ``aerovib`` commands one after the other in one fresh interpreter: the exit
+    code of each and the modules imported once it is done."""
     out = tmp_path / "modules.json"
-    probe = PROBE.format(out=str(out))
     env = {**os.environ, "MPLBACKEND": "Agg"}
     done = subprocess.run(
-        [sys.executable, "-c", probe, "-", *args],
+        [sys.executable, "-c", PROBE.format(out=str(out)), json.dumps(commands)],
         cwd=tmp_path,
         capture_output=True,
         text=True,
@@ -62,32 +65,29 @@ def imported_by(tmp_path: Path, *args: str) -> tuple[int, set[str]]:
         timeout=120,
     )
     assert out.exists(), done.stderr
-    data = json.loads(out.read_text())
-    return data["code"], set(data["modules"])
+    return [(step["code"], set(step["modules"])) for step in json.loads(out.read_text())]
 
 
 def heavy(modules: set[str]) -> list[str]:
     return sorted(m for m in modules if any(m == h or m.startswith(h + ".") for h in HEAVY))
 
 
-@pytest.mark.parametrize("command", ["check", "run"])
-def test_an_sdof_model_imports_no_heavy_module(tmp_path, command):
+def test_check_and_run_of_an_sdof_model_import_no_heavy_module(tmp_path):
     (tmp_path / "machine.toml").write_text(SDOF)
-    args = [command, "machine.toml"] + (["--out", "out"] if command == "run" else [])
-    code, modules = imported_by(tmp_path, *args)
-    assert code == 0
-    assert "aerovib.sdof" in modules  # the probe sees what the command imported
-    assert heavy(modules) == []
-    if command == "run":
-        assert (tmp_path / "out" / "results.json").exists()
-
-
-def test_a_section_model_imports_its_aero_modules(tmp_path):
-    # the same probe on an aeroelastic model: the registry imports its kind on first use
-    model = examples_dir() / "typical_section_flutter.toml"
-    code, modules = imported_by(tmp_path, "check", str(model))
-    assert code == 0
-    assert "aerovib.aero" in modules and "sympy" not in modules
+    section = str(examples_dir() / "typical_section_flutter.toml")
+    checked, ran, other = imported_by(
+        tmp_path,
+        ["check", "machine.toml"],
+        ["run", "machine.toml", "--out", "out"],
+        ["check", section],
+    )
+    assert checked[0] == 0 and ran[0] == 0 and other[0] == 0
+    assert "aerovib.sdof" in checked[1]  # the probe sees what the command imported
+    assert heavy(checked[1]) == []
+    assert heavy(ran[1]) == []
+    assert (tmp_path / "out" / "results.json").exists()
+    # then an aeroelastic model in the same process: its kind's modules come on first use
+    assert "aerovib.aero" in other[1] and "sympy" not in other[1]
 
 
 def test_listing_the_kinds_imports_nothing():
