@@ -32,7 +32,7 @@ demo: install
 	@echo "report: out/demo/report.html"
 
 test: install browser
-	$(BIN)/python -m pytest -q -n auto --durations=15
+	$(BIN)/python -m pytest -q -n auto --dist loadgroup --durations=15
 
 bench: install
 	$(BIN)/python benchmarks/run.py

@@ -1,11 +1,12 @@
-"""Shared test set-up: a non-interactive matplotlib, figures closed after each test, and the
-headless browser of the ``browser`` tests.
+"""Shared test set-up: a non-interactive matplotlib, figures closed after each test, the runs
+of the shipped examples (each once), and the headless browser of the ``browser`` tests.
 
 Where ``/usr/bin/chromium`` (or the program ``AEROVIB_CHROMIUM`` names) is missing, the ``browser`` tests are skipped with one line that
 names it and the command that installs it (``make test`` installs it itself where it may).
 Under CI (``CI=true``) a missing browser fails those tests instead.
 """
 
+import functools
 import os
 from pathlib import Path
 
@@ -35,6 +36,30 @@ def chromium_missing() -> str | None:
 
 def under_ci() -> bool:
     return os.environ.get("CI", "").strip().lower() in ("true", "1", "yes")
+
+
+@functools.cache
+def _run_shipped_example(name: str):
+    from aerovib import run
+    from aerovib.cli import examples_dir
+
+    return run(examples_dir() / f"{name}.toml")
+
+
+@pytest.fixture(scope="session")
+def shipped_example():
+    """``shipped_example(name)``: the run of ``examples/NAME.toml``, done once per test process
+    and shared by every test that asks for it (treat it as read-only). Under xdist these tests
+    go to one worker (the group ``examples``, with ``--dist loadgroup`` as in ``make test``),
+    so that each example runs once in the whole suite."""
+    return _run_shipped_example
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    group = pytest.mark.xdist_group("examples")
+    for item in items:
+        if "shipped_example" in getattr(item, "fixturenames", ()):
+            item.add_marker(group)
 
 
 def pytest_runtest_setup(item: pytest.Item) -> None:

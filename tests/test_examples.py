@@ -17,8 +17,8 @@ def result(name: str):
 
 
 @pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.stem)
-def test_example_runs(path):
-    r = run(path)
+def test_example_runs(path, shipped_example):
+    r = shipped_example(path.stem)  # the run the other example tests check too
     assert r.to_dict()["aerovib_version"]
     assert r.model.reference, "each example names its source"
 

@@ -186,8 +186,8 @@ def test_single_mode_wing_is_the_typical_section_weighted_by_the_mode_integrals(
 
 
 @pytest.fixture(scope="module")
-def goland_example():
-    return [a.result for a in run(examples_dir() / "goland_wing.toml").analyses]
+def goland_example(shipped_example):
+    return [a.result for a in shipped_example("goland_wing").analyses]
 
 
 def test_goland_wing_flutter_against_published_values(goland_example):

@@ -301,10 +301,8 @@ def test_bad_structure_input_names_the_key_and_the_rule(changes, key, message):
     assert key in text and message in text and len(text.splitlines()) == 1
 
 
-def test_tip_store_example():
-    from aerovib.cli import examples_dir
-
-    r = run(examples_dir() / "wing_tip_store.toml")
+def test_tip_store_example(shipped_example):
+    r = shipped_example("wing_tip_store")
     w = r.properties.natural_frequencies_rad_s
     exact = exact_frequencies(w[:3], stepped_pieces(), [(8.0, 30.0, -0.1, 2.0)])
     assert exact == pytest.approx([33.590215, 104.913710, 158.594752], rel=1e-7)
@@ -318,13 +316,11 @@ def test_tip_store_example():
     assert divergence.divergence_speed == pytest.approx(329.233, rel=1e-5)  # every FE DOF
 
 
-def test_hale_wing_of_patil_hodges_and_cesnik():
+def test_hale_wing_of_patil_hodges_and_cesnik(shipped_example):
     # Patil, Hodges & Cesnik, J. Aircraft 38(1), 2001: linear flutter 32.21 m/s at 22.61
     # rad/s, divergence 37.29 m/s (finite-state inflow); ours with Theodorsen strips within
     # 1 %, the same with either structure; divergence against the closed form exactly.
-    from aerovib.cli import examples_dir
-
-    r = run(examples_dir() / "hale_wing_flutter.toml")
+    r = shipped_example("hale_wing_flutter")
     w = r.properties.natural_frequencies_rad_s
     beam = math.sqrt(2e4 / (0.75 * 16**4))
     torsion = math.pi / 32 * math.sqrt(1e4 / 0.1)
