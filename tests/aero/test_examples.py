@@ -8,17 +8,16 @@ import math
 
 import pytest
 
-from aerovib import run
-from aerovib.cli import examples_dir
-
 U_REF = 0.5 * 2 * math.pi * 10  # b omega_theta of the examples [m/s]
 
 
-def analyses(name):
-    return [a.result for a in run(examples_dir() / f"{name}.toml").analyses]
+@pytest.fixture
+def analyses(shipped_example):
+    """``analyses(name)``: the results of the shared run of a shipped example."""
+    return lambda name: [a.result for a in shipped_example(name).analyses]
 
 
-def test_typical_section_flutter_example():
+def test_typical_section_flutter_example(analyses):
     steady, quasi, pk, k, jones, div = analyses("typical_section_flutter")
     assert steady.flutter_speed_ratio == pytest.approx(1.8425, abs=5e-5)
     assert quasi.flutter_speed_ratio == pytest.approx(0.9376, abs=5e-5)
@@ -28,14 +27,14 @@ def test_typical_section_flutter_example():
     assert div.divergence_speed == pytest.approx(math.sqrt(8) * U_REF, rel=1e-9)
 
 
-def test_flap_reversal_example():
+def test_flap_reversal_example(analyses):
     rev, div = analyses("flap_reversal")
     assert rev.reversal_dynamic_pressure == pytest.approx(3915.6, abs=0.05)
     assert rev.reversal_speed_ratio == pytest.approx(2.5451, abs=5e-5)
     assert div.divergence_dynamic_pressure == pytest.approx(4836.1, abs=0.05)
 
 
-def test_hump_mode_example():
+def test_hump_mode_example(analyses):
     pk, k = analyses("hump_mode_flutter")
     expected = [
         ("unstable", "pitch", 0.3224),

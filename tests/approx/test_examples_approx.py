@@ -5,16 +5,16 @@ import math
 import numpy as np
 import pytest
 
-from aerovib import run
-from aerovib.cli import examples_dir
 from aerovib.continuous import beta_roots
 
 
-def result(name: str):
-    return run(examples_dir() / f"{name}.toml")
+@pytest.fixture
+def result(shipped_example):
+    """``result(name)``: the shared run of a shipped example (tests/conftest.py)."""
+    return shipped_example
 
 
-def test_rayleigh_cantilever_tip_mass():
+def test_rayleigh_cantilever_tip_mass(result):
     # Rao section 2.5: (3 EI / L^3) / (M + 33/140 m L); Blevins Table 8-3: f_1 = 4.8395 Hz
     static, tip = (a.result for a in result("rayleigh_cantilever_tip_mass").analyses)
     EI = 70e9 * 3.3333333333e-9
@@ -26,7 +26,7 @@ def test_rayleigh_cantilever_tip_mass():
     assert static.exact_natural_frequency_rad_s / (2 * math.pi) == pytest.approx(4.8395, abs=5e-5)
 
 
-def test_dunkerley_shaft_three_pulleys():
+def test_dunkerley_shaft_three_pulleys(result):
     r = result("dunkerley_shaft_three_pulleys").analyses[0].result
     EI, m, L, M = 210e9 * 1.2566370614e-7, 9.8646009, 1.2, 20.0
     inverse = m * L**4 / (math.pi**4 * EI) + 34 / 768 * M * L**3 / EI
@@ -35,7 +35,7 @@ def test_dunkerley_shaft_three_pulleys():
     assert r.exact_natural_frequency_rad_s / (2 * math.pi) == pytest.approx(20.251, abs=5e-4)
 
 
-def test_ritz_cantilever():
+def test_ritz_cantilever(result):
     two, six, trig = (a.result for a in result("ritz_cantilever").analyses)
     assert [round(w, 4) for w in two.natural_frequencies_rad_s] == [3.5327, 34.8069]
     assert six.relative_error[0] == pytest.approx(8.1e-11, rel=0.05)
@@ -43,7 +43,7 @@ def test_ritz_cantilever():
     assert np.all(trig.natural_frequencies_rad_s > six.natural_frequencies_rad_s)
 
 
-def test_matrix_iteration_shear_frame():
+def test_matrix_iteration_shear_frame(result):
     r = result("matrix_iteration_shear_frame").analyses[0].result
     closed = 2 * math.sqrt(1500) * np.sin((2 * np.arange(1, 4) - 1) * math.pi / 14)
     np.testing.assert_allclose(r.natural_frequencies_rad_s, closed, rtol=1e-12)
@@ -51,7 +51,7 @@ def test_matrix_iteration_shear_frame():
     assert r.highest_natural_frequency_rad_s == pytest.approx(closed[-1], rel=1e-12)
 
 
-def test_approximate_methods_comparison():
+def test_approximate_methods_comparison(result):
     r = result("approximate_methods_comparison").analyses[0].result
     low, high, ritz, _ = r.natural_frequency_rad_s
     assert low == pytest.approx(27.708, abs=5e-4) and high == pytest.approx(28.094, abs=5e-4)

@@ -6,15 +6,14 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from aerovib import run
-from aerovib.cli import examples_dir
+
+@pytest.fixture
+def result(shipped_example):
+    """``result(name)``: the shared run of a shipped example (tests/conftest.py)."""
+    return shipped_example
 
 
-def result(name: str):
-    return run(examples_dir() / f"{name}.toml")
-
-
-def test_guitar_string():
+def test_guitar_string(result):
     # Rao eq. 8.17: f_n = n sqrt(T / rho) / 2L; the 5th harmonic has a node at L/5
     r = result("guitar_string")
     f = r.analyses[0].result.natural_frequencies_hz
@@ -26,7 +25,7 @@ def test_guitar_string():
     assert sweep.static_correction
 
 
-def test_stepped_shaft_with_disks_against_transfer_matrices():
+def test_stepped_shaft_with_disks_against_transfer_matrices(result):
     G, rho = 80e9, 7850.0
     c = math.sqrt(G / rho)
     pieces = [(0.6, math.pi * 0.05**4 / 32, 0.02), (0.4, math.pi * 0.03**4 / 32, 0.05)]
@@ -49,7 +48,7 @@ def test_stepped_shaft_with_disks_against_transfer_matrices():
     assert modes.natural_frequencies_hz[:2] == pytest.approx([81.573, 344.91], abs=5e-3)
 
 
-def test_cantilever_with_tip_mass():
+def test_cantilever_with_tip_mass(result):
     # Blevins Table 8-3: 1 + cos b cosh b + mu b (cos b sinh b - sin b cosh b) = 0, mu = 0.5 / 1.08
     r = result("cantilever_beam_tip_mass")
     exact, fem = r.analyses[0].result, r.analyses[1].result
@@ -65,7 +64,7 @@ def test_cantilever_with_tip_mass():
     assert np.all(err <= fem.error_estimates) and np.all(fem.error_estimates <= 1e-8)
 
 
-def test_bridge_girder():
+def test_bridge_girder(result):
     # Rao section 8.5: omega_n = (n pi / L)^2 sqrt(EI / m)
     r = result("bridge_girder")
     w = r.analyses[0].result.natural_frequencies_rad_s

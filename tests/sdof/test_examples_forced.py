@@ -9,8 +9,6 @@ import math
 
 import pytest
 
-from aerovib import run
-from aerovib.cli import examples_dir
 from aerovib.report.output import write_outputs
 
 NAMES = [
@@ -22,11 +20,13 @@ NAMES = [
 ]
 
 
-def result(name):
-    return run(examples_dir() / f"{name}.toml")
+@pytest.fixture
+def result(shipped_example):
+    """``result(name)``: the shared run of a shipped example (tests/conftest.py)."""
+    return shipped_example
 
 
-def test_machine_on_isolators():
+def test_machine_on_isolators(result):
     # Rao chapter 9 (exhaust fan): TR = 1 / (r^2 - 1) = 0.1 with four springs of 9969.30 N/m
     r = result("machine_on_isolators")
     w = 1000 * 2 * math.pi / 60
@@ -41,7 +41,7 @@ def test_machine_on_isolators():
     assert sweep.isolation_frequency_rad_s == pytest.approx(math.sqrt(2) * w / math.sqrt(11))
 
 
-def test_vehicle_on_sinusoidal_road():
+def test_vehicle_on_sinusoidal_road(result):
     # Rao section 3.6: X = 0.0550 m at 20 km/h
     r = result("vehicle_on_sinusoidal_road")
     wn = math.sqrt(400e3 / 1200)
@@ -57,7 +57,7 @@ def test_vehicle_on_sinusoidal_road():
     assert r.analyses[0].result.amplitude == pytest.approx(0.0550481, rel=1e-6)
 
 
-def test_unbalanced_fan():
+def test_unbalanced_fan(result):
     # Rao chapter 3 problem: X = 0.3973 mm, F_T = 32.92 N
     h = result("unbalanced_fan").analyses[0].result
     k, m, me = 82840.0, 380.0, 0.15
@@ -70,7 +70,7 @@ def test_unbalanced_fan():
     assert h.phase == pytest.approx(math.pi)
 
 
-def test_accelerometer_design():
+def test_accelerometer_design(result):
     r = result("accelerometer_design")
     design, check = r.analyses[0].result, r.analyses[1].result
     e = 0.01
@@ -89,7 +89,7 @@ def test_accelerometer_design():
     assert check.sensitivity == pytest.approx(8.6222e-9, rel=1e-4)
 
 
-def test_vibrometer():
+def test_vibrometer(result):
     # Rao section 10.3: Y = 3.96 mm
     res = result("vibrometer").analyses[0].result
     assert res.vibration_amplitude == pytest.approx(
@@ -101,7 +101,7 @@ def test_vibrometer():
     assert ratio**2 / math.sqrt((1 - ratio**2) ** 2 + (0.4 * ratio) ** 2) == pytest.approx(1.01)
 
 
-def test_example_writes_its_outputs(tmp_path):
+def test_example_writes_its_outputs(result, tmp_path):
     """results.json, report.html and the figures, for a result that nests another."""
     written = write_outputs(result("accelerometer_design"), tmp_path)
     assert (tmp_path / "report.html").exists()
@@ -111,5 +111,5 @@ def test_example_writes_its_outputs(tmp_path):
 
 
 @pytest.mark.parametrize("name", NAMES)
-def test_example_results_are_json(name):
+def test_example_results_are_json(result, name):
     json.dumps(result(name).to_dict(), allow_nan=False)
