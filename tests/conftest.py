@@ -1,9 +1,10 @@
 """Shared test set-up: a non-interactive matplotlib, figures closed after each test, the runs
 of the shipped examples (each once), and the headless browser of the ``browser`` tests.
 
-Where ``/usr/bin/chromium`` (or the program ``AEROVIB_CHROMIUM`` names) is missing, the ``browser`` tests are skipped with one line that
-names it and the command that installs it (``make test`` installs it itself where it may).
-Under CI (``CI=true``) a missing browser fails those tests instead.
+Where ``/usr/bin/chromium`` (or the program ``AEROVIB_CHROMIUM`` names) is missing, the
+``browser`` tests are skipped with one line that names it and the command that installs it
+(``make test`` installs it itself where it may). Under CI (``CI=true``) a missing browser
+fails those tests instead.
 """
 
 import functools
@@ -56,10 +57,9 @@ def shipped_example():
 
 
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
-    group = pytest.mark.xdist_group("examples")
     for item in items:
         if "shipped_example" in getattr(item, "fixturenames", ()):
-            item.add_marker(group)
+            item.add_marker(pytest.mark.xdist_group("examples"))
 
 
 def pytest_runtest_setup(item: pytest.Item) -> None:
@@ -72,8 +72,8 @@ def pytest_runtest_setup(item: pytest.Item) -> None:
 
 @pytest.fixture
 def chromium_program() -> Path:
-    """The headless browser; fails the test where it is missing (only under CI, the others
-    are skipped at collection)."""
+    """The headless browser; fails the test where it is missing (that is, under CI: elsewhere
+    :func:`pytest_runtest_setup` has skipped the test before)."""
     missing = chromium_missing()
     if missing is not None:
         pytest.fail(f"{missing} (CI=true: a missing browser fails the run)", pytrace=False)
