@@ -74,11 +74,6 @@ LAGRANGE_EXAMPLES = [
 ]
 
 
-@functools.cache
-def shipped_example(name):
-    return run(examples_dir() / f"{name}.toml")
-
-
 # -- derivation -----------------------------------------------------------------------------
 
 
@@ -662,7 +657,7 @@ def test_model_file_errors_name_file_section_and_key():
         run(loads(bad, source="p.toml"))
 
 
-def test_the_report_shows_the_typeset_equations():
+def test_the_report_shows_the_typeset_equations(shipped_example):
     # every example's equations are rendered by matplotlib's mathtext (no TeX needed)
     from matplotlib.mathtext import MathTextParser
 
@@ -761,7 +756,7 @@ def test_against_a_direct_eigen_solution():
     np.testing.assert_allclose(s.natural_frequencies_rad_s, np.sqrt(w2), rtol=1e-13)
 
 
-def test_examples_give_their_reference_values():
+def test_examples_give_their_reference_values(shipped_example):
     shipped = {
         p.stem for p in examples_dir().glob("*.toml") if 'kind = "lagrange"' in p.read_text()
     }
