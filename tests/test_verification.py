@@ -6,12 +6,23 @@ docs/verification.md from the same list.
 
 import pytest
 
+from aerovib import verification
 from aerovib.verification import CASES, Case, Outcome, main, manual, verify
 
+OUTCOMES: dict[str, Outcome] = {}
+"""The outcome of each case, computed once: by its own test, then read by the manual's."""
 
+
+def verified(case: Case) -> Outcome:
+    if case.id not in OUTCOMES:
+        OUTCOMES[case.id] = verify(case)
+    return OUTCOMES[case.id]
+
+
+@pytest.mark.xdist_group("verification")  # one worker: the manual's test reuses the outcomes
 @pytest.mark.parametrize("case", CASES, ids=[c.id for c in CASES])
 def test_reference_case(case):
-    outcome = verify(case)
+    outcome = verified(case)
     assert outcome.passed, (
         f"{case.problem} ({case.source}): aerovib {outcome.value!r}, reference "
         f"{case.reference!r}, error {outcome.error!r} > {case.tolerance!r} {outcome.message}"
@@ -74,7 +85,9 @@ def test_a_failing_or_broken_case_is_reported_not_raised():
     )
 
 
-def test_make_verify_writes_the_manual(tmp_path, capsys):
+@pytest.mark.xdist_group("verification")
+def test_make_verify_writes_the_manual(tmp_path, capsys, monkeypatch):
+    monkeypatch.setattr(verification, "verify", verified)  # each case computed once
     path = tmp_path / "verification.md"
     assert main(["--write", str(path)]) == 0
     text = path.read_text()
