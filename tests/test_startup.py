@@ -1,0 +1,115 @@
+"""``aerovib check`` and ``aerovib run`` import only what the model's kinds need.
+
+The registry names each system and analysis by its import path and imports it on first use
+(:mod:`aerovib.model.registry`). The check is on what a fresh interpreter has imported after
+the command, not on a time (timings are in ``benchmarks/bench_startup.py``).
+"""
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from aerovib.cli import examples_dir
+from aerovib.model.registry import ANALYSES, APPROXIMATE_METHODS, SYSTEMS, LazyTable
+
+SDOF = """
+[model]
+title = "machine"
+reference = "a start-up probe"
+[system]
+kind = "sdof"
+mass = "10 kg"
+stiffness = "4 kN/m"
+damping_ratio = 0.05
+[[analysis]]
+kind = "free"
+initial_displacement = "10 mm"
+"""
+
+HEAVY = ("sympy", "scipy.stats", "aerovib.aero", "aerovib.symbolic", "aerovib.mdof")
+"""Modules an sdof model does not need: the symbolic and the aeroelastic models."""
+
+PROBE = """
+import json, sys
+from aerovib.cli import main
+seen = []
+for command in json.loads(sys.argv[1]):
+    sys.argv = ["aerovib", *command]
+    try:
+        main()
+    except SystemExit as stop:
+        code = stop.code
+    else:
+        code = 0
+    seen.append({{"code": code, "modules": sorted(sys.modules)}})
+with open({out!r}, "w") as file:
+    json.dump(seen, file)
+"""
+
+
+def imported_by(tmp_path: Path, *commands: list[str]) -> list[tuple[int, set[str]]]:
+    """Run the ``aerovib`` commands one after the other in one fresh interpreter: the exit
+    code of each and the modules imported once it is done."""
+    out = tmp_path / "modules.json"
+    env = {**os.environ, "MPLBACKEND": "Agg"}
+    done = subprocess.run(
+        [sys.executable, "-c", PROBE.format(out=str(out)), json.dumps(commands)],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=120,
+    )
+    assert out.exists(), done.stderr
+    return [(step["code"], set(step["modules"])) for step in json.loads(out.read_text())]
+
+
+def heavy(modules: set[str]) -> list[str]:
+    return sorted(m for m in modules if any(m == h or m.startswith(h + ".") for h in HEAVY))
+
+
+def test_check_and_run_of_an_sdof_model_import_no_heavy_module(tmp_path):
+    (tmp_path / "machine.toml").write_text(SDOF)
+    section = str(examples_dir() / "typical_section_flutter.toml")
+    checked, ran, other = imported_by(
+        tmp_path,
+        ["check", "machine.toml"],
+        ["run", "machine.toml", "--out", "out"],
+        ["check", section],
+    )
+    assert checked[0] == 0 and ran[0] == 0 and other[0] == 0
+    assert "aerovib.sdof" in checked[1]  # the probe sees what the command imported
+    assert heavy(checked[1]) == []
+    assert heavy(ran[1]) == []
+    assert (tmp_path / "out" / "results.json").exists()
+    # then an aeroelastic model in the same process: its kind's modules come on first use
+    assert "aerovib.aero" in other[1] and "sympy" not in other[1]
+
+
+def test_listing_the_kinds_imports_nothing():
+    table = LazyTable({"dumps": "json:dumps", "missing": "aerovib_no_such_module:x"})
+    assert list(table) == ["dumps", "missing"] and len(table) == 2 and "missing" in table
+    assert table.path("missing") == "aerovib_no_such_module:x"
+    assert table["dumps"] is json.dumps and table["dumps"] is table["dumps"]
+    with pytest.raises(ModuleNotFoundError):
+        table["missing"]
+    assert "other" not in table and table.get("other") is None
+
+
+def test_every_path_of_the_registry_resolves():
+    from aerovib import aero, approx, sdof
+    from aerovib.model.schema import Analysis
+
+    assert SYSTEMS["sdof"] is sdof.SDOF and SYSTEMS["typical_section"] is aero.TypicalSection
+    assert ANALYSES["sdof"]["free"] is sdof.free_vibration
+    assert APPROXIMATE_METHODS["rayleigh"] is approx.rayleigh
+    for kind, analyses in ANALYSES.items():
+        assert kind in SYSTEMS
+        for name, function in analyses.items():
+            assert isinstance(function, Analysis), (kind, name)
+    for member in ("string", "rod", "shaft", "beam", "mdof"):
+        assert set(APPROXIMATE_METHODS) <= set(ANALYSES[member])
