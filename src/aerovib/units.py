@@ -21,22 +21,100 @@ is cycles per second and becomes ``2 pi f`` rad/s; ``rpm`` (revolutions per minu
 
 from __future__ import annotations
 
+import functools
 import math
 import numbers
 import re
+import sys
+import warnings
 from dataclasses import dataclass
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
-import pint
 from pydantic import BeforeValidator, ValidationInfo, WithJsonSchema
 from pydantic_core import PydanticCustomError
 
 from .errors import ModelError, Problem
 
-__all__ = ["DIMENSIONS", "Dimension", "format_value", "quantity", "to_base_si", "to_si", "ureg"]
+if TYPE_CHECKING:
+    import pint
 
-ureg = pint.UnitRegistry()
-"""The one unit registry of aerovib."""
+__all__ = [
+    "DIMENSIONS",
+    "Dimension",
+    "format_value",
+    "parse_quantity",
+    "quantity",
+    "registry",
+    "shown",
+    "to_base_si",
+    "to_si",
+    "ureg",
+]
+
+
+@functools.cache
+def registry() -> pint.UnitRegistry:
+    """The one unit registry of aerovib, built on first use (importing pint and building
+    its registry costs about a second; a model of plain numbers never pays it).
+
+    ``aerovib.units.ureg`` is the same object. pint spells a revolution ``revolution`` or
+    ``turn``; ``rev`` is added, so that ``"1750 rev/min"`` reads as ``"1750 rpm"`` does.
+    """
+    import pint
+
+    reg = pint.UnitRegistry()
+    try:
+        reg.get_name("rev")
+    except pint.UndefinedUnitError:
+        reg.define("@alias revolution = rev")
+    return reg
+
+
+ureg: pint.UnitRegistry  # annotation only: the module __getattr__ builds it when first used
+
+
+def __getattr__(name: str) -> Any:
+    """``ureg``: the registry, built when it is first asked for (PEP 562)."""
+    if name == "ureg":
+        return registry()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+# -- echoing values in messages --------------------------------------------------------------
+
+SHOWN_LENGTH = 80
+"""An echoed value is cut to about this many characters (a 1 MB value is never echoed)."""
+
+
+def shown(value: Any, limit: int = SHOWN_LENGTH) -> str:
+    """``repr(value)``, cut to ``limit`` characters with ``...`` and the full length.
+
+    >>> shown("x" * 1000, limit=24)
+    "'xxxxxxxxxxxxxxxxx... (1000 characters)"
+    """
+    if isinstance(value, str) and len(value) > 4 * limit:  # repr of a huge string is itself huge
+        text = repr(value[: 2 * limit])
+        length = len(value)
+    else:
+        try:
+            text = repr(value)
+        except Exception:  # a value whose repr fails still gets a message
+            text = f"<{type(value).__name__}>"
+        length = len(value) if isinstance(value, str) else len(text)
+    if len(text) <= limit:
+        return text
+    return f"{text[: limit - 6]}... ({length} characters)"
+
+
+def _show(value: Any) -> str:
+    """A value as the user wrote it: a string bare, anything else as repr, both cut short."""
+    if isinstance(value, str):
+        text = shown(value)
+        return text[1:-1] if text.startswith(("'", '"')) and text[-1] == text[0] else text
+    return shown(value)
+
+
+# -- dimensions ------------------------------------------------------------------------------
 
 
 @dataclass(frozen=True)
@@ -49,7 +127,12 @@ class Dimension:
 
     @property
     def dimensionality(self) -> Any:
-        return ureg.parse_units(self.si_unit).dimensionality if self.si_unit else {}
+        return _dimensionality(self.si_unit)
+
+
+@functools.cache
+def _dimensionality(si_unit: str) -> Any:
+    return registry().parse_units(si_unit).dimensionality if si_unit else {}
 
 
 DIMENSIONS: dict[str, Dimension] = {
@@ -87,61 +170,282 @@ RULES = {
     "nonzero": ("must not be zero", lambda x: x != 0),
 }
 
-_NUMBER = r"[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?"
-_QUANTITY = re.compile(rf"^\s*({_NUMBER})\s*(.*?)\s*$")
-_UNIT_TEXT = re.compile(r"^[A-Za-z_%°µμΩ][A-Za-z0-9_%°µμΩ*/^ .()\-]*$")
+# -- the grammar of "value unit" -------------------------------------------------------------
+#
+#   quantity := number [unit]                 number: 12, -1.5, .5, 2e-3 (no nan, no inf)
+#   unit     := term (("*" | "/" | "·" | " ") term)*      left to right, as pint reads it
+#   term     := factor [("^" | "**") integer | superscript]      one exponent, never chained
+#   factor   := name | "1" | "(" unit ")"
+#
+# A name is looked up in pint on its own (with its SI prefix: "kN", "µm"); the expression is
+# combined here, so pint never evaluates text. Exponents are integers of at most
+# MAX_EXPONENT in magnitude, also once combined, and parentheses nest at most MAX_DEPTH deep.
+
+MAX_LENGTH = 100
+"""The longest ``"value unit"`` string read [characters]."""
+MAX_EXPONENT = 12
+"""The largest exponent, written or combined, of a unit in a unit expression."""
+MAX_DEPTH = 4
+"""The deepest nesting of parentheses in a unit expression."""
+
+_NUMBER = re.compile(r"\s*([+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?)")
+_TOKEN = re.compile(
+    r"(?P<space>\s+)|(?P<name>%|[A-Za-z_°µμΩÅ][A-Za-z0-9_°µμΩÅ]*)|(?P<power>\*\*|\^)"
+    r"|(?P<times>[*·⋅×])|(?P<divide>/)|(?P<open>\()|(?P<close>\))"
+    r"|(?P<integer>[+-]?\d+)|(?P<superscript>⁻?[⁰¹²³⁴⁵⁶⁷⁸⁹]+)"
+)
+_SUPERSCRIPTS = str.maketrans("⁻⁰¹²³⁴⁵⁶⁷⁸⁹", "-0123456789")
+
+Units = tuple[tuple[str, int], ...]
+"""A parsed unit expression: (pint name, exponent) pairs, each name once, sorted."""
+
+
+class _UnitSyntax(Exception):
+    """Why a unit expression is not one (the text after "is not a unit: ")."""
+
+
+class _UnitParser:
+    """Recursive descent over the tokens of a unit expression (see the grammar above)."""
+
+    def __init__(self, text: str):
+        self.tokens: list[tuple[str, str]] = []
+        position = 0
+        while position < len(text):
+            match = _TOKEN.match(text, position)
+            if not match:
+                raise _UnitSyntax(f"unexpected {text[position]!r}")
+            kind = match.lastgroup or ""
+            self.tokens.append((kind, match.group()))
+            position = match.end()
+        # drop blanks, but keep a blank between two factors as a product
+        kept: list[tuple[str, str]] = []
+        for i, (kind, token) in enumerate(self.tokens):
+            if kind != "space":
+                kept.append((kind, token))
+                continue
+            before = kept[-1][0] if kept else ""
+            after = self.tokens[i + 1][0] if i + 1 < len(self.tokens) else ""
+            if before in ("name", "integer", "close", "superscript") and after in (
+                "name",
+                "open",
+                "integer",
+            ):
+                kept.append(("times", " "))
+        self.tokens = kept
+        self.at = 0
+
+    def peek(self) -> str:
+        return self.tokens[self.at][0] if self.at < len(self.tokens) else ""
+
+    def take(self) -> str:
+        token = self.tokens[self.at][1]
+        self.at += 1
+        return token
+
+    def parse(self) -> dict[str, int]:
+        if not self.tokens:
+            raise _UnitSyntax("empty")
+        found = self.expression(0)
+        if self.at < len(self.tokens):
+            raise _UnitSyntax(f"unexpected {self.tokens[self.at][1]!r}")
+        return found
+
+    def expression(self, depth: int) -> dict[str, int]:
+        found = self.term(depth)
+        while self.peek() in ("times", "divide"):
+            sign = -1 if self.take() == "/" else 1
+            found = _combine(found, self.term(depth), sign)
+        return found
+
+    def term(self, depth: int) -> dict[str, int]:
+        found = self.factor(depth)
+        kind = self.peek()
+        if kind in ("power", "superscript"):
+            exponent = self.exponent()
+            if self.peek() in ("power", "superscript"):
+                raise _UnitSyntax("chained exponents (a^b^c) are not allowed")
+            found = _combine({}, found, exponent)
+        return found
+
+    def exponent(self) -> int:
+        if self.peek() == "superscript":
+            text = self.take().translate(_SUPERSCRIPTS)
+        else:
+            self.take()
+            parenthesized = self.peek() == "open"
+            if parenthesized:
+                self.take()
+            if self.peek() != "integer":
+                raise _UnitSyntax("an exponent must be an integer")
+            text = self.take()
+            if parenthesized:
+                if self.peek() != "close":
+                    raise _UnitSyntax("an exponent must be an integer")
+                self.take()
+        if len(text.lstrip("+-")) > 3 or abs(int(text)) > MAX_EXPONENT:
+            raise _UnitSyntax(f"exponents are at most {MAX_EXPONENT} in magnitude")
+        return int(text)
+
+    def factor(self, depth: int) -> dict[str, int]:
+        kind = self.peek()
+        if kind == "name":
+            return {self.take(): 1}
+        if kind == "integer":
+            if self.take() != "1":
+                raise _UnitSyntax("a number inside a unit can only be 1 (as in 1/s)")
+            return {}
+        if kind == "open":
+            if depth >= MAX_DEPTH:
+                raise _UnitSyntax(f"parentheses nest at most {MAX_DEPTH} deep")
+            self.take()
+            found = self.expression(depth + 1)
+            if self.peek() != "close":
+                raise _UnitSyntax("unbalanced parentheses")
+            self.take()
+            return found
+        if not kind:
+            raise _UnitSyntax("it ends too early")
+        raise _UnitSyntax(f"unexpected {self.tokens[self.at][1]!r}")
+
+
+def _combine(left: dict[str, int], right: dict[str, int], factor: int) -> dict[str, int]:
+    """``left * right**factor``, refusing a combined exponent beyond MAX_EXPONENT."""
+    out = dict(left)
+    for name, exponent in right.items():
+        total = out.get(name, 0) + factor * exponent
+        if abs(total) > MAX_EXPONENT:
+            raise _UnitSyntax(f"exponents are at most {MAX_EXPONENT} in magnitude")
+        out[name] = total
+    return {name: e for name, e in out.items() if e}
+
+
+@functools.lru_cache(maxsize=4096)
+def _grammar(text: str) -> tuple[float, Units | None]:
+    """``"4 kN/m"`` -> ``(4.0, (("kN", 1), ("m", -1)))``; no unit -> ``(4.0, None)``.
+
+    Raises ModelError (without key or value) when ``text`` does not follow the grammar.
+    """
+    if len(text) > MAX_LENGTH:
+        raise ModelError(f"is too long for a number with a unit (at most {MAX_LENGTH} characters)")
+    match = _NUMBER.match(text)
+    if not match:
+        raise ModelError("must be a number with an optional unit, like '4 kN/m'")
+    number = float(match.group(1))
+    unit_text = text[match.end() :].strip()
+    if not unit_text:
+        return number, None
+    try:
+        found = _UnitParser(unit_text).parse()
+    except _UnitSyntax as why:
+        raise ModelError(f"{shown(unit_text)} is not a unit: {why}") from None
+    return number, tuple(sorted(found.items()))
+
+
+@functools.lru_cache(maxsize=1024)
+def _pint_unit(units: Units) -> pint.Unit:
+    """The pint unit of a parsed expression: each name looked up alone, then combined."""
+    reg = registry()
+    unit = reg.Unit("")
+    for name, exponent in units:
+        try:
+            unit = unit * reg.Unit(name) ** exponent
+        except Exception:  # pint raises several kinds for a name it lacks
+            raise ModelError(f"unknown unit {name!r}") from None
+    return unit
+
+
+def parse_quantity(text: str) -> tuple[float, pint.Unit | None]:
+    """A ``"value unit"`` string read by aerovib's grammar: the number and its pint unit.
+
+    The only route from text to a quantity. Names are looked up in pint one at a time;
+    exponents are bounded integers; nothing is evaluated.
+
+    >>> parse_quantity("4 kN/m")
+    (4.0, <Unit('kilonewton / meter')>)
+    >>> parse_quantity("2.5")
+    (2.5, None)
+
+    Raises
+    ------
+    ModelError
+        Not a number, not a unit expression, an unknown unit name, or an exponent beyond
+        :data:`MAX_EXPONENT`; the message ends with the text given (shortened).
+    """
+    try:
+        number, units = _grammar(text)
+        return number, (None if units is None else _pint_unit(units))
+    except ModelError as error:
+        raise ModelError(f"{error.problems[0].message} (got {shown(text)})") from None
+
+
+def _is_pint_quantity(value: Any) -> bool:
+    pint = sys.modules.get("pint")  # no pint loaded: the value cannot be a pint Quantity
+    return pint is not None and isinstance(value, pint.Quantity)
 
 
 def _parse(value: Any, dim: Dimension | None) -> float:
     """Convert ``value`` to SI for ``dim`` (None: any dimension, in SI base units); raise
     ModelError (without key) if it cannot."""
     if isinstance(value, bool) or value is None:
-        raise ModelError(f"must be a number or a string 'value unit' (got {value!r})")
+        raise ModelError(f"must be a number or a string 'value unit' (got {shown(value)})")
     if isinstance(value, numbers.Real):  # int, float and numpy scalars
-        number = float(value)
-    elif isinstance(value, pint.Quantity):
-        number = _convert(value, dim, repr_=str(value))
+        try:
+            number = float(value)
+        except OverflowError:  # an int beyond float64
+            raise ModelError(f"must be finite (got {shown(value)})") from None
+    elif _is_pint_quantity(value):
+        number = _convert(value, dim, repr_=_show(str(value)))
     elif isinstance(value, str):
-        match = _QUANTITY.match(value)
-        if not match:
-            raise ModelError(
-                f"must be a number with an optional unit, like '4 kN/m' (got {value!r})"
-            )
-        number_text, unit_text = match.groups()
-        if not unit_text:
-            number = float(number_text)
+        magnitude, unit = parse_quantity(value)
+        if unit is None:
+            number = magnitude
         else:
-            if not _UNIT_TEXT.match(unit_text) or len(unit_text) > 60:
-                raise ModelError(f"{unit_text!r} is not a unit (got {value!r})")
-            try:
-                units = ureg.parse_units(unit_text)
-            except (pint.UndefinedUnitError, pint.DefinitionSyntaxError, ValueError, TypeError):
-                raise ModelError(f"unknown unit {unit_text!r} (got {value!r})") from None
-            except Exception:  # pint's tokenizer can raise others on odd text
-                raise ModelError(f"{unit_text!r} is not a unit (got {value!r})") from None
-            number = _convert(ureg.Quantity(float(number_text), units), dim, repr_=value)
+            number = _convert(registry().Quantity(magnitude, unit), dim, repr_=_show(value))
     else:
         raise ModelError(
-            f"must be a number or a string 'value unit' (got {type(value).__name__} {value!r})"
+            f"must be a number or a string 'value unit' (got {type(value).__name__} {shown(value)})"
         )
     if not math.isfinite(number):
-        raise ModelError(f"must be finite (got {value!r})")
+        raise ModelError(f"must be finite (got {shown(value)})")
     return number
 
 
 def _convert(q: pint.Quantity, dim: Dimension | None, repr_: str) -> float:
+    import pint
+
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)  # an overflow is caught below
+            return _convert_checked(q, dim, repr_)
+    except OverflowError:
+        raise ModelError(f"is out of the range of a float64 in SI units (got {repr_})") from None
+    except pint.PintError:  # an offset unit (degC) in a product, and the like
+        raise ModelError(f"cannot be converted to SI (got {repr_})") from None
+
+
+def _convert_checked(q: pint.Quantity, dim: Dimension | None, repr_: str) -> float:
+    radians = _radian_power(q.units)
     if dim is None:
         magnitude = float(q.to_base_units().magnitude)
         return magnitude * _hertz_factor(q)
     if dim.name == "dimensionless":
-        if not q.dimensionless:
-            raise ModelError(f"must be dimensionless (got {repr_})")
+        # pint counts the radian as dimensionless; a ratio here is a number or a percent
+        if not q.dimensionless or radians:
+            raise ModelError(f"must be dimensionless: a plain number or a percent (got {repr_})")
         return float(q.to("").magnitude)
-    if q.dimensionality != dim.dimensionality:
+    if q.dimensionality != dim.dimensionality or (dim.name == "angle" and radians != 1):
         unit = dim.si_unit.replace("*", " ")
         raise ModelError(f"must be a {dim.label} in {unit} or a compatible unit (got {repr_})")
     magnitude = float(q.to(dim.si_unit).magnitude)
     return magnitude * _hertz_factor(q) if dim.name == "frequency" else magnitude
+
+
+@functools.lru_cache(maxsize=1024)
+def _radian_power(unit: pint.Unit) -> int:
+    """The power of the radian in ``unit`` reduced to root units (deg: 1, %: 0, rpm: 1)."""
+    reg = registry()
+    _, root = reg.get_root_units(unit)
+    return int(dict(reg.Quantity(1, root).unit_items()).get("radian", 0))
 
 
 def _hertz_factor(q: pint.Quantity) -> float:
@@ -198,10 +502,6 @@ def to_base_si(value: Any, key: str = "") -> float:
         return _parse(value, None)
     except ModelError as error:
         raise ModelError([Problem(key, p.message) for p in error.problems]) from None
-
-
-def _show(value: Any) -> str:
-    return value if isinstance(value, str) else repr(value)
 
 
 def format_value(value: float | None, unit: str = "", digits: int = 6) -> str:

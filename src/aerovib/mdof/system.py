@@ -56,7 +56,6 @@ from pathlib import Path
 from typing import Annotated, Any, Literal
 
 import numpy as np
-import pint
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from pydantic import (
@@ -75,7 +74,7 @@ from ..elements import ElementSpec, evaluate
 from ..errors import ModelError, Problem
 from ..model.schema import CONFIG, DataFile, fail, problems_from, system
 from ..results import Result, value
-from ..units import quantity, ureg
+from ..units import parse_quantity, quantity, shown
 
 __all__ = [
     "DENSE_LIMIT",
@@ -357,16 +356,25 @@ def _entry(x: Any, units: Sequence[str]) -> float:
         return float(x)
     if isinstance(x, str):
         try:
-            q = ureg.Quantity(x)
-        except (pint.PintError, ValueError, TypeError, AttributeError, SyntaxError):
-            raise ValueError(f"an entry must be a number or 'value unit' (got {x!r})") from None
-        if isinstance(q, int | float):
-            return float(q)
-        for unit in units:
-            if q.dimensionality == ureg.parse_units(unit).dimensionality:
-                return float(q.to(unit).magnitude)
-        raise ValueError(f"an entry must be in {', '.join(units)} (got {x!r})")
-    raise ValueError(f"an entry must be a number (got {x!r})")
+            magnitude, unit = parse_quantity(x)  # aerovib's grammar: nothing is evaluated
+        except ModelError as error:
+            why = error.problems[0].message
+            if why.startswith("must be a number"):
+                why = f"must be a number or 'value unit' (got {shown(x)})"
+            joiner = " " if why.startswith(("must", "is ")) else ": "
+            raise ValueError(f"an entry{joiner}{why}") from None
+        if unit is None:
+            return magnitude
+        for name in units:
+            _, target = parse_quantity(f"1 {name}")
+            if unit.dimensionality == target.dimensionality:
+                try:
+                    return float((magnitude * unit).to(target).magnitude)
+                except (OverflowError, TypeError, ValueError):  # pint's errors are these
+                    text = f"an entry cannot be converted to {name} (got {shown(x)})"
+                    raise ValueError(text) from None
+        raise ValueError(f"an entry must be in {', '.join(units)} (got {shown(x)})")
+    raise ValueError(f"an entry must be a number (got {shown(x)})")
 
 
 _DATA_FILE = TypeAdapter(DataFile)
