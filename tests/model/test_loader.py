@@ -154,3 +154,96 @@ def test_model_without_analyses_reports_properties():
     result = run(loads("[system]\nkind='sdof'\nmass=1\nstiffness=100\n"))
     d = result.to_dict()
     assert d["analyses"] == [] and d["system"]["properties"]["natural_frequency_rad_s"] == 10.0
+
+
+# -- hostile structure: one line each, never a traceback ------------------------------------
+
+SDOF_HEAD = '[system]\nkind = "sdof"\nmass = 1\n'
+
+
+@pytest.mark.parametrize(
+    ("text", "line"),
+    [
+        ('[system]\nkind = ["sdof"]\n', "[system].kind: must be a string naming the system kind"),
+        ("[system]\nkind = {a = 1}\n", "[system].kind: must be a string naming the system kind"),
+        ("[system]\nkind = 3\n", "(got 3)"),
+        (
+            SDOF_HEAD + 'stiffness = 1\n[[analysis]]\nkind = ["free"]\n',
+            "[analysis.0].kind: must be a string naming the analysis for a sdof system",
+        ),
+        # tomllib recurses once per level and fails with RecursionError beyond some hundreds
+        (SDOF_HEAD + "stiffness = " + "[" * 500 + "1" + "]" * 500, "nests tables and arrays"),
+        (SDOF_HEAD + "stiffness = " + "{a = " * 2000 + "1" + "}" * 2000, "nests tables"),
+        (
+            SDOF_HEAD + "stiffness = " + "{ series = [ " * 200 + "1" + ", 1 ] }" * 200,
+            "at most 64 levels",
+        ),
+        (
+            SDOF_HEAD + "stiffness = " + "{ series = [ " * 40 + "1" + ", 1 ] }" * 40,
+            "system.stiffness.series[0].series[0]",  # parsed, then refused with its place
+        ),
+        ("[model]\ntitle = " + "1" * 5000 + "\n", "invalid TOML: an integer has more than 4300"),
+    ],
+)
+def test_hostile_structure_is_one_line(text, line):
+    found = messages(text)
+    assert len(found) == 1 and line in found[0], found
+    assert found[0].startswith("m.toml: ")
+
+
+def test_a_byte_order_mark_is_accepted(tmp_path):
+    """Windows editors write a UTF-8 BOM; tomllib reads it as an invalid statement."""
+    text = SDOF_HEAD + "stiffness = 4\n"
+    assert loads("\ufeff" + text).system.stiffness == 4.0
+    path = tmp_path / "bom.toml"
+    path.write_bytes(b"\xef\xbb\xbf" + text.encode())
+    assert load(path).system.stiffness == 4.0
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        SDOF_HEAD.replace("mass = 1", 'mass = "' + "x" * 1_000_000 + '"') + "stiffness = 1\n",
+        SDOF_HEAD + "y" * 100_000 + " = 1\nstiffness = 1\n",
+        '[system]\nkind = "' + "y" * 100_000 + '"\n',
+        SDOF_HEAD
+        + "stiffness = 1\n[[analysis]]\nkind = 'free'\nduration = ["
+        + "1," * 50_000
+        + "]\n",
+        "[model]\ntitle = [" + "'abc'," * 20_000 + "]\n" + SDOF_HEAD + "stiffness = 1\n",
+    ],
+)
+def test_messages_never_echo_a_huge_value(text):
+    for line in messages(text):
+        assert len(line) <= 400, line[:500]
+
+
+def test_overflow_is_a_problem_line():
+    """1e308 kN/m overflows in the conversion to SI: a problem line, not a warning (the
+    suite turns warnings into errors, so a leak would fail here), nor a traceback."""
+    found = messages(SDOF_HEAD + 'stiffness = "1e308 kN/m"\n')
+    assert found == ["m.toml: [system].stiffness: must be finite (got '1e308 kN/m')"]
+    section = """
+    [system]
+    kind = "typical_section"
+    semichord = 1e308
+    mu = 20
+    r2 = 0.25
+    sigma = 0.4
+    omega_theta = 10
+    [[analysis]]
+    kind = "flutter"
+    """  # the mass mu pi rho b^2 overflows (OverflowError in math)
+    (line,) = messages(section)
+    assert "out of the range of float64 arithmetic" in line, line
+
+
+def test_duplicate_mdof_coordinates_are_refused():
+    text = """
+    [system]
+    kind = "mdof"
+    mass_matrix = [[1, 0], [0, 1]]
+    stiffness_matrix = [[2, -1], [-1, 2]]
+    coordinates = ["x", "x"]
+    """
+    assert messages(text) == ["m.toml: [system].coordinates: names 'x' twice"]

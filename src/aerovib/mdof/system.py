@@ -672,6 +672,12 @@ class MDOF:
             problems.append(
                 Problem("coordinates", f"must name all {n} DOFs (got {len(self.coordinates)})")
             )
+        seen: set[str] = set()
+        for name in self.coordinates or []:
+            if name in seen:
+                problems.append(Problem("coordinates", f"names {shown(name)} twice"))
+                break
+            seen.add(name)
         if problems:
             raise ModelError(problems)
 

@@ -12,6 +12,7 @@ everything and reports every problem at once::
 from __future__ import annotations
 
 import tomllib
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -21,12 +22,18 @@ import numpy as np
 from .. import __version__
 from ..errors import AnalysisError, ModelError, Problem
 from ..results import Result, jsonable
-from .schema import problems_from, suggest, system_keys, unknown_keys
+from .schema import problems_from, shown, suggest, system_keys, unknown_keys
 
 __all__ = ["AnalysisRun", "Model", "RunResult", "from_data", "load", "loads", "run"]
 
 TOP_LEVEL = ["model", "system", "analysis", "sweep"]
 MODEL_KEYS = ["title", "description", "reference"]
+MAX_NESTING = 64
+"""The deepest nesting of tables and arrays in a model file (an element form such as
+``{ series = [k1, k2] }`` is two levels; real models stay below 20)."""
+MESSAGE_LENGTH = 300
+"""A problem's key and message are cut to this many characters (a value is never echoed
+whole)."""
 
 
 @dataclass(frozen=True)
@@ -96,7 +103,7 @@ def load(path: str | Path) -> Model:
     """Read and validate a model file; raise ModelError naming the file on any problem."""
     name = str(path)
     try:
-        text = Path(path).read_text(encoding="utf-8")
+        text = Path(path).read_text(encoding="utf-8-sig")  # a byte-order mark is dropped
     except FileNotFoundError:
         raise ModelError("no such file", file=name) from None
     except IsADirectoryError:
@@ -111,14 +118,78 @@ def load(path: str | Path) -> Model:
 def loads(text: str, source: str = "<string>") -> Model:
     """Validate a model given as TOML text (``source`` names it in messages)."""
     try:
-        data = tomllib.loads(text)
+        data = tomllib.loads(text.removeprefix("\ufeff"))
     except tomllib.TOMLDecodeError as error:
-        raise ModelError(f"invalid TOML: {error}", file=source) from None
+        raise ModelError(f"invalid TOML: {_cut(str(error))}", file=source) from None
+    except RecursionError:  # tomllib recurses once per level of [ and {
+        raise ModelError(_too_deep(), file=source) from None
+    except ValueError:  # Python reads integers of at most 4300 digits
+        raise ModelError(
+            "invalid TOML: an integer has more than 4300 digits", file=source
+        ) from None
     return from_data(data, text, source)
+
+
+ARITHMETIC = (OverflowError, ZeroDivisionError, FloatingPointError)
+"""What float arithmetic on extreme values raises while a system or its settings are checked."""
+
+
+def _out_of_range(error: ArithmeticError) -> str:
+    return (
+        "its values are out of the range of float64 arithmetic "
+        f"({type(error).__name__} while checking them)"
+    )
+
+
+def _too_deep(where: str = "") -> str:
+    at = f" at {where}" if where else ""
+    return f"nests tables and arrays too deep{at}: a model file nests at most {MAX_NESTING} levels"
+
+
+def _cut(text: str, limit: int = MESSAGE_LENGTH) -> str:
+    return text if len(text) <= limit else f"{text[: limit - 3]}..."
+
+
+def _deepest(data: Any) -> tuple[int, str]:
+    """The nesting depth of tables and arrays in ``data`` and the path of its first deepest
+    part (iterative: a file nested thousands deep is measured without recursion)."""
+    deepest, where = 0, ""
+    stack: list[tuple[Any, int, str]] = [(data, 0, "")]
+    while stack:
+        node, depth, path = stack.pop()
+        if isinstance(node, dict):
+            items: Any = node.items()
+        elif isinstance(node, list):
+            items = enumerate(node)
+        else:
+            continue
+        depth += 1
+        if depth > deepest:
+            deepest, where = depth, path
+        if depth > MAX_NESTING:
+            break
+        for key, child in items:
+            part = f"[{key}]" if isinstance(key, int) else (f".{key}" if path else str(key))
+            stack.append((child, depth, path + part))
+    return deepest, where
 
 
 def from_data(data: dict[str, Any], text: str = "", source: str = "<data>") -> Model:
     """Validate a model given as the parsed TOML tables (``text`` is kept for the report)."""
+    depth, where = _deepest(data)
+    if depth > MAX_NESTING:
+        raise ModelError([Problem(_cut(where, 80), _too_deep())], file=source)
+    try:
+        with warnings.catch_warnings():
+            # an overflow while reading a value ends as a "must be finite" problem
+            warnings.simplefilter("ignore", RuntimeWarning)
+            return _from_data(data, text, source)
+    except ModelError as error:
+        problems = [Problem(_cut(p.key, 120), _cut(p.message)) for p in error.problems]
+        raise ModelError(problems, file=error.file) from None
+
+
+def _from_data(data: dict[str, Any], text: str, source: str) -> Model:
     from .registry import ANALYSES, SYSTEMS
 
     problems = unknown_keys(data, TOP_LEVEL)
@@ -130,7 +201,7 @@ def from_data(data: dict[str, Any], text: str = "", source: str = "<data>") -> M
     problems += unknown_keys(meta, MODEL_KEYS, "[model]")
     for key in MODEL_KEYS:
         if key in meta and not isinstance(meta[key], str):
-            problems.append(Problem(f"[model].{key}", f"must be a string (got {meta[key]!r})"))
+            problems.append(Problem(f"[model].{key}", f"must be a string (got {shown(meta[key])})"))
 
     system, kind = None, None
     table = data.get("system")
@@ -142,7 +213,7 @@ def from_data(data: dict[str, Any], text: str = "", source: str = "<data>") -> M
         kind = table.get("kind")
         if kind is None:
             problems.append(Problem("[system].kind", f"is required, one of {', '.join(SYSTEMS)}"))
-        elif kind not in SYSTEMS:
+        elif not isinstance(kind, str) or kind not in SYSTEMS:
             problems.append(Problem("[system].kind", _unknown_kind(kind, SYSTEMS)))
             kind = None
         else:
@@ -166,7 +237,7 @@ def from_data(data: dict[str, Any], text: str = "", source: str = "<data>") -> M
         if akind is None:
             problems.append(Problem(f"{where}.kind", f"is required, one of {', '.join(choices)}"))
             continue
-        if akind not in choices:
+        if not isinstance(akind, str) or akind not in choices:
             problems.append(Problem(f"{where}.kind", _unknown_kind(akind, choices, kind)))
             continue
         function = choices[akind]
@@ -175,6 +246,9 @@ def from_data(data: dict[str, Any], text: str = "", source: str = "<data>") -> M
             settings = function.validate(settings_table, system, base_dir=base_dir)
         except ModelError as error:
             problems += error.within(where).problems
+            continue
+        except ARITHMETIC as error:
+            problems.append(Problem(where, _out_of_range(error)))
             continue
         analyses.append(AnalysisSpec(akind, function, settings))
 
@@ -199,8 +273,12 @@ def from_data(data: dict[str, Any], text: str = "", source: str = "<data>") -> M
 
 def _unknown_kind(kind: Any, choices: dict[str, Any], system: str | None = None) -> str:
     what = f"analysis for a {system} system" if system else "system kind"
-    hint = suggest(kind, choices) if isinstance(kind, str) else ""
-    return f"unknown {what}: {kind!r}{hint}; choose one of {', '.join(choices)}"
+    if not isinstance(kind, str):
+        return (
+            f"must be a string naming the {what}, one of {', '.join(choices)} (got {shown(kind)})"
+        )
+    hint = suggest(kind[:100], choices)
+    return f"unknown {what}: {shown(kind)}{hint}; choose one of {', '.join(choices)}"
 
 
 def _build_system(
@@ -219,6 +297,8 @@ def _build_system(
         return validator.validate_python(given, context={"base_dir": base_dir}), problems
     except ModelError as error:
         return None, problems + error.within("[system]").problems
+    except ARITHMETIC as error:
+        return None, [*problems, Problem("[system]", _out_of_range(error))]
     except ValidationError as error:
         return None, problems + ModelError(problems_from(error)).within("[system]").problems
 

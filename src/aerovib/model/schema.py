@@ -34,6 +34,7 @@ from pydantic import BeforeValidator, ConfigDict, ValidationError, ValidationInf
 from pydantic_core import PydanticCustomError
 
 from ..errors import ModelError, Problem
+from ..units import shown
 
 __all__ = [
     "Check",
@@ -41,6 +42,7 @@ __all__ = [
     "analysis",
     "fail",
     "problems_from",
+    "shown",
     "suggest",
     "system",
     "unknown_keys",
@@ -66,6 +68,8 @@ def fail(message: str, key: str = "") -> PydanticCustomError:
 
 def suggest(word: str, choices: Iterable[str]) -> str:
     """``" (did you mean 'mass'?)"`` when a choice is close to ``word``, else ``""``."""
+    if len(word) > 100:  # no key is that long: nothing is close
+        return ""
     close = difflib.get_close_matches(word, list(choices), n=1, cutoff=0.6)
     return f" (did you mean {close[0]!r}?)" if close else ""
 
@@ -76,10 +80,19 @@ def unknown_keys(
     """One problem per key of ``table`` not in ``allowed``, with a "did you mean" hint."""
     allowed = list(allowed)
     return [
-        Problem(f"{where}.{key}" if where else key, "unknown key" + suggest(key, allowed))
+        Problem(
+            f"{where}.{_key_text(key)}" if where else _key_text(key),
+            "unknown key" + suggest(str(key), allowed),
+        )
         for key in table
         if key not in allowed
     ]
+
+
+def _key_text(key: Any) -> str:
+    """A key as named in a message: a very long one (never a real key) is cut short."""
+    text = str(key)
+    return text if len(text) <= 80 else f"{text[:60]}... ({len(text)} characters)"
 
 
 def _format_loc(loc: tuple[Any, ...]) -> str:
@@ -118,9 +131,13 @@ def problems_from(error: ValidationError) -> list[Problem]:
                 "less_than_equal": ("at most", "le"),
                 "less_than": ("less than", "lt"),
             }[kind]
-            key, message = _format_loc(loc), f"must be {bound[0]} {ctx[bound[1]]} (got {given!r})"
+            key = _format_loc(loc)
+            message = f"must be {bound[0]} {ctx[bound[1]]} (got {shown(given)})"
         elif kind == "literal_error":
-            key, message = _format_loc(loc), f"must be one of {ctx['expected']} (got {given!r})"
+            key, message = (
+                _format_loc(loc),
+                f"must be one of {ctx['expected']} (got {shown(given)})",
+            )
         elif kind.startswith(("int_", "float_", "bool_", "string_", "list_", "dict_")):
             noun = {
                 "int": "an integer",
@@ -130,9 +147,10 @@ def problems_from(error: ValidationError) -> list[Problem]:
                 "list": "a list",
                 "dict": "a table",
             }[kind.split("_")[0]]
-            key, message = _format_loc(loc), f"must be {noun} (got {given!r})"
+            key, message = _format_loc(loc), f"must be {noun} (got {shown(given)})"
         else:
-            key, message = _format_loc(loc), f"{e['msg'][0].lower()}{e['msg'][1:]} (got {given!r})"
+            text = f"{e['msg'][0].lower()}{e['msg'][1:]}"
+            key, message = _format_loc(loc), f"{text} (got {shown(given)})"
         problems.append(Problem(key, message))
     return problems
 
@@ -150,7 +168,7 @@ def _raise_model_error(function: Callable[..., T]) -> Callable[..., T]:
 
 def _data_file(value: Any, info: ValidationInfo) -> Path:
     if not isinstance(value, str | os.PathLike) or not str(value).strip():
-        raise fail(f"must be a file path (got {value!r})")
+        raise fail(f"must be a file path (got {shown(value)})")
     path = Path(value).expanduser()
     base = (info.context or {}).get("base_dir")
     if not path.is_absolute() and base is not None:
@@ -160,7 +178,7 @@ def _data_file(value: Any, info: ValidationInfo) -> Path:
     except (OSError, ValueError):
         found = False
     if not found:
-        raise fail(f"no such file: {str(value)!r} (looked for {path})")
+        raise fail(f"no such file: {shown(str(value))} (looked for {shown(str(path))[1:-1]})")
     return path
 
 
