@@ -226,3 +226,48 @@ def test_property_any_text_gives_an_expression_or_a_model_error(text):
 def test_float_literals_keep_their_value():
     assert float(parse("0.1")) == 0.1
     assert math.isclose(float(parse("2.5e3")), 2500.0)
+
+
+# -- the work is bounded, not only the text --------------------------------------------------
+
+
+def test_function_calls_nest_at_most_four_deep():
+    """exp(exp(...exp(theta_dot)...)) 38 deep, 212 characters, took sympy 50 to 87 s."""
+    assert parse("sin(cos(exp(sqrt(x))))") is not None
+    text = "exp(" * 38 + "x" + ")" * 38
+    assert len(text) < MAX_LENGTH
+    assert "nests function calls too deeply (more than 4" in message(text)
+    assert "nests function calls too deeply" in message("sin(cos(exp(sqrt(log(x)))))")
+    assert parse("sin(x) + cos(x) + exp(sin(cos(tan(x))))") is not None  # side by side: fine
+
+
+def test_derivative_work_counts_terms_as_differentiation_makes_them():
+    """exp(exp(x)) = f: the chain rule gives derivatives of 1, 1, 2 and 4 products before
+    like terms merge: f1 = f e^x, f2 = f1 e^x + f e^x, f3 = f2 e^x + 2 f1 e^x + f e^x (f1
+    counted once, f2 twice); so 8 terms of 2 operations. sin(x) y^2, with x and y both
+    variables (Leibniz over the total derivative): 1, 2, 3, 4 terms."""
+    ex = sympy.exp(sympy.exp(x))
+    assert expressions._derivative_terms(ex, 3, {}) == [1, 1, 2, 4]
+    assert expressions.derivative_work(ex) == 8 * 2
+    product = sympy.sin(x) * y**2
+    assert expressions._derivative_terms(product, 3, {}) == [1, 2, 3, 4]
+    third = sympy.diff(ex, x, 3)
+    assert len(sympy.Add.make_args(sympy.expand(third))) <= 4  # the estimate bounds it
+
+
+def test_expensive_expressions_are_refused_before_sympy_differentiates():
+    """Twenty sums of five nested sines (749 characters) ran over ten minutes in check."""
+    chains = "+".join(f"sin(sin(sin(sin(x+y*{i}))))" for i in range(20))
+    assert "would take too much work to differentiate" in message(chains)
+    assert f"at most {expressions.MAX_WORK:,}" in message(chains)
+    double_pendulum = (
+        "(m+y)/2*x^2*y^2 + m/2*x^2*y^2 + m*x*y*x*y*cos(x-y)"  # the shape of T, a few thousand
+    )
+    assert expressions.derivative_work(parse(double_pendulum)) < expressions.MAX_WORK / 4
+
+
+@pytest.mark.parametrize("text", ["(2^100)^40", "x*(2^90)^11*2^100", "1e308*10", "x + 9e307*2"])
+def test_numbers_beyond_float64_are_refused(text):
+    """(2^100)^40 is exact in sympy and an OverflowError traceback once evaluated in float64."""
+    assert "beyond the range of a float64" in message(text)
+    assert parse("(2^100)^10") == sympy.Integer(2) ** 1000  # within float64 (1.07e301)

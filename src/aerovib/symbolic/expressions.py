@@ -15,9 +15,11 @@ the rule broken, raised before anything runs. The text is parsed by Python's :mo
 module (``mode="eval"``, which only builds a tree and executes nothing) and the tree is
 walked node by node against a whitelist; each allowed node becomes the matching sympy
 object. Text is never given to ``eval``, ``sympify`` or ``parse_expr``. Input is limited
-in length (:data:`MAX_LENGTH`), nesting (:data:`MAX_DEPTH`), the size of an exponent
-(:data:`MAX_EXPONENT`) and of an exact number (:data:`MAX_BITS`), so that no input can make
-the parser or sympy work for long.
+in length (:data:`MAX_LENGTH`), nesting (:data:`MAX_DEPTH`), the nesting of function calls
+(:data:`MAX_CALL_DEPTH`), the size of an exponent (:data:`MAX_EXPONENT`) and of an exact
+number (:data:`MAX_BITS`, and no larger than a float64 can hold), and in the work its
+derivatives would take (:data:`MAX_WORK`, estimated by :func:`derivative_work` before sympy
+differentiates), so that no input can make the parser or sympy work for long.
 
 >>> import sympy
 >>> x, m = sympy.symbols("x m")
@@ -46,10 +48,13 @@ __all__ = [
     "CONSTANTS",
     "FUNCTIONS",
     "MAX_BITS",
+    "MAX_CALL_DEPTH",
     "MAX_DEPTH",
     "MAX_EXPONENT",
     "MAX_LENGTH",
+    "MAX_WORK",
     "check_expression",
+    "derivative_work",
     "parse_expression",
 ]
 
@@ -79,6 +84,21 @@ MAX_EXPONENT = 100
 
 MAX_BITS = 4096
 """Largest exact integer (numerator or denominator) an expression may build [bits]."""
+
+MAX_CALL_DEPTH = 4
+"""Deepest nesting of function calls (``sin(cos(exp(x)))`` is 3). Each level multiplies the
+size of every derivative: ``exp(exp(...))`` 38 deep took sympy over a minute."""
+
+MAX_WORK = 10_000
+"""Largest estimated work of the derivatives of one expression (:func:`derivative_work`).
+The examples' energies stay below 3,500 (a double pendulum's kinetic energy: 3,174); the
+work sympy does grows with this estimate, a few seconds per 10,000."""
+
+DERIVATIVE_ORDER = 3
+"""The order of derivative the work is estimated for: Lagrange's equations differentiate an
+energy twice and their linearization once more."""
+
+_FLOAT_MAX_BITS = 1024  # 2^1024 is beyond the largest float64
 
 _FUNCTION_LIST = ", ".join(FUNCTIONS)
 _ALLOWED = "numbers, the declared names, + - * / ^ and the functions " + _FUNCTION_LIST
@@ -257,6 +277,7 @@ class _Builder:
 
     def __init__(self, names: Mapping[str, sympy.Symbol]):
         self.names = names
+        self.calls = 0  # the function calls around the node being built
 
     def build(self, node: ast.AST, depth: int) -> sympy.Expr:
         if depth > MAX_DEPTH:
@@ -317,7 +338,13 @@ class _Builder:
             raise _Reject(_REJECTED[ast.Starred])
         if len(node.args) != 1:
             raise _Reject(f"{name} takes one argument (got {len(node.args)})")
+        self.calls += 1
+        if self.calls > MAX_CALL_DEPTH:
+            raise _Reject(
+                f"nests function calls too deeply (more than {MAX_CALL_DEPTH}, as in {name}(...))"
+            )
         argument = self.build(node.args[0], depth)
+        self.calls -= 1
         return _guard(lambda: FUNCTIONS[name](argument))
 
 
@@ -331,6 +358,7 @@ def _number(value: Any) -> sympy.Expr:
     if isinstance(value, int):
         if value.bit_length() > MAX_BITS:
             raise _Reject(f"number too large (more than {MAX_BITS} bits)")
+        _check_size(sympy.Integer(value))
         return sympy.Integer(value)
     if not math.isfinite(value):
         raise _Reject(f"number {value!r} is not finite")
@@ -356,7 +384,24 @@ def _arithmetic(op: ast.operator, left: sympy.Expr, right: sympy.Expr) -> sympy.
         and max(abs(result.p).bit_length(), abs(result.q).bit_length()) > MAX_BITS
     ):
         raise _Reject(f"number too large (more than {MAX_BITS} bits)")
+    _check_size(result)
     return result
+
+
+def _check_size(number: sympy.Expr) -> None:
+    """A number the float64 evaluation of the expression could not hold is refused here
+    (``(2^100)^40`` is exact in sympy and an OverflowError in numpy). A sum or product is
+    checked by the one number sympy keeps in its arguments."""
+    if isinstance(number, sympy.Add | sympy.Mul):
+        for arg in number.args:
+            if arg.is_Number:
+                _check_size(arg)
+    elif isinstance(number, sympy.Rational) and number != 0:
+        magnitude = abs(number.p).bit_length() - abs(number.q).bit_length()
+        if magnitude > _FLOAT_MAX_BITS:
+            raise _Reject("has a number beyond the range of a float64 (about 1.8e308)")
+    elif isinstance(number, sympy.Float) and not math.isfinite(float(number)):
+        raise _Reject("has a number beyond the range of a float64 (about 1.8e308)")
 
 
 def _check_power(base: sympy.Expr, exponent: sympy.Expr) -> None:
@@ -377,12 +422,71 @@ def _guard(build: Any) -> sympy.Expr:
 
 
 def _finish(expr: sympy.Expr) -> sympy.Expr:
-    """Reject what sympy turned into something not real or not finite (1/0, log(0), sqrt(-1))."""
+    """Reject what sympy turned into something not real or not finite (1/0, log(0), sqrt(-1)),
+    and what would take too long to differentiate."""
     if expr.has(sympy.zoo, sympy.oo, -sympy.oo, sympy.nan):
         raise _Reject("is not finite (a division by zero or the log of zero?)")
     if expr.has(sympy.I):
         raise _Reject("is not real (the square root or log of a negative number?)")
+    work = derivative_work(expr)
+    if work > MAX_WORK:
+        raise _Reject(
+            f"would take too much work to differentiate (an estimated {work:,} "
+            f"operations for its derivatives; at most {MAX_WORK:,}): write it more simply"
+        )
     return expr
+
+
+def derivative_work(expr: sympy.Expr, order: int = DERIVATIVE_ORDER) -> int:
+    """An estimate of the work of differentiating ``expr`` up to ``order`` times.
+
+    The number of terms of each derivative, counted with every symbol a variable, times
+    the size of the expression (its operation count). The term counts follow the rules
+    of differentiation: a sum adds its terms' counts, a product convolves them (Leibniz),
+    a function or power h = g(u) follows h' = g'(u) u', so that
+    S_j(h) = sum_{a<j} S_a(h) S_{j-a}(u) (Faa di Bruno, each product counted once: the
+    binomial coefficients merge terms). Computed before sympy differentiates anything.
+
+    >>> import sympy
+    >>> x = sympy.Symbol("x")
+    >>> derivative_work(sympy.exp(sympy.exp(x)))  # (1 + 1 + 2 + 4) terms x 2 operations
+    16
+    """
+    memo: dict[sympy.Basic, list[int]] = {}
+    try:
+        counts = _derivative_terms(expr, order, memo)
+    except RecursionError:
+        return MAX_WORK + 1
+    return sum(counts) * max(1, int(sympy.count_ops(expr)))
+
+
+def _derivative_terms(expr: sympy.Basic, k: int, memo: dict[sympy.Basic, list[int]]) -> list[int]:
+    """S_0..S_k, the term counts of the derivatives of ``expr`` (see :func:`derivative_work`)."""
+    if expr in memo:
+        return memo[expr]
+    zero = [0] * (k + 1)
+    if isinstance(expr, sympy.Symbol):
+        out = [1, 1, *zero[2:]] if k >= 1 else [1]
+    elif not expr.args:  # a number or a constant
+        out = [1, *zero[1:]]
+    elif isinstance(expr, sympy.Add):
+        out = zero
+        for arg in expr.args:
+            out = [a + b for a, b in zip(out, _derivative_terms(arg, k, memo), strict=True)]
+    elif isinstance(expr, sympy.Mul):
+        out = [1, *zero[1:]]
+        for arg in expr.args:
+            s = _derivative_terms(arg, k, memo)
+            out = [sum(out[i] * s[j - i] for i in range(j + 1)) for j in range(k + 1)]
+    else:  # a function or a power: h' = g'(u) u', with u the arguments together
+        inner = zero
+        for arg in expr.args:
+            inner = [a + b for a, b in zip(inner, _derivative_terms(arg, k, memo), strict=True)]
+        out = [1, *zero[1:]]
+        for j in range(1, k + 1):
+            out[j] = sum(out[a] * inner[j - a] for a in range(j))
+    memo[expr] = out
+    return out
 
 
 def _undeclared(name: str, names: Mapping[str, Any]) -> str:
