@@ -285,8 +285,14 @@ def test_frequency_units():
         ({"frequency": "10 kg"}, "frequency", "10 kg"),
         ({"cos_amplitude": 1.0}, "frequency", "is required"),
         ({"frequency": 1.0, "cos_amplitude": float("nan")}, "cos_amplitude", "finite"),
-        ({"frequency": 1.0, "sin_amplitude": "3 cm"}, "sin_amplitude", "plain number"),
-        ({"frequency": 1.0, "sin_amplitude": True}, "sin_amplitude", "plain number"),
+        ({"frequency": 1.0, "sin_amplitude": "3 kgs"}, "sin_amplitude", "unknown unit 'kgs'"),
+        ({"frequency": 1.0, "sin_amplitude": True}, "sin_amplitude", "must be a number"),
+        (
+            {"frequency": 1.0, "cos_amplitude": "3 cm", "sin_amplitude": "2 deg"},
+            "sin_amplitude",
+            "must have the dimension of cos_amplitude (m; got rad)",
+        ),
+        ({"frequency": 1.0, "sin_amplitude": "5 m^9^9^9"}, "sin_amplitude", "chained exponents"),
         ({"frequency": 1.0, "frequncy": 2.0}, "frequncy", "unknown key"),
     ],
 )
@@ -406,3 +412,70 @@ def test_phasor_reproduces_the_motion(a, b, w):
     back = from_amplitude_phase(p.amplitude, p.sine_phase, w)
     assert back.cos_amplitude == pytest.approx(a, rel=1e-9, abs=1e-12 * p.amplitude + 1e-300)
     assert back.sin_amplitude == pytest.approx(b, rel=1e-9, abs=1e-12 * p.amplitude + 1e-300)
+
+
+# -- amplitudes with units (Rao's x(t) = 0.03 cos 30t + 0.4 sin 30t, here in metres) --------
+
+
+def test_amplitudes_with_units_report_in_their_si_unit():
+    """X = sqrt(0.03^2 + 0.4^2) = 0.401123 m whatever units A and B are written in (Rao,
+    6th ed., eq. 1.37); velocity w X and acceleration w^2 X in m/s and m/s^2 (eqs. 1.55-1.56)."""
+    plain = HarmonicMotion(cos_amplitude=0.03, sin_amplitude=0.4, frequency=30).properties()
+    given = HarmonicMotion(cos_amplitude="30 mm", sin_amplitude="40 cm", frequency=30)
+    p = given.properties()
+    assert p.unit == "m" and plain.unit == ""
+    x = math.hypot(0.03, 0.4)
+    assert p.amplitude == pytest.approx(x, rel=1e-12)
+    assert p.velocity_amplitude == pytest.approx(30 * x, rel=1e-12)
+    assert p.acceleration_amplitude == pytest.approx(900 * x, rel=1e-12)
+    assert p.sine_phase == pytest.approx(plain.sine_phase, rel=1e-12)
+    assert type(given.cos_amplitude) is float and given.cos_amplitude == pytest.approx(0.03)
+    assert p.to_dict()["unit"] == "m"
+
+
+@pytest.mark.parametrize(
+    ("cos", "sin", "unit", "amplitude"),
+    [
+        ("3 deg", "4 deg", "rad", math.radians(5)),  # an angle: stored in rad
+        ("0.3 m/s", 0.4, "m/s", 0.5),  # a plain number beside a unit is in that SI unit
+        (0, "5 N", "N", 5.0),
+        ("30 %", "40 %", "", 0.5),  # a ratio: a plain number
+    ],
+)
+def test_any_dimension(cos, sin, unit, amplitude):
+    p = HarmonicMotion(cos_amplitude=cos, sin_amplitude=sin, frequency=1).properties()
+    assert p.unit == unit and p.amplitude == pytest.approx(amplitude, rel=1e-12)
+
+
+def test_analyses_keep_the_unit():
+    motion = HarmonicMotion(cos_amplitude="10 mm", frequency=20)
+    total = motion.harmonic_sum(cos_amplitude="5 mm", sin_amplitude=0.02)
+    assert total.unit == "m" and total.cos_amplitude == pytest.approx(0.015, rel=1e-12)
+    assert total.amplitude == pytest.approx(0.025, rel=1e-12)  # 3-4-5: 15 mm and 20 mm
+    beat = motion.beats(frequency=21, amplitude="1 cm")
+    assert beat.unit == "m" and beat.max_amplitude == pytest.approx(0.02, rel=1e-12)
+    with pytest.raises(ModelError, match=r"^cos_amplitude: must be in the unit of the motion's"):
+        motion.harmonic_sum(cos_amplitude="5 deg")
+    with pytest.raises(ModelError, match=r"^amplitude: is in m while the motion's amplitudes"):
+        HarmonicMotion(cos_amplitude=1, frequency=20).beats(frequency=21, amplitude="1 cm")
+    m = from_amplitude_phase("2 mm", "90 deg", 5.0)
+    assert m.unit == "m" and m.cos_amplitude == pytest.approx(0.002, rel=1e-12)
+
+
+def test_amplitudes_with_units_in_a_model_file():
+    from aerovib.model.loader import loads, run
+
+    text = """
+    [system]
+    kind = "harmonic_motion"
+    cos_amplitude = "0.03 m"
+    sin_amplitude = "400 mm"
+    frequency = "30 rad/s"
+    [[analysis]]
+    kind = "sum"
+    cos_amplitude = "1 cm"
+    """
+    result = run(loads(text))
+    assert result.properties.unit == "m"
+    assert result.properties.amplitude == pytest.approx(math.hypot(0.03, 0.4), rel=1e-12)
+    assert result.analyses[0].result.cos_amplitude == pytest.approx(0.04, rel=1e-12)

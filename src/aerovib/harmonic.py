@@ -19,8 +19,10 @@ A harmonic motion of circular frequency w [rad/s] is written here as
              |     \    |
              |       Z  (A, -B) at t = 0
 
-The amplitudes are plain numbers in any one unit (a displacement in m, an angle in rad, a
-velocity in m/s ...); every amplitude in the results is in that same unit, phases are in rad.
+The amplitudes have any one dimension: ``"30 mm"``, ``"2 deg"``, ``"0.5 m/s"``, or plain
+numbers in a unit of the user's choice. Values with a unit are stored in SI and the results
+name that SI unit (``unit``: ``"m"``, ``"rad"``, ``"m/s"``; ``""`` for plain numbers); a
+plain number beside an amplitude with a unit is taken in that SI unit. Phases are in rad.
 
 Sources: S. S. Rao, *Mechanical Vibrations*, 6th ed. in SI units (Pearson, 2017),
 section 1.10 "Harmonic Motion": complex-number representation, eqs. (1.35)-(1.38) and
@@ -53,17 +55,18 @@ Frequencies take units; a frequency in hertz is cycles per second:
 from __future__ import annotations
 
 import math
+import numbers
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Annotated, Any
 
 import numpy as np
-from pydantic import BeforeValidator, WithJsonSchema
+from pydantic import PlainValidator, WithJsonSchema
 
 from .errors import ModelError, Problem
 from .model.schema import analysis, fail, system
 from .results import Result, new_axes, value
-from .units import quantity, to_si
+from .units import quantity, shown, to_base_si_with_unit, to_si
 
 __all__ = [
     "Beats",
@@ -78,39 +81,75 @@ __all__ = [
 TWO_PI = 2.0 * math.pi
 
 
-def _amplitude_problem(value: Any, nonnegative: bool = False) -> str | None:
-    """Why ``value`` is not a valid amplitude (a plain finite number), or None."""
-    if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating):
-        return (
-            f"must be a plain number, the amplitude in any one unit (got {value!r}); "
-            "the results are in the same unit"
+class _Amount(float):
+    """An amplitude in SI that remembers its SI unit (``""``: a plain number)."""
+
+    unit: str
+
+    def __new__(cls, value: float, unit: str = "") -> _Amount:
+        amount = super().__new__(cls, value)
+        amount.unit = unit
+        return amount
+
+
+def _read_amplitude(value: Any, nonnegative: bool = False) -> _Amount:
+    """An amplitude of any dimension: a number, or ``"value unit"`` converted to SI."""
+    if isinstance(value, _Amount):
+        number, unit = float(value), value.unit
+    elif isinstance(value, bool) or not isinstance(value, numbers.Real | str):
+        raise ModelError(
+            f"must be a number or 'value unit' of any one dimension (got {shown(value)})"
         )
-    if not math.isfinite(value):
-        return f"must be finite (got {value!r})"
-    if nonnegative and value < 0:
-        return f"must not be negative (got {value!r})"
-    return None
+    else:
+        number, unit = to_base_si_with_unit(value)
+    if not math.isfinite(number):
+        raise ModelError(f"must be finite (got {shown(value)})")
+    if nonnegative and number < 0:
+        raise ModelError(f"must not be negative (got {shown(value)})")
+    return _Amount(number, unit)
 
 
-def _amplitude(value: Any) -> float:
-    problem = _amplitude_problem(value)
-    if problem:
-        raise fail(problem)
-    return float(value)
+def _amplitude(value: Any) -> _Amount:
+    try:
+        return _read_amplitude(value)
+    except ModelError as error:
+        raise fail(error.problems[0].message) from None
 
 
-def _magnitude(value: Any) -> float:
-    problem = _amplitude_problem(value, nonnegative=True)
-    if problem:
-        raise fail(problem)
-    return float(value)
+def _magnitude(value: Any) -> _Amount:
+    try:
+        return _read_amplitude(value, nonnegative=True)
+    except ModelError as error:
+        raise fail(error.problems[0].message) from None
 
 
-_SCHEMA = WithJsonSchema({"type": "number"})
-Amplitude = Annotated[float, BeforeValidator(_amplitude), _SCHEMA]
-"""A finite number, in whatever unit the user chose for the motion."""
-Magnitude = Annotated[float, BeforeValidator(_magnitude), _SCHEMA]
-"""A finite, non-negative amplitude."""
+def _unit_of(*amounts: Any) -> str:
+    """The SI unit of amplitudes (plain numbers take any); raise ModelError on a mix."""
+    units = {getattr(a, "unit", "") for a in amounts} - {""}
+    if len(units) > 1:
+        raise ModelError(f"amplitudes of different dimensions ({', '.join(sorted(units))})")
+    return units.pop() if units else ""
+
+
+def _same_unit(motion: HarmonicMotion, keys: Mapping[str, Any]) -> list[Problem]:
+    """Settings whose unit differs from the motion's amplitudes (a plain number fits any)."""
+    problems = []
+    for key, amount in keys.items():
+        unit = getattr(amount, "unit", "")
+        if unit and motion.unit and unit != motion.unit:
+            text = f"must be in the unit of the motion's amplitudes, {motion.unit} (got {unit})"
+            problems.append(Problem(key, text))
+        elif unit and not motion.unit:
+            text = f"is in {unit} while the motion's amplitudes are plain numbers"
+            problems.append(Problem(key, text))
+    return problems
+
+
+_SCHEMA = WithJsonSchema({"type": ["number", "string"], "x-dimension": "any"})
+Amplitude = Annotated[float, PlainValidator(_amplitude), _SCHEMA]
+"""A finite amplitude of any one dimension: a number, or ``"value unit"`` stored in SI."""
+Magnitude = Annotated[float, PlainValidator(_magnitude), _SCHEMA]
+"""A finite, non-negative amplitude of any one dimension."""
 Frequency = quantity("frequency", "positive")
 """A positive circular frequency [rad/s]; ``"10 Hz"`` is 2 pi 10 rad/s."""
 
@@ -133,22 +172,24 @@ class HarmonicMotionProperties(Result):
 
         x(t) = X sin(wt + sine_phase) = X cos(wt - cosine_phase) = Re(phasor e^{iwt})
 
-    Amplitudes are in the unit of the inputs; velocity and acceleration amplitudes are that
-    unit per second and per second squared (eqs. 1.55, 1.56).
+    Amplitudes are in ``unit``, the SI unit of the inputs (``""`` for plain numbers, in the
+    user's own unit); velocity and acceleration amplitudes are that unit per second and per
+    second squared (eqs. 1.55, 1.56).
     """
 
-    amplitude: float = value("", "X = sqrt(A^2 + B^2), in the unit of the inputs")
+    amplitude: float = value("", "X = sqrt(A^2 + B^2), in unit")
     frequency_rad_s: float = value("rad/s", "circular frequency w")
     frequency_hz: float = value("Hz", "frequency f = w / (2 pi)")
     frequency_rpm: float = value("rpm", "frequency in revolutions per minute, 60 f")
     period: float = value("s", "period 2 pi / w")
     sine_phase: float = value("rad", "phi in x = X sin(wt + phi), atan2(A, B)")
     cosine_phase: float = value("rad", "phi in x = X cos(wt - phi), atan2(B, A)")
-    velocity_amplitude: float = value("", "w X, the input unit per second")
-    acceleration_amplitude: float = value("", "w^2 X, the input unit per second squared")
+    velocity_amplitude: float = value("", "w X, in unit per second")
+    acceleration_amplitude: float = value("", "w^2 X, in unit per second squared")
     phasor: complex = value("", "Z = A - iB, with x = Re(Z e^{iwt})")
-    cos_amplitude: float = value("", "A, coefficient of cos wt")
-    sin_amplitude: float = value("", "B, coefficient of sin wt")
+    cos_amplitude: float = value("", "A, coefficient of cos wt, in unit")
+    sin_amplitude: float = value("", "B, coefficient of sin wt, in unit")
+    unit: str = value("", "SI unit of the amplitudes (m, rad, m/s ...); '' for plain numbers")
 
     def plot(self, ax: Any = None) -> Any:
         """Plot x(t) over two periods with the amplitude +-X marked; return the axes."""
@@ -161,7 +202,7 @@ class HarmonicMotionProperties(Result):
         ax.axhline(-x_amp, color="0.5", linestyle="--", linewidth=0.8)
         ax.axhline(0.0, color="k", linewidth=0.5)
         ax.set_xlabel("t [s]")
-        ax.set_ylabel("x(t)")
+        ax.set_ylabel(f"x(t) [{self.unit}]" if self.unit else "x(t)")
         ax.set_title(f"x = {a:.4g} cos {w:.4g}t + {b:.4g} sin {w:.4g}t")
         ax.legend(loc="best")
         return ax
@@ -213,10 +254,11 @@ class HarmonicMotion:
 
     Parameters
     ----------
-    cos_amplitude : float, default 0
-        A, the coefficient of cos wt, in any one unit (m, rad, m/s ...). Results use it too.
-    sin_amplitude : float, default 0
-        B, the coefficient of sin wt, in the same unit.
+    cos_amplitude : float or str, default 0
+        A, the coefficient of cos wt, of any one dimension: ``"30 mm"``, ``"2 deg"`` (stored
+        in SI, the results name the SI unit), or a plain number in a unit of your choice.
+    sin_amplitude : float or str, default 0
+        B, the coefficient of sin wt, of the same dimension.
     frequency : float or str [rad/s]
         The circular frequency w, positive. ``"10 Hz"`` is 2 pi 10 rad/s; ``"300 rpm"`` is
         10 pi rad/s.
@@ -233,11 +275,30 @@ class HarmonicMotion:
     >>> p = m.properties()
     >>> p.amplitude, round(p.frequency_rad_s, 6), round(p.period, 6)
     (5.0, 31.415927, 0.2)
+    >>> p = HarmonicMotion(cos_amplitude="30 mm", sin_amplitude="0.04 m", frequency=1).properties()
+    >>> round(p.amplitude, 12), p.unit
+    (0.05, 'm')
     """
 
     cos_amplitude: Amplitude = 0.0
     sin_amplitude: Amplitude = 0.0
     frequency: Frequency
+
+    def __post_init__(self) -> None:
+        try:
+            unit = _unit_of(self.cos_amplitude, self.sin_amplitude)
+        except ModelError:
+            a, b = self.cos_amplitude.unit, self.sin_amplitude.unit  # type: ignore[attr-defined]
+            text = f"must have the dimension of cos_amplitude ({a}; got {b})"
+            raise ModelError([Problem("sin_amplitude", text)]) from None
+        object.__setattr__(self, "cos_amplitude", float(self.cos_amplitude))
+        object.__setattr__(self, "sin_amplitude", float(self.sin_amplitude))
+        object.__setattr__(self, "_unit", unit)
+
+    @property
+    def unit(self) -> str:
+        """The SI unit of the amplitudes (``"m"``, ``"rad"`` ...); ``""`` for plain numbers."""
+        return self._unit  # type: ignore[attr-defined]
 
     def evaluate(self, t: Any) -> np.ndarray:
         """x(t) = A cos wt + B sin wt at the times ``t`` [s]."""
@@ -281,6 +342,7 @@ class HarmonicMotion:
             phasor=complex(a, 0.0 - b),  # 0.0 - b: no -0.0 when B = 0
             cos_amplitude=a,
             sin_amplitude=b,
+            unit=self.unit,
         )
 
     def harmonic_sum(self, *, cos_amplitude: Any = 0.0, sin_amplitude: Any = 0.0) -> HarmonicSum:
@@ -299,8 +361,8 @@ def from_amplitude_phase(
 
     Parameters
     ----------
-    amplitude : float
-        X >= 0, in any one unit.
+    amplitude : float or str
+        X >= 0, of any dimension (``"2 mm"``), or a plain number in a unit of your choice.
     phase : float or str [rad]
         phi; ``"30 deg"`` is accepted.
     frequency : float or str [rad/s]
@@ -327,9 +389,11 @@ def from_amplitude_phase(
     """
     problems: list[Problem] = []
     phi = 0.0
-    problem = _amplitude_problem(amplitude, nonnegative=True)
-    if problem:
-        problems.append(Problem("amplitude", problem))
+    x_amp = _Amount(0.0)
+    try:
+        x_amp = _read_amplitude(amplitude, nonnegative=True)
+    except ModelError as error:
+        problems.append(Problem("amplitude", error.problems[0].message))
     try:
         phi = to_si(phase, "angle", key="phase")
     except ModelError as error:
@@ -342,11 +406,10 @@ def from_amplitude_phase(
         problems += error.problems
     if problems:
         raise ModelError(problems)
-    x_amp = float(amplitude)
-    if form == "sine":
-        a, b = x_amp * math.sin(phi), x_amp * math.cos(phi)
-    else:
-        a, b = x_amp * math.cos(phi), x_amp * math.sin(phi)
+    first, second = (
+        (math.sin(phi), math.cos(phi)) if form == "sine" else (math.cos(phi), math.sin(phi))
+    )
+    a, b = (_Amount(x_amp * f, x_amp.unit) for f in (first, second))
     return HarmonicMotion(cos_amplitude=a, sin_amplitude=b, frequency=w)
 
 
@@ -370,6 +433,7 @@ class HarmonicSum(Result):
     first_sin_amplitude: float = value("", "B1, of the system's motion")
     second_cos_amplitude: float = value("", "A2, of the added motion")
     second_sin_amplitude: float = value("", "B2, of the added motion")
+    unit: str = value("", "SI unit of every amplitude here; '' for plain numbers")
 
     def plot(self, ax: Any = None) -> Any:
         """Plot both motions and their sum over two periods; return the axes."""
@@ -403,7 +467,12 @@ class HarmonicSum(Result):
         return ax
 
 
-@analysis
+def _sum_problems(motion: HarmonicMotion, settings: Mapping[str, Any]) -> list[Problem]:
+    """The added amplitudes in the motion's unit (a plain number fits any)."""
+    return _same_unit(_check_motion(motion), settings)
+
+
+@analysis(check=_sum_problems)
 def harmonic_sum(
     motion: HarmonicMotion, *, cos_amplitude: Amplitude = 0.0, sin_amplitude: Amplitude = 0.0
 ) -> HarmonicSum:
@@ -413,8 +482,8 @@ def harmonic_sum(
     ----------
     motion : HarmonicMotion
         x1 = A1 cos wt + B1 sin wt.
-    cos_amplitude, sin_amplitude : float, default 0
-        A2 and B2, in the unit of ``motion``.
+    cos_amplitude, sin_amplitude : float or str, default 0
+        A2 and B2, in the dimension of ``motion`` (``"5 mm"``) or plain numbers in its unit.
 
     Returns
     -------
@@ -437,6 +506,7 @@ def harmonic_sum(
     """
     motion = _check_motion(motion)
     a1, b1, w = motion.cos_amplitude, motion.sin_amplitude, motion.frequency
+    cos_amplitude, sin_amplitude = float(cos_amplitude), float(sin_amplitude)
     a, b = a1 + cos_amplitude, b1 + sin_amplitude
     return HarmonicSum(
         amplitude=math.hypot(a, b),
@@ -450,6 +520,7 @@ def harmonic_sum(
         first_sin_amplitude=b1,
         second_cos_amplitude=cos_amplitude,
         second_sin_amplitude=sin_amplitude,
+        unit=motion.unit,
     )
 
 
@@ -474,6 +545,7 @@ class Beats(Result):
     first_frequency_rad_s: float = value("rad/s", "w1, of the system's motion")
     second_frequency_rad_s: float = value("rad/s", "w2, of the added motion")
     phase: float = value("rad", "phi, the common sine phase at t = 0")
+    unit: str = value("", "SI unit of every amplitude here; '' for plain numbers")
 
     def envelope(self, t: Any) -> np.ndarray:
         """E(t) = |X1 + X2 e^{i(w2 - w1)t}|, the slowly varying amplitude of the sum."""
@@ -510,13 +582,14 @@ class Beats(Result):
 def _beats_problems(motion: HarmonicMotion, settings: Mapping[str, Any]) -> list[Problem]:
     """A second frequency different from the first (else there are no beats)."""
     w1, w2 = _check_motion(motion).frequency, settings["frequency"]
+    problems = _same_unit(motion, {"amplitude": settings["amplitude"]})
     if math.isclose(w1, w2, rel_tol=1e-12, abs_tol=0.0):
         text = (
             f"must differ from the system's frequency ({w1:.6g} rad/s) for beats "
             f"(got {w2:.6g} rad/s); for equal frequencies use the harmonic sum"
         )
-        return [Problem("frequency", text)]
-    return []
+        problems.append(Problem("frequency", text))
+    return problems
 
 
 @analysis(check=_beats_problems)
@@ -531,8 +604,8 @@ def beats(
         x1 = X1 sin(w1 t + phi), the system.
     frequency : float or str [rad/s]
         w2, positive and different from w1; ``"10.5 Hz"`` is 2 pi 10.5 rad/s.
-    amplitude : float, optional
-        X2 >= 0, in the unit of ``motion``; by default X1.
+    amplitude : float or str, optional
+        X2 >= 0, in the dimension of ``motion`` or a plain number in its unit; by default X1.
 
     Returns
     -------
@@ -567,7 +640,7 @@ def beats(
     w1 = motion.frequency
     w2 = frequency
     x1 = math.hypot(motion.cos_amplitude, motion.sin_amplitude)
-    x2 = x1 if amplitude is None else amplitude
+    x2 = x1 if amplitude is None else float(amplitude)
     dw = abs(w1 - w2)
     carrier = 0.5 * (w1 + w2)
     return Beats(
@@ -583,4 +656,5 @@ def beats(
         first_frequency_rad_s=w1,
         second_frequency_rad_s=w2,
         phase=math.atan2(motion.cos_amplitude, motion.sin_amplitude),
+        unit=motion.unit,
     )

@@ -47,6 +47,7 @@ __all__ = [
     "registry",
     "shown",
     "to_base_si",
+    "to_base_si_with_unit",
     "to_si",
     "ureg",
 ]
@@ -502,6 +503,34 @@ def to_base_si(value: Any, key: str = "") -> float:
         return _parse(value, None)
     except ModelError as error:
         raise ModelError([Problem(key, p.message) for p in error.problems]) from None
+
+
+def to_base_si_with_unit(value: Any, key: str = "") -> tuple[float, str]:
+    """:func:`to_base_si` and the SI unit of the value's dimension (``""`` for a number).
+
+    The unit is the SI unit of the first dimension of :data:`DIMENSIONS` that matches
+    (``"rad"`` for an angle), else pint's base units.
+
+    >>> to_base_si_with_unit("30 mm"), to_base_si_with_unit(2.0)
+    ((0.03, 'm'), (2.0, ''))
+    >>> to_base_si_with_unit("2 kN m")[1], to_base_si_with_unit("90 deg")[1]
+    ('N*m', 'rad')
+    """
+    number = to_base_si(value, key)
+    if not isinstance(value, str) and not _is_pint_quantity(value):
+        return number, ""
+    unit = parse_quantity(value)[1] if isinstance(value, str) else value.units
+    return number, "" if unit is None else _si_unit_name(unit)
+
+
+@functools.lru_cache(maxsize=256)
+def _si_unit_name(unit: pint.Unit) -> str:
+    if unit.dimensionless:
+        return "rad" if _radian_power(unit) == 1 else ""
+    for dim in DIMENSIONS.values():
+        if dim.si_unit and unit.dimensionality == dim.dimensionality:
+            return dim.si_unit
+    return f"{registry().Quantity(1, unit).to_base_units().units:~C}".replace("**", "^")
 
 
 def format_value(value: float | None, unit: str = "", digits: int = 6) -> str:
