@@ -177,18 +177,20 @@ class HarmonicMotionProperties(Result):
     second squared (eqs. 1.55, 1.56).
     """
 
-    amplitude: float = value("", "X = sqrt(A^2 + B^2), in unit")
+    amplitude: float = value("", "X = sqrt(A^2 + B^2), in the unit named by unit")
     frequency_rad_s: float = value("rad/s", "circular frequency w")
     frequency_hz: float = value("Hz", "frequency f = w / (2 pi)")
     frequency_rpm: float = value("rpm", "frequency in revolutions per minute, 60 f")
     period: float = value("s", "period 2 pi / w")
     sine_phase: float = value("rad", "phi in x = X sin(wt + phi), atan2(A, B)")
     cosine_phase: float = value("rad", "phi in x = X cos(wt - phi), atan2(B, A)")
-    velocity_amplitude: float = value("", "w X, in unit per second")
-    acceleration_amplitude: float = value("", "w^2 X, in unit per second squared")
+    velocity_amplitude: float = value("", "w X, in the unit named by unit, per second")
+    acceleration_amplitude: float = value(
+        "", "w^2 X, in the unit named by unit, per second squared"
+    )
     phasor: complex = value("", "Z = A - iB, with x = Re(Z e^{iwt})")
-    cos_amplitude: float = value("", "A, coefficient of cos wt, in unit")
-    sin_amplitude: float = value("", "B, coefficient of sin wt, in unit")
+    cos_amplitude: float = value("", "A, coefficient of cos wt, in the unit named by unit")
+    sin_amplitude: float = value("", "B, coefficient of sin wt, in the unit named by unit")
     unit: str = value("", "SI unit of the amplitudes (m, rad, m/s ...); '' for plain numbers")
 
     def plot(self, ax: Any = None) -> Any:
