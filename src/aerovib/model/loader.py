@@ -117,8 +117,9 @@ def load(path: str | Path) -> Model:
 
 def loads(text: str, source: str = "<string>") -> Model:
     """Validate a model given as TOML text (``source`` names it in messages)."""
+    text = text.removeprefix("\ufeff")  # a byte-order mark (Windows editors write one)
     try:
-        data = tomllib.loads(text.removeprefix("\ufeff"))
+        data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
         raise ModelError(f"invalid TOML: {_cut(str(error))}", file=source) from None
     except RecursionError:  # tomllib recurses once per level of [ and {
