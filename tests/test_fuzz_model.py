@@ -193,7 +193,11 @@ def mutated_examples(draw: Any) -> tuple[str, str]:
             data = _replace(data, spot, draw(values))
         else:
             kind = data["system"].get("kind")
-            keys = system_keys(SYSTEMS[kind]) if kind in SYSTEMS else ["kind"]
+            keys = (
+                system_keys(SYSTEMS[kind])
+                if isinstance(kind, str) and kind in SYSTEMS
+                else ["kind"]
+            )
             data = _replace(
                 data, ("system",), {**data["system"], draw(st.sampled_from(keys)): draw(values)}
             )

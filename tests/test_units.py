@@ -162,7 +162,9 @@ def test_rev_per_min_is_rpm():
 @pytest.mark.parametrize("text", ["6 deg", "0.1 rad", "1 rev", "2 sr", "3 deg/rad/rad"])
 def test_a_ratio_is_not_an_angle(text):
     """pint counts the radian as dimensionless; a damping ratio of 6 deg is refused."""
-    with pytest.raises(ModelError, match=r"^damping_ratio: must be dimensionless: a plain"):
+    with pytest.raises(
+        ModelError, match=r"^damping_ratio: must be dimensionless, not an angle: a plain"
+    ):
         to_si(text, "dimensionless", key="damping_ratio")
 
 

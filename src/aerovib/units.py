@@ -431,8 +431,12 @@ def _convert_checked(q: pint.Quantity, dim: Dimension | None, repr_: str) -> flo
         return magnitude * _hertz_factor(q)
     if dim.name == "dimensionless":
         # pint counts the radian as dimensionless; a ratio here is a number or a percent
-        if not q.dimensionless or radians:
-            raise ModelError(f"must be dimensionless: a plain number or a percent (got {repr_})")
+        if not q.dimensionless:
+            raise ModelError(f"must be dimensionless (got {repr_})")
+        if radians:
+            raise ModelError(
+                f"must be dimensionless, not an angle: a plain number or a percent (got {repr_})"
+            )
         return float(q.to("").magnitude)
     if q.dimensionality != dim.dimensionality or (dim.name == "angle" and radians != 1):
         unit = dim.si_unit.replace("*", " ")
