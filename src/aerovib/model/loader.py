@@ -142,6 +142,12 @@ def _out_of_range(error: ArithmeticError) -> str:
     )
 
 
+def _wrong_type(error: TypeError) -> str:
+    return (
+        f"cannot be checked: a value of a type it does not take (TypeError: {_cut(str(error), 80)})"
+    )
+
+
 def _too_deep(where: str = "") -> str:
     at = f" at {where}" if where else ""
     return f"nests tables and arrays too deep{at}: a model file nests at most {MAX_NESTING} levels"
@@ -251,6 +257,9 @@ def _from_data(data: dict[str, Any], text: str, source: str) -> Model:
         except ARITHMETIC as error:
             problems.append(Problem(where, _out_of_range(error)))
             continue
+        except TypeError as error:  # a validator that met a value of a type it did not expect
+            problems.append(Problem(where, _wrong_type(error)))
+            continue
         analyses.append(AnalysisSpec(akind, function, settings))
 
     if "sweep" in data and kind is not None:
@@ -300,6 +309,8 @@ def _build_system(
         return None, problems + error.within("[system]").problems
     except ARITHMETIC as error:
         return None, [*problems, Problem("[system]", _out_of_range(error))]
+    except TypeError as error:
+        return None, [*problems, Problem("[system]", _wrong_type(error))]
     except ValidationError as error:
         return None, problems + ModelError(problems_from(error)).within("[system]").problems
 

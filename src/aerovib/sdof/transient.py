@@ -263,7 +263,7 @@ def _periodic(body: Any, out: _Collect, dimension: str) -> dict[str, Any] | None
     spec: dict[str, Any] = {}
     form = forms[0]
     if form == "wave":
-        if body["wave"] not in WAVES:
+        if not isinstance(body["wave"], str) or body["wave"] not in WAVES:
             out.add(f"{key}.wave", f"must be one of {', '.join(WAVES)} (got {body['wave']!r})")
         spec["wave"] = body["wave"]
         for name, dim, rule in (("amplitude", dimension, None), ("period", "time", "positive")):
@@ -321,7 +321,7 @@ def _parse_signal(
     spec: dict[str, Any] = {}
     if form == "pulse":
         shape = value["pulse"]
-        if shape not in PULSES:
+        if not isinstance(shape, str) or shape not in PULSES:
             out.add(
                 "pulse",
                 f"must be one of {', '.join(PULSES)} (got {shape!r})" + suggest(str(shape), PULSES),
