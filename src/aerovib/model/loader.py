@@ -265,7 +265,12 @@ def _from_data(data: dict[str, Any], text: str, source: str) -> Model:
     if "sweep" in data and kind is not None:
         from ..sweep.spec import sweep_problems
 
-        problems += sweep_problems(data)
+        try:
+            problems += sweep_problems(data)
+        except ARITHMETIC as error:
+            problems.append(Problem("[sweep]", _out_of_range(error)))
+        except TypeError as error:
+            problems.append(Problem("[sweep]", _wrong_type(error)))
     if problems:
         raise ModelError(problems, file=source)
     return Model(
