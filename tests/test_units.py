@@ -216,3 +216,44 @@ def test_one_registry():
     import aerovib.units as units
 
     assert units.ureg is units.registry() is ureg
+
+
+def test_identify_mass_option_uses_the_grammar():
+    """``aerovib identify decay --mass`` reads its value like any model-file quantity."""
+    from pathlib import Path
+
+    from aerovib.sdof.identify import identification_run
+
+    data = Path(__file__).parent.parent / "examples" / "identify_decay" / "decay.csv"
+    with pytest.raises(ModelError, match=r"^--mass: 'kg\^9\^9\^9' is not a unit: chained"):
+        identification_run(data, "decay", mass="2 kg^9^9^9")
+    with pytest.raises(ModelError, match=r"^--mass: must be a number with an optional unit"):
+        identification_run(data, "decay", mass="(2 + 3) * kg / 5")
+
+
+def test_lagrange_parameters_and_sweep_values_use_the_grammar():
+    from aerovib.model.loader import loads
+
+    lagrange = """
+    [system]
+    kind = "lagrange"
+    coordinates = ["x"]
+    parameters = { m = "2 kg", k = "5 N/m^9^9^9" }
+    kinetic_energy = "m*x_dot^2/2"
+    potential_energy = "k*x^2/2"
+    """
+    with pytest.raises(ModelError, match=r"\[system\]\.parameters\.k: 'N/m\^9\^9\^9' is not a"):
+        loads(lagrange)
+    swept = """
+    [system]
+    kind = "sdof"
+    mass = 1
+    stiffness = 1
+    [[analysis]]
+    kind = "free"
+    initial_displacement = 0.01
+    [sweep]
+    parameter = [{ path = "system.stiffness", values = ["1 N/m", "5 N/m^9^9^9"] }]
+    """
+    with pytest.raises(ModelError, match=r"values\[1\]: 'N/m\^9\^9\^9' is not a unit: chained"):
+        loads(swept)
