@@ -257,3 +257,19 @@ def test_lagrange_parameters_and_sweep_values_use_the_grammar():
     """
     with pytest.raises(ModelError, match=r"values\[1\]: 'N/m\^9\^9\^9' is not a unit: chained"):
         loads(swept)
+
+
+@given(
+    st.text(alphabet="kgmNsHzrevpi^*/()· 0123456789.-+eEµ%°²_", max_size=40)
+    | st.builds(lambda x, u: f"{x!r} {u}", st.floats(), st.text("kgmNsrad^*/()2-1 ", max_size=20))
+)
+def test_any_text_is_a_quantity_or_a_model_error(text):
+    """Whatever the text, the grammar answers with a float or a ModelError, never another
+    exception (pint's own errors, OverflowError) and never a warning."""
+    for dimension in ("mass", "dimensionless", "angle", "frequency"):
+        try:
+            value = to_si(text, dimension, key="k")
+        except ModelError as error:
+            assert str(error).startswith("k: ") and "\n" not in str(error)
+        else:
+            assert math.isfinite(value)
