@@ -26,6 +26,7 @@ import math
 import numbers
 import re
 import sys
+import threading
 import warnings
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Annotated, Any
@@ -53,7 +54,6 @@ __all__ = [
 ]
 
 
-@functools.cache
 def registry() -> pint.UnitRegistry:
     """The one unit registry of aerovib, built on first use (importing pint and building
     its registry costs about a second; a model of plain numbers never pays it).
@@ -61,6 +61,15 @@ def registry() -> pint.UnitRegistry:
     ``aerovib.units.ureg`` is the same object. pint spells a revolution ``revolution`` or
     ``turn``; ``rev`` is added, so that ``"1750 rev/min"`` reads as ``"1750 rpm"`` does.
     """
+    with _REGISTRY_LOCK:  # two threads asking first must not build two registries
+        return _build_registry()
+
+
+_REGISTRY_LOCK = threading.Lock()
+
+
+@functools.cache
+def _build_registry() -> pint.UnitRegistry:
     import pint
 
     reg = pint.UnitRegistry()
