@@ -271,3 +271,29 @@ def test_numbers_beyond_float64_are_refused(text):
     """(2^100)^40 is exact in sympy and an OverflowError traceback once evaluated in float64."""
     assert "beyond the range of a float64" in message(text)
     assert parse("(2^100)^10") == sympy.Integer(2) ** 1000  # within float64 (1.07e301)
+
+
+def test_a_system_bounds_the_work_of_all_its_expressions_together():
+    """Three expressions each within MAX_WORK, together beyond twice it: refused before
+    sympy differentiates any of them."""
+    from aerovib.model.loader import loads
+    from aerovib.symbolic.lagrange import MAX_TOTAL_WORK
+
+    def chains(c):
+        return "+".join(f"sin(sin(sin(theta+phi*{i}+{c})))" for i in range(4))
+
+    names = {n: sympy.Symbol(n, real=True) for n in ("theta", "phi", "theta_dot")}
+    given = [f"theta^2 + phi^2 + {chains(1)}", f"theta_dot^2 + {chains(2)}", chains(3)]
+    works = [expressions.derivative_work(parse_expression(e, names)) for e in given]
+    assert max(works) <= expressions.MAX_WORK < sum(works) and sum(works) > MAX_TOTAL_WORK
+    text = f"""
+    [system]
+    kind = "lagrange"
+    coordinates = ["theta", "phi"]
+    kinetic_energy = "theta_dot^2/2 + phi_dot^2/2"
+    potential_energy = "{given[0]}"
+    dissipation = "{given[1]}"
+    generalized_forces = {{ theta = "{given[2]}" }}
+    """
+    with pytest.raises(ModelError, match=r"^m.toml: \[system\]: the energies and forces together"):
+        loads(text, source="m.toml")

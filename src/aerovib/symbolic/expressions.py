@@ -34,6 +34,7 @@ aerovib.errors.ModelError: T: function '__import__' is not allowed; the function
 from __future__ import annotations
 
 import ast
+import functools
 import math
 import numbers
 from collections.abc import Mapping
@@ -437,6 +438,7 @@ def _finish(expr: sympy.Expr) -> sympy.Expr:
     return expr
 
 
+@functools.lru_cache(maxsize=256)
 def derivative_work(expr: sympy.Expr, order: int = DERIVATIVE_ORDER) -> int:
     """An estimate of the work of differentiating ``expr`` up to ``order`` times.
 

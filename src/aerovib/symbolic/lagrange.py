@@ -78,7 +78,7 @@ from ..mdof.statespace import propagate
 from ..model.schema import analysis, fail, suggest, system
 from ..results import Result, new_axes, value
 from ..units import quantity, to_base_si
-from .expressions import CONSTANTS, FUNCTIONS, parse_expression
+from .expressions import CONSTANTS, FUNCTIONS, MAX_WORK, derivative_work, parse_expression
 
 __all__ = [
     "LagrangeProperties",
@@ -107,6 +107,10 @@ MAX_NAME = 32
 MAX_EXPANDED_TERMS = 5000
 """Equations are expanded (for printing and to split off time-dependent terms) only when
 the expanded form has at most this many terms."""
+
+MAX_TOTAL_WORK = 2 * MAX_WORK
+"""Largest estimated work of the derivatives of all the expressions of one system together
+(each is bounded by ``MAX_WORK`` on its own; the double pendulum's total is 3,834)."""
 
 RANGE_SAMPLES = 2001
 """Samples of the static residual when all equilibria in a range are searched."""
@@ -722,6 +726,13 @@ class LagrangeSystem:
         )
         if problems:
             raise ModelError(problems)
+        work = sum(derivative_work(e) for e in (kinetic, potential, dissipation, *forces))
+        if work > MAX_TOTAL_WORK:
+            text = (
+                f"the energies and forces together would take too much work to differentiate "
+                f"(an estimated {work:,} operations; at most {MAX_TOTAL_WORK:,})"
+            )
+            raise ModelError([Problem("", text)])
         problems += self._check_use(s, kinetic, potential, dissipation, forces)
         problems += self._check_points()
         if problems:
