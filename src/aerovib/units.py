@@ -1,8 +1,17 @@
 """Quantities at the edges: a number (SI) or ``"value unit"`` in, an SI float out.
 
-aerovib keeps one pint registry (:data:`ureg`) for the whole package. Every public function
+aerovib keeps one pint registry (:func:`registry`, also ``ureg``) for the whole package,
+built the first time a unit is read: plain numbers never import pint. Every public function
 and every model-file key declares the *dimension* it expects; :func:`to_si` checks the unit
 against it and returns a float in SI units.
+
+A ``"value unit"`` string is read by aerovib's own small grammar (:func:`parse_quantity`):
+a number, then unit names joined by ``*``, ``/``, ``·`` or a space, with parentheses and
+bounded integer exponents. pint only looks up each unit name; it never evaluates the text,
+so ``"5 N/m^9^9^9"`` is refused at once and ``"(2 + 3) * kg / 5"`` is not a quantity.
+
+A dimensionless key (a damping ratio) takes a plain number or a ratio (``"5 %"``), not an
+angle, although pint counts the radian as dimensionless; an angle key takes an angle.
 
 Angular frequency needs care. pint treats the radian as dimensionless and the hertz as
 ``1/s``, so it would turn ``"10 Hz"`` into 10 rad/s. Here a frequency given in a hertz unit
