@@ -280,3 +280,34 @@ def test_stiff_beam_mesh_keeps_its_lowest_mode_elastic():
     pairs = eigensolve(big_k.tocsr(), big_m.tocsr(), count=2)
     assert pairs.rigid_body_modes == 0
     assert np.sqrt(pairs.eigenvalues[0]) == pytest.approx(1.8751040687**2, rel=1e-6)
+
+
+def test_scaled_condition_ignores_row_and_column_grading():
+    # A = D1 C D2 with C = [[2, 1], [1, 2]] (cond 3): the scaled condition is C's, not A's
+    # (Demmel et al., Linear Algebra Appl. 299 (1999) 21, section 5)
+    from aerovib.eigen import _scaled_condition
+
+    C = np.array([[2.0, 1.0], [1.0, 2.0]])
+    A = np.diag([1e10, 1.0]) @ C @ np.diag([1.0, 1e-150])
+    assert np.linalg.cond(A) > 1e100
+    assert 1.0 <= _scaled_condition(A, 2) < 10.0
+    # a near-mechanism: two almost parallel springs, cond ~ 4e12 whatever the scaling
+    near = np.array([[1.0, 1.0], [1.0, 1.0 + 1e-12]])
+    assert _scaled_condition(near, 2) > 1e11
+
+
+def test_springs_factor_and_floating_parts():
+    from aerovib.eigen import Springs
+
+    # 0-1 joined, 1 to ground; 2-3 joined, floating; 4 alone: two floating parts
+    springs = Springs(np.array([0, 1, 2]), np.array([1, -1, 3]), np.array([4.0, 9.0, 1.0]))
+    B = springs.factor(5)
+    K = np.zeros((5, 5))
+    K[np.ix_([0, 1], [0, 1])] += 4.0 * np.array([[1, -1], [-1, 1]])
+    K[1, 1] += 9.0
+    K[np.ix_([2, 3], [2, 3])] += np.array([[1, -1], [-1, 1]])
+    assert np.array_equal(B.T @ B, K)
+    assert springs.floating_parts(5) == 2
+    pairs = Pencil(K, np.eye(5), springs=springs).solve()
+    assert pairs.method == "strain-factor" and pairs.rigid_body_modes == 2
+    assert pairs.eigenvalues == pytest.approx(la.eigh(K, eigvals_only=True), abs=1e-13)

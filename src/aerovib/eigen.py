@@ -16,6 +16,15 @@ structures) goes through :func:`eigensolve` or :class:`Pencil`, which choose the
   ARPACK users' guide, Lehoucq, Sorensen & Yang, 1998, section 4.3). The factorization of
   K - sigma M is passed as ``OPinv``: SuperLU in symmetric mode (``permc_spec =
   "MMD_AT_PLUS_A"``, diagonal pivots) by default, CHOLMOD (scikit-sparse) when importable.
+* **strain-factor** for a dense problem whose K was assembled from springs (:class:`Springs`,
+  K = B^T B): the SVD of the scaled factor B S (S = M^-1/2) by LAPACK's gejsv, accurate to
+  relative round-off times the condition number of B S with its rows and columns scaled
+  (:meth:`Pencil._strain_modes`). Masses [1, 1], a spring of 1 to ground and a coupling of
+  1e16: K holds 1 + 1e16 = 1e16 and is singular in float64, but lambda_1 = 1/2 (the masses
+  move together on the ground spring, k / (m1 + m2)) comes out to eps. The rigid-body modes
+  are the parts of the spring graph with no spring to ground; a model whose scaled condition
+  number leaves the eigenvalues less than 1e-6 relative accuracy is refused
+  (:class:`IllConditionedError`), as is an eigenvalue outside float64's range.
 
 The shift. sigma = 0 when K factors with pivots well above round-off (K positive definite).
 Otherwise K is singular (rigid-body modes, or a floating part) and the shift is negative,
@@ -33,6 +42,9 @@ basis of its subspace. Each mode carries its residual
 
 (2-norms), and for a rigid-body mode (|lambda| <= 1e-14 s), where K phi is itself the error,
 r_j = ||K phi_j|| / (s ||M phi_j||). Round-off alone makes r_j about eps lambda_max / lambda_j.
+A small lambda is a rigid-body mode only when K is singular (the shift is negative): a
+positive definite K has none, however heavy a mass makes lambda_1. The strain-factor route
+reports the componentwise backward error instead (:func:`backward_errors`).
 
 >>> import numpy as np
 >>> K = np.array([[2.0, -1.0], [-1.0, 1.0]])
@@ -63,8 +75,11 @@ __all__ = [
     "SHIFT",
     "Eigenpairs",
     "Factorization",
+    "IllConditionedError",
     "NotSemidefiniteError",
     "Pencil",
+    "Springs",
+    "backward_errors",
     "eigensolve",
     "factorize",
     "residuals",
@@ -85,11 +100,67 @@ PIVOT_TOLERANCE = 1e-12
 WIDE_SPECTRUM = 1e4
 """(lambda_max - sigma) / (lambda_1 - sigma) above which the upper modes are solved directly."""
 
+RESOLVABLE = 1e-6
+"""The strain-factor route refuses a model whose eigenvalue error bound exceeds this."""
+
 Matrix = np.ndarray | sp.sparray | sp.spmatrix
 
 
 class NotSemidefiniteError(ValueError):
     """K - sigma M has a negative pivot: K has an eigenvalue below the (negative) shift."""
+
+
+class IllConditionedError(ValueError):
+    """float64 cannot resolve the modes: the scaled problem's condition number is too large."""
+
+
+@dataclass(frozen=True)
+class Springs:
+    """Discrete springs, K = sum_e k_e b_e b_e^T = B^T B with the strain factor B.
+
+    Row e of B is sqrt(k_e) (e_i - e_j) for a spring between DOFs i and j, sqrt(k_e) e_i for
+    one from DOF i to ground: B x is sqrt(k_e) times each spring's extension, and
+    x^T K x = |B x|^2 its strain energy (times two). Kept apart from K, the springs keep what
+    assembling K loses: 1 + 1e16 is 1e16 in float64, but sqrt(1) and sqrt(1e16) are both
+    rows of B.
+
+    Attributes
+    ----------
+    first, second : ndarray of int, shape (e,)
+        The DOFs each spring joins; ``second`` is -1 for ground.
+    stiffness : ndarray, shape (e,)
+        k_e [N/m or N m/rad], >= 0.
+    """
+
+    first: np.ndarray
+    second: np.ndarray
+    stiffness: np.ndarray
+
+    def factor(self, n: int) -> np.ndarray:
+        """B, shape (e, n): K = B^T B."""
+        rows = np.arange(len(self.stiffness))
+        root = np.sqrt(self.stiffness)
+        B = np.zeros((len(rows), n))
+        B[rows, self.first] = root
+        tied = self.second >= 0
+        B[rows[tied], self.second[tied]] = -root[tied]
+        return B
+
+    def floating_parts(self, n: int) -> int:
+        """Connected parts of the spring graph with no spring to ground: the rigid-body modes.
+
+        A DOF without springs is a part of its own. This is the dimension of the null space of
+        B (each floating part translates freely), exactly, from the graph alone.
+        """
+        from scipy.sparse.csgraph import connected_components
+
+        live = self.stiffness > 0
+        a, b = self.first[live], self.second[live]
+        ground = b < 0
+        b = np.where(ground, n, b)  # ground is node n
+        graph = sp.coo_matrix((np.ones(len(a)), (a, b)), shape=(n + 1, n + 1))
+        parts = connected_components(graph, directed=False, return_labels=False)
+        return parts - 1  # every part but the one holding ground
 
 
 @dataclass(frozen=True)
@@ -214,11 +285,14 @@ class Eigenpairs:
     rigid_body_modes : int
         How many eigenvalues are zero (|lambda| <= RIGID_TOLERANCE s).
     method : str
-        ``"dense"`` or ``"shift-invert"``.
+        ``"dense"``, ``"strain-factor"`` or ``"shift-invert"``.
     sigma : float
         The shift used.
     scale : float
         The stiffness scale s = max K_ii / M_ii.
+    condition : float
+        The condition number of the scaled strain factor (``method`` ``"strain-factor"``);
+        each eigenvalue's relative error is below 2 n eps times it. NaN for the other methods.
     """
 
     eigenvalues: np.ndarray
@@ -228,6 +302,7 @@ class Eigenpairs:
     method: str
     sigma: float
     scale: float
+    condition: float = math.nan
 
 
 class Pencil:
@@ -243,9 +318,19 @@ class Pencil:
         sparse.
     backend : {"auto", "superlu", "cholmod"}
         The sparse factorization (see :func:`factorize`).
+    springs : Springs, optional
+        The springs that K was assembled from (K = B^T B). A problem solved dense then takes
+        the strain-factor route (:meth:`solve`), which keeps the lowest modes of stiff and
+        graded models that K itself has lost to round-off.
     """
 
-    def __init__(self, stiffness: Matrix, mass: Matrix, backend: str = "auto"):
+    def __init__(
+        self,
+        stiffness: Matrix,
+        mass: Matrix,
+        backend: str = "auto",
+        springs: Springs | None = None,
+    ):
         self.sparse = sp.issparse(stiffness) or sp.issparse(mass)
         if self.sparse:
             self.K, self.M = sp.csr_matrix(stiffness), sp.csr_matrix(mass)
@@ -253,7 +338,10 @@ class Pencil:
             self.K, self.M = np.asarray(stiffness, float), np.asarray(mass, float)
         self.n = self.K.shape[0]
         self.backend = backend
+        usable = springs is not None and bool(np.all(springs.stiffness >= 0))
+        self.springs = springs if usable else None
         self._factors: dict[float, Factorization] = {}
+        self._cholesky: np.ndarray | None = None  # upper R, K = R^T R, once the shift proved it
 
     @cached_property
     def scale(self) -> float:
@@ -287,6 +375,7 @@ class Pencil:
             R = la.cholesky(self.K, lower=False, check_finite=False)
             ratio = np.diagonal(R) ** 2 / np.diagonal(self.K)
             if np.min(ratio, initial=np.inf) > PIVOT_TOLERANCE:
+                self._cholesky = R  # the inverted pair reuses it
                 return 0.0
         except la.LinAlgError:
             pass
@@ -327,8 +416,10 @@ class Pencil:
         if count is not None and not 1 <= count <= n:
             raise ValueError(f"count must be between 1 and {n} (got {count})")
         lowest = sigma is None
-        shift = self.shift() if lowest else float(sigma)
         dense = not self.sparse or n <= DENSE_SIZE or count is None or 2 * count >= n
+        if dense and self.springs is not None:
+            return self._strain_solve(count, sigma)
+        shift = self.shift() if lowest else float(sigma)
         if dense:
             if count is None and self.sparse and n > DENSE_SIZE * 20:
                 raise ValueError(
@@ -342,6 +433,8 @@ class Pencil:
         order = np.argsort(values, kind="stable")
         values, vectors = values[order], vectors[:, order]
         rigid = np.abs(values) <= RIGID_TOLERANCE * self.scale
+        if np.any(rigid) and self.shift() == 0.0:
+            rigid[:] = False  # K is positive definite: a tiny lambda is elastic (a heavy mass)
         values = np.where(rigid, 0.0, values)
         vectors = _m_normalize(vectors, self.M)
         return Eigenpairs(
@@ -366,7 +459,7 @@ class Pencil:
         k = count or n
         # inverted pair M v = mu A v, mu = 1/(lambda - shift): the largest mu are the lowest modes
         try:
-            mu, v = la.eigh(M, A, subset_by_index=_subset(n - k, n - 1, n), check_finite=False)
+            mu, v = self._inverted(M, A, k, shift)
         except la.LinAlgError:  # A is not numerically positive definite: solve the direct pair
             return la.eigh(K, M, subset_by_index=_subset(0, k - 1, n), check_finite=False)
         mu, v = mu[::-1], v[:, ::-1]
@@ -382,6 +475,103 @@ class Pencil:
         values = np.where(use, inverted, direct)
         vectors = np.where(use, v / np.sqrt(np.where(use, mu, 1.0)), w)
         return values, vectors
+
+    def _inverted(
+        self, M: np.ndarray, A: np.ndarray, k: int, shift: float
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """The k largest mu of M v = mu A v, v^T A v = 1 (what ``eigh(M, A)`` gives).
+
+        At shift 0 the Cholesky factor A = K = R^T R that proved K positive definite is
+        reused: C = R^-T M R^-1 (LAPACK sygst), C y = mu y, v = R^-1 y. ``eigh(M, A)`` would
+        factor K a second time.
+        """
+        n = self.n
+        subset = _subset(n - k, n - 1, n)
+        R = self._cholesky if shift == 0.0 else None
+        if R is None:
+            return la.eigh(M, A, subset_by_index=subset, check_finite=False)
+        C, info = la.lapack.dsygst(M, R, itype=1, lower=0)
+        if info != 0:
+            raise la.LinAlgError(f"sygst failed (info {info})")
+        mu, y = la.eigh(C, lower=False, subset_by_index=subset, check_finite=False)
+        return mu, la.solve_triangular(R, y, check_finite=False)
+
+    @cached_property
+    def _strain_modes(self) -> tuple[np.ndarray, np.ndarray, int, float]:
+        """All modes from the strain factor: eigenvalues, vectors, rigid-body modes, condition.
+
+        With M = S^-1 L L^T S^-1 (S = diag(M)^-1/2, L the Cholesky factor of the unit-diagonal
+        S M S; L = I for a diagonal M) and K = B^T B, the pencil is the SVD of the scaled
+        factor A = B S L^-T: lambda_j = sigma_j^2, phi_j = S L^-T v_j. LAPACK's gejsv
+        (Drmac & Veselic, SIAM J. Matrix Anal. Appl. 29 (2008) 1322 and 1348; JOBA = 'F',
+        row-pivoted QR then one-sided Jacobi) computes each sigma_j with a relative error
+        about eps kappa, kappa the condition number of A once its rows and columns are scaled
+        (Demmel et al., Linear Algebra Appl. 299 (1999) 21): stiff springs beside soft ones,
+        and light masses beside heavy ones, cost nothing. K = B^T B itself is never
+        factored, so the cancellation in its entries (1 + 1e16 = 1e16) never happens. The
+        rigid-body modes are counted from the spring graph, never from a small number.
+        """
+        n = self.n
+        B = self.springs.factor(n)
+        M = self.M.toarray() if self.sparse else self.M
+        scale = 1.0 / np.sqrt(np.diagonal(M))
+        if _off_diagonal(M):
+            L = la.cholesky(scale[:, None] * M * scale, lower=True, check_finite=False)
+            A = la.solve_triangular(L, (B * scale).T, lower=True, check_finite=False).T
+
+            def back(Y: np.ndarray) -> np.ndarray:
+                return scale[:, None] * la.solve_triangular(L.T, Y, check_finite=False)
+        else:
+            A = B * scale
+
+            def back(Y: np.ndarray) -> np.ndarray:
+                return scale[:, None] * Y
+
+        if A.shape[0] < n:  # gejsv needs rows >= columns; zero rows change nothing
+            A = np.vstack([A, np.zeros((n - A.shape[0], n))])
+        rigid = self.springs.floating_parts(n)
+        # joba 2 = 'F' (full accuracy for row and column scaled A), jobu 3 = 'N', jobv 0 = 'V'
+        sva, _, V, work, _, info = la.lapack.dgejsv(A, joba=2, jobu=3, jobv=0, jobr=0, jobp=0)
+        if info != 0:
+            raise np.linalg.LinAlgError(f"the SVD of the strain factor failed (info {info})")
+        with np.errstate(over="ignore", under="ignore"):
+            values = (sva * (work[0] / work[1]))[::-1] ** 2
+        vectors = back(V[:, ::-1])
+        values[:rigid] = 0.0
+        elastic = values[rigid:]
+        if np.any(elastic == 0) or not np.all(np.isfinite(elastic)):
+            raise IllConditionedError(
+                "an elastic eigenvalue lies outside float64's range (below 1e-308 or above "
+                "1e308 rad^2/s^2): rescale the model's units"
+            )
+        condition = _scaled_condition(A, n - rigid)
+        bound = 2 * n * np.finfo(float).eps * condition
+        if bound > RESOLVABLE:
+            raise IllConditionedError(
+                f"the scaled stiffness has condition number {condition:.3g}: float64 resolves "
+                f"its eigenvalues only to {bound:.1g} relative"
+            )
+        return values, vectors, rigid, condition
+
+    def _strain_solve(self, count: int | None, sigma: float | None) -> Eigenpairs:
+        values, vectors, rigid, condition = self._strain_modes
+        k = count or self.n
+        if sigma is None:
+            keep = np.arange(k)
+        else:
+            keep = np.sort(np.argsort(np.abs(values - sigma), kind="stable")[:k])
+        values, vectors = values[keep], _m_normalize(vectors[:, keep], self.M)
+        B = self.springs.factor(self.n)
+        return Eigenpairs(
+            eigenvalues=values,
+            vectors=vectors,
+            residuals=backward_errors(B, self.M, values, vectors),
+            rigid_body_modes=int(np.count_nonzero(keep < rigid)),
+            method="strain-factor",
+            sigma=0.0 if sigma is None else float(sigma),
+            scale=self.scale,
+            condition=condition,
+        )
 
     def _shift_invert(self, count: int, shift: float) -> tuple[np.ndarray, np.ndarray]:
         f = self.factor(shift)
@@ -415,6 +605,30 @@ class Pencil:
             return d * x if x.ndim == 1 else d[:, None] * x
 
         return spla.LinearOperator(self.M.shape, matvec=apply, matmat=apply, dtype=float)
+
+
+def _off_diagonal(A: np.ndarray) -> bool:
+    return bool(np.count_nonzero(A) > np.count_nonzero(np.diagonal(A)))
+
+
+def _scaled_condition(A: np.ndarray, rank: int) -> float:
+    """kappa of A once its rows and then its columns are equilibrated (LAPACK geequ's scaling).
+
+    D1 A D2 with each row's, then each column's, largest entry 1; kappa = s_1 / s_rank of
+    its singular values (rank: the number of elastic modes; the rigid-body null space is
+    exact and left out). The SVD of A = D1^-1 C D2^-1 is accurate to about eps cond(C)
+    relative (Demmel et al., Linear Algebra Appl. 299 (1999) 21, section 5), and
+    equilibration brings cond(C) within a factor sqrt(n) of its best scaling (van der Sluis,
+    Numer. Math. 14 (1969) 14).
+    """
+    if rank == 0:
+        return 1.0
+    size = np.max(np.abs(A), axis=1)
+    A = A / np.where(size > 0, size, 1.0)[:, None]
+    size = np.max(np.abs(A), axis=0)
+    A = A / np.where(size > 0, size, 1.0)
+    s = la.svdvals(A, check_finite=False)
+    return float(s[0] / s[rank - 1]) if s[rank - 1] > 0 else math.inf
 
 
 def _subset(first: int, last: int, n: int) -> list[int] | None:
@@ -463,6 +677,24 @@ def residuals(
     rigid = eigenvalues == 0
     size = np.where(rigid, scale * np.linalg.norm(mv, axis=0), size)
     return np.divide(error, size, out=np.zeros_like(error), where=size > 0)
+
+
+def backward_errors(
+    B: np.ndarray, M: np.ndarray, eigenvalues: np.ndarray, vectors: np.ndarray
+) -> np.ndarray:
+    """omega_j = max_i |r_i| / (|B|^T |B| |phi_j| + |lambda_j| |M| |phi_j|)_i, one per mode.
+
+    The componentwise backward error of the residual r = B^T (B phi) - lambda M phi (Oettli &
+    Prager, Numer. Math. 6 (1964) 405; Higham, *Accuracy and Stability of Numerical
+    Algorithms*, 2nd ed., theorem 7.3): about eps for an exact pair, however the entries are
+    graded. The normwise ||K phi - lambda M phi|| / ||K phi|| of a graded pencil measures the
+    round-off in K phi instead (a coupling of 1e16 beside a spring of 1: about 1).
+    """
+    absB = np.abs(B)
+    r = B.T @ (B @ vectors) - (M @ vectors) * eigenvalues
+    size = absB.T @ (absB @ np.abs(vectors)) + (np.abs(M) @ np.abs(vectors)) * np.abs(eigenvalues)
+    ratio = np.divide(np.abs(r), size, out=np.zeros_like(r), where=size > 0)
+    return np.max(ratio, axis=0, initial=0.0)
 
 
 def eigensolve(

@@ -14,7 +14,9 @@ References (each test names its own):
   k1 = 2k, k2 = k: w1 = sqrt(k/2m), w2 = sqrt(2k/m), phi1 = (1/2, 1), phi2 = (-1, 1);
 - two free masses joined by a spring: w = sqrt(k (m1 + m2) / (m1 m2)) and a rigid-body mode;
 - complex modes: the roots of det(M s^2 + C s + K) = 0 (the characteristic polynomial), pole
-  lambda giving |lambda| and -Re(lambda)/|lambda| (DESIGN.md section 5).
+  lambda giving |lambda| and -Re(lambda)/|lambda| (DESIGN.md section 5);
+- ill-conditioned two-mass models: the exact roots of their characteristic quadratic in
+  60-digit arithmetic (mpmath), derived in ``two_mass_exact``.
 """
 
 import json
@@ -30,7 +32,7 @@ from hypothesis import strategies as st
 
 from aerovib import eigen
 from aerovib.cli import examples_dir
-from aerovib.errors import ModelError
+from aerovib.errors import AnalysisError, ModelError
 from aerovib.mdof import (
     MDOF,
     complex_modes,
@@ -466,3 +468,133 @@ def test_million_dof_chain_from_python_and_the_cli(tmp_path):
     assert out["natural_frequencies_rad_s"] == pytest.approx(w[:10], rel=1e-6)
     assert out["mode_shapes"]["npz"] == "arrays.npz" and out["mode_shapes"]["shape"] == [10, n]
     assert len(out["residuals"]) == 10
+
+
+# -- ill-conditioned models (issue 22, item 10) -----------------------------------------------
+
+
+def two_mass_exact(m1: float, m2: float, kg: float, kc: float) -> tuple[float, float]:
+    """lambda_1, lambda_2 of masses m1, m2, a spring kg from mass 1 to ground, kc between them.
+
+    det(K - lambda M) = m1 m2 lambda^2 - ((kg + kc) m2 + kc m1) lambda + kg kc = 0 (the
+    characteristic quadratic), solved in 60-digit arithmetic, the small root as the product
+    of the roots over the large one (no cancellation).
+    """
+    mp = pytest.importorskip("mpmath").mp
+    mp.dps = 60
+    a = mp.mpf(m1) * mp.mpf(m2)
+    b = (mp.mpf(kg) + mp.mpf(kc)) * mp.mpf(m2) + mp.mpf(kc) * mp.mpf(m1)
+    c = mp.mpf(kg) * mp.mpf(kc)
+    big = (b + mp.sqrt(b * b - 4 * a * c)) / (2 * a)
+    return float(c / (a * big)), float(big)
+
+
+def two_masses(m1: float, m2: float, kg: float, kc: float) -> MDOF:
+    return MDOF(
+        masses=[m1, m2],
+        springs=[
+            {"between": [0, "ground"], "stiffness": kg},
+            {"between": [0, 1], "stiffness": kc},
+        ],
+    )
+
+
+@pytest.mark.parametrize(
+    ("m1", "m2", "kg", "kc"),
+    [
+        (1.0, 1.0, 1.0, 1e16),  # K = [[1 + 1e16, ...]] is singular in float64
+        (1.0, 1.0, 1.0, 1e12),  # K's Cholesky loses 12 digits: 6e-5 before
+        (1.0, 1e-300, 1.0, 1.0),  # w2 = 1e150
+        (1.0, 1e300, 1.0, 1.0),  # w1 = sqrt(1 / 2e300): slow, not rigid
+        (1.0, 1.0, 1.0, 1.0),
+        (3.0, 1e-8, 1e9, 2e-3),
+    ],
+)
+def test_stiff_and_graded_two_mass_models_keep_every_frequency(m1, m2, kg, kc):
+    # derivation: a huge coupling makes the masses move together, lambda_1 -> kg / (m1 + m2);
+    # exact roots of the characteristic quadratic (two_mass_exact)
+    exact = two_mass_exact(m1, m2, kg, kc)
+    r = modal_analysis(two_masses(m1, m2, kg, kc))
+    assert r.method == "strain-factor"
+    assert r.rigid_body_modes == 0  # never invented
+    assert r.natural_frequencies_rad_s**2 == pytest.approx(exact, rel=1e-13)
+    assert np.all(r.residuals < 1e-14)  # componentwise backward error: about eps
+
+
+def test_huge_coupling_tends_to_the_two_masses_on_the_ground_spring():
+    w1 = modal_analysis(two_masses(1.0, 1.0, 1.0, 1e16)).natural_frequencies_rad_s[0]
+    assert w1 == pytest.approx(math.sqrt(0.5), rel=2e-15)  # exact: sqrt(0.5) (1 - 2.5e-17)
+
+
+def test_strain_factor_rigid_body_modes_come_from_the_spring_graph():
+    # two free masses joined by a spring and a third with no spring at all: two rigid-body
+    # modes; the elastic one w^2 = k (m1 + m2) / (m1 m2) (two masses and a spring)
+    s = MDOF(masses=[1.0, 2.0, 3.0], springs=[{"between": [0, 1], "stiffness": 4.0}])
+    r = modal_analysis(s)
+    assert r.rigid_body_modes == 2
+    assert np.all(r.natural_frequencies_rad_s[:2] == 0.0)
+    assert r.natural_frequencies_rad_s[2] ** 2 == pytest.approx(4.0 * 3.0 / 2.0, rel=1e-14)
+    K = s.stiffness_matrix
+    assert np.linalg.norm(K @ r.mode_shapes[:2].T) < 1e-14  # the rigid shapes have no strain
+    # a tiny elastic frequency beside a rigid mode stays elastic: m2 = 1e300
+    heavy = MDOF(
+        masses=[1.0, 1e300, 1.0],
+        springs=[{"between": [0, 1], "stiffness": 1.0}, {"between": [1, 2], "stiffness": 1.0}],
+    )
+    r = modal_analysis(heavy)
+    assert r.rigid_body_modes == 1
+    # the free-free three-mass chain's lowest elastic mode: the outer masses swing against
+    # each other with the heavy one still, w^2 = k / m (Rao section 5.7 type: symmetric
+    # chain m, M, m, modes w^2 = 0, k/m, k/m + 2k/M)
+    assert r.natural_frequencies_rad_s[1] ** 2 == pytest.approx(1.0, rel=1e-14)
+    assert r.natural_frequencies_rad_s[2] ** 2 == pytest.approx(1.0 + 2e-300, rel=1e-14)
+
+
+def test_strain_factor_with_a_full_mass_matrix_matches_eigh():
+    # M not diagonal: A = B S L^-T; a well-conditioned pencil, so scipy's eigh is the reference
+    import scipy.linalg as la
+
+    M = [[2.0, 0.5, 0.0], [0.5, 3.0, 0.2], [0.0, 0.2, 1.0]]
+    springs = [
+        {"between": [0, "ground"], "stiffness": 5.0},
+        {"between": [0, 1], "stiffness": 2.0},
+        {"between": [1, 2], "stiffness": 7.0},
+    ]
+    s = MDOF(mass_matrix=M, springs=springs)
+    r = modal_analysis(s)
+    assert r.method == "strain-factor"
+    reference = la.eigh(s.stiffness_matrix, np.array(M), eigvals_only=True)
+    assert r.natural_frequencies_rad_s**2 == pytest.approx(reference, rel=1e-12)
+    assert r.orthogonality_error < 1e-13
+
+
+def test_eigenvalues_outside_float64_are_refused_with_one_line():
+    # k = 1e-300 on m = 1e300: lambda = 1e-600 is not a float64; never a rigid-body mode
+    s = MDOF(masses=[1e300], springs=[{"between": [0, "ground"], "stiffness": 1e-300}])
+    with pytest.raises(AnalysisError, match="outside float64's range") as info:
+        modal_analysis(s)
+    assert "\n" not in str(info.value)
+
+
+def test_heavy_mass_on_a_stiffness_matrix_is_elastic():
+    # the same pencil as (1, 1e300, 1, 1) above from its matrix: K positive definite, so the
+    # tiny lambda_1 = 5e-301 is not taken for a rigid-body mode
+    exact = two_mass_exact(1.0, 1e300, 1.0, 1.0)
+    r = modal_analysis(MDOF(masses=[1.0, 1e300], stiffness_matrix=[[2.0, -1.0], [-1.0, 1.0]]))
+    assert r.rigid_body_modes == 0
+    assert r.natural_frequencies_rad_s**2 == pytest.approx(exact, rel=1e-12)
+
+
+def test_a_pencil_float64_cannot_resolve_is_refused_with_its_condition_number(monkeypatch):
+    # a long grounded chain of soft and stiff springs has a scaled condition of order n; with
+    # the accuracy asked beyond what that allows, the model is refused, never answered wrongly
+    springs = [{"between": [0, "ground"], "stiffness": 1.0}]
+    springs += [{"between": [i, i + 1], "stiffness": 10.0 ** (i % 5)} for i in range(49)]
+    s = MDOF(masses=[1.0] * 50, springs=springs)
+    condition = s.pencil.solve().condition
+    assert 1 < condition < 1e6
+    monkeypatch.setattr(eigen, "RESOLVABLE", 2 * 50 * np.finfo(float).eps * condition / 2)
+    fresh = MDOF(masses=[1.0] * 50, springs=springs)
+    with pytest.raises(AnalysisError, match=r"condition number \d") as info:
+        modal_analysis(fresh)
+    assert "\n" not in str(info.value)

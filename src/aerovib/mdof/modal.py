@@ -1,7 +1,10 @@
 r"""Modal analysis of an mdof system: undamped modes, damping ratios, complex modes, MAC.
 
 Undamped modes solve K phi = omega^2 M phi through :mod:`aerovib.eigen` (dense ``eigh`` for
-small models, shift-invert Lanczos for the lowest ``count`` of big sparse ones); the shapes are
+small models, shift-invert Lanczos for the lowest ``count`` of big sparse ones; a small model
+given by its springs takes the strain-factor route, K = B^T B, whose SVD keeps every
+frequency to relative round-off however stiff or graded the springs and masses are, and counts
+the rigid-body modes from the spring graph); the shapes are
 mass-normalized, Phi^T M Phi = I and Phi^T K Phi = diag(omega^2) (Rao, *Mechanical
 Vibrations*, 6th ed., sections 6.9-6.10; Meirovitch, *Fundamentals of Vibrations*, section
 7.5). Rigid-body modes have omega = 0; a repeated frequency gives an M-orthonormal basis of its
@@ -166,6 +169,8 @@ def undamped_modes(system: MDOF, count: int | None = None, sigma: float | None =
             return cache[key]
         try:
             pairs = system.pencil.solve(count, sigma)
+        except eigen.IllConditionedError as error:
+            raise AnalysisError(f"the modes cannot be computed in float64: {error}") from None
         except (np.linalg.LinAlgError, spla.ArpackNoConvergence, spla.ArpackError) as error:
             raise AnalysisError(f"the eigen-solver failed: {error}") from None
         vectors = pairs.vectors
@@ -408,11 +413,13 @@ class ModalResult(Result):
     orthogonality_error: float = value(
         "", "max of |Phi^T M Phi - I| and |Phi^T K Phi - diag w^2| / max w^2"
     )
-    residuals: np.ndarray = value("", "||K phi - w^2 M phi|| / ||K phi|| per mode")
+    residuals: np.ndarray = value(
+        "", "||K phi - w^2 M phi|| / ||K phi|| per mode (strain-factor: componentwise)"
+    )
     rigid_body_modes: int = value("", "number of rigid-body modes (zero frequency)")
     mode_count: int = value("", "number of modes computed")
     dof: int = value("", "degrees of freedom of the system")
-    method: str = value("", "eigen-solver: dense or shift-invert")
+    method: str = value("", "eigen-solver: dense, strain-factor or shift-invert")
     damping_kind: str = value("", "none, rayleigh, modal, proportional or general")
     poles: np.ndarray | None = value("1/s", "complex poles (general damping), Im >= 0")
     complex_mode_shapes: np.ndarray | None = value(

@@ -703,7 +703,14 @@ class MDOF:
     @cached_property
     def pencil(self) -> eigen.Pencil:
         """The (K, M) pair of the eigen-solver front, with its cached factorization."""
-        return eigen.Pencil(self.stiffness_matrix, self.mass_matrix)
+        springs = None
+        if self.springs is not None:  # K = B^T B: the strain-factor route for dense models
+            ends = [sorted(e.between, key=lambda d: d == "ground") for e in self.springs]
+            first = np.array([a for a, _ in ends], dtype=int)
+            second = np.array([-1 if b == "ground" else b for _, b in ends], dtype=int)
+            k = np.array([e.stiffness for e in self.springs], dtype=float)
+            springs = eigen.Springs(first, second, k)
+        return eigen.Pencil(self.stiffness_matrix, self.mass_matrix, springs=springs)
 
     @cached_property
     def _cache(self) -> dict[Any, Any]:
