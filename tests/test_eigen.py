@@ -311,3 +311,27 @@ def test_springs_factor_and_floating_parts():
     pairs = Pencil(K, np.eye(5), springs=springs).solve()
     assert pairs.method == "strain-factor" and pairs.rigid_body_modes == 2
     assert pairs.eigenvalues == pytest.approx(la.eigh(K, eigvals_only=True), abs=1e-13)
+
+
+def test_shift_invert_eigenvalues_are_refined_to_round_off():
+    # fixed-free chain of 100,000 unit masses and springs (Yueh 2005, the module's reference):
+    # ARPACK's 1/mu alone is 5e-10 off (measured); the Rayleigh-Ritz step with K projected in
+    # spring-network form (a sum of squared extensions) brings it to about 1e-14
+    n = 100_000
+    pairs = eigensolve(chain(n), sp.identity(n, format="csr"), count=5)
+    assert pairs.method == "shift-invert"
+    assert pairs.eigenvalues == pytest.approx(chain_eigenvalues(n, "fixed-free")[:5], rel=1e-12)
+    assert pairs.orthogonality_error < 1e-12
+
+
+def test_spring_network_form_is_exact_and_only_for_spring_networks():
+    # x^T K x = sum_i g_i x_i^2 + sum_{i<j} (-K_ij) (x_i - x_j)^2 for any symmetric K
+    rng = np.random.default_rng(3)
+    K = chain(50, "fixed-fixed")
+    G, w, g = Pencil(K, sp.identity(50, format="csr"))._spring_network
+    x = rng.standard_normal((50, 3))
+    D = G @ x
+    assert x.T @ (g[:, None] * x) + D.T @ (w[:, None] * D) == pytest.approx(x.T @ (K @ x))
+    T = chain(50, "fixed-fixed")
+    beam = sp.csr_matrix(T @ T)  # positive off-diagonal entries: no spring network
+    assert Pencil(beam, sp.identity(50, format="csr"))._spring_network is None

@@ -82,6 +82,7 @@ __all__ = [
     "backward_errors",
     "eigensolve",
     "factorize",
+    "orthogonality",
     "residuals",
 ]
 
@@ -293,6 +294,8 @@ class Eigenpairs:
     condition : float
         The condition number of the scaled strain factor (``method`` ``"strain-factor"``);
         each eigenvalue's relative error is below 2 n eps times it. NaN for the other methods.
+    orthogonality_error : float
+        max of |Phi^T M Phi - I| and |Phi^T K Phi - diag(lambda)| / max lambda.
     """
 
     eigenvalues: np.ndarray
@@ -303,6 +306,7 @@ class Eigenpairs:
     sigma: float
     scale: float
     condition: float = math.nan
+    orthogonality_error: float = math.nan
 
 
 class Pencil:
@@ -428,7 +432,7 @@ class Pencil:
             values, vectors = self._dense(count, shift, lowest)
             method = "dense"
         else:
-            values, vectors = self._shift_invert(count, shift)
+            values, vectors = self._refine(*self._shift_invert(count, shift))
             method = "shift-invert"
         order = np.argsort(values, kind="stable")
         values, vectors = values[order], vectors[:, order]
@@ -436,15 +440,17 @@ class Pencil:
         if np.any(rigid) and self.shift() == 0.0:
             rigid[:] = False  # K is positive definite: a tiny lambda is elastic (a heavy mass)
         values = np.where(rigid, 0.0, values)
-        vectors = _m_normalize(vectors, self.M)
+        vectors = np.ascontiguousarray(vectors)
+        vectors, kv, mv = _m_normalize(vectors, self.M, self.K @ vectors)
         return Eigenpairs(
             eigenvalues=values,
             vectors=vectors,
-            residuals=residuals(self.K, self.M, values, vectors, self.scale),
+            residuals=residuals(self.K, self.M, values, vectors, self.scale, (kv, mv)),
             rigid_body_modes=int(np.count_nonzero(rigid)),
             method=method,
             sigma=shift,
             scale=self.scale,
+            orthogonality_error=orthogonality(values, vectors, kv, mv),
         )
 
     def _dense(self, count: int | None, shift: float, lowest: bool) -> tuple[np.ndarray, ...]:
@@ -560,8 +566,10 @@ class Pencil:
             keep = np.arange(k)
         else:
             keep = np.sort(np.argsort(np.abs(values - sigma), kind="stable")[:k])
-        values, vectors = values[keep], _m_normalize(vectors[:, keep], self.M)
         B = self.springs.factor(self.n)
+        vectors = vectors[:, keep]
+        vectors, kv, mv = _m_normalize(vectors, self.M, B.T @ (B @ vectors))
+        values = values[keep]
         return Eigenpairs(
             eigenvalues=values,
             vectors=vectors,
@@ -571,6 +579,7 @@ class Pencil:
             sigma=0.0 if sigma is None else float(sigma),
             scale=self.scale,
             condition=condition,
+            orthogonality_error=orthogonality(values, vectors, kv, mv),
         )
 
     def _shift_invert(self, count: int, shift: float) -> tuple[np.ndarray, np.ndarray]:
@@ -594,6 +603,47 @@ class Pencil:
                 tol=0.0,
             )
         return values, vectors
+
+    @cached_property
+    def _spring_network(self) -> tuple[sp.csr_matrix, np.ndarray, np.ndarray] | None:
+        """K as a spring network, x^T K y = sum_i g_i x_i y_i + sum_e w_e (Gx)_e (Gy)_e.
+
+        For any symmetric K: g_i its row sums, one edge e = (i, j) per off-diagonal entry
+        i < j with w_e = -K_ij and (Gx)_e = x_i - x_j. None unless every w_e and g_i is
+        >= 0 (springs between DOFs and to ground: chains, lumped models), the case where
+        every term is nonnegative and x^T K x has no cancellation.
+        """
+        upper = sp.triu(self.K, k=1, format="coo")
+        g = np.asarray(self.K.sum(axis=1)).ravel()
+        w = -upper.data
+        if np.any(w < 0) or np.any(g < -1e-12 * np.abs(self.K.diagonal())):
+            return None
+        e = np.arange(len(w))
+        G = sp.csr_matrix(
+            (np.r_[np.ones(len(w)), -np.ones(len(w))], (np.r_[e, e], np.r_[upper.row, upper.col])),
+            shape=(len(w), self.n),
+        )
+        return G, w, np.maximum(g, 0.0)
+
+    def _refine(self, values: np.ndarray, vectors: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Rayleigh-Ritz on the computed vectors with K's projection in spring-network form.
+
+        phi^T K phi of a low mode of a long chain cancels in K phi (its entries are
+        lambda phi, 1e-13 of phi's on a 1e6-DOF chain) but not in the sum of squared spring
+        extensions, each term nonnegative. The Ritz values of that projection are the
+        Rayleigh quotients of the (M-orthonormalized) vectors, whose error is quadratic in the
+        vectors' error: the 1e6-DOF chain's eigenvalues go from 3e-7 (ARPACK's 1/mu) to 1e-13
+        relative. A K that is no spring network keeps ARPACK's values.
+        """
+        network = self._spring_network
+        if network is None:
+            return values, vectors
+        G, w, g = network
+        D = G @ vectors
+        Kp = vectors.T @ (g[:, None] * vectors) + D.T @ (w[:, None] * D)
+        Mp = vectors.T @ (self.M @ vectors)
+        refined, Y = la.eigh((Kp + Kp.T) / 2, (Mp + Mp.T) / 2, check_finite=False)
+        return refined, vectors @ Y
 
     def _mass_operator(self) -> Any:
         """M, or for a diagonal M the cheaper x -> d * x."""
@@ -639,39 +689,69 @@ def _subset(first: int, last: int, n: int) -> list[int] | None:
 _NOT_PSD = "must be positive semi-definite (K - sigma M has a negative pivot at a small shift)"
 
 
-def _m_normalize(vectors: np.ndarray, M: Matrix) -> np.ndarray:
+def _m_normalize(
+    vectors: np.ndarray, M: Matrix, kv: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Columns with phi^T M phi = 1, made M-orthonormal if round-off left them otherwise.
 
     The eigensolvers return M-orthogonal vectors; an M-Gram matrix further than 1e-12 from
     I (a cluster of close eigenvalues from two solves) is orthonormalized by its Cholesky
-    factor, which keeps each vector in the span of those before it.
+    factor, which keeps each vector in the span of those before it. Every step is a
+    right-multiplication phi -> phi T, applied to K phi (``kv``) and M phi too, so that the
+    residuals and the orthogonality check need no more products with the big matrices.
+
+    Returns
+    -------
+    vectors, K vectors, M vectors
     """
+    mv = M @ vectors
     if vectors.shape[1] == 0:
-        return vectors
-    gram = vectors.T @ (M @ vectors)
+        return vectors, kv, mv
+    gram = vectors.T @ mv
     d = np.sqrt(np.abs(np.diagonal(gram)))
-    vectors = vectors / d
+    T = np.diag(1.0 / d)
     gram = gram / np.outer(d, d)
     if np.max(np.abs(gram - np.eye(len(gram)))) > 1e-12:
         L = np.linalg.cholesky((gram + gram.T) / 2)
-        vectors = la.solve_triangular(L, vectors.T, lower=True).T
+        T = T @ la.solve_triangular(L, np.eye(len(L)), lower=True).T  # phi D^-1 L^-T
+    vectors = vectors @ T
     # a sign convention: the largest component of each mode is positive
     big = np.argmax(np.abs(vectors), axis=0)
     signs = np.sign(vectors[big, np.arange(vectors.shape[1])])
-    return vectors * np.where(signs == 0, 1.0, signs)
+    signs = np.where(signs == 0, 1.0, signs)
+    T = T * signs
+    return vectors * signs, kv @ T, mv @ T
+
+
+def orthogonality(
+    eigenvalues: np.ndarray, vectors: np.ndarray, kv: np.ndarray, mv: np.ndarray
+) -> float:
+    """max of |Phi^T M Phi - I| and |Phi^T K Phi - diag(lambda)| / max lambda."""
+    k = len(eigenvalues)
+    top = max(float(np.max(eigenvalues, initial=0.0)), 1e-300)
+    return max(
+        float(np.max(np.abs(vectors.T @ mv - np.eye(k)), initial=0.0)),
+        float(np.max(np.abs(vectors.T @ kv - np.diag(eigenvalues)), initial=0.0)) / top,
+    )
 
 
 def residuals(
-    K: Matrix, M: Matrix, eigenvalues: np.ndarray, vectors: np.ndarray, scale: float | None = None
+    K: Matrix,
+    M: Matrix,
+    eigenvalues: np.ndarray,
+    vectors: np.ndarray,
+    scale: float | None = None,
+    products: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> np.ndarray:
     """r_j = ||K phi_j - lambda_j M phi_j|| / ||K phi_j|| (2-norms), one per mode.
 
     A rigid-body mode (lambda = 0 after rounding, K phi ~ 0) is measured against the stiffness
-    scale instead: r_j = ||K phi_j|| / (s ||M phi_j||), s = max K_ii / M_ii.
+    scale instead: r_j = ||K phi_j|| / (s ||M phi_j||), s = max K_ii / M_ii. ``products``:
+    (K phi, M phi) when already computed.
     """
     if scale is None:
         scale = Pencil(K, M).scale
-    kv, mv = K @ vectors, M @ vectors
+    kv, mv = (K @ vectors, M @ vectors) if products is None else products
     error = np.linalg.norm(kv - mv * eigenvalues, axis=0)
     size = np.linalg.norm(kv, axis=0)
     rigid = eigenvalues == 0

@@ -445,7 +445,8 @@ def test_million_dof_chain_from_python_and_the_cli(tmp_path):
     s = MDOF(chain={"count": n, "mass": "1 kg", "stiffness": "1 N/m"})
     r = modal_analysis(s)
     assert r.mode_count == 10 and r.method == "shift-invert"
-    assert r.natural_frequencies_rad_s == pytest.approx(w[:10], rel=1e-6)
+    # Rayleigh-Ritz refined (aerovib.eigen): 3e-7 from ARPACK alone, ~1e-13 refined
+    assert r.natural_frequencies_rad_s == pytest.approx(w[:10], rel=1e-11)
     assert r.residuals.shape == (10,) and np.all(r.residuals < 1e-3)  # ~ eps w_max^2 / w^2
     assert s.stiffness_matrix.nnz == 3 * n - 2  # memory linear in the DOFs
     model = tmp_path / "chain.toml"
@@ -465,7 +466,7 @@ def test_million_dof_chain_from_python_and_the_cli(tmp_path):
     )
     assert done.returncode == 0, done.stderr
     out = json.loads(done.stdout)["analyses"][0]["results"]
-    assert out["natural_frequencies_rad_s"] == pytest.approx(w[:10], rel=1e-6)
+    assert out["natural_frequencies_rad_s"] == pytest.approx(w[:10], rel=1e-11)
     assert out["mode_shapes"]["npz"] == "arrays.npz" and out["mode_shapes"]["shape"] == [10, n]
     assert len(out["residuals"]) == 10
 

@@ -108,6 +108,7 @@ class Modes:
     rigid_body_modes: int
     eigenvalues: np.ndarray
     method: str
+    orthogonality_error: float = math.nan
 
     @property
     def count(self) -> int:
@@ -183,6 +184,8 @@ def undamped_modes(system: MDOF, count: int | None = None, sigma: float | None =
             rigid_body_modes=pairs.rigid_body_modes,
             eigenvalues=pairs.eigenvalues,
             method=pairs.method,
+            # the solver's check holds for these shapes unless a cluster was rotated
+            orthogonality_error=pairs.orthogonality_error if vectors is pairs.vectors else math.nan,
         )
     return cache[key]
 
@@ -584,14 +587,10 @@ def modal_analysis(
     """
     modes = undamped_modes(system, count=count, sigma=None if near is None else near**2)
     w, phi = modes.frequencies_rad_s, modes.shapes
-    M, K = system.mass_matrix, system.stiffness_matrix
-    mm = phi.T @ (M @ phi)
-    kk = phi.T @ (K @ phi)
-    top = max(float(np.max(modes.eigenvalues, initial=0.0)), 1e-300)
-    error = max(
-        float(np.max(np.abs(mm - np.eye(len(w))), initial=0.0)),
-        float(np.max(np.abs(kk - np.diag(modes.eigenvalues)), initial=0.0)) / top,
-    )
+    error = modes.orthogonality_error
+    if math.isnan(error):
+        M, K = system.mass_matrix, system.stiffness_matrix
+        error = eigen.orthogonality(modes.eigenvalues, phi, K @ phi, M @ phi)
     peak = np.max(np.abs(phi), axis=0)
     masses = 1.0 / peak**2
     kind = system.damping_kind
