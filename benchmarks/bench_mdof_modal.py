@@ -1,9 +1,17 @@
 """Modal analysis: aerovib against dense scipy.linalg.eigh (2,000 DOF, lowest 10 modes) and
-against a direct call of the sparse solver it wraps (eigsh shift-invert, 1,000,000 DOF).
+against a direct call of the sparse solver it wraps (eigsh shift-invert, 1,000,000 DOF); and
+``aerovib run`` on a 1,000,000-DOF chain model, report and figures included, against a script
+that calls ``eigsh(K, k=10, sigma=0)``, both timed as whole processes.
 
 The model is the equal-mass fixed-free chain, whose frequencies are known in closed form:
 w_j = 2 sqrt(k/m) sin((2j - 1) pi / (2 (2n + 1))).
 """
+
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
 
 import numpy as np
 import scipy.linalg as la
@@ -106,4 +114,53 @@ def run(quick: bool = False) -> list[Row]:
                 f"{accuracy} (eigsh {error(w_base, big):.1e})",
             )
         )
+    rows.append(cli_row(big))
     return rows
+
+
+BARE = """
+import json
+import numpy as np, scipy.sparse as sp, scipy.sparse.linalg as spla
+n = {n}
+K = sp.diags([-np.ones(n - 1), np.r_[np.full(n - 1, 2.0), 1.0], -np.ones(n - 1)], [-1, 0, 1],
+             format="csc")
+values = spla.eigsh(K, k=10, sigma=0, which="LM")[0]
+print(json.dumps(np.sqrt(np.sort(values)).tolist()))
+"""
+
+CHAIN = """[system]
+kind = "mdof"
+chain = {{ count = {n}, mass = "1 kg", stiffness = "1 N/m" }}
+[[analysis]]
+kind = "modes"
+"""
+
+
+def cli_row(n: int) -> Row:
+    """``aerovib run`` on a chain model against the bare eigsh script, as processes."""
+    import json
+
+    with tempfile.TemporaryDirectory() as folder:
+        here = Path(folder)
+        (here / "chain.toml").write_text(CHAIN.format(n=n), encoding="utf-8")
+        (here / "bare.py").write_text(BARE.format(n=n), encoding="utf-8")
+
+        def process(*args: str) -> tuple[float, str]:
+            start = time.perf_counter()
+            done = subprocess.run(
+                [sys.executable, *args], cwd=folder, capture_output=True, text=True, check=True
+            )
+            return time.perf_counter() - start, done.stdout
+
+        t_bare, out = process("bare.py")
+        w_bare = np.array(json.loads(out.strip().splitlines()[-1]))
+        t_cli, _ = process("-m", "aerovib", "run", "chain.toml", "--out", "out")
+        results = json.loads((here / "out" / "results.json").read_text(encoding="utf-8"))
+        w = np.array(results["analyses"][0]["results"]["natural_frequencies_rad_s"])
+    return Row(
+        f"`aerovib run` on a {n:,}-DOF chain model (process, report included)",
+        t_cli,
+        "python script calling eigsh(K, k=10, sigma=0)",
+        t_bare,
+        f"rel. error {error(w, n):.1e} (eigsh {error(w_bare, n):.1e})",
+    )

@@ -16,15 +16,16 @@ structures) goes through :func:`eigensolve` or :class:`Pencil`, which choose the
   ARPACK users' guide, Lehoucq, Sorensen & Yang, 1998, section 4.3). The factorization of
   K - sigma M is passed as ``OPinv``: SuperLU in symmetric mode (``permc_spec =
   "MMD_AT_PLUS_A"``, diagonal pivots) by default, CHOLMOD (scikit-sparse) when importable.
-* **strain-factor** for a dense problem whose K was assembled from springs (:class:`Springs`,
-  K = B^T B): the SVD of the scaled factor B S (S = M^-1/2) by LAPACK's gejsv, accurate to
-  relative round-off times the condition number of B S with its rows and columns scaled
-  (:meth:`Pencil._strain_modes`). Masses [1, 1], a spring of 1 to ground and a coupling of
-  1e16: K holds 1 + 1e16 = 1e16 and is singular in float64, but lambda_1 = 1/2 (the masses
-  move together on the ground spring, k / (m1 + m2)) comes out to eps. The rigid-body modes
-  are the parts of the spring graph with no spring to ground; a model whose scaled condition
-  number leaves the eigenvalues less than 1e-6 relative accuracy is refused
-  (:class:`IllConditionedError`), as is an eigenvalue outside float64's range.
+* **strain-factor** for a dense problem whose K was assembled from springs (:class:`Springs`, K
+  = B^T B) and is singular or too ill-conditioned for the dense route to keep 1e-10 relative
+  accuracy (:attr:`Pencil._assembly_loses_digits`): the SVD of the scaled factor B S (S =
+  M^-1/2) by LAPACK's gejsv, accurate to relative round-off times the condition number of B S
+  with its rows and columns scaled (:meth:`Pencil._strain_modes`). Masses [1, 1], a spring of 1
+  to ground and a coupling of 1e16: K holds 1 + 1e16 = 1e16 and is singular in float64, but
+  lambda_1 = 1/2 (the masses move together on the ground spring, k / (m1 + m2)) comes out to
+  eps. The rigid-body modes are the parts of the spring graph with no spring to ground; a model
+  whose scaled condition number leaves the eigenvalues less than 1e-6 relative accuracy is
+  refused (:class:`IllConditionedError`), as is an eigenvalue outside float64's range.
 
 The shift. sigma = 0 when K factors with pivots well above round-off (K positive definite).
 Otherwise K is singular (rigid-body modes, or a floating part) and the shift is negative,
@@ -100,6 +101,9 @@ PIVOT_TOLERANCE = 1e-12
 
 WIDE_SPECTRUM = 1e4
 """(lambda_max - sigma) / (lambda_1 - sigma) above which the upper modes are solved directly."""
+
+STRAIN_CONDITION = 1e-10
+"""A springs model whose K leaves the dense route less relative accuracy takes the strain factor."""
 
 RESOLVABLE = 1e-6
 """The strain-factor route refuses a model whose eigenvalue error bound exceeds this."""
@@ -421,7 +425,7 @@ class Pencil:
             raise ValueError(f"count must be between 1 and {n} (got {count})")
         lowest = sigma is None
         dense = not self.sparse or n <= DENSE_SIZE or count is None or 2 * count >= n
-        if dense and self.springs is not None:
+        if dense and self.springs is not None and self._assembly_loses_digits:
             return self._strain_solve(count, sigma)
         shift = self.shift() if lowest else float(sigma)
         if dense:
@@ -469,6 +473,8 @@ class Pencil:
         except la.LinAlgError:  # A is not numerically positive definite: solve the direct pair
             return la.eigh(K, M, subset_by_index=_subset(0, k - 1, n), check_finite=False)
         mu, v = mu[::-1], v[:, ::-1]
+        if not np.all(np.isfinite(mu)) or mu[0] == 0:
+            raise IllConditionedError(_OUT_OF_RANGE)
         if mu[-1] > 0 and mu[0] / mu[-1] <= WIDE_SPECTRUM:
             return shift + 1.0 / mu, v / np.sqrt(mu)  # v^T M v = mu v^T A v = mu
         # a wide spectrum: mode j is taken from the direct pair when that is the more accurate,
@@ -546,10 +552,7 @@ class Pencil:
         values[:rigid] = 0.0
         elastic = values[rigid:]
         if np.any(elastic == 0) or not np.all(np.isfinite(elastic)):
-            raise IllConditionedError(
-                "an elastic eigenvalue lies outside float64's range (below 1e-308 or above "
-                "1e308 rad^2/s^2): rescale the model's units"
-            )
+            raise IllConditionedError(_OUT_OF_RANGE)
         condition = _scaled_condition(A, n - rigid)
         bound = 2 * n * np.finfo(float).eps * condition
         if bound > RESOLVABLE:
@@ -558,6 +561,32 @@ class Pencil:
                 f"its eigenvalues only to {bound:.1g} relative"
             )
         return values, vectors, rigid, condition
+
+    @cached_property
+    def _assembly_loses_digits(self) -> bool:
+        """Whether the springs' K is too ill-conditioned for the dense route (use B instead).
+
+        True when K is singular to its pivots (rigid-body modes, or a stiff coupling that
+        rounding has made singular: 1 + 1e16 = 1e16), or when eps kappa(D^-1/2 K D^-1/2)
+        > :data:`STRAIN_CONDITION` (D = diag K), the relative error the dense route can
+        leave in the lowest eigenvalue (Demmel & Veselic, SIAM J. Matrix Anal. Appl. 13
+        (1992) 1204). A well-conditioned model keeps the faster dense route: the SVD of the
+        strain factor costs about ten times ``eigh``.
+        """
+        try:
+            if self.shift() != 0.0:
+                return True
+        except NotSemidefiniteError:
+            return True
+        K = self.K.toarray() if self.sparse else self.K
+        d = np.sqrt(np.diagonal(K))
+        scaled = K / np.outer(d, d)
+        try:
+            R = la.cholesky(scaled, check_finite=False)
+        except la.LinAlgError:
+            return True
+        rcond, _ = la.lapack.dpocon(R, float(np.max(np.sum(np.abs(scaled), axis=0))))
+        return not rcond * STRAIN_CONDITION > np.finfo(float).eps
 
     def _strain_solve(self, count: int | None, sigma: float | None) -> Eigenpairs:
         values, vectors, rigid, condition = self._strain_modes
@@ -686,6 +715,10 @@ def _subset(first: int, last: int, n: int) -> list[int] | None:
     return None if first == 0 and last == n - 1 else [first, last]
 
 
+_OUT_OF_RANGE = (
+    "an elastic eigenvalue lies outside float64's range (below 1e-308 or above 1e308 "
+    "rad^2/s^2): rescale the model's units"
+)
 _NOT_PSD = "must be positive semi-definite (K - sigma M has a negative pivot at a small shift)"
 
 

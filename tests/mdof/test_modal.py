@@ -516,10 +516,11 @@ def test_stiff_and_graded_two_mass_models_keep_every_frequency(m1, m2, kg, kc):
     # exact roots of the characteristic quadratic (two_mass_exact)
     exact = two_mass_exact(m1, m2, kg, kc)
     r = modal_analysis(two_masses(m1, m2, kg, kc))
-    assert r.method == "strain-factor"
     assert r.rigid_body_modes == 0  # never invented
     assert r.natural_frequencies_rad_s**2 == pytest.approx(exact, rel=1e-13)
-    assert np.all(r.residuals < 1e-14)  # componentwise backward error: about eps
+    if kc >= 1e12:  # the ill-conditioned ones take the strain factor
+        assert r.method == "strain-factor"
+        assert np.all(r.residuals < 1e-14)  # componentwise backward error: about eps
 
 
 def test_huge_coupling_tends_to_the_two_masses_on_the_ground_spring():
@@ -551,20 +552,26 @@ def test_strain_factor_rigid_body_modes_come_from_the_spring_graph():
     assert r.natural_frequencies_rad_s[2] ** 2 == pytest.approx(1.0 + 2e-300, rel=1e-14)
 
 
-def test_strain_factor_with_a_full_mass_matrix_matches_eigh():
-    # M not diagonal: A = B S L^-T; a well-conditioned pencil, so scipy's eigh is the reference
-    import scipy.linalg as la
-
+def test_strain_factor_with_a_full_mass_matrix_matches_60_digit_arithmetic():
+    # M not diagonal: A = B S L^-T. A coupling of 1e14 makes K's assembly lose 14 digits; the
+    # reference is L^-1 K L^-T (M = L L^T) in 60-digit arithmetic, K exact from the springs
+    mp = pytest.importorskip("mpmath").mp
+    mp.dps = 60
     M = [[2.0, 0.5, 0.0], [0.5, 3.0, 0.2], [0.0, 0.2, 1.0]]
+    k = [5.0, 1e14, 7.0]  # 0 to ground, 0-1, 1-2
     springs = [
-        {"between": [0, "ground"], "stiffness": 5.0},
-        {"between": [0, 1], "stiffness": 2.0},
-        {"between": [1, 2], "stiffness": 7.0},
+        {"between": [0, "ground"], "stiffness": k[0]},
+        {"between": [0, 1], "stiffness": k[1]},
+        {"between": [1, 2], "stiffness": k[2]},
     ]
-    s = MDOF(mass_matrix=M, springs=springs)
-    r = modal_analysis(s)
+    r = modal_analysis(MDOF(mass_matrix=M, springs=springs))
     assert r.method == "strain-factor"
-    reference = la.eigh(s.stiffness_matrix, np.array(M), eigvals_only=True)
+    K = mp.matrix(
+        [[k[0] + k[1], -k[1], 0], [-k[1], k[1] + k[2], -k[2]], [0, -k[2], k[2]]]
+    )
+    L = mp.cholesky(mp.matrix(M))
+    A = mp.inverse(L) * K * mp.inverse(L).T
+    reference = sorted(float(x) for x in mp.eigsy(A, eigvals_only=True))
     assert r.natural_frequencies_rad_s**2 == pytest.approx(reference, rel=1e-12)
     assert r.orthogonality_error < 1e-13
 
