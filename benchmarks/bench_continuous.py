@@ -109,8 +109,26 @@ def run(quick: bool = False) -> list[Row]:
             f"(bounds hold: {bounded}); scipy {_errors(base, exact)}",
         )
     )
+    # the fair baseline: one mesh fine enough for scipy to reach aerovib's accuracy. Cubic
+    # Hermite elements converge as h^4 in the frequencies (Strang & Fix, section 6.3), so
+    # the mesh grows by (error ratio)^(1/4); it is then checked, not assumed
+    target = float(np.max(err))
+    ratio = float(np.max(np.abs(base / exact - 1))) / target
+    fair = math.ceil(fine * max(ratio, 1.0) ** 0.25 * 1.05)
+    t_fair, base_fair = best_of(lambda: scipy_cantilever(fair, count), repeat=1)
+    reached = float(np.max(np.abs(base_fair / exact - 1)))
+    rows.append(
+        Row(
+            f"cantilever, {count} modes, tolerance 1e-6",
+            t_ours,
+            f"eigsh, one mesh of {fair:,} elements (the same accuracy)",
+            t_fair,
+            f"aerovib max {target:.1e}; scipy max {reached:.1e} "
+            f"({'reaches' if reached <= target else 'short of'} aerovib's)",
+        )
+    )
     # -- rod, 50 modes: tolerance route, and a 1,000,000-element mesh -----------------------
-    count, fine = (20, 100_000) if quick else (50, 1_000_000)
+    count, fine = (20, 30_000) if quick else (50, 1_000_000)
     exact = (np.arange(1, count + 1) - 0.5) * math.pi
     rod = Rod(length=1.0, youngs_modulus=1.0, density=1.0, area=1.0, boundary="fixed-free")
     t_base, base = best_of(lambda: scipy_rod(fine, count), repeat=1)

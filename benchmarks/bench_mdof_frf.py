@@ -26,7 +26,7 @@ def _error(ours: np.ndarray, reference: np.ndarray) -> float:
 
 
 def sparse_chain(quick: bool) -> Row:
-    n, points = (2_000, 500) if quick else (10_000, 2_000)
+    n, points = (1_000, 200) if quick else (10_000, 2_000)
     system = MDOF(chain={"count": n, "mass": 1.0, "stiffness": 1e4, "damping": 2.0})
     outputs = [n // 2, n - 1]
 
@@ -54,7 +54,7 @@ def sparse_chain(quick: bool) -> Row:
 
 
 def dense_model(quick: bool) -> Row:
-    n, points = (100, 2_000) if quick else (100, 10_000)
+    n, points = (100, 500) if quick else (100, 10_000)
     rng = np.random.default_rng(0)
     a = rng.standard_normal((n, n))
     M = np.diag(rng.uniform(1.0, 2.0, n))

@@ -72,7 +72,7 @@ def run(quick: bool = False) -> list[Row]:
         )
     )
 
-    big = 100_000 if quick else 1_000_000
+    big = 30_000 if quick else 1_000_000
     system = MDOF(chain={"count": big, "mass": 1.0, "stiffness": 1.0})
     Kb, Mb = system.stiffness_matrix, system.mass_matrix
     v0 = np.random.default_rng(0).standard_normal(big)

@@ -34,7 +34,7 @@ def chain(n: int) -> MDOF:
 
 
 def run(quick: bool = False) -> list[Row]:
-    n, points = (50, 10_001) if quick else (200, 100_001)
+    n, points = (30, 5_001) if quick else (200, 100_001)
     system = chain(n)
     assert system.damping_kind == "general"
     outputs = [n - 1, n // 2]

@@ -35,7 +35,7 @@ def exact(m, c, k, t):
 
 
 def run(quick: bool = False) -> list[Row]:
-    n = 100_000 if quick else 1_000_000
+    n = 30_000 if quick else 1_000_000
     duration = 100.0
     system = aerovib.SDOF(mass=1.0, stiffness=400.0, damping_ratio=0.02)
     m, c, k = system.m, system.c, system.k

@@ -3,11 +3,12 @@
 Two studies, each run on the three backends in this one run:
 
 - a flutter map of the typical section (Hodges & Pierce's, p-k with Theodorsen's function):
-  2,000 points over x_theta and mu, about 0.1 s each: the parallel backends should approach
-  the number of workers;
-- a Monte Carlo of an sdof system with a lognormal stiffness: 10,000 samples of about 0.1 ms
-  each, where the per-point overhead (loading and validating each point's model, writing its
-  record) and the start-up of the workers are what is measured.
+  300 points over x_theta and mu (20 with ``--quick``), about 0.1 s each: the parallel
+  backends should approach the number of workers;
+- a Monte Carlo of an sdof system with a lognormal stiffness: 10,000 samples (1,000 with
+  ``--quick``) of about 0.1 ms each, where the per-point overhead (loading and validating
+  each point's model, writing its record) and the start-up of the workers are what is
+  measured.
 
 Each parallel row is timed against the serial sweep (speed-up) and checked against it record
 by record (bit-identical); its note gives the start-up of that backend (a two-point sweep
@@ -268,13 +269,13 @@ def study(name, model, loop, baseline_share=1.0):
 
 
 def run(quick: bool = False) -> list[Row]:
-    n_x, n_mu = (5, 6) if quick else (50, 40)  # 30 or 2,000 points
+    n_x, n_mu = (4, 5) if quick else (20, 15)  # 20 or 300 points
     flutter = aerovib.loads(FLUTTER.format(n_x=n_x, n_mu=n_mu), source="flutter_map.toml")
     samples = 1000 if quick else 10_000
     mc = aerovib.loads(MONTE_CARLO.format(n=samples), source="monte_carlo.toml")
     rows = [] if quick else cold_start_rows(MONTE_CARLO.format(n=2).split("[sweep]")[0])
     two_points(mc, spec_of(mc), "processes")  # this process's forkserver imports aerovib now
-    rows += study("flutter map", flutter, flutter_loop, baseline_share=1.0 if quick else 0.1)
+    rows += study("flutter map", flutter, flutter_loop, baseline_share=1.0 if quick else 0.2)
     rows += study("sdof Monte Carlo", mc, sdof_loop)
     return rows
 
