@@ -566,9 +566,7 @@ def test_strain_factor_with_a_full_mass_matrix_matches_60_digit_arithmetic():
     ]
     r = modal_analysis(MDOF(mass_matrix=M, springs=springs))
     assert r.method == "strain-factor"
-    K = mp.matrix(
-        [[k[0] + k[1], -k[1], 0], [-k[1], k[1] + k[2], -k[2]], [0, -k[2], k[2]]]
-    )
+    K = mp.matrix([[k[0] + k[1], -k[1], 0], [-k[1], k[1] + k[2], -k[2]], [0, -k[2], k[2]]])
     L = mp.cholesky(mp.matrix(M))
     A = mp.inverse(L) * K * mp.inverse(L).T
     reference = sorted(float(x) for x in mp.eigsy(A, eigvals_only=True))
@@ -606,3 +604,12 @@ def test_a_pencil_float64_cannot_resolve_is_refused_with_its_condition_number(mo
     with pytest.raises(AnalysisError, match=r"condition number \d") as info:
         modal_analysis(fresh)
     assert "\n" not in str(info.value)
+
+
+def test_stiff_joint_example():
+    # examples/stiff_joint_modes.toml: the roots of its characteristic quadratic (two_mass_exact)
+    r = run(examples_dir() / "stiff_joint_modes.toml").analyses[0].result
+    exact = two_mass_exact(50.0, 30.0, 2e4, 2e15)
+    assert exact[0] == pytest.approx(249.999999999648, rel=1e-14)
+    assert r.method == "strain-factor" and r.rigid_body_modes == 0
+    assert r.natural_frequencies_rad_s**2 == pytest.approx(exact, rel=1e-13)
