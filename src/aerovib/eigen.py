@@ -394,6 +394,14 @@ class Pencil:
             raise NotSemidefiniteError(_NOT_PSD) from None
         return sigma
 
+    @cached_property
+    def _definite(self) -> bool:
+        """K positive definite to its pivots (the default shift is 0)."""
+        try:
+            return self.shift() == 0.0
+        except NotSemidefiniteError:
+            return False
+
     def shift(self) -> float:
         """The default shift: 0 for positive definite K, else -1e-10 s (module docstring).
 
@@ -441,7 +449,7 @@ class Pencil:
         order = np.argsort(values, kind="stable")
         values, vectors = values[order], vectors[:, order]
         rigid = np.abs(values) <= RIGID_TOLERANCE * self.scale
-        if np.any(rigid) and self.shift() == 0.0:
+        if np.any(rigid) and self._definite:
             rigid[:] = False  # K is positive definite: a tiny lambda is elastic (a heavy mass)
         values = np.where(rigid, 0.0, values)
         vectors = np.ascontiguousarray(vectors)
