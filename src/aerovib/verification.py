@@ -379,6 +379,21 @@ def _characteristic_pole() -> complex:
     return complex(min(upper, key=abs))
 
 
+def _two_mass_w1(m1: float, m2: float, k_ground: float, k_joint: float) -> float:
+    """sqrt of the small root of m1 m2 x^2 - ((k_g + k_j) m2 + k_j m1) x + k_g k_j = 0, taken
+    as the product of the roots over the large one (no cancellation)."""
+    a = m1 * m2
+    b = (k_ground + k_joint) * m2 + k_joint * m1
+    c = k_ground * k_joint
+    big = (b + math.sqrt(b * b - 4 * a * c)) / (2 * a)
+    return math.sqrt(c / (a * big))
+
+
+def _stiff_pair_w1(m1: float, m2: float, k_ground: float, k_joint: float) -> float:
+    springs = [_spring(0, "ground", k_ground), _spring(0, 1, k_joint)]
+    return _modes(_mdof(masses=[m1, m2], springs=springs)).natural_frequencies_rad_s[0]
+
+
 # -- absorbers ------------------------------------------------------------------------------
 def _absorber(system: Any, **settings: Any) -> Any:
     return _aerovib().vibration_absorber(system, **settings)
@@ -1788,6 +1803,29 @@ CASES: tuple[Case, ...] = (
         -_characteristic_pole().real / abs(_characteristic_pole()),
         lambda: _complex_modes().damping_ratios[0],
         CLOSED_FORM,
+    ),
+    Case(
+        "mdof-stiff-joint-w1",
+        "mdof modes",
+        "50 kg on 20 kN/m to ground, 30 kg joined to it by 2e15 N/m (K keeps the 20 kN/m only "
+        "to 2e-5): w_1",
+        "closed form: the small root of m1 m2 w^4 - ((k_g + k_j) m2 + k_j m1) w^2 + k_g k_j = 0 "
+        "(Rao, 6th ed., section 5.3); examples/stiff_joint_modes.toml",
+        _two_mass_w1(50.0, 30.0, 2e4, 2e15),
+        lambda: _stiff_pair_w1(50.0, 30.0, 2e4, 2e15),
+        CLOSED_FORM,
+        "rad/s",
+    ),
+    Case(
+        "mdof-rigid-coupling-w1",
+        "mdof modes",
+        "1 kg on 1 N/m to ground, 1 kg joined to it by 1e16 N/m (1 + 1e16 = 1e16: K is "
+        "singular in float64): w_1, no rigid-body mode",
+        "closed form as above; the coupling's limit is sqrt(k_g / (m1 + m2)) = 0.70711 rad/s",
+        _two_mass_w1(1.0, 1.0, 1.0, 1e16),
+        lambda: _stiff_pair_w1(1.0, 1.0, 1.0, 1e16),
+        CLOSED_FORM,
+        "rad/s",
     ),
     # -- mdof response ---------------------------------------------------------------------
     Case(
