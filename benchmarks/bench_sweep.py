@@ -104,7 +104,8 @@ if __name__ == "__main__":
 
 
 # the machine's own ceiling: the plain loop in WORKERS independent interpreters at once, each
-# on its share of the points, all starting at one agreed time (their imports not counted)
+# on its share of the points; each says "ready" once imported and warm, and all start when
+# told "go" (so that a slow import on a loaded machine is not counted)
 CEILING = """
 import gc, sys, time
 sys.path.insert(0, {here!r})
@@ -113,10 +114,11 @@ points = {points!r}
 bench_sweep.{loop}(points[:3])  # warm, and the imports out of the collector's way
 gc.collect()
 gc.freeze()
-while time.time() < {start!r}:
-    time.sleep(0.001)
+print("ready", flush=True)
+sys.stdin.readline()
+start = time.time()
 bench_sweep.{loop}(points)
-print(time.time())
+print(start, time.time(), flush=True)
 """
 
 
@@ -157,19 +159,23 @@ def ceiling(loop, points) -> float:
     from pathlib import Path
 
     here = str(Path(__file__).resolve().parent)
-    start = time.time() + 5.0  # time enough for every interpreter to import aerovib
     with tempfile.TemporaryDirectory() as folder:
         children = []
         for k in range(WORKERS):
             script = Path(folder) / f"ceiling_{k}.py"
             share = points[k::WORKERS]
-            script.write_text(CEILING.format(here=here, points=share, start=start,
-                                             loop=loop.__name__))  # fmt: skip
+            script.write_text(CEILING.format(here=here, points=share, loop=loop.__name__))
             children.append(subprocess.Popen(
-                [sys.executable, "-W", "ignore", str(script)], stdout=subprocess.PIPE, text=True
+                [sys.executable, "-W", "ignore", str(script)],
+                stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True,
             ))  # fmt: skip
-        ends = [float(child.communicate()[0].split()[-1]) for child in children]
-    return max(ends) - start
+        for child in children:  # every interpreter imported and warm
+            assert child.stdout.readline().strip() == "ready"
+        for child in children:
+            child.stdin.write("go\n")
+            child.stdin.flush()
+        spans = [tuple(map(float, child.communicate()[0].split()[-2:])) for child in children]
+    return max(end for _, end in spans) - min(start for start, _ in spans)
 
 
 def cold_start_rows(model_text: str) -> list[Row]:
