@@ -801,14 +801,17 @@ def _pair(
 
     left = inverse[0] @ inp  # (n_in,) complex
     g = np.empty(u.shape[1], dtype=complex)
-    g.real[1:] = left.real @ u[:, :-1]
-    g.imag[1:] = left.imag @ u[:, :-1]
+    if u.shape[0] == 1:  # one input: a complex scalar times it, in one pass
+        np.multiply(u[0, :-1], left[0], out=g[1:])
+    else:
+        g.real[1:] = left.real @ u[:, :-1]
+        g.imag[1:] = left.imag @ u[:, :-1]
     g[0] = inverse[0] @ xi0
     mu = np.exp(lam * dt)
     eta = scipy.signal.lfilter([1.0], [1.0, -mu], g)
     v = basis[:, 0]
     to_block = 2.0 * np.column_stack([v.real, -v.imag])
-    return np.vstack([eta.real, eta.imag]), to_block
+    return eta.view(float).reshape(-1, 2).T, to_block  # rows Re eta, Im eta: a view
 
 
 def _one_part(phi: np.ndarray, inp: np.ndarray, u: np.ndarray, xi0: np.ndarray):
