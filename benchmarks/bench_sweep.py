@@ -3,11 +3,12 @@
 Two studies, each run on the three backends in this one run:
 
 - a flutter map of the typical section (Hodges & Pierce's, p-k with Theodorsen's function):
-  2,000 points over x_theta and mu, about 0.1 s each: the parallel backends should approach
-  the number of workers;
-- a Monte Carlo of an sdof system with a lognormal stiffness: 10,000 samples of about 0.1 ms
-  each, where the per-point overhead (loading and validating each point's model, writing its
-  record) and the start-up of the workers are what is measured.
+  300 points over x_theta and mu (20 with ``--quick``), about 0.1 s each: the parallel
+  backends should approach the number of workers;
+- a Monte Carlo of an sdof system with a lognormal stiffness: 10,000 samples (1,000 with
+  ``--quick``) of about 0.1 ms each, where the per-point overhead (loading and validating
+  each point's model, writing its record) and the start-up of the workers are what is
+  measured.
 
 Each parallel row is timed against the serial sweep (speed-up) and checked against it record
 by record (bit-identical); its note gives the start-up of that backend (a two-point sweep
@@ -103,7 +104,8 @@ if __name__ == "__main__":
 
 
 # the machine's own ceiling: the plain loop in WORKERS independent interpreters at once, each
-# on its share of the points, all starting at one agreed time (their imports not counted)
+# on its share of the points; each says "ready" once imported and warm, and all start when
+# told "go" (so that a slow import on a loaded machine is not counted)
 CEILING = """
 import gc, sys, time
 sys.path.insert(0, {here!r})
@@ -112,10 +114,11 @@ points = {points!r}
 bench_sweep.{loop}(points[:3])  # warm, and the imports out of the collector's way
 gc.collect()
 gc.freeze()
-while time.time() < {start!r}:
-    time.sleep(0.001)
+print("ready", flush=True)
+sys.stdin.readline()
+start = time.time()
 bench_sweep.{loop}(points)
-print(time.time())
+print(start, time.time(), flush=True)
 """
 
 
@@ -156,19 +159,23 @@ def ceiling(loop, points) -> float:
     from pathlib import Path
 
     here = str(Path(__file__).resolve().parent)
-    start = time.time() + 5.0  # time enough for every interpreter to import aerovib
     with tempfile.TemporaryDirectory() as folder:
         children = []
         for k in range(WORKERS):
             script = Path(folder) / f"ceiling_{k}.py"
             share = points[k::WORKERS]
-            script.write_text(CEILING.format(here=here, points=share, start=start,
-                                             loop=loop.__name__))  # fmt: skip
+            script.write_text(CEILING.format(here=here, points=share, loop=loop.__name__))
             children.append(subprocess.Popen(
-                [sys.executable, "-W", "ignore", str(script)], stdout=subprocess.PIPE, text=True
+                [sys.executable, "-W", "ignore", str(script)],
+                stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True,
             ))  # fmt: skip
-        ends = [float(child.communicate()[0].split()[-1]) for child in children]
-    return max(ends) - start
+        for child in children:  # every interpreter imported and warm
+            assert child.stdout.readline().strip() == "ready"
+        for child in children:
+            child.stdin.write("go\n")
+            child.stdin.flush()
+        spans = [tuple(map(float, child.communicate()[0].split()[-2:])) for child in children]
+    return max(end for _, end in spans) - min(start for start, _ in spans)
 
 
 def cold_start_rows(model_text: str) -> list[Row]:
@@ -268,13 +275,13 @@ def study(name, model, loop, baseline_share=1.0):
 
 
 def run(quick: bool = False) -> list[Row]:
-    n_x, n_mu = (5, 6) if quick else (50, 40)  # 30 or 2,000 points
+    n_x, n_mu = (4, 5) if quick else (20, 15)  # 20 or 300 points
     flutter = aerovib.loads(FLUTTER.format(n_x=n_x, n_mu=n_mu), source="flutter_map.toml")
     samples = 1000 if quick else 10_000
     mc = aerovib.loads(MONTE_CARLO.format(n=samples), source="monte_carlo.toml")
     rows = [] if quick else cold_start_rows(MONTE_CARLO.format(n=2).split("[sweep]")[0])
     two_points(mc, spec_of(mc), "processes")  # this process's forkserver imports aerovib now
-    rows += study("flutter map", flutter, flutter_loop, baseline_share=1.0 if quick else 0.1)
+    rows += study("flutter map", flutter, flutter_loop, baseline_share=1.0 if quick else 0.2)
     rows += study("sdof Monte Carlo", mc, sdof_loop)
     return rows
 

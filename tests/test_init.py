@@ -26,7 +26,10 @@ def test_import_loads_no_heavy_dependency():
 
 
 def test_a_name_loads_its_module_on_first_use():
-    assert {"numpy", "pint"} <= imported_after("import aerovib; aerovib.SDOF")
+    assert "numpy" in imported_after("import aerovib; aerovib.SDOF")
+    # pint's registry is built on first use of a unit (aerovib.units.registry)
+    assert "pint" not in imported_after("import aerovib; aerovib.SDOF")
+    assert "pint" in imported_after("import aerovib; aerovib.SDOF(mass='1 kg', stiffness=1)")
     assert "sympy" not in imported_after("import aerovib; aerovib.ModelError")
 
 

@@ -16,6 +16,16 @@ structures) goes through :func:`eigensolve` or :class:`Pencil`, which choose the
   ARPACK users' guide, Lehoucq, Sorensen & Yang, 1998, section 4.3). The factorization of
   K - sigma M is passed as ``OPinv``: SuperLU in symmetric mode (``permc_spec =
   "MMD_AT_PLUS_A"``, diagonal pivots) by default, CHOLMOD (scikit-sparse) when importable.
+* **strain-factor** for a dense problem whose K was assembled from springs (:class:`Springs`, K
+  = B^T B) and is singular or too ill-conditioned for the dense route to keep 1e-10 relative
+  accuracy (:attr:`Pencil._assembly_loses_digits`): the SVD of the scaled factor B S (S =
+  M^-1/2) by LAPACK's gejsv, accurate to relative round-off times the condition number of B S
+  with its rows and columns scaled (:meth:`Pencil._strain_modes`). Masses [1, 1], a spring of 1
+  to ground and a coupling of 1e16: K holds 1 + 1e16 = 1e16 and is singular in float64, but
+  lambda_1 = 1/2 (the masses move together on the ground spring, k / (m1 + m2)) comes out to
+  eps. The rigid-body modes are the parts of the spring graph with no spring to ground; a model
+  whose scaled condition number leaves the eigenvalues less than 1e-6 relative accuracy is
+  refused (:class:`IllConditionedError`), as is an eigenvalue outside float64's range.
 
 The shift. sigma = 0 when K factors with pivots well above round-off (K positive definite).
 Otherwise K is singular (rigid-body modes, or a floating part) and the shift is negative,
@@ -33,6 +43,9 @@ basis of its subspace. Each mode carries its residual
 
 (2-norms), and for a rigid-body mode (|lambda| <= 1e-14 s), where K phi is itself the error,
 r_j = ||K phi_j|| / (s ||M phi_j||). Round-off alone makes r_j about eps lambda_max / lambda_j.
+A small lambda is a rigid-body mode only when K is singular (the shift is negative): a
+positive definite K has none, however heavy a mass makes lambda_1. The strain-factor route
+reports the componentwise backward error instead (:func:`backward_errors`).
 
 >>> import numpy as np
 >>> K = np.array([[2.0, -1.0], [-1.0, 1.0]])
@@ -63,10 +76,14 @@ __all__ = [
     "SHIFT",
     "Eigenpairs",
     "Factorization",
+    "IllConditionedError",
     "NotSemidefiniteError",
     "Pencil",
+    "Springs",
+    "backward_errors",
     "eigensolve",
     "factorize",
+    "orthogonality",
     "residuals",
 ]
 
@@ -85,11 +102,70 @@ PIVOT_TOLERANCE = 1e-12
 WIDE_SPECTRUM = 1e4
 """(lambda_max - sigma) / (lambda_1 - sigma) above which the upper modes are solved directly."""
 
+STRAIN_CONDITION = 1e-10
+"""A springs model whose K leaves the dense route less relative accuracy takes the strain factor."""
+
+RESOLVABLE = 1e-6
+"""The strain-factor route refuses a model whose eigenvalue error bound exceeds this."""
+
 Matrix = np.ndarray | sp.sparray | sp.spmatrix
 
 
 class NotSemidefiniteError(ValueError):
     """K - sigma M has a negative pivot: K has an eigenvalue below the (negative) shift."""
+
+
+class IllConditionedError(ValueError):
+    """float64 cannot resolve the modes: the scaled problem's condition number is too large."""
+
+
+@dataclass(frozen=True)
+class Springs:
+    """Discrete springs, K = sum_e k_e b_e b_e^T = B^T B with the strain factor B.
+
+    Row e of B is sqrt(k_e) (e_i - e_j) for a spring between DOFs i and j, sqrt(k_e) e_i for
+    one from DOF i to ground: B x is sqrt(k_e) times each spring's extension, and
+    x^T K x = |B x|^2 its strain energy (times two). Kept apart from K, the springs keep what
+    assembling K loses: 1 + 1e16 is 1e16 in float64, but sqrt(1) and sqrt(1e16) are both
+    rows of B.
+
+    Attributes
+    ----------
+    first, second : ndarray of int, shape (e,)
+        The DOFs each spring joins; ``second`` is -1 for ground.
+    stiffness : ndarray, shape (e,)
+        k_e [N/m or N m/rad], >= 0.
+    """
+
+    first: np.ndarray
+    second: np.ndarray
+    stiffness: np.ndarray
+
+    def factor(self, n: int) -> np.ndarray:
+        """B, shape (e, n): K = B^T B."""
+        rows = np.arange(len(self.stiffness))
+        root = np.sqrt(self.stiffness)
+        B = np.zeros((len(rows), n))
+        B[rows, self.first] = root
+        tied = self.second >= 0
+        B[rows[tied], self.second[tied]] = -root[tied]
+        return B
+
+    def floating_parts(self, n: int) -> int:
+        """Connected parts of the spring graph with no spring to ground: the rigid-body modes.
+
+        A DOF without springs is a part of its own. This is the dimension of the null space of
+        B (each floating part translates freely), exactly, from the graph alone.
+        """
+        from scipy.sparse.csgraph import connected_components
+
+        live = self.stiffness > 0
+        a, b = self.first[live], self.second[live]
+        ground = b < 0
+        b = np.where(ground, n, b)  # ground is node n
+        graph = sp.coo_matrix((np.ones(len(a)), (a, b)), shape=(n + 1, n + 1))
+        parts = connected_components(graph, directed=False, return_labels=False)
+        return parts - 1  # every part but the one holding ground
 
 
 @dataclass(frozen=True)
@@ -214,11 +290,16 @@ class Eigenpairs:
     rigid_body_modes : int
         How many eigenvalues are zero (|lambda| <= RIGID_TOLERANCE s).
     method : str
-        ``"dense"`` or ``"shift-invert"``.
+        ``"dense"``, ``"strain-factor"`` or ``"shift-invert"``.
     sigma : float
         The shift used.
     scale : float
         The stiffness scale s = max K_ii / M_ii.
+    condition : float
+        The condition number of the scaled strain factor (``method`` ``"strain-factor"``);
+        each eigenvalue's relative error is below 2 n eps times it. NaN for the other methods.
+    orthogonality_error : float
+        max of |Phi^T M Phi - I| and |Phi^T K Phi - diag(lambda)| / max lambda.
     """
 
     eigenvalues: np.ndarray
@@ -228,6 +309,8 @@ class Eigenpairs:
     method: str
     sigma: float
     scale: float
+    condition: float = math.nan
+    orthogonality_error: float = math.nan
 
 
 class Pencil:
@@ -243,9 +326,19 @@ class Pencil:
         sparse.
     backend : {"auto", "superlu", "cholmod"}
         The sparse factorization (see :func:`factorize`).
+    springs : Springs, optional
+        The springs that K was assembled from (K = B^T B). A problem solved dense then takes
+        the strain-factor route (:meth:`solve`), which keeps the lowest modes of stiff and
+        graded models that K itself has lost to round-off.
     """
 
-    def __init__(self, stiffness: Matrix, mass: Matrix, backend: str = "auto"):
+    def __init__(
+        self,
+        stiffness: Matrix,
+        mass: Matrix,
+        backend: str = "auto",
+        springs: Springs | None = None,
+    ):
         self.sparse = sp.issparse(stiffness) or sp.issparse(mass)
         if self.sparse:
             self.K, self.M = sp.csr_matrix(stiffness), sp.csr_matrix(mass)
@@ -253,7 +346,10 @@ class Pencil:
             self.K, self.M = np.asarray(stiffness, float), np.asarray(mass, float)
         self.n = self.K.shape[0]
         self.backend = backend
+        usable = springs is not None and bool(np.all(springs.stiffness >= 0))
+        self.springs = springs if usable else None
         self._factors: dict[float, Factorization] = {}
+        self._cholesky: np.ndarray | None = None  # upper R, K = R^T R, once the shift proved it
 
     @cached_property
     def scale(self) -> float:
@@ -287,6 +383,7 @@ class Pencil:
             R = la.cholesky(self.K, lower=False, check_finite=False)
             ratio = np.diagonal(R) ** 2 / np.diagonal(self.K)
             if np.min(ratio, initial=np.inf) > PIVOT_TOLERANCE:
+                self._cholesky = R  # the inverted pair reuses it
                 return 0.0
         except la.LinAlgError:
             pass
@@ -296,6 +393,14 @@ class Pencil:
         except la.LinAlgError:
             raise NotSemidefiniteError(_NOT_PSD) from None
         return sigma
+
+    @cached_property
+    def _definite(self) -> bool:
+        """K positive definite to its pivots (the default shift is 0)."""
+        try:
+            return self.shift() == 0.0
+        except NotSemidefiniteError:
+            return False
 
     def shift(self) -> float:
         """The default shift: 0 for positive definite K, else -1e-10 s (module docstring).
@@ -327,8 +432,10 @@ class Pencil:
         if count is not None and not 1 <= count <= n:
             raise ValueError(f"count must be between 1 and {n} (got {count})")
         lowest = sigma is None
-        shift = self.shift() if lowest else float(sigma)
         dense = not self.sparse or n <= DENSE_SIZE or count is None or 2 * count >= n
+        if dense and self.springs is not None and self._assembly_loses_digits:
+            return self._strain_solve(count, sigma)
+        shift = self.shift() if lowest else float(sigma)
         if dense:
             if count is None and self.sparse and n > DENSE_SIZE * 20:
                 raise ValueError(
@@ -337,21 +444,25 @@ class Pencil:
             values, vectors = self._dense(count, shift, lowest)
             method = "dense"
         else:
-            values, vectors = self._shift_invert(count, shift)
+            values, vectors = self._refine(*self._shift_invert(count, shift))
             method = "shift-invert"
         order = np.argsort(values, kind="stable")
         values, vectors = values[order], vectors[:, order]
         rigid = np.abs(values) <= RIGID_TOLERANCE * self.scale
+        if np.any(rigid) and self._definite:
+            rigid[:] = False  # K is positive definite: a tiny lambda is elastic (a heavy mass)
         values = np.where(rigid, 0.0, values)
-        vectors = _m_normalize(vectors, self.M)
+        vectors = np.ascontiguousarray(vectors)
+        vectors, kv, mv = _m_normalize(vectors, self.M, self.K @ vectors)
         return Eigenpairs(
             eigenvalues=values,
             vectors=vectors,
-            residuals=residuals(self.K, self.M, values, vectors, self.scale),
+            residuals=residuals(self.K, self.M, values, vectors, self.scale, (kv, mv)),
             rigid_body_modes=int(np.count_nonzero(rigid)),
             method=method,
             sigma=shift,
             scale=self.scale,
+            orthogonality_error=orthogonality(values, vectors, kv, mv),
         )
 
     def _dense(self, count: int | None, shift: float, lowest: bool) -> tuple[np.ndarray, ...]:
@@ -366,10 +477,12 @@ class Pencil:
         k = count or n
         # inverted pair M v = mu A v, mu = 1/(lambda - shift): the largest mu are the lowest modes
         try:
-            mu, v = la.eigh(M, A, subset_by_index=_subset(n - k, n - 1, n), check_finite=False)
+            mu, v = self._inverted(M, A, k, shift)
         except la.LinAlgError:  # A is not numerically positive definite: solve the direct pair
             return la.eigh(K, M, subset_by_index=_subset(0, k - 1, n), check_finite=False)
         mu, v = mu[::-1], v[:, ::-1]
+        if not np.all(np.isfinite(mu)) or mu[0] == 0:
+            raise IllConditionedError(_OUT_OF_RANGE)
         if mu[-1] > 0 and mu[0] / mu[-1] <= WIDE_SPECTRUM:
             return shift + 1.0 / mu, v / np.sqrt(mu)  # v^T M v = mu v^T A v = mu
         # a wide spectrum: mode j is taken from the direct pair when that is the more accurate,
@@ -382,6 +495,129 @@ class Pencil:
         values = np.where(use, inverted, direct)
         vectors = np.where(use, v / np.sqrt(np.where(use, mu, 1.0)), w)
         return values, vectors
+
+    def _inverted(
+        self, M: np.ndarray, A: np.ndarray, k: int, shift: float
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """The k largest mu of M v = mu A v, v^T A v = 1 (what ``eigh(M, A)`` gives).
+
+        At shift 0 the Cholesky factor A = K = R^T R that proved K positive definite is
+        reused: C = R^-T M R^-1 (LAPACK sygst), C y = mu y, v = R^-1 y. ``eigh(M, A)`` would
+        factor K a second time.
+        """
+        n = self.n
+        subset = _subset(n - k, n - 1, n)
+        R = self._cholesky if shift == 0.0 else None
+        if R is None:
+            return la.eigh(M, A, subset_by_index=subset, check_finite=False)
+        C, info = la.lapack.dsygst(M, R, itype=1, lower=0)
+        if info != 0:
+            raise la.LinAlgError(f"sygst failed (info {info})")
+        mu, y = la.eigh(C, lower=False, subset_by_index=subset, check_finite=False)
+        return mu, la.solve_triangular(R, y, check_finite=False)
+
+    @cached_property
+    def _strain_modes(self) -> tuple[np.ndarray, np.ndarray, int, float]:
+        """All modes from the strain factor: eigenvalues, vectors, rigid-body modes, condition.
+
+        With M = S^-1 L L^T S^-1 (S = diag(M)^-1/2, L the Cholesky factor of the unit-diagonal
+        S M S; L = I for a diagonal M) and K = B^T B, the pencil is the SVD of the scaled
+        factor A = B S L^-T: lambda_j = sigma_j^2, phi_j = S L^-T v_j. LAPACK's gejsv
+        (Drmac & Veselic, SIAM J. Matrix Anal. Appl. 29 (2008) 1322 and 1348; JOBA = 'F',
+        row-pivoted QR then one-sided Jacobi) computes each sigma_j with a relative error
+        about eps kappa, kappa the condition number of A once its rows and columns are scaled
+        (Demmel et al., Linear Algebra Appl. 299 (1999) 21): stiff springs beside soft ones,
+        and light masses beside heavy ones, cost nothing. K = B^T B itself is never
+        factored, so the cancellation in its entries (1 + 1e16 = 1e16) never happens. The
+        rigid-body modes are counted from the spring graph, never from a small number.
+        """
+        n = self.n
+        B = self.springs.factor(n)
+        M = self.M.toarray() if self.sparse else self.M
+        scale = 1.0 / np.sqrt(np.diagonal(M))
+        if _off_diagonal(M):
+            L = la.cholesky(scale[:, None] * M * scale, lower=True, check_finite=False)
+            A = la.solve_triangular(L, (B * scale).T, lower=True, check_finite=False).T
+
+            def back(Y: np.ndarray) -> np.ndarray:
+                return scale[:, None] * la.solve_triangular(L.T, Y, check_finite=False)
+        else:
+            A = B * scale
+
+            def back(Y: np.ndarray) -> np.ndarray:
+                return scale[:, None] * Y
+
+        if A.shape[0] < n:  # gejsv needs rows >= columns; zero rows change nothing
+            A = np.vstack([A, np.zeros((n - A.shape[0], n))])
+        rigid = self.springs.floating_parts(n)
+        # joba 2 = 'F' (full accuracy for row and column scaled A), jobu 3 = 'N', jobv 0 = 'V'
+        sva, _, V, work, _, info = la.lapack.dgejsv(A, joba=2, jobu=3, jobv=0, jobr=0, jobp=0)
+        if info != 0:
+            raise np.linalg.LinAlgError(f"the SVD of the strain factor failed (info {info})")
+        with np.errstate(over="ignore", under="ignore"):
+            values = (sva * (work[0] / work[1]))[::-1] ** 2
+        vectors = back(V[:, ::-1])
+        values[:rigid] = 0.0
+        elastic = values[rigid:]
+        if np.any(elastic == 0) or not np.all(np.isfinite(elastic)):
+            raise IllConditionedError(_OUT_OF_RANGE)
+        condition = _scaled_condition(A, n - rigid)
+        bound = 2 * n * np.finfo(float).eps * condition
+        if bound > RESOLVABLE:
+            raise IllConditionedError(
+                f"the scaled stiffness has condition number {condition:.3g}: float64 resolves "
+                f"its eigenvalues only to {bound:.1g} relative"
+            )
+        return values, vectors, rigid, condition
+
+    @cached_property
+    def _assembly_loses_digits(self) -> bool:
+        """Whether the springs' K is too ill-conditioned for the dense route (use B instead).
+
+        True when K is singular to its pivots (rigid-body modes, or a stiff coupling that
+        rounding has made singular: 1 + 1e16 = 1e16), or when eps kappa(D^-1/2 K D^-1/2)
+        > :data:`STRAIN_CONDITION` (D = diag K), the relative error the dense route can
+        leave in the lowest eigenvalue (Demmel & Veselic, SIAM J. Matrix Anal. Appl. 13
+        (1992) 1204). A well-conditioned model keeps the faster dense route: the SVD of the
+        strain factor costs about ten times ``eigh``.
+        """
+        try:
+            if self.shift() != 0.0:
+                return True
+        except NotSemidefiniteError:
+            return True
+        K = self.K.toarray() if self.sparse else self.K
+        d = np.sqrt(np.diagonal(K))
+        scaled = K / np.outer(d, d)
+        try:
+            R = la.cholesky(scaled, check_finite=False)
+        except la.LinAlgError:
+            return True
+        rcond, _ = la.lapack.dpocon(R, float(np.max(np.sum(np.abs(scaled), axis=0))))
+        return not rcond * STRAIN_CONDITION > np.finfo(float).eps
+
+    def _strain_solve(self, count: int | None, sigma: float | None) -> Eigenpairs:
+        values, vectors, rigid, condition = self._strain_modes
+        k = count or self.n
+        if sigma is None:
+            keep = np.arange(k)
+        else:
+            keep = np.sort(np.argsort(np.abs(values - sigma), kind="stable")[:k])
+        B = self.springs.factor(self.n)
+        vectors = vectors[:, keep]
+        vectors, kv, mv = _m_normalize(vectors, self.M, B.T @ (B @ vectors))
+        values = values[keep]
+        return Eigenpairs(
+            eigenvalues=values,
+            vectors=vectors,
+            residuals=backward_errors(B, self.M, values, vectors),
+            rigid_body_modes=int(np.count_nonzero(keep < rigid)),
+            method="strain-factor",
+            sigma=0.0 if sigma is None else float(sigma),
+            scale=self.scale,
+            condition=condition,
+            orthogonality_error=orthogonality(values, vectors, kv, mv),
+        )
 
     def _shift_invert(self, count: int, shift: float) -> tuple[np.ndarray, np.ndarray]:
         f = self.factor(shift)
@@ -405,6 +641,47 @@ class Pencil:
             )
         return values, vectors
 
+    @cached_property
+    def _spring_network(self) -> tuple[sp.csr_matrix, np.ndarray, np.ndarray] | None:
+        """K as a spring network, x^T K y = sum_i g_i x_i y_i + sum_e w_e (Gx)_e (Gy)_e.
+
+        For any symmetric K: g_i its row sums, one edge e = (i, j) per off-diagonal entry
+        i < j with w_e = -K_ij and (Gx)_e = x_i - x_j. None unless every w_e and g_i is
+        >= 0 (springs between DOFs and to ground: chains, lumped models), the case where
+        every term is nonnegative and x^T K x has no cancellation.
+        """
+        upper = sp.triu(self.K, k=1, format="coo")
+        g = np.asarray(self.K.sum(axis=1)).ravel()
+        w = -upper.data
+        if np.any(w < 0) or np.any(g < -1e-12 * np.abs(self.K.diagonal())):
+            return None
+        e = np.arange(len(w))
+        G = sp.csr_matrix(
+            (np.r_[np.ones(len(w)), -np.ones(len(w))], (np.r_[e, e], np.r_[upper.row, upper.col])),
+            shape=(len(w), self.n),
+        )
+        return G, w, np.maximum(g, 0.0)
+
+    def _refine(self, values: np.ndarray, vectors: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Rayleigh-Ritz on the computed vectors with K's projection in spring-network form.
+
+        phi^T K phi of a low mode of a long chain cancels in K phi (its entries are
+        lambda phi, 1e-13 of phi's on a 1e6-DOF chain) but not in the sum of squared spring
+        extensions, each term nonnegative. The Ritz values of that projection are the
+        Rayleigh quotients of the (M-orthonormalized) vectors, whose error is quadratic in the
+        vectors' error: the 1e6-DOF chain's eigenvalues go from 3e-7 (ARPACK's 1/mu) to 1e-13
+        relative. A K that is no spring network keeps ARPACK's values.
+        """
+        network = self._spring_network
+        if network is None:
+            return values, vectors
+        G, w, g = network
+        D = G @ vectors
+        Kp = vectors.T @ (g[:, None] * vectors) + D.T @ (w[:, None] * D)
+        Mp = vectors.T @ (self.M @ vectors)
+        refined, Y = la.eigh((Kp + Kp.T) / 2, (Mp + Mp.T) / 2, check_finite=False)
+        return refined, vectors @ Y
+
     def _mass_operator(self) -> Any:
         """M, or for a diagonal M the cheaper x -> d * x."""
         d = np.asarray(self.M.diagonal())
@@ -417,52 +694,128 @@ class Pencil:
         return spla.LinearOperator(self.M.shape, matvec=apply, matmat=apply, dtype=float)
 
 
+def _off_diagonal(A: np.ndarray) -> bool:
+    return bool(np.count_nonzero(A) > np.count_nonzero(np.diagonal(A)))
+
+
+def _scaled_condition(A: np.ndarray, rank: int) -> float:
+    """kappa of A once its rows and then its columns are equilibrated (LAPACK geequ's scaling).
+
+    D1 A D2 with each row's, then each column's, largest entry 1; kappa = s_1 / s_rank of
+    its singular values (rank: the number of elastic modes; the rigid-body null space is
+    exact and left out). The SVD of A = D1^-1 C D2^-1 is accurate to about eps cond(C)
+    relative (Demmel et al., Linear Algebra Appl. 299 (1999) 21, section 5), and
+    equilibration brings cond(C) within a factor sqrt(n) of its best scaling (van der Sluis,
+    Numer. Math. 14 (1969) 14).
+    """
+    if rank == 0:
+        return 1.0
+    size = np.max(np.abs(A), axis=1)
+    A = A / np.where(size > 0, size, 1.0)[:, None]
+    size = np.max(np.abs(A), axis=0)
+    A = A / np.where(size > 0, size, 1.0)
+    s = la.svdvals(A, check_finite=False)
+    return float(s[0] / s[rank - 1]) if s[rank - 1] > 0 else math.inf
+
+
 def _subset(first: int, last: int, n: int) -> list[int] | None:
     """``subset_by_index`` for eigh: None for the whole spectrum (the faster driver)."""
     return None if first == 0 and last == n - 1 else [first, last]
 
 
+_OUT_OF_RANGE = (
+    "an elastic eigenvalue lies outside float64's range (below 1e-308 or above 1e308 "
+    "rad^2/s^2): rescale the model's units"
+)
 _NOT_PSD = "must be positive semi-definite (K - sigma M has a negative pivot at a small shift)"
 
 
-def _m_normalize(vectors: np.ndarray, M: Matrix) -> np.ndarray:
+def _m_normalize(
+    vectors: np.ndarray, M: Matrix, kv: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Columns with phi^T M phi = 1, made M-orthonormal if round-off left them otherwise.
 
     The eigensolvers return M-orthogonal vectors; an M-Gram matrix further than 1e-12 from
     I (a cluster of close eigenvalues from two solves) is orthonormalized by its Cholesky
-    factor, which keeps each vector in the span of those before it.
+    factor, which keeps each vector in the span of those before it. Every step is a
+    right-multiplication phi -> phi T, applied to K phi (``kv``) and M phi too, so that the
+    residuals and the orthogonality check need no more products with the big matrices.
+
+    Returns
+    -------
+    vectors, K vectors, M vectors
     """
+    mv = M @ vectors
     if vectors.shape[1] == 0:
-        return vectors
-    gram = vectors.T @ (M @ vectors)
+        return vectors, kv, mv
+    gram = vectors.T @ mv
     d = np.sqrt(np.abs(np.diagonal(gram)))
-    vectors = vectors / d
+    T = np.diag(1.0 / d)
     gram = gram / np.outer(d, d)
     if np.max(np.abs(gram - np.eye(len(gram)))) > 1e-12:
         L = np.linalg.cholesky((gram + gram.T) / 2)
-        vectors = la.solve_triangular(L, vectors.T, lower=True).T
+        T = T @ la.solve_triangular(L, np.eye(len(L)), lower=True).T  # phi D^-1 L^-T
+    vectors = vectors @ T
     # a sign convention: the largest component of each mode is positive
     big = np.argmax(np.abs(vectors), axis=0)
     signs = np.sign(vectors[big, np.arange(vectors.shape[1])])
-    return vectors * np.where(signs == 0, 1.0, signs)
+    signs = np.where(signs == 0, 1.0, signs)
+    T = T * signs
+    return vectors * signs, kv @ T, mv @ T
+
+
+def orthogonality(
+    eigenvalues: np.ndarray, vectors: np.ndarray, kv: np.ndarray, mv: np.ndarray
+) -> float:
+    """max of |Phi^T M Phi - I| and |Phi^T K Phi - diag(lambda)| / max lambda."""
+    k = len(eigenvalues)
+    top = max(float(np.max(eigenvalues, initial=0.0)), 1e-300)
+    return max(
+        float(np.max(np.abs(vectors.T @ mv - np.eye(k)), initial=0.0)),
+        float(np.max(np.abs(vectors.T @ kv - np.diag(eigenvalues)), initial=0.0)) / top,
+    )
 
 
 def residuals(
-    K: Matrix, M: Matrix, eigenvalues: np.ndarray, vectors: np.ndarray, scale: float | None = None
+    K: Matrix,
+    M: Matrix,
+    eigenvalues: np.ndarray,
+    vectors: np.ndarray,
+    scale: float | None = None,
+    products: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> np.ndarray:
     """r_j = ||K phi_j - lambda_j M phi_j|| / ||K phi_j|| (2-norms), one per mode.
 
     A rigid-body mode (lambda = 0 after rounding, K phi ~ 0) is measured against the stiffness
-    scale instead: r_j = ||K phi_j|| / (s ||M phi_j||), s = max K_ii / M_ii.
+    scale instead: r_j = ||K phi_j|| / (s ||M phi_j||), s = max K_ii / M_ii. ``products``:
+    (K phi, M phi) when already computed.
     """
     if scale is None:
         scale = Pencil(K, M).scale
-    kv, mv = K @ vectors, M @ vectors
+    kv, mv = (K @ vectors, M @ vectors) if products is None else products
     error = np.linalg.norm(kv - mv * eigenvalues, axis=0)
     size = np.linalg.norm(kv, axis=0)
     rigid = eigenvalues == 0
     size = np.where(rigid, scale * np.linalg.norm(mv, axis=0), size)
     return np.divide(error, size, out=np.zeros_like(error), where=size > 0)
+
+
+def backward_errors(
+    B: np.ndarray, M: np.ndarray, eigenvalues: np.ndarray, vectors: np.ndarray
+) -> np.ndarray:
+    """omega_j = max_i |r_i| / (|B|^T |B| |phi_j| + |lambda_j| |M| |phi_j|)_i, one per mode.
+
+    The componentwise backward error of the residual r = B^T (B phi) - lambda M phi (Oettli &
+    Prager, Numer. Math. 6 (1964) 405; Higham, *Accuracy and Stability of Numerical
+    Algorithms*, 2nd ed., theorem 7.3): about eps for an exact pair, however the entries are
+    graded. The normwise ||K phi - lambda M phi|| / ||K phi|| of a graded pencil measures the
+    round-off in K phi instead (a coupling of 1e16 beside a spring of 1: about 1).
+    """
+    absB = np.abs(B)
+    r = B.T @ (B @ vectors) - (M @ vectors) * eigenvalues
+    size = absB.T @ (absB @ np.abs(vectors)) + (np.abs(M) @ np.abs(vectors)) * np.abs(eigenvalues)
+    ratio = np.divide(np.abs(r), size, out=np.zeros_like(r), where=size > 0)
+    return np.max(ratio, axis=0, initial=0.0)
 
 
 def eigensolve(
