@@ -334,7 +334,7 @@ def test_read_csv_comments_delimiters_and_case(tmp_path):
         (b"time,displacement\n0,\xe9\n", r"^is not a CSV file \(not UTF-8 text\)$"),
         (
             b"time,displacement\n0,1\n1,abc\n",
-            r"^line 3, column 'displacement': 'abc' is not a number$",
+            r"^line 3, column 'displacement': not a number$",
         ),
         (b"time,displacement\n0,1\n1,\n", r"^line 3, column 'displacement': empty cell$"),
         (
@@ -434,7 +434,10 @@ def test_model_file_resolves_data_from_its_own_folder(decay_csv, tmp_path, monke
 
 
 def test_model_file_absolute_path_and_python_relative_path(decay_csv, tmp_path, monkeypatch):
-    model = loads(MODEL.format(data=decay_csv.as_posix()), source=str(tmp_path / "x" / "m.toml"))
+    text, source = MODEL.format(data=decay_csv.as_posix()), str(tmp_path / "x" / "m.toml")
+    with pytest.raises(ModelError, match="is outside the model file's folder"):
+        loads(text, source=source)  # a model file reads from its own folder only
+    model = loads(text, source=source, allow_paths=[decay_csv.parent])
     assert run(model).analyses[0].result.damping_ratio == pytest.approx(0.03, rel=1e-9)
     monkeypatch.chdir(decay_csv.parent)
     r = identification(SDOF(mass=2, stiffness=1), data="decay.csv", type="decay", cycles=2)

@@ -311,7 +311,7 @@ def test_uneven_table_is_resampled_on_an_even_step():
         ("time,value\n0,1\n0.2,2\n0.1,3\n", "time must increase from row to row"),
         ("time,value\n0,1\n0.1,nan\n", "is not a finite number"),
         ("time,value\n0,1\n", "needs at least 2 data rows"),
-        ("time,value\n0,1\n0.1,abc\n", "'abc' is not a number"),
+        ("time,value\n0,1\n0.1,abc\n", "column 'value': not a number"),
     ],
 )
 def test_csv_errors_name_the_file_and_key(tmp_path, text, message):

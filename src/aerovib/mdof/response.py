@@ -54,7 +54,6 @@ equations when the damping is proportional (Phi^T C Phi diagonal, c_r = 2 zeta_r
 
 from __future__ import annotations
 
-import csv
 import math
 import warnings
 from collections.abc import Mapping
@@ -73,6 +72,7 @@ from ..discretize import block_diagonalize, second_order_response, state_space_r
 from ..eigen import DENSE_SIZE, factorize
 from ..elements import _Problems, _value_in
 from ..errors import AnalysisError, ModelError, Problem
+from ..io.tables import describe_header, read_columns
 from ..model.schema import DataFile, analysis, fail
 from ..results import Result, new_axes, value
 from ..sdof.free import free_response
@@ -1139,28 +1139,31 @@ def _check_table(time: np.ndarray, values: np.ndarray, key: str) -> None:
 
 
 def _read_csv(path: Path, column: str) -> tuple[np.ndarray, np.ndarray]:
-    """The ``time`` and ``column`` columns of a CSV file with a header row."""
+    """The ``time`` and ``column`` columns of a CSV file with a header row (the rules of
+    :func:`aerovib.io.tables.read_columns`); time must not decrease."""
+    wanted = ["time", column.strip().lower()]
+
+    def pick(names: list[str]) -> list[str]:
+        for name in wanted:
+            if name not in names:
+                header = describe_header(names)
+                raise ModelError(f"has no column {name!r} in its header (it has {header})")
+        return wanted
+
+    def problem(text: str) -> ModelError:
+        return ModelError(Problem("csv", f"{path.name}: {text}"))
+
     try:
-        with path.open(newline="", encoding="utf-8") as handle:
-            rows = list(csv.reader(handle))
-    except OSError as error:
-        raise ModelError(Problem("csv", f"cannot read {str(path)!r} ({error.strerror})")) from None
-    if not rows:
-        raise ModelError(Problem("csv", f"{str(path)!r} is empty"))
-    header = [h.strip() for h in rows[0]]
-    for name in ("time", column):
-        if name not in header:
-            raise ModelError(Problem("csv", f"{str(path)!r} has no column {name!r} in its header"))
-    it, iv = header.index("time"), header.index(column)
-    try:
-        data = np.array([[float(r[it]), float(r[iv])] for r in rows[1:] if r], dtype=float)
-    except (ValueError, IndexError):
-        raise ModelError(Problem("csv", f"{str(path)!r}: every row needs numbers")) from None
-    if data.size == 0 or not np.all(np.isfinite(data)):
-        raise ModelError(Problem("csv", f"{str(path)!r}: needs rows of finite numbers"))
-    if np.any(np.diff(data[:, 0]) < 0):
-        raise ModelError(Problem("csv", f"{str(path)!r}: time must not decrease"))
-    return data[:, 0], data[:, 1]
+        _, columns = read_columns(path, pick)
+    except ModelError as error:
+        text = error.problems[0].message
+        if text.startswith("line ") and ", column " in text:
+            text = f"every row needs numbers ({text})"
+        raise problem(text) from None
+    time, values = columns[wanted[0]], columns[wanted[1]]
+    if np.any(np.diff(time) < 0):
+        raise problem("time must not decrease")
+    return time, values
 
 
 @dataclass(frozen=True)

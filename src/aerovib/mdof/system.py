@@ -73,6 +73,7 @@ from pydantic.dataclasses import dataclass as pydantic_dataclass
 from .. import eigen
 from ..elements import ElementSpec, evaluate
 from ..errors import ModelError, Problem
+from ..io.matrices import load_matrices, read_matrix, save_matrices
 from ..model.schema import CONFIG, DataFile, fail, problems_from, system
 from ..results import Result, value
 from ..units import quantity, ureg
@@ -99,9 +100,6 @@ SYMMETRY_TOLERANCE = 1e-10
 
 PROPORTIONAL_TOLERANCE = 1e-9
 """Relative size of C M^-1 K - K M^-1 C below which C is proportional (classical) damping."""
-
-MATRIX_NAMES = ("mass_matrix", "stiffness_matrix", "damping_matrix")
-
 
 # -- input types -----------------------------------------------------------------------------
 
@@ -380,28 +378,6 @@ def _data_file(path: Any, info: ValidationInfo) -> Path:
         raise ValueError(problems_from(error)[0].message) from None
 
 
-def _read_file(p: Path) -> Any:
-    """One matrix from .mtx/.mtx.gz (Matrix Market), .npz (scipy.sparse or one array), .npy."""
-    name = p.name.lower()
-    if name.endswith((".mtx", ".mtx.gz", ".mm", ".mtx.bz2")):
-        import scipy.io
-
-        return scipy.io.mmread(str(p))
-    if name.endswith(".npy"):
-        return np.load(p, allow_pickle=False)
-    if name.endswith(".npz"):
-        with np.load(p, allow_pickle=False) as data:
-            if "format" in data.files and "shape" in data.files:
-                return sp.load_npz(p)
-            if len(data.files) != 1:
-                raise ValueError(
-                    f"holds {len(data.files)} arrays; a matrix file holds one "
-                    "(several matrices go in matrices = 'file.npz')"
-                )
-            return data[data.files[0]]
-    raise ValueError("must be a .mtx, .mtx.gz, .npz or .npy file")
-
-
 def _as_matrix(v: Any, units: Sequence[str]) -> Any:
     """A float ndarray (or CSR matrix) from rows of entries, an array or a sparse matrix."""
     if sp.issparse(v) or isinstance(v, np.ndarray):
@@ -429,7 +405,7 @@ def _matrix_type(name: str) -> Any:
             if isinstance(v, Mapping):
                 if set(v) != {"file"}:
                     raise ValueError(f"a matrix table has one key, file (got {sorted(v)})")
-                return _as_matrix(_read_file(_data_file(v["file"], info)), units)
+                return _as_matrix(read_matrix(_data_file(v["file"], info)), units)
             return _as_matrix(v, units)
         except ValueError as error:
             raise fail(str(error)) from None
@@ -438,78 +414,6 @@ def _matrix_type(name: str) -> Any:
 
     schema = {"type": ["array", "object"], "x-matrix": name}
     return Annotated[Matrix, PlainValidator(validate), WithJsonSchema(schema)]
-
-
-def save_matrices(
-    path: str | Path, mass_matrix: Any, stiffness_matrix: Any, damping_matrix: Any = None
-) -> Path:
-    """Write M, K (and C) to one ``.npz`` file, the format of ``matrices = "file.npz"``.
-
-    A dense matrix is stored as the array ``mass_matrix`` (``stiffness_matrix``,
-    ``damping_matrix``); a sparse one in CSR form as ``<name>_data``, ``<name>_indices``,
-    ``<name>_indptr`` and ``<name>_shape``.
-
-    Examples
-    --------
-    >>> import tempfile, pathlib
-    >>> path = pathlib.Path(tempfile.mkdtemp()) / "m.npz"
-    >>> _ = save_matrices(path, np.eye(2), sp.csr_matrix([[2.0, -1.0], [-1.0, 1.0]]))
-    >>> sorted(load_matrices(path))
-    ['mass_matrix', 'stiffness_matrix']
-    """
-    arrays: dict[str, np.ndarray] = {}
-    for name, matrix in zip(
-        MATRIX_NAMES, (mass_matrix, stiffness_matrix, damping_matrix), strict=True
-    ):
-        if matrix is None:
-            continue
-        if sp.issparse(matrix):
-            m = sp.csr_matrix(matrix, dtype=float)
-            arrays |= {
-                f"{name}_data": m.data,
-                f"{name}_indices": m.indices,
-                f"{name}_indptr": m.indptr,
-                f"{name}_shape": np.array(m.shape),
-            }
-        else:
-            arrays[name] = np.asarray(matrix, dtype=float)
-    path = Path(path)
-    np.savez(path, **arrays)
-    return path
-
-
-def load_matrices(path: str | Path) -> dict[str, Any]:
-    """The matrices of a :func:`save_matrices` file, by name (dense arrays or CSR matrices).
-
-    Raises
-    ------
-    ValueError
-        An array that belongs to no matrix, or a matrix stored incompletely.
-    """
-    parts = ("data", "indices", "indptr", "shape")
-    found: dict[str, Any] = {}
-    with np.load(Path(path), allow_pickle=False) as data:
-        names = set(data.files)
-        for name in MATRIX_NAMES:
-            sparse = {f"{name}_{p}" for p in parts}
-            if name in names:
-                found[name] = np.array(data[name], dtype=float)
-                names.discard(name)
-            elif names & sparse:
-                if not sparse <= names:
-                    missing = ", ".join(sorted(sparse - names))
-                    raise ValueError(f"{name} is stored sparse without {missing}")
-                found[name] = sp.csr_matrix(
-                    (data[f"{name}_data"], data[f"{name}_indices"], data[f"{name}_indptr"]),
-                    shape=tuple(int(s) for s in data[f"{name}_shape"]),
-                )
-                names -= sparse
-    if names:
-        raise ValueError(
-            f"holds arrays {', '.join(sorted(names))} that are not "
-            f"{', '.join(MATRIX_NAMES)} (see aerovib.mdof.save_matrices)"
-        )
-    return found
 
 
 # -- the system ------------------------------------------------------------------------------

@@ -11,7 +11,9 @@ everything and reports every problem at once::
 
 from __future__ import annotations
 
+import dataclasses
 import tomllib
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -20,6 +22,8 @@ import numpy as np
 
 from .. import __version__
 from ..errors import AnalysisError, ModelError, Problem
+from ..io.files import MAX_MODEL_BYTES, read_bytes
+from ..io.paths import allowing
 from ..results import Result, jsonable
 from .schema import problems_from, suggest, system_keys, unknown_keys
 
@@ -51,6 +55,7 @@ class Model:
     description: str = ""
     reference: str = ""
     sweep: dict[str, Any] | None = None  # the [sweep] table as written (aerovib.sweep)
+    allow_paths: tuple[str, ...] = ()  # folders opened to its data files (aerovib.io.paths)
 
     @property
     def base_dir(self) -> Path:
@@ -92,33 +97,47 @@ class RunResult:
         }
 
 
-def load(path: str | Path) -> Model:
-    """Read and validate a model file; raise ModelError naming the file on any problem."""
+def load(path: str | Path, *, allow_paths: Iterable[str | Path] = ()) -> Model:
+    """Read and validate a model file; raise ModelError naming the file on any problem.
+
+    ``allow_paths``: folders its data files may be read from besides the model file's own
+    (``aerovib run --allow-path DIR``); see :mod:`aerovib.io.paths`.
+    """
     name = str(path)
     try:
-        text = Path(path).read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ModelError("no such file", file=name) from None
-    except IsADirectoryError:
-        raise ModelError("is a directory, not a model file", file=name) from None
+        raw = read_bytes(path, "model file", MAX_MODEL_BYTES)
+    except ModelError as error:
+        raise error.within(file=name) from None
+    try:
+        text = raw.decode("utf-8")
     except UnicodeDecodeError:
         raise ModelError("is not UTF-8 text", file=name) from None
-    except OSError as error:
-        raise ModelError(f"cannot be read ({error.strerror})", file=name) from None
-    return loads(text, source=name)
+    return loads(text, source=name, allow_paths=allow_paths)
 
 
-def loads(text: str, source: str = "<string>") -> Model:
+def loads(text: str, source: str = "<string>", *, allow_paths: Iterable[str | Path] = ()) -> Model:
     """Validate a model given as TOML text (``source`` names it in messages)."""
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
         raise ModelError(f"invalid TOML: {error}", file=source) from None
-    return from_data(data, text, source)
+    return from_data(data, text, source, allow_paths=allow_paths)
 
 
-def from_data(data: dict[str, Any], text: str = "", source: str = "<data>") -> Model:
+def from_data(
+    data: dict[str, Any],
+    text: str = "",
+    source: str = "<data>",
+    *,
+    allow_paths: Iterable[str | Path] = (),
+) -> Model:
     """Validate a model given as the parsed TOML tables (``text`` is kept for the report)."""
+    with allowing(allow_paths) as allowed:
+        model = _from_data(data, text, source)
+    return dataclasses.replace(model, allow_paths=tuple(str(p) for p in allowed))
+
+
+def _from_data(data: dict[str, Any], text: str, source: str) -> Model:
     from .registry import ANALYSES, SYSTEMS
 
     problems = unknown_keys(data, TOP_LEVEL)

@@ -34,6 +34,7 @@ from pydantic import BeforeValidator, ConfigDict, ValidationError, ValidationInf
 from pydantic_core import PydanticCustomError
 
 from ..errors import ModelError, Problem
+from ..io.paths import confine
 
 __all__ = [
     "Check",
@@ -155,6 +156,11 @@ def _data_file(value: Any, info: ValidationInfo) -> Path:
     base = (info.context or {}).get("base_dir")
     if not path.is_absolute() and base is not None:
         path = Path(base) / path
+    if base is not None:  # named in a model file: its folder, or one opened by the user
+        try:
+            path = confine(path, base, value)
+        except ValueError as error:
+            raise fail(str(error)) from None
     try:
         found = path.is_file()
     except (OSError, ValueError):

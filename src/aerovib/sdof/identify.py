@@ -41,14 +41,13 @@ r"""Identification of an sdof system from measured data: a free decay or a recep
   It starts from the linear least-squares solution of 1/H = k - m w^2 + i c w (Levy's method)
   or of 1/|H|^2, so it needs no guess.
 
-Data files are CSV with a header row (see :func:`read_csv`); the model-file analysis is
+Data files are CSV with a header row, read by :func:`aerovib.io.tables.read_csv` (also
+``aerovib.sdof.identify.read_csv``); the model-file analysis is
 :func:`identification` (``kind = "identify"``).
 """
 
 from __future__ import annotations
 
-import csv
-import io
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, replace
@@ -61,6 +60,7 @@ from pydantic import Field
 from scipy.optimize import least_squares
 
 from ..errors import ModelError, Problem
+from ..io.tables import describe_header, read_columns, read_csv
 from ..model.schema import DataFile, analysis
 from ..results import Result, new_axes, value
 from ..units import to_si
@@ -779,89 +779,9 @@ COLUMNS = {
 }
 
 
-def read_csv(path: str | Path, columns: list[str] | None = None) -> dict[str, np.ndarray]:
-    """Numeric columns of a CSV file with a header row, by lower-case name.
-
-    Lines starting with ``#`` and blank lines are skipped; the delimiter is a comma (or a
-    semicolon or tab when the header has no comma). The columns read (all, or ``columns``;
-    others may hold anything) must hold finite numbers.
-
-    Raises
-    ------
-    ModelError
-        A file that cannot be read, is binary, empty or has no data rows; a missing column; a
-        row whose field count differs from the header's; a cell that is not a finite number
-        (its line named).
-    """
-    names, rows = _read_table(path)
-    wanted = names if columns is None else columns
-    for name in wanted:
-        if name not in names:
-            found = ", ".join(repr(n) for n in names)
-            raise ModelError(f"missing column {name!r} (the header row has {found})")
-    return _numbers(names, rows, wanted)
-
-
-def _read_table(path: str | Path) -> tuple[list[str], list[tuple[int, list[str]]]]:
-    """The header's names and the data rows (line number, cells) of a CSV file."""
-    path = Path(path)
-    try:
-        raw = path.read_bytes()
-    except FileNotFoundError:
-        raise ModelError("no such file") from None
-    except IsADirectoryError:
-        raise ModelError("is a directory, not a CSV file") from None
-    except OSError as error:
-        raise ModelError(f"cannot be read ({error.strerror})") from None
-    if b"\0" in raw:
-        raise ModelError("is not a CSV file (binary data)")
-    try:
-        text = raw.decode("utf-8-sig")
-    except UnicodeDecodeError:
-        raise ModelError("is not a CSV file (not UTF-8 text)") from None
-    lines = [
-        (number, line)
-        for number, line in enumerate(text.splitlines(), 1)
-        if line.strip() and not line.lstrip().startswith("#")
-    ]
-    if not lines:
-        raise ModelError("is empty: expected a header row naming the columns, then data rows")
-    delimiter = next((d for d in ",;\t" if d in lines[0][1]), ",")
-    cells = csv.reader(io.StringIO("\n".join(line for _, line in lines)), delimiter=delimiter)
-    rows = [(number, row) for (number, _), row in zip(lines, cells, strict=True)]
-    names = [name.strip().lower() for name in rows[0][1]]
-    if len(set(names)) != len(names):
-        raise ModelError(f"line {rows[0][0]}: the header row repeats a column name")
-    if len(rows) == 1:
-        raise ModelError("has a header row but no data rows")
-    return names, rows[1:]
-
-
-def _numbers(
-    names: list[str], rows: list[tuple[int, list[str]]], wanted: list[str]
-) -> dict[str, np.ndarray]:
-    index = [names.index(name) for name in wanted]
-    data = np.empty((len(rows), len(index)))
-    for (number, row), out in zip(rows, data, strict=True):
-        if len(row) != len(names):
-            raise ModelError(f"line {number}: {len(row)} fields where the header has {len(names)}")
-        for j, i in enumerate(index):
-            cell = row[i].strip()
-            try:
-                out[j] = float(cell)
-            except ValueError:
-                what = "empty cell" if not cell else f"{cell!r} is not a number"
-                raise ModelError(f"line {number}, column {names[i]!r}: {what}") from None
-            if not math.isfinite(out[j]):
-                raise ModelError(
-                    f"line {number}, column {names[i]!r}: {cell} is not a finite number"
-                )
-    return dict(zip(wanted, data.T, strict=True))
-
-
 def _columns(names: list[str], type: str) -> dict[str, str]:
     """The columns to read, by the argument of :func:`decay` or :func:`frf` they give."""
-    found = ", ".join(repr(n) for n in names)
+    found = describe_header(names)
 
     def missing(what: str) -> ModelError:
         return ModelError(f"missing column {what} (the header row has {found}; {COLUMNS[type]})")
@@ -894,9 +814,13 @@ def fit_file(
     Errors name the file: ``decay.csv: time: must increase from sample to sample (...)``.
     """
     try:
-        names, rows = _read_table(path)
-        picked = _columns(names, type)
-        values = _numbers(names, rows, list(picked.values()))
+        picked: dict[str, str] = {}
+
+        def pick(names: list[str]) -> list[str]:
+            picked.update(_columns(names, type))
+            return list(picked.values())
+
+        _, values = read_columns(path, pick)
         args = {arg: values[name] for arg, name in picked.items()}
         if type == "decay":
             return decay(**args, mass=mass, cycles=cycles)

@@ -207,7 +207,7 @@ def read_table_file(path: Path) -> tuple[np.ndarray, np.ndarray]:
         Naming the file: not a CSV file, a missing column, a cell that is not a finite
         number, fewer than 2 rows, or times that do not increase.
     """
-    from .identify import read_csv
+    from ..io.tables import describe_header, read_csv
 
     try:
         columns = read_csv(path)
@@ -215,7 +215,7 @@ def read_table_file(path: Path) -> tuple[np.ndarray, np.ndarray]:
         raise ModelError(f"{path.name}: {error.problems[0].message}") from None
     missing = [name for name in ("time", "value") if name not in columns]
     if missing:
-        found = ", ".join(columns) or "none"
+        found = describe_header(list(columns)) or "none"
         raise ModelError(
             f"{path.name}: needs the columns time and value (missing {', '.join(missing)}; "
             f"the header has {found})"

@@ -94,6 +94,7 @@ class PointContext:
     source: str
     paths: tuple[str, ...]
     outputs: tuple[str, ...]
+    allow_paths: tuple[str, ...] = ()  # folders opened to its data files (--allow-path)
 
 
 # -- one point ----------------------------------------------------------------------------
@@ -129,7 +130,8 @@ def evaluate(context: PointContext, index: int, values: Sequence[Any]) -> dict[s
             data = context.data
             for path, v in zip(context.paths, values, strict=True):
                 data = substitute(data, path.split("."), v)
-            result = run(from_data(data, context.text, context.source))
+            model = from_data(data, context.text, context.source, allow_paths=context.allow_paths)
+            result = run(model)
             record["outputs"] = {p: extract(result, p) for p in context.outputs}
         except (ModelError, AnalysisError) as error:
             record |= {"status": "failed", "error": _one_line(str(error))}
@@ -709,7 +711,12 @@ def run_sweep(
     data = tomllib.loads(model.text) if model.text else {}
     data = {k: v for k, v in data.items() if k != "sweep"}
     context = PointContext(
-        parsed_once(data, model), model.text, model.source, spec.paths, spec.outputs
+        parsed_once(data, model),
+        model.text,
+        model.source,
+        spec.paths,
+        spec.outputs,
+        model.allow_paths,
     )
     folder = Path(out) if out is not None else None
     if resume and folder is None:
