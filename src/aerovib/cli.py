@@ -1,25 +1,41 @@
 """The ``aerovib`` command: run, check, sweep and list model files.
 
-Exit codes: 0 success; 2 invalid input (the message names the file, the key and the rule);
-3 an analysis found no answer; 1 only for bugs; 130 a sweep interrupted (Ctrl-C, SIGTERM).
+Exit codes: 0 success; 2 invalid input (the message names the file, the key and the rule;
+also a wrong place for the outputs, such as a file where the output folder goes); 3 an
+analysis found no answer; 1 an output folder the machine cannot write (a full disk, no
+permission), said in one line, and bugs (with a traceback); 130 a sweep interrupted
+(Ctrl-C, SIGTERM).
+
+Everything printed that can come from the user (titles, keys, paths, values in messages)
+goes through :func:`terminal_text`: control characters are shown escaped (an ``ESC``
+sequence in a title cannot retitle, clear or recolour the terminal), and rich prints it as
+plain text (``title = "[/]"`` is shown, not parsed as markup).
 """
 
 from __future__ import annotations
 
+import re
+import shlex
 import shutil
 import signal
 import sys
 import tomllib
 import traceback
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
 from rich.console import Console
 from rich.table import Table
+from rich.text import Text
 
 from . import __version__
 from .errors import AnalysisError, ModelError, Problem
+
+try:  # typer >= 0.17 carries its own copy of click
+    from typer._click.exceptions import UsageError
+except ImportError:  # pragma: no cover - older typer on click
+    from click.exceptions import UsageError
 
 EXIT_BAD_INPUT = 2
 EXIT_ANALYSIS_FAILED = 3
@@ -31,6 +47,36 @@ app = typer.Typer(
     help="aerovib: mechanical vibration and aeroelasticity from model files.",
 )
 console = Console()
+
+_CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f-\x9f]")
+
+
+def terminal_text(value: object) -> str:
+    """``value`` as text safe for a terminal: control characters (C0 but newline and tab,
+    DEL, C1) shown as ``\\xNN`` escapes.
+
+    >>> terminal_text("a\\x1b]0;owned\\x07b\\tc")
+    'a\\\\x1b]0;owned\\\\x07b\\tc'
+    """
+    return _CONTROL.sub(lambda m: f"\\x{ord(m.group()):02x}", str(value))
+
+
+def _plain(value: object, style: str = "") -> Text:
+    """User text for rich: escaped control characters, no markup."""
+    return Text(terminal_text(value), style=style)
+
+
+def _echo(value: object, err: bool = False) -> None:
+    typer.echo(terminal_text(value), err=err)
+
+
+AllowOption = Annotated[
+    list[Path] | None,
+    typer.Option(
+        "--allow-path",
+        help="Let the model read data files in DIR too (besides its own folder); repeatable.",
+    ),
+]
 
 
 def _version(flag: bool) -> None:
@@ -48,6 +94,15 @@ def _main(
     """aerovib: mechanical vibration and aeroelasticity from model files."""
 
 
+FiguresOption = Annotated[
+    str,
+    typer.Option(
+        "--figures",
+        help="both (SVG in the page and figures/*.png, the default), svg, png or none.",
+    ),
+]
+
+
 @app.command()
 def run(
     model: Annotated[Path, typer.Argument(help="The model file (TOML).")],
@@ -55,44 +110,49 @@ def run(
         Path | None, typer.Option("--out", help="Output folder (default out/<model-stem>/).")
     ] = None,
     json: Annotated[bool, typer.Option("--json", help="Print only the results JSON.")] = False,
+    figures: FiguresOption = "both",
+    allow_path: AllowOption = None,
 ) -> None:
     """Run every analysis of MODEL; write results.json, report.html and figures/."""
     from .model.loader import load
     from .model.loader import run as run_model
-    from .report.output import write_json_only, write_outputs
+    from .report.output import check_out_dir, write_json_only, write_outputs
 
-    loaded = load(model)
+    _check_choice(figures, "--figures", ("both", "svg", "png", "none"), model)
+    loaded = load(model, allow_paths=allow_path or ())
     out_dir = out if out is not None else Path("out") / model.stem
     if json:
         result = run_model(loaded)
         sys.stdout.write(write_json_only(result, out_dir) + "\n")
         return
-    with console.status(f"running {len(loaded.analyses)} analyses of {model}"):
+    check_out_dir(out_dir)  # a wrong place is said before the analyses run
+    with console.status(_plain(f"running {len(loaded.analyses)} analyses of {model}")):
         result = run_model(loaded)
     with console.status("writing the report"):
-        written = write_outputs(result, out_dir)
+        written = write_outputs(result, out_dir, figure_formats=figures)
     _print_summary(result)
-    console.print(f"[green]wrote[/] {out_dir / 'report.html'} and {len(written) - 1} more files")
+    _wrote(out_dir / "report.html", f" and {len(written) - 1} more files")
     if loaded.sweep is not None:
         text = f"this model defines a [sweep]: run it with 'aerovib sweep {model}'"
-        console.print(text, markup=False)
+        console.print(_plain(text))
 
 
 @app.command()
-def check(model: Annotated[Path, typer.Argument(help="The model file (TOML).")]) -> None:
+def check(
+    model: Annotated[Path, typer.Argument(help="The model file (TOML).")],
+    allow_path: AllowOption = None,
+) -> None:
     """Validate MODEL without running it: every key, and each analysis's rules across keys."""
     from .model.loader import load
 
-    loaded = load(model)
+    loaded = load(model, allow_paths=allow_path or ())
     n = len(loaded.analyses)
     swept = ""
     if loaded.sweep is not None:
         from .sweep import spec_of
 
         swept = f", a sweep of {spec_of(loaded).size:,} points"
-    typer.echo(
-        f"{model}: ok ({loaded.system_kind} system, {n} analys{'is' if n == 1 else 'es'}{swept})"
-    )
+    _echo(f"{model}: ok ({loaded.system_kind} system, {n} analys{'is' if n == 1 else 'es'}{swept})")
 
 
 @app.command()
@@ -105,7 +165,7 @@ def sweep(
         str | None, typer.Option("--backend", help="serial, processes (the default) or dask.")
     ] = None,
     workers: Annotated[
-        int | None, typer.Option("--workers", min=1, help="Processes or Dask workers (the cores).")
+        int | None, typer.Option("--workers", help="Processes or Dask workers (the cores).")
     ] = None,
     scheduler: Annotated[
         str | None,
@@ -114,20 +174,27 @@ def sweep(
     resume: Annotated[
         bool, typer.Option("--resume", help="Compute only the points missing from DIR.")
     ] = False,
+    overwrite: Annotated[
+        bool,
+        typer.Option("--overwrite", help="Start again over the records already in DIR."),
+    ] = False,
     records_format: Annotated[
         str | None,
         typer.Option(
             "--format", help="Records as jsonl (DIR/sweep.jsonl, the default) or parquet."
         ),
     ] = None,
+    allow_path: AllowOption = None,
 ) -> None:
     """Run the [sweep] of MODEL: DIR/sweep.jsonl as points finish, then DIR/report.html."""
     from .model.loader import load
-    from .sweep import default_out, spec_of
+    from .sweep import check_scheduler, default_out, spec_of
     from .sweep.run import read_records, run_sweep
     from .sweep.store import stored_format, where
 
-    loaded = load(model)
+    if workers is not None and workers < 1:
+        raise ModelError(Problem("--workers", f"must be at least 1 (got {workers})"), str(model))
+    loaded = load(model, allow_paths=allow_path or ())
     if loaded.sweep is None:
         text = "is required by 'aerovib sweep': a table with [[sweep.parameter]] tables"
         raise ModelError(Problem("[sweep]", text), file=str(model))
@@ -137,31 +204,81 @@ def sweep(
         loaded, backend=backend, workers=workers, scheduler=scheduler, format=records_format
     )
     out_dir = out if out is not None else default_out(model)
+    _check_sweep_folder(out_dir, model, resume, overwrite)
+    if spec.backend == "dask" and spec.scheduler is not None:
+        check_scheduler(spec.scheduler, source=str(model))  # before anything is written
     signal.signal(signal.SIGTERM, _interrupt)  # a polite kill stops like Ctrl-C
     try:
         result = run_sweep(loaded, spec, out=out_dir, resume=resume, progress=True)
     except KeyboardInterrupt:
         done = len(read_records(out_dir))
         stored = where(out_dir, stored_format(out_dir) or spec.format or "jsonl")
-        typer.echo(
+        again = ["aerovib", "sweep", str(model), "--out", str(out_dir)]
+        for flag, given in (
+            ("--backend", backend),
+            ("--workers", workers),
+            ("--scheduler", scheduler),
+            ("--format", records_format),
+        ):
+            if given is not None:
+                again += [flag, str(given)]
+        for folder in allow_path or ():
+            again += ["--allow-path", str(folder)]
+        again.append("--resume")
+        _echo(
             f"interrupted: {done:,} of {spec.size:,} points are in {stored}; "
-            f"'aerovib sweep {model} --resume' computes the rest",
+            f"'{shlex.join(again)}' computes the rest",
             err=True,
         )
         raise typer.Exit(130) from None
     with console.status("writing the report"):
         result.write_report(out_dir)
-    table = Table(title=f"sweep of {loaded.title}", show_header=False)
+    table = Table(title=_plain(f"sweep of {loaded.title}"), show_header=False)
     for key, text, _ in result.summary():
-        table.add_row(key, text)
+        table.add_row(_plain(key), _plain(text))
     console.print(table)
-    console.print(f"[green]wrote[/] {out_dir / 'report.html'} and {where(out_dir, result.format)}")
+    _wrote(out_dir / "report.html", f" and {where(out_dir, result.format)}")
     if result.succeeded == 0:
         raise AnalysisError(f"every point failed; the first: {result.failed[0]['error']}")
 
 
+def _check_sweep_folder(out: Path, model: Path, resume: bool, overwrite: bool) -> None:
+    """Refuse a sweep folder that cannot be written, or whose records would be lost."""
+    from .report.output import OutputError
+    from .sweep.run import DEFINITION
+    from .sweep.store import PARTS, RECORDS, stored_format
+
+    for parent in (out, *out.parents):
+        if parent.exists() and not parent.is_dir():
+            raise OutputError(f"{parent}: is a file, where the sweep's folder goes", 2)
+    for name, folder in ((RECORDS, False), (DEFINITION, False), (PARTS, True)):
+        entry = out / name
+        if entry.exists() and entry.is_dir() != folder:
+            what = "a folder" if entry.is_dir() else "a file"
+            raise OutputError(f"{entry}: is {what}, where the sweep's {name} goes", 2)
+    if resume and overwrite:
+        text = "give --resume (go on) or --overwrite (start again), not both"
+        raise ModelError(Problem("--overwrite", text), file=str(model))
+    if not resume and not overwrite and out.is_dir() and stored_format(out) is not None:
+        text = (
+            f"{out} holds the records of a sweep: give --resume to compute only the points "
+            "missing, or --overwrite to start again"
+        )
+        raise ModelError(Problem("--out", text), file=str(model))
+
+
 def _interrupt(signum: int, frame: object) -> None:
     raise KeyboardInterrupt
+
+
+def _check_choice(value: str, option: str, choices: tuple[str, ...], source: Path) -> None:
+    if value not in choices:
+        text = f"must be one of {', '.join(choices)} (got {value!r})"
+        raise ModelError(Problem(option, text), file=str(source))
+
+
+def _wrote(path: Path, rest: str) -> None:
+    console.print(Text.assemble(("wrote", "green"), " ", _plain(path), _plain(rest)))
 
 
 @app.command()
@@ -175,23 +292,23 @@ def examples(
     if name is None:
         table = Table("example", "title", box=None, header_style="bold")
         for f in files:
-            table.add_row(f.stem, _title(f))
+            table.add_row(_plain(f.stem), _plain(_title(f)))
         console.print(table)
         return
     stem = name.removesuffix(".toml")
-    source = folder / f"{stem}.toml"
-    if not source.exists():
+    names = [f.stem for f in files]
+    if stem not in names:  # only a shipped example: never a path out of the folder
         from .model.schema import suggest
 
-        names = [f.stem for f in files]
         raise ModelError(f"no example named {name!r}{suggest(stem, names)}; see 'aerovib examples'")
+    source = folder / f"{stem}.toml"
     dest.mkdir(parents=True, exist_ok=True)
     copied = [shutil.copy2(source, dest / source.name)]
     data = folder / stem
-    if data.is_dir():  # data files the example reads, kept in a folder of its name
+    if data.is_dir() and not data.is_symlink():  # data files it reads, in a folder of its name
         copied.append(shutil.copytree(data, dest / stem, dirs_exist_ok=True))
     for path in copied:
-        typer.echo(f"copied {path}")
+        _echo(f"copied {path}")
 
 
 identify_app = typer.Typer(
@@ -214,13 +331,16 @@ def identify_decay(
         typer.Option("--mass", help="Known mass, e.g. '2 kg': gives stiffness and damping."),
     ] = None,
     cycles: Annotated[
-        int | None, typer.Option("--cycles", min=1, help="Cycles for the log decrement.")
+        int | None, typer.Option("--cycles", help="Cycles for the log decrement (at least 1).")
     ] = None,
     out: OutOption = None,
     json: JsonOption = False,
+    figures: FiguresOption = "both",
 ) -> None:
     """Free decay: log decrement and a least-squares fit of a damped cosine (Rao 2.6)."""
-    _identify("decay", data, out, json, mass=mass, cycles=cycles)
+    if cycles is not None and cycles < 1:
+        raise ModelError(Problem("--cycles", f"must be at least 1 (got {cycles})"), str(data))
+    _identify("decay", data, out, json, figures, mass=mass, cycles=cycles)
 
 
 @identify_app.command("frf")
@@ -233,24 +353,30 @@ def identify_frf(
     ],
     out: OutOption = None,
     json: JsonOption = False,
+    figures: FiguresOption = "both",
 ) -> None:
     """Receptance FRF: half-power points and a least-squares fit of 1/(k - m w^2 + i c w)."""
-    _identify("frf", data, out, json)
+    _identify("frf", data, out, json, figures)
 
 
-def _identify(type: str, data: Path, out: Path | None, json: bool, **settings: object) -> None:
-    from .report.output import write_json_only, write_outputs
+def _identify(
+    type: str, data: Path, out: Path | None, json: bool, figures: str, **settings: object
+) -> None:
+    from .report.output import check_out_dir, write_json_only, write_outputs
     from .sdof.identify import identification_run
 
-    result = identification_run(data, type, **settings)
+    _check_choice(figures, "--figures", ("both", "svg", "png", "none"), data)
     out_dir = out if out is not None else Path("out") / data.stem
+    if not json:
+        check_out_dir(out_dir)
+    result = identification_run(data, type, **settings)
     if json:
         sys.stdout.write(write_json_only(result, out_dir) + "\n")
         return
     with console.status("writing the report"):
-        written = write_outputs(result, out_dir)
+        written = write_outputs(result, out_dir, figure_formats=figures)
     _print_summary(result)
-    console.print(f"[green]wrote[/] {out_dir / 'report.html'} and {len(written) - 1} more files")
+    _wrote(out_dir / "report.html", f" and {len(written) - 1} more files")
 
 
 def examples_dir() -> Path:
@@ -268,40 +394,53 @@ def _title(path: Path) -> str:
         return ""
 
 
-def _print_summary(result: object) -> None:
-    table = Table(title=f"{result.model.title}: {result.model.system_kind}", show_header=False)
+def _print_summary(result: Any) -> None:
+    title = f"{result.model.title}: {result.model.system_kind}"
+    table = Table(title=_plain(title), show_header=False)
     for key, text, _ in result.properties.summary():
-        table.add_row(key, text)
+        table.add_row(_plain(key), _plain(text))
     console.print(table)
     for i, a in enumerate(result.analyses):
         rows = a.result.summary()
         if rows:
-            t = Table(title=f"analysis {i}: {a.kind}", show_header=False)
+            t = Table(title=_plain(f"analysis {i}: {a.kind}"), show_header=False)
             for key, text, _ in rows:
-                t.add_row(key, text)
+                t.add_row(_plain(key), _plain(text))
             console.print(t)
 
 
 def main() -> None:
     """Entry point: run the app and map errors to exit codes (no traceback for bad input).
 
-    Usage errors (a missing argument, an unknown option) are the command-line parser's own
-    and exit with 2, like a bad model file.
+    Usage errors (a missing argument, an unknown option, a value of the wrong type) are the
+    command-line parser's own: one line and a pointer to ``--help``, exit 2, like a bad
+    model file.
     """
+    from .report.output import OutputError
+
     try:
-        app()  # standalone: exits itself on success, --help and usage errors
-    except ModelError as error:
-        typer.echo(str(error), err=True)
+        code = app(standalone_mode=False)  # returns the code of typer.Exit, None on success
+    except UsageError as error:
+        where = error.ctx.command_path if error.ctx is not None else "aerovib"
+        _echo(f"{where}: {error.format_message()} (see '{where} --help')", err=True)
         sys.exit(EXIT_BAD_INPUT)
+    except ModelError as error:
+        _echo(error, err=True)
+        sys.exit(EXIT_BAD_INPUT)
+    except OutputError as error:
+        _echo(error, err=True)
+        sys.exit(error.exit_code)
     except AnalysisError as error:
-        typer.echo(f"analysis failed: {error}", err=True)
+        _echo(f"analysis failed: {error}", err=True)
         sys.exit(EXIT_ANALYSIS_FAILED)
+    except (KeyboardInterrupt, typer.Abort):
+        _echo("interrupted", err=True)
+        sys.exit(130)
     except Exception as error:
         traceback.print_exc()
-        typer.echo(
-            f"aerovib {__version__}: internal error (a bug, please report it): {error}", err=True
-        )
+        _echo(f"aerovib {__version__}: internal error (a bug, please report it): {error}", err=True)
         sys.exit(1)
+    sys.exit(code if isinstance(code, int) else 0)
 
 
 if __name__ == "__main__":  # pragma: no cover

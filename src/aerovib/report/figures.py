@@ -1,4 +1,4 @@
-"""Figures for the report: a plot callable in, an inline SVG and a PNG out.
+"""Figures for the report: a plot callable in, an inline SVG and a PNG out, drawn once.
 
 Every plot a result offers (``Result.figures()``, ``{name: plot(ax)}``) is drawn on a
 :class:`matplotlib.figure.Figure` created directly, without pyplot, so rendering touches no
@@ -31,6 +31,7 @@ if TYPE_CHECKING:
 __all__ = [
     "DPI",
     "FIGSIZE",
+    "FORMATS",
     "SYSTEM",
     "Figure",
     "failures",
@@ -44,6 +45,9 @@ DPI = 120
 
 FIGSIZE = (6.4, 4.0)
 """Size of every figure [inch]."""
+
+FORMATS = ("svg", "png")
+"""What a figure is saved as by default: inline SVG for the page, PNG for figures/."""
 
 SYSTEM = "system"
 """Key of the system's figures in the mapping returned by :func:`render_figures`."""
@@ -72,9 +76,10 @@ class Figure:
     title : str
         Caption shown under the figure (may come from the model file: escape it).
     svg : str or None
-        The figure as an inline-able ``<svg ...>`` element (no XML prolog), or None if failed.
+        The figure as an inline-able ``<svg ...>`` element (no XML prolog), or None if failed
+        or not asked for.
     png : bytes or None
-        The figure as PNG, or None if it failed.
+        The figure as PNG, or None if it failed or was not asked for.
     error : str or None
         One-line message when the plot raised, else None.
     notes : tuple of str
@@ -94,8 +99,13 @@ class Figure:
         return self.error is None
 
 
-def render(plotter: Callable[[Any], Any], title: str, name: str = "plot") -> Figure:
-    """Draw ``plotter(ax)`` on a new figure and return it as SVG and PNG.
+def render(
+    plotter: Callable[[Any], Any],
+    title: str,
+    name: str = "plot",
+    formats: tuple[str, ...] = FORMATS,
+) -> Figure:
+    """Draw ``plotter(ax)`` once on a new figure and save it as SVG and/or PNG.
 
     Parameters
     ----------
@@ -105,6 +115,9 @@ def render(plotter: Callable[[Any], Any], title: str, name: str = "plot") -> Fig
         Caption of the figure in the report.
     name : str, optional
         Name of the plot (used in file names).
+    formats : tuple of str, optional
+        ``("svg", "png")`` (the default), ``("svg",)`` or ``("png",)``: the one drawing is
+        saved in each.
 
     Returns
     -------
@@ -123,20 +136,25 @@ def render(plotter: Callable[[Any], Any], title: str, name: str = "plot") -> Fig
                 ax = fig.add_subplot()
                 plotter(ax)
                 fig.tight_layout()
-                svg = _svg(fig)
-                png = _png(fig)
+                svg = _svg(fig) if "svg" in formats else None
+                png = _png(fig) if "png" in formats else None
         except Exception as error:
             return Figure(name, title, error=_one_line(error), notes=_notes(caught))
     return Figure(name, title, svg=svg, png=png, notes=_notes(caught))
 
 
-def render_figures(run: RunResult) -> dict[str | int, list[Figure]]:
-    """Render every figure of a run: the system's and each analysis's.
+def render_figures(
+    run: RunResult, formats: tuple[str, ...] = FORMATS
+) -> dict[str | int, list[Figure]]:
+    """Render every figure of a run: the system's and each analysis's, each drawn once.
 
     Parameters
     ----------
     run : RunResult
         The run whose results offer figures (``Result.figures()``).
+    formats : tuple of str, optional
+        What each drawing is saved as (see :func:`render`); empty: nothing is drawn and
+        every section has no figures.
 
     Returns
     -------
@@ -146,11 +164,14 @@ def render_figures(run: RunResult) -> dict[str | int, list[Figure]]:
         present, with an empty list when the result has no figures.
     """
     kind = run.model.system_kind
+    if not formats:
+        return {SYSTEM: [], **{i: [] for i in range(len(run.analyses))}}
     out: dict[str | int, list[Figure]] = {
-        SYSTEM: _render_result(run.properties, f"System ({kind})")
+        SYSTEM: _render_result(run.properties, f"System ({kind})", formats)
     }
     for i, analysis in enumerate(run.analyses):
-        out[i] = _render_result(analysis.result, f"Analysis {i + 1} ({analysis.kind})")
+        label = f"Analysis {i + 1} ({analysis.kind})"
+        out[i] = _render_result(analysis.result, label, formats)
     return out
 
 
@@ -173,13 +194,13 @@ def _safe(text: str) -> str:
     return re.sub(r"[^A-Za-z0-9_.-]+", "_", str(text)).strip("._") or "figure"
 
 
-def _render_result(result: Any, label: str) -> list[Figure]:
+def _render_result(result: Any, label: str, formats: tuple[str, ...]) -> list[Figure]:
     try:
         plots = dict(result.figures())
     except Exception as error:
         return [Figure("figures", f"{label}: figures", error=_one_line(error))]
     return [
-        render(plotter, f"{label}: {name.replace('_', ' ')}", name)
+        render(plotter, f"{label}: {name.replace('_', ' ')}", name, formats)
         for name, plotter in plots.items()
     ]
 

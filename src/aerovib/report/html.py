@@ -15,6 +15,7 @@ the model text itself, figure captions, text values in tables) is HTML-escaped.
 
 from __future__ import annotations
 
+import base64
 import html
 import json
 import re
@@ -79,7 +80,8 @@ td.value.long { white-space: normal; overflow-wrap: anywhere;
 td.doc { color: var(--muted); }
 .empty { color: var(--muted); font-style: italic; }
 figure { margin: 1rem 0 1.6rem; }
-figure .plot svg { display: block; width: 100%; max-width: 46rem; height: auto; margin: 0 auto; }
+figure .plot svg, figure .plot img { display: block; width: 100%; max-width: 46rem;
+                                     height: auto; margin: 0 auto; }
 figcaption { text-align: center; font-size: .88rem; margin-top: .3rem; }
 figcaption .file { color: var(--muted); font-size: .8rem;
                    font-family: ui-monospace, Menlo, Consolas, monospace; }
@@ -288,10 +290,15 @@ def _figures(figs: Iterable[Figure], section: str | int, kind: str, counter: _Co
         n = counter.next()
         file = figure_path(section, kind, fig.name)
         caption = f"<strong>Figure {n}.</strong> {_text(fig.title)}"
-        if fig.ok and fig.svg is not None:
-            plot = _scoped_svg(fig.svg, f"f{n}-")
+        if fig.ok and (fig.svg is not None or fig.png is not None):
+            if fig.svg is not None:
+                plot = _scoped_svg(fig.svg, f"f{n}-")
+            else:  # PNG only (--figures png): the page shows the same image as the file
+                data = base64.b64encode(fig.png).decode("ascii")
+                plot = f'<img src="data:image/png;base64,{data}" alt="{_text(fig.title)}">'
             cls = "figure"
-            caption += f' <span class="file">{_text(file)}</span>'
+            if fig.png is not None:
+                caption += f' <span class="file">{_text(file)}</span>'
         else:
             plot = f"Figure could not be drawn: {_text(fig.error)}"
             cls = "figure failed"

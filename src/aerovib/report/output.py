@@ -1,9 +1,18 @@
 """Writing a run's outputs: results.json, arrays.npz, figures/*.png and report.html.
 
 Everything is computed in memory first (the JSON text, the arrays, every figure, the HTML
-page); only then is anything written. Each file goes to a temporary file in its own
-directory and is renamed into place (:func:`atomic_write`), so an interrupted or failed run
-never leaves a truncated file: a reader sees either the previous file or the new one.
+page); only then is anything written. The output folder is one transaction: the whole set
+is written into a hidden sibling folder (``.<name>.aerovib-<pid>-<token>.tmp``), renamed to
+``.new`` once complete, and swapped with the output folder in one atomic exchange
+(``renameat2(RENAME_EXCHANGE)`` on Linux; elsewhere two renames, which the next run
+completes if it finds them cut in between). A reader sees the previous complete set or the
+new one, never a mix: no figure of an earlier run with more analyses stays behind, and a
+``results.json`` never sits beside another run's ``arrays.npz``. Entries of the folder that
+are not outputs of a run (a ``sweep/`` folder, the user's notes) are carried over.
+
+The temporary folders of a killed run (their process is gone) are removed, or completed,
+by the next run that writes beside them. A folder that cannot be written (a full disk, a
+read-only folder) raises :class:`OutputError` with one line, the old set untouched.
 
 Layout of the output directory::
 
@@ -12,14 +21,21 @@ Layout of the output directory::
     report.html           one self-contained page
     figures/system_<name>.png
     figures/<analysis index>_<kind>_<name>.png
+
+Single files outside a run's folder (the sweep's records and report) are written by
+:func:`atomic_write`: a temporary file beside the target, then a rename.
 """
 
 from __future__ import annotations
 
 import contextlib
+import errno
+import glob
 import io
 import json
 import os
+import shutil
+import sys
 import tempfile
 from collections.abc import Iterable, Mapping
 from pathlib import Path, PurePath
@@ -27,13 +43,27 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..errors import AerovibError
 from .figures import SYSTEM, Figure, figure_path, render_figures
 from .html import render_report
 
 if TYPE_CHECKING:
     from ..model.loader import RunResult
 
-__all__ = ["ARRAYS", "REPORT", "RESULTS", "atomic_write", "write_json_only", "write_outputs"]
+__all__ = [
+    "ARRAYS",
+    "FIGURES",
+    "FIGURE_FORMATS",
+    "REPORT",
+    "RESULTS",
+    "OutputError",
+    "atomic_write",
+    "check_out_dir",
+    "recover",
+    "write_folder",
+    "write_json_only",
+    "write_outputs",
+]
 
 RESULTS = "results.json"
 ARRAYS = "arrays.npz"
@@ -75,11 +105,33 @@ def atomic_write(path: str | os.PathLike[str], data: bytes | str) -> Path:
     return path
 
 
+FIGURES = "figures"
+OUTPUTS = (RESULTS, ARRAYS, REPORT, FIGURES)
+"""The entries of an output folder that a run writes; any other entry is carried over."""
+
+FIGURE_FORMATS = ("both", "svg", "png", "none")
+"""``--figures``: SVG in the page and PNG files (both, the default), SVG only, PNG only (the
+page shows the PNGs), or no figures at all."""
+
+
+class OutputError(AerovibError):
+    """An output folder that cannot be written: one line, naming it and the reason.
+
+    ``exit_code`` is 2 when the place given is wrong (a file where the folder goes, the
+    working folder itself) and 1 when the machine refuses (a full disk, no permission).
+    """
+
+    def __init__(self, message: str, exit_code: int = 1) -> None:
+        super().__init__(message)
+        self.exit_code = exit_code
+
+
 def write_outputs(
     run: RunResult,
     out_dir: str | os.PathLike[str],
     *,
     figures: Mapping[str | int, Iterable[Figure]] | None = None,
+    figure_formats: str = "both",
 ) -> dict[str, Path]:
     """Write results.json, arrays.npz (when needed), figures/*.png and report.html.
 
@@ -88,10 +140,14 @@ def write_outputs(
     run : RunResult
         What to write.
     out_dir : str or path-like
-        Output directory (created if missing).
+        Output directory (created if missing; replaced as a whole, see the module notes).
     figures : mapping, optional
         Figures already rendered by :func:`~aerovib.report.figures.render_figures`
         (rendered here when not given). Failed figures appear in the report, without a PNG.
+    figure_formats : {"both", "svg", "png", "none"}
+        ``both``: SVG in the page and ``figures/*.png``; ``svg``: the page only; ``png``:
+        the PNG files, shown in the page; ``none``: no figures (nothing drawn). Each figure
+        is drawn once, in the formats asked for.
 
     Returns
     -------
@@ -99,34 +155,240 @@ def write_outputs(
         The files written, by name relative to ``out_dir`` (``"results.json"``,
         ``"figures/0_free_plot.png"``...).
 
+    Raises
+    ------
+    OutputError
+        ``out_dir`` is a file, holds ``figures`` as a file (or results.json as a folder), is
+        the working folder, or cannot be written (full disk, read-only): nothing changed.
+
     Notes
     -----
     Nothing is written unless the JSON, the arrays, the figures and the page were all
-    produced. An ``arrays.npz`` left by an earlier run is removed when this run has no big
-    arrays, so that the directory never holds arrays that results.json does not refer to.
+    produced; then the folder holds exactly this run's set.
     """
+    if figure_formats not in FIGURE_FORMATS:
+        raise ValueError(f"figure_formats must be one of {', '.join(FIGURE_FORMATS)}")
     out = Path(out_dir)
+    check_out_dir(out)
     text, npz = _json_and_arrays(run)
     if figures is None:
-        figures = render_figures(run)
+        figures = render_figures(run, formats=_formats(figure_formats))
+    elif figure_formats == "none":
+        figures = {}
     figures = {key: list(figs) for key, figs in figures.items()}
     page = render_report(run, figures)
-    pngs = _pngs(run, figures)
-
-    out.mkdir(parents=True, exist_ok=True)
-    if pngs:
-        (out / "figures").mkdir(exist_ok=True)
-    written: dict[str, Path] = {}
-    for name, png in pngs.items():
-        written[name] = atomic_write(out / name, png)
+    files: dict[str, bytes | str] = {RESULTS: text, REPORT: page}
     if npz is not None:
-        written[ARRAYS] = atomic_write(out / ARRAYS, npz)
-    written[RESULTS] = atomic_write(out / RESULTS, text)
-    if npz is None:
-        with contextlib.suppress(FileNotFoundError):
-            (out / ARRAYS).unlink()
-    written[REPORT] = atomic_write(out / REPORT, page)
-    return written
+        files[ARRAYS] = npz
+    if figure_formats in ("both", "png"):
+        files |= _pngs(run, figures)
+    return write_folder(out, files)
+
+
+def _formats(figure_formats: str) -> tuple[str, ...]:
+    return {"both": ("svg", "png"), "svg": ("svg",), "png": ("png",), "none": ()}[figure_formats]
+
+
+def check_out_dir(out: str | os.PathLike[str]) -> Path:
+    """Refuse an output folder that cannot hold a run's outputs, before anything is computed.
+
+    Returns the folder; raises :class:`OutputError` (exit code 2) for a file where the folder
+    goes (or an ancestor that is a file), ``figures`` that is a file or ``results.json`` /
+    ``report.html`` / ``arrays.npz`` that is a folder, or the working folder (or one holding
+    it), which the swap would move away from under the shell.
+    """
+    out = Path(out)
+    for parent in (out, *out.parents):
+        if parent.exists() and not parent.is_dir():
+            what = "the output folder" if parent == out else f"a parent of {out}"
+            raise OutputError(f"{parent}: is a file, where {what} goes", 2)
+    if out.is_dir():
+        for name in OUTPUTS:
+            entry = out / name
+            if name == FIGURES and entry.exists() and not entry.is_dir():
+                raise OutputError(f"{entry}: is a file, where the figures folder goes", 2)
+            if name != FIGURES and entry.is_dir():
+                raise OutputError(f"{entry}: is a folder, where the {name} file goes", 2)
+        try:
+            cwd = Path.cwd().resolve()
+        except OSError:
+            cwd = None
+        real = out.resolve()
+        if cwd is not None and (cwd == real or cwd.is_relative_to(real)):
+            raise OutputError(
+                f"{out}: is the working folder (or holds it); give the outputs a folder "
+                "of their own (--out out/NAME)",
+                2,
+            )
+    return out
+
+
+def write_folder(out: str | os.PathLike[str], files: Mapping[str, bytes | str]) -> dict[str, Path]:
+    """Make ``out`` hold exactly ``files`` (names relative to it), as one transaction.
+
+    The set is written into a hidden sibling, renamed ``.new`` once complete and exchanged
+    with ``out`` atomically; entries of ``out`` that are not run outputs (:data:`OUTPUTS`)
+    are moved into the new set first. A failure (or an interruption) before the exchange
+    leaves ``out`` as it was, and the temporary folder is removed.
+
+    Returns
+    -------
+    dict of str to Path
+        Each name and its path in ``out``.
+    """
+    out = Path(out)
+    if out.is_symlink():
+        out = out.resolve()
+    check_out_dir(out)
+    parent = out.parent
+    tmp: Path | None = None
+    try:
+        parent.mkdir(parents=True, exist_ok=True)
+        recover(out)
+        tmp = Path(
+            tempfile.mkdtemp(suffix=".tmp", prefix=f"{_prefix(out)}{os.getpid()}-", dir=parent)
+        )
+        os.chmod(tmp, _mode(out) if out.is_dir() else 0o777 & ~_umask())
+        for name, data in files.items():
+            target = tmp / name
+            target.parent.mkdir(parents=True, exist_ok=True)
+            _write_file(target, data)
+        for folder in {(tmp / name).parent for name in files}:
+            _fsync_folder(folder)
+        new = _rename(tmp, tmp.with_suffix(".new"))
+        tmp = new
+        _swap(new, out)
+        tmp = None
+    except OSError as error:
+        raise OutputError(f"cannot write {out}: {error.strerror or error}") from None
+    finally:
+        if tmp is not None:
+            shutil.rmtree(tmp, ignore_errors=True)
+    return {name: out / name for name in files}
+
+
+def recover(out: str | os.PathLike[str]) -> None:
+    """Clean up after runs that were killed while writing ``out``.
+
+    A run's folder is ``.<name>.aerovib-<pid>-<token>`` with the suffix ``.tmp`` (being
+    written), ``.new`` (complete, about to be swapped in) or ``.old`` (the previous set,
+    about to be removed). Those of processes that are gone are dealt with: a ``.tmp`` is
+    removed; a ``.new`` becomes ``out`` when ``out`` is missing (a kill between the two
+    renames of the fallback swap), else its carried-over entries go back to ``out`` and it is
+    removed; an ``.old`` becomes ``out`` when nothing else can, else it is removed.
+    """
+    out = Path(out)
+    parent = out.parent
+    if not parent.is_dir():
+        return
+    stale: dict[str, list[Path]] = {".tmp": [], ".new": [], ".old": []}
+    for entry in parent.glob(f"{glob.escape(_prefix(out))}*"):
+        pid = entry.name[len(_prefix(out)) :].split("-", 1)[0]
+        if entry.suffix in stale and pid.isdigit() and not _alive(int(pid)):
+            stale[entry.suffix].append(entry)
+    for entry in stale[".tmp"]:
+        shutil.rmtree(entry, ignore_errors=True)
+    for kind in (".new", ".old"):
+        for entry in stale[kind]:
+            if not out.exists():
+                os.rename(entry, out)
+                continue
+            if kind == ".new":
+                for item in entry.iterdir():
+                    if item.name not in OUTPUTS and not (out / item.name).exists():
+                        os.rename(item, out / item.name)
+            shutil.rmtree(entry, ignore_errors=True)
+
+
+def _prefix(out: Path) -> str:
+    return f".{out.name}.aerovib-"
+
+
+def _alive(pid: int) -> bool:
+    if pid == os.getpid():
+        return True
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+def _rename(src: Path, dst: Path) -> Path:
+    os.rename(src, dst)
+    return dst
+
+
+def _swap(new: Path, out: Path) -> None:
+    """Put ``new`` in place of ``out`` (carrying over what is not a run output)."""
+    if not out.exists():
+        os.rename(new, out)
+        _fsync_folder(out.parent)
+        return
+    for item in out.iterdir():
+        if item.name in OUTPUTS:
+            continue
+        if item.name.startswith(".") and item.name.endswith(".tmp"):
+            continue  # a per-file temporary of an older version: goes with the old set
+        os.rename(item, new / item.name)
+    if _exchange(new, out):
+        old = new  # the exchange left the previous set at the new set's name
+    else:
+        old = _rename(out, new.with_suffix(".old"))
+        os.rename(new, out)
+    _fsync_folder(out.parent)
+    shutil.rmtree(old, ignore_errors=True)
+
+
+def _exchange(a: Path, b: Path) -> bool:
+    """Swap two paths atomically (Linux ``renameat2(RENAME_EXCHANGE)``); False if this
+    system cannot."""
+    if not sys.platform.startswith("linux"):
+        return False
+    try:
+        import ctypes
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        renameat2 = libc.renameat2
+    except (OSError, AttributeError):
+        return False
+    renameat2.argtypes = [
+        ctypes.c_int,
+        ctypes.c_char_p,
+        ctypes.c_int,
+        ctypes.c_char_p,
+        ctypes.c_uint,
+    ]
+    at_fdcwd, rename_exchange = -100, 2
+    if renameat2(at_fdcwd, os.fsencode(a), at_fdcwd, os.fsencode(b), rename_exchange) == 0:
+        return True
+    errno_ = ctypes.get_errno()
+    if errno_ in (errno.EINVAL, errno.ENOSYS, errno.ENOTSUP):
+        return False  # the file system cannot exchange: two renames instead
+    raise OSError(errno_, os.strerror(errno_), str(b))
+
+
+def _write_file(path: Path, data: bytes | str) -> None:
+    payload = data.encode("utf-8") if isinstance(data, str) else bytes(data)
+    with open(path, "wb") as handle:
+        handle.write(payload)
+        handle.flush()
+        os.fsync(handle.fileno())
+
+
+def _fsync_folder(folder: Path) -> None:
+    try:
+        fd = os.open(folder, os.O_RDONLY)
+    except OSError:
+        return
+    try:
+        os.fsync(fd)
+    except OSError:
+        pass
+    finally:
+        os.close(fd)
 
 
 def write_json_only(run: RunResult, out_dir: str | os.PathLike[str]) -> str:

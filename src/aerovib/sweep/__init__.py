@@ -34,7 +34,7 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from ..errors import ModelError
+from ..errors import ModelError, Problem
 from ..model.loader import Model, load
 from .run import SweepResult, read_records, read_table, run_sweep
 from .spec import Parameter, SweepSpec, parse_sweep
@@ -43,6 +43,7 @@ __all__ = [
     "Parameter",
     "SweepResult",
     "SweepSpec",
+    "check_scheduler",
     "default_out",
     "parse_sweep",
     "read_records",
@@ -129,6 +130,8 @@ def sweep(
         scheduler=scheduler,
         format=format,
     )
+    if spec.backend == "dask" and spec.scheduler is not None:
+        check_scheduler(spec.scheduler, source=model.source)  # before anything is written
     return run_sweep(model, spec, out=out, resume=resume, progress=progress)
 
 
@@ -159,6 +162,41 @@ def _parameter_tables(parameters: Any) -> list[dict[str, Any]]:
     if isinstance(parameters, Sequence) and not isinstance(parameters, str):
         return [dict(p) if isinstance(p, Mapping) else p for p in parameters]
     return parameters  # let the parser say what is wrong
+
+
+def check_scheduler(address: str, *, timeout: float = 5.0, source: str | None = None) -> None:
+    """Refuse a Dask scheduler address that nothing answers at, in one line, before a sweep
+    writes anything (a TCP connection to its host and port; 8786, Dask's, when none is
+    given). Addresses of other transports (``inproc://``, ``ucx://``) are left to Dask.
+
+    Raises
+    ------
+    ModelError
+        ``[sweep].scheduler: cannot reach 'tcp://10.0.0.9:8786' (Connection refused)``.
+    """
+    import socket
+    from urllib.parse import urlsplit
+
+    text = address if "://" in address else f"tcp://{address}"
+    parts = urlsplit(text)
+    if parts.scheme not in ("tcp", "tls"):
+        return
+    try:
+        host, port = parts.hostname, parts.port or 8786
+    except ValueError:
+        host, port = None, None
+    if not host:
+        problem = Problem("[sweep].scheduler", f"is not a scheduler address (got {address!r})")
+        raise ModelError(problem, file=source)
+    try:
+        with socket.create_connection((host, port), timeout=timeout):
+            pass
+    except OSError as error:
+        reason = error.strerror or type(error).__name__
+        if isinstance(error, TimeoutError):
+            reason = f"no answer in {timeout:g} s"
+        problem = Problem("[sweep].scheduler", f"cannot reach {address!r} ({reason})")
+        raise ModelError(problem, file=source) from None
 
 
 def default_out(model_path: str | os.PathLike[str]) -> Path:
