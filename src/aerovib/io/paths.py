@@ -69,7 +69,8 @@ def confine(path: Path, base_dir: str | os.PathLike[str], given: object) -> Path
     roots = (Path(os.path.realpath(base_dir)), *allowed())
     if any(real == root or real.is_relative_to(root) for root in roots):
         return path
-    where = f" (it resolves to {real})" if real != path else ""
+    linked = real != Path(os.path.abspath(path))  # through a symbolic link
+    where = f" (a link to {real})" if linked else ""
     raise ValueError(
         f"{str(given)!r} is outside the model file's folder{where}: a model file reads data "
         "from its own folder only; open another folder with 'aerovib run --allow-path DIR' "

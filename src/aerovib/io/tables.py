@@ -181,6 +181,7 @@ def _read(text: io.TextIOBase, pick: Pick | None) -> tuple[list[str], dict[str, 
         raise ModelError(f"line {header_line}: the header row repeats a column name")
     wanted = pick(names) if pick is not None else names
     index = [names.index(name) for name in wanted]
+    labels = [_label(names[i], i) for i in index]
     data = [array("d") for _ in wanted]
     count = 0
     for number, row in rows:
@@ -189,8 +190,8 @@ def _read(text: io.TextIOBase, pick: Pick | None) -> tuple[list[str], dict[str, 
         count += 1
         if count > MAX_ROWS:
             raise ModelError(f"has more than {MAX_ROWS:,} data rows (the limit)")
-        for column, i in zip(data, index, strict=True):
-            column.append(_number(row[i], number, names[i]))
+        for column, i, label in zip(data, index, labels, strict=True):
+            column.append(_number(row[i], number, label))
     if count == 0:
         raise ModelError("has a header row but no data rows")
     return names, {
@@ -220,14 +221,19 @@ def _csv_problem(error: csv.Error) -> str:
     return "is not valid CSV"
 
 
+def _label(name: str, index: int) -> str:
+    """A column as messages name it: its name if it looks like one, else its place."""
+    return repr(name) if _NAME.match(name) else f"{index + 1}"
+
+
 def _number(cell: str, line: int, column: str) -> float:
     text = cell.strip()
     if not text:
-        raise ModelError(f"line {line}, column {column!r}: empty cell")
+        raise ModelError(f"line {line}, column {column}: empty cell")
     try:
         value = float(text)
     except ValueError:
-        raise ModelError(f"line {line}, column {column!r}: not a number") from None
+        raise ModelError(f"line {line}, column {column}: not a number") from None
     if math.isfinite(value):
         return value
     if math.isnan(value):
@@ -236,7 +242,7 @@ def _number(cell: str, line: int, column: str) -> float:
         what = "inf" if value > 0 else "-inf"
     else:
         what = "a number beyond the float64 range (1.8e308)"
-    raise ModelError(f"line {line}, column {column!r}: {what} is not a finite number")
+    raise ModelError(f"line {line}, column {column}: {what} is not a finite number")
 
 
 def file_name(path: str | os.PathLike[str]) -> str:

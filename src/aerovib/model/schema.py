@@ -163,8 +163,11 @@ def _data_file(value: Any, info: ValidationInfo) -> Path:
             raise fail(str(error)) from None
     try:
         found = path.is_file()
+        present = found or path.exists()
     except (OSError, ValueError):
-        found = False
+        found = present = False
+    if not found and present:
+        raise fail(f"is not a regular file: {str(value)!r} ({path} is a folder, FIFO or device)")
     if not found:
         raise fail(f"no such file: {str(value)!r} (looked for {path})")
     return path
