@@ -206,7 +206,9 @@ def _market_stream(handle: BinaryIO, name: str) -> BinaryIO:
         stream = bz2.BZ2File(handle, mode="rb")
     else:
         return handle
-    return io.BufferedReader(Capped(stream, MAX_DECOMPRESSED_BYTES, f"a {name[-4:]} matrix"))
+    return io.BufferedReader(
+        Capped(stream, MAX_DECOMPRESSED_BYTES, f"a .{name.rsplit('.', 1)[-1]} matrix")
+    )
 
 
 def _market_header(stream: BinaryIO) -> None:
@@ -214,9 +216,7 @@ def _market_header(stream: BinaryIO) -> None:
     try:
         banner = stream.readline(1024).decode("ascii", "replace").split()
         if len(banner) != 5 or banner[0].lower() != "%%matrixmarket":
-            raise ModelError(
-                "is not a Matrix Market file (its first line is not a %%MatrixMarket banner)"
-            )
+            raise ModelError("is not a Matrix Market file (no %%MatrixMarket banner)")
         layout, field, symmetry = (b.lower() for b in banner[2:])
         if layout not in ("coordinate", "array"):
             raise ModelError(f"is not a Matrix Market matrix (layout {layout!r})")

@@ -216,7 +216,7 @@ def _csv_problem(error: csv.Error) -> str:
         return f"a cell is longer than {MAX_CELL:,} characters (the limit)"
     if "unexpected end of data" in text or "EOF" in text:
         return 'a quote (") is not closed'
-    if "delimiter" in text and "expected" in text:
+    if "expected after" in text:
         return "a quoted cell has text after its closing quote"
     return "is not valid CSV"
 
