@@ -146,3 +146,142 @@ def test_analysis_failure_exits_3(monkeypatch, capsys):
         cli.main()
     assert info.value.code == 3
     assert "no convergence" in capsys.readouterr().err
+
+
+# --- in-process: terminals, paths, output places (issue 22) ---------------------------------
+
+
+def run_main(monkeypatch, capsys, *args):
+    from aerovib import cli
+
+    monkeypatch.setattr(sys, "argv", ["aerovib", *args])
+    with pytest.raises(SystemExit) as info:
+        cli.main()
+    return info.value.code or 0, capsys.readouterr()
+
+
+HOSTILE = "[/bold red] \x1b]0;owned\x07 \x1b[2J\x9b31m [/] [x"
+
+
+def test_user_text_is_printed_escaped_and_never_as_markup(tmp_path, monkeypatch, capsys):
+    """Issue 22.6, 22.7: a title with terminal escapes and rich markup, in a model path that
+    is markup too, is shown as text: no control character reaches the terminal and rich
+    parses nothing."""
+    monkeypatch.chdir(tmp_path)
+    folder = tmp_path / "["
+    folder.mkdir()
+    toml = MODEL.replace("CLI test <b>bold</b>", HOSTILE.replace("\x1b", "\\u001b")
+                         .replace("\x07", "\\u0007").replace("\x9b", "\\u009b"))  # fmt: skip
+    (folder / "x].toml").write_text(toml)
+    code, captured = run_main(monkeypatch, capsys, "run", "[/x].toml", "--out", "o")
+    assert code == 0, captured.err
+    text = captured.out + captured.err
+    assert not any(c in text for c in "\x1b\x07\x9b")
+    assert "[/bold red] \\x1b]0;owned\\x07 \\x1b[2J\\x9b31m [/] [x" in captured.out
+    assert "wrote o/report.html" in captured.out
+    code, captured = run_main(monkeypatch, capsys, "check", "[/x].toml")
+    assert code == 0 and captured.out.strip() == "[/x].toml: ok (sdof system, 1 analysis)"
+
+
+def test_values_in_errors_are_escaped(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "m.toml").write_text(MODEL.replace('"10 kg"', '"\\u001b[2J10 kg"'))
+    code, captured = run_main(monkeypatch, capsys, "check", "m.toml")
+    assert code == 2 and "\x1b" not in captured.err
+    assert captured.err.startswith("m.toml: [system].mass: ") and "\\x1b[2J" in captured.err
+
+
+def test_allow_path_opens_a_folder_to_the_model(tmp_path, monkeypatch, capsys):
+    """Issue 22.5: a data file outside the model's folder needs --allow-path."""
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "data").mkdir()
+    (tmp_path / "data" / "force.csv").write_text("time,value\n0,1\n0.1,1\n")
+    (tmp_path / "models").mkdir()
+    (tmp_path / "models" / "m.toml").write_text(
+        '[system]\nkind = "sdof"\nmass = 1\nstiffness = 100\n[[analysis]]\nkind = "forcing"\n'
+        'duration = "0.2 s"\nforce = { file = "../data/force.csv" }\n'
+    )
+    code, captured = run_main(monkeypatch, capsys, "check", "models/m.toml")
+    assert code == 2
+    assert captured.err.startswith(
+        "models/m.toml: [analysis.0].force.file: '../data/force.csv' is outside the model "
+        "file's folder"
+    )
+    code, captured = run_main(monkeypatch, capsys, "check", "models/m.toml", "--allow-path", "data")
+    assert code == 0, captured.err
+
+
+def test_examples_cannot_leave_their_folder(tmp_path, monkeypatch, capsys):
+    """Issue 22.5: only a shipped example is copied, never a path out of the folder."""
+    monkeypatch.chdir(tmp_path)
+    for name in ("../../pyproject", "../README.md", "/etc/passwd", "../examples/x"):
+        code, captured = run_main(monkeypatch, capsys, "examples", name, "--dest", "c")
+        assert code == 2 and captured.err.startswith(f"no example named {name!r}")
+    assert not (tmp_path / "c").exists()
+
+
+def test_wrong_output_places_are_one_line(model, tmp_path, monkeypatch, capsys):
+    """Issue 22.8: --out a file, figures a file: exit 2 before running; a full disk: exit 1,
+    one line, the old outputs kept."""
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "afile").write_text("x")
+    code, captured = run_main(monkeypatch, capsys, "run", "machine.toml", "--out", "afile")
+    assert code == 2 and captured.err.strip() == "afile: is a file, where the output folder goes"
+    (tmp_path / "o").mkdir()
+    (tmp_path / "o" / "figures").write_text("x")
+    code, captured = run_main(monkeypatch, capsys, "run", "machine.toml", "--out", "o")
+    assert code == 2
+    assert captured.err.strip() == "o/figures: is a file, where the figures folder goes"
+
+    code, captured = run_main(monkeypatch, capsys, "run", "machine.toml", "--out", "ok")
+    assert code == 0
+    before = (tmp_path / "ok" / "results.json").read_bytes()
+
+    def full_disk(path, data):
+        raise OSError(28, "No space left on device", str(path))
+
+    monkeypatch.setattr("aerovib.report.output._write_file", full_disk)
+    code, captured = run_main(monkeypatch, capsys, "run", "machine.toml", "--out", "ok")
+    assert code == 1 and "Traceback" not in captured.err
+    assert captured.err.strip() == "cannot write ok: No space left on device"
+    assert (tmp_path / "ok" / "results.json").read_bytes() == before
+
+
+def test_option_errors_are_one_line(model, tmp_path, monkeypatch, capsys):
+    """Issue 22.16: --cycles 0, a bad --figures, an unknown option: one line, exit 2."""
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "d.csv").write_text("time,displacement\n0,1\n1,0.5\n")
+    cases = {
+        (
+            "identify",
+            "decay",
+            "d.csv",
+            "--cycles",
+            "0",
+        ): "d.csv: --cycles: must be at least 1 (got 0)",
+        ("run", "machine.toml", "--figures", "jpeg"): (
+            "machine.toml: --figures: must be one of both, svg, png, none (got 'jpeg')"
+        ),
+        ("run", "machine.toml", "--nope"): (
+            "aerovib run: No such option: --nope (see 'aerovib run --help')"
+        ),
+        (
+            "sweep",
+            "machine.toml",
+            "--workers",
+            "two",
+        ): "aerovib sweep: Invalid value for '--workers'",
+    }
+    for args, message in cases.items():
+        code, captured = run_main(monkeypatch, capsys, *args)
+        assert code == 2 and captured.err.startswith(message), captured.err
+        assert len(captured.err.strip().splitlines()) == 1 and "╭" not in captured.err
+
+
+def test_figures_none_writes_no_figures(model, tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    code, captured = run_main(monkeypatch, capsys, "run", "machine.toml", "--figures", "none")
+    assert code == 0, captured.err
+    out = tmp_path / "out" / "machine"
+    assert not (out / "figures").exists() and "<svg" not in (out / "report.html").read_text()
+    assert json.loads((out / "results.json").read_text())["analyses"][0]["kind"] == "free"

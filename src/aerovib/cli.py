@@ -419,7 +419,7 @@ def main() -> None:
     from .report.output import OutputError
 
     try:
-        code = app(standalone_mode=False)  # returns the code of typer.Exit, None on success
+        code = app(prog_name="aerovib", standalone_mode=False)  # typer.Exit's code, or None
     except UsageError as error:
         where = error.ctx.command_path if error.ctx is not None else "aerovib"
         _echo(f"{where}: {error.format_message()} (see '{where} --help')", err=True)
