@@ -8,7 +8,9 @@ unchanged, and the resumed ones equal to the points computed alone in this proce
 
 import json
 import os
+import shlex
 import signal
+import socket
 import subprocess
 import sys
 import time
@@ -251,8 +253,9 @@ def test_a_killed_sweep_loses_nothing_and_resumes_what_is_missing(tmp_path, reco
 
 def test_ctrl_c_stops_the_workers_and_keeps_every_finished_point(tmp_path):
     (tmp_path / "slow.toml").write_text(SLOW)
-    records = tmp_path / "out" / "slow" / "sweep" / "sweep.jsonl"
-    process = start("sweep", "slow.toml", "--workers", "2", cwd=tmp_path)
+    records = tmp_path / "elsewhere" / "sweep.jsonl"
+    args = ("sweep", "slow.toml", "--workers", "2", "--out", "elsewhere")
+    process = start(*args, cwd=tmp_path)
     wait_for_records(records, 3, process)
     os.kill(process.pid, signal.SIGINT)
     code, _, err = finish(process, timeout=60)
@@ -260,5 +263,74 @@ def test_ctrl_c_stops_the_workers_and_keeps_every_finished_point(tmp_path):
     done = read_records(records)
     assert records.read_bytes().endswith(b"\n")  # whole lines only
     assert f"interrupted: {len(done):,} of 240 points are in" in err
-    assert "--resume' computes the rest" in err
     assert len(done) < 240
+    # issue 22.9: the command printed keeps --out and the options; run as printed, it resumes
+    hint = err.split("interrupted: ")[1]
+    command = hint.split("; '")[1].removesuffix("' computes the rest\n")
+    assert command == "aerovib sweep slow.toml --out elsewhere --workers 2 --resume"
+    code, _, err = finish(start(*shlex.split(command)[1:], cwd=tmp_path))
+    assert code == 0, err
+    assert sorted(r["index"] for r in read_records(records)) == list(range(240))
+    assert not (tmp_path / "out").exists()  # nothing started again elsewhere
+
+
+def test_a_finished_sweep_is_not_overwritten_without_overwrite(tmp_path, monkeypatch, capsys):
+    """Issue 22.9: re-running without --resume refuses instead of emptying the records."""
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "m.toml").write_text(SMALL.replace("Isolator map <b>", "[/bold red] map [/]"))
+    code, captured = run_main(monkeypatch, capsys, "sweep", "m.toml", "--out", "s")
+    assert code in (0, None), captured.err
+    assert "sweep of [/bold red] map [/]" in captured.out  # markup in the title: shown as text
+    before = (tmp_path / "s" / "sweep.jsonl").read_bytes()
+    code, captured = run_main(monkeypatch, capsys, "sweep", "m.toml", "--out", "s")
+    assert code == 2
+    assert captured.err.strip() == (
+        "m.toml: --out: s holds the records of a sweep: give --resume to compute only the "
+        "points missing, or --overwrite to start again"
+    )
+    assert (tmp_path / "s" / "sweep.jsonl").read_bytes() == before
+    code, captured = run_main(monkeypatch, capsys, "sweep", "m.toml", "--out", "s", "--overwrite")
+    assert code in (0, None), captured.err
+    assert len(read_records(tmp_path / "s")) == 36
+    code, captured = run_main(
+        monkeypatch, capsys, "sweep", "m.toml", "--out", "s", "--overwrite", "--resume"
+    )
+    assert code == 2 and "give --resume (go on) or --overwrite (start again), not both" in (
+        captured.err
+    )
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_an_unreachable_scheduler_fails_before_anything_is_written(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "m.toml").write_text(SMALL)
+    address = f"tcp://127.0.0.1:{free_port()}"
+    code, captured = run_main(
+        monkeypatch, capsys, "sweep", "m.toml", "--scheduler", address, "--out", "s"
+    )
+    assert code == 2
+    assert captured.err.strip() == (
+        f"m.toml: [sweep].scheduler: cannot reach '{address}' (Connection refused)"
+    )
+    assert not (tmp_path / "s").exists()
+
+
+def test_option_values_and_folders_are_checked_first(tmp_path, monkeypatch, capsys):
+    """--workers 0 is a rule, said as one; a sweep.jsonl that is a folder, or an --out that
+    is a file, stops the sweep before it starts."""
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "m.toml").write_text(SMALL)
+    code, captured = run_main(monkeypatch, capsys, "sweep", "m.toml", "--workers", "0")
+    assert code == 2 and captured.err.strip() == "m.toml: --workers: must be at least 1 (got 0)"
+    (tmp_path / "s" / "sweep.jsonl").mkdir(parents=True)
+    code, captured = run_main(monkeypatch, capsys, "sweep", "m.toml", "--out", "s")
+    assert code == 2
+    assert captured.err.strip() == "s/sweep.jsonl: is a folder, where the sweep's sweep.jsonl goes"
+    (tmp_path / "f").write_text("a file")
+    code, captured = run_main(monkeypatch, capsys, "sweep", "m.toml", "--out", "f")
+    assert code == 2 and captured.err.strip() == "f: is a file, where the sweep's folder goes"
