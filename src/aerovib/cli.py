@@ -48,17 +48,22 @@ app = typer.Typer(
 )
 console = Console()
 
-_CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f-\x9f]")
+_CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f-\x9f\u202a-\u202e\u2066-\u2069]")
 
 
 def terminal_text(value: object) -> str:
     """``value`` as text safe for a terminal: control characters (C0 but newline and tab,
-    DEL, C1) shown as ``\\xNN`` escapes.
+    DEL, C1, and the bidirectional overrides that reorder what is shown) as escapes.
 
     >>> terminal_text("a\\x1b]0;owned\\x07b\\tc")
     'a\\\\x1b]0;owned\\\\x07b\\tc'
     """
-    return _CONTROL.sub(lambda m: f"\\x{ord(m.group()):02x}", str(value))
+    return _CONTROL.sub(_escape, str(value))
+
+
+def _escape(match: re.Match[str]) -> str:
+    code = ord(match.group())
+    return f"\\x{code:02x}" if code < 0x100 else f"\\u{code:04x}"
 
 
 def _plain(value: object, style: str = "") -> Text:
