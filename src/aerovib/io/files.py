@@ -19,7 +19,6 @@ from __future__ import annotations
 import io
 import os
 import stat
-from pathlib import Path
 from typing import BinaryIO
 
 from ..errors import ModelError
@@ -107,7 +106,7 @@ def open_regular(path: str | os.PathLike[str], what: str, limit: int) -> BinaryI
             raise ModelError(
                 f"is {size_text(info.st_size)}, over the limit of {size_text(limit)} for a {what}"
             )
-        if hasattr(os, "set_blocking"):
+        if getattr(os, "O_NONBLOCK", 0):
             os.set_blocking(fd, True)
         return os.fdopen(fd, "rb")
     except BaseException:
@@ -158,8 +157,3 @@ class Capped(io.RawIOBase):
 
 def _reason(error: BaseException) -> str:
     return getattr(error, "strerror", None) or type(error).__name__
-
-
-def name(path: str | os.PathLike[str]) -> str:
-    """The file's name (no folders), for messages."""
-    return Path(path).name

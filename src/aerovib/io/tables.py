@@ -35,7 +35,6 @@ import os
 import re
 from array import array
 from collections.abc import Callable, Iterator
-from pathlib import Path
 
 import numpy as np
 
@@ -243,8 +242,3 @@ def _number(cell: str, line: int, column: str) -> float:
     else:
         what = "a number beyond the float64 range (1.8e308)"
     raise ModelError(f"line {line}, column {column}: {what} is not a finite number")
-
-
-def file_name(path: str | os.PathLike[str]) -> str:
-    """The file's name, for the messages of the callers."""
-    return Path(path).name
