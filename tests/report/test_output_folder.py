@@ -104,6 +104,22 @@ def test_a_full_disk_leaves_the_old_set(tmp_path, monkeypatch):
     assert hidden(out) == []
 
 
+def test_a_failed_swap_keeps_the_old_set_and_what_it_carried(tmp_path, monkeypatch):
+    out = tmp_path / "machine"
+    write(out, "A")
+    (out / "notes.txt").write_text("mine")
+    before = {p: p.read_bytes() for p in out.rglob("*") if p.is_file()}
+
+    def busy(a, b):
+        raise OSError(errno.EBUSY, os.strerror(errno.EBUSY), str(b))
+
+    monkeypatch.setattr(output, "_exchange", busy)
+    with pytest.raises(OutputError, match="Device or resource busy"):
+        write(out, "B")
+    assert {p: p.read_bytes() for p in out.rglob("*") if p.is_file()} == before
+    assert hidden(out) == []
+
+
 def test_a_folder_that_cannot_be_made(tmp_path, monkeypatch):
     def read_only(*args, **kwargs):
         raise OSError(errno.EROFS, os.strerror(errno.EROFS))

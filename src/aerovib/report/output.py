@@ -295,7 +295,7 @@ def recover(out: str | os.PathLike[str]) -> None:
                 continue
             if kind == ".new":
                 for item in entry.iterdir():
-                    if item.name not in OUTPUTS and not (out / item.name).exists():
+                    if _carried(item.name) and not (out / item.name).exists():
                         os.rename(item, out / item.name)
             shutil.rmtree(entry, ignore_errors=True)
 
@@ -321,23 +321,40 @@ def _rename(src: Path, dst: Path) -> Path:
     return dst
 
 
+def _carried(name: str) -> bool:
+    """An entry of an output folder kept from one run to the next: not a run output, nor a
+    per-file temporary left by an older version."""
+    return name not in OUTPUTS and not (name.startswith(".") and name.endswith(".tmp"))
+
+
 def _swap(new: Path, out: Path) -> None:
-    """Put ``new`` in place of ``out`` (carrying over what is not a run output)."""
+    """Put ``new`` in place of ``out``, carrying over what is not a run output; if that
+    fails, ``out`` is left as it was (the carried entries moved back)."""
     if not out.exists():
         os.rename(new, out)
         _fsync_folder(out.parent)
         return
-    for item in out.iterdir():
-        if item.name in OUTPUTS:
-            continue
-        if item.name.startswith(".") and item.name.endswith(".tmp"):
-            continue  # a per-file temporary of an older version: goes with the old set
-        os.rename(item, new / item.name)
-    if _exchange(new, out):
-        old = new  # the exchange left the previous set at the new set's name
-    else:
-        old = _rename(out, new.with_suffix(".old"))
-        os.rename(new, out)
+    moved: list[str] = []
+    try:
+        for item in out.iterdir():
+            if _carried(item.name):
+                os.rename(item, new / item.name)
+                moved.append(item.name)
+        if _exchange(new, out):
+            old = new  # the exchange left the previous set at the new set's name
+        else:
+            old = _rename(out, new.with_suffix(".old"))
+            try:
+                os.rename(new, out)
+            except OSError:
+                os.rename(old, out)
+                raise
+    except OSError:
+        for name in moved:
+            with contextlib.suppress(OSError):
+                if (new / name).exists():
+                    os.rename(new / name, out / name)
+        raise
     _fsync_folder(out.parent)
     shutil.rmtree(old, ignore_errors=True)
 
