@@ -334,3 +334,17 @@ def test_option_values_and_folders_are_checked_first(tmp_path, monkeypatch, caps
     (tmp_path / "f").write_text("a file")
     code, captured = run_main(monkeypatch, capsys, "sweep", "m.toml", "--out", "f")
     assert code == 2 and captured.err.strip() == "f: is a file, where the sweep's folder goes"
+
+
+def test_a_later_report_leaves_no_figure_of_an_earlier_sweep(tmp_path):
+    """Issue 22.8: the report's figures/ is replaced as a whole."""
+    model = aerovib.loads(SMALL, source=str(tmp_path / "m.toml"))
+    two = aerovib.sweep(model, backend="serial")
+    one = aerovib.sweep(model, outputs=["system.natural_frequency_rad_s"], backend="serial")
+    two.write_report(tmp_path / "s")
+    before = {p.name for p in (tmp_path / "s" / "figures").iterdir()}
+    written = one.write_report(tmp_path / "s")
+    after = {p.name for p in (tmp_path / "s" / "figures").iterdir()}
+    assert after == {Path(n).name for n in written if n.startswith("figures/")}
+    assert after < before and all(p.is_file() for p in written.values())
+    assert not [p for p in tmp_path.rglob("*") if p.name.startswith(".")]

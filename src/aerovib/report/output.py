@@ -223,13 +223,16 @@ def check_out_dir(out: str | os.PathLike[str]) -> Path:
     return out
 
 
-def write_folder(out: str | os.PathLike[str], files: Mapping[str, bytes | str]) -> dict[str, Path]:
+def write_folder(
+    out: str | os.PathLike[str], files: Mapping[str, bytes | str], *, carry: bool = True
+) -> dict[str, Path]:
     """Make ``out`` hold exactly ``files`` (names relative to it), as one transaction.
 
     The set is written into a hidden sibling, renamed ``.new`` once complete and exchanged
     with ``out`` atomically; entries of ``out`` that are not run outputs (:data:`OUTPUTS`)
-    are moved into the new set first. A failure (or an interruption) before the exchange
-    leaves ``out`` as it was, and the temporary folder is removed.
+    are moved into the new set first, unless ``carry`` is False (a folder of figures only).
+    A failure (or an interruption) before the exchange leaves ``out`` as it was, and the
+    temporary folder is removed.
 
     Returns
     -------
@@ -257,7 +260,7 @@ def write_folder(out: str | os.PathLike[str], files: Mapping[str, bytes | str]) 
             _fsync_folder(folder)
         new = _rename(tmp, tmp.with_suffix(".new"))
         tmp = new
-        _swap(new, out)
+        _swap(new, out, carry)
         tmp = None
     except OSError as error:
         raise OutputError(f"cannot write {out}: {error.strerror or error}") from None
@@ -327,7 +330,7 @@ def _carried(name: str) -> bool:
     return name not in OUTPUTS and not (name.startswith(".") and name.endswith(".tmp"))
 
 
-def _swap(new: Path, out: Path) -> None:
+def _swap(new: Path, out: Path, carry: bool = True) -> None:
     """Put ``new`` in place of ``out``, carrying over what is not a run output; if that
     fails, ``out`` is left as it was (the carried entries moved back)."""
     if not out.exists():
@@ -336,7 +339,7 @@ def _swap(new: Path, out: Path) -> None:
         return
     moved: list[str] = []
     try:
-        for item in out.iterdir():
+        for item in out.iterdir() if carry else ():
             if _carried(item.name):
                 os.rename(item, new / item.name)
                 moved.append(item.name)

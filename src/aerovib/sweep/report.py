@@ -29,7 +29,7 @@ import numpy as np
 from .. import __version__
 from ..report.figures import Figure, render
 from ..report.html import _CSP, CSS, _scoped_svg, _text
-from ..report.output import atomic_write
+from ..report.output import atomic_write, write_folder
 from ..units import format_value
 
 if TYPE_CHECKING:
@@ -61,10 +61,10 @@ def write_report(result: SweepResult, out_dir: str | os.PathLike[str]) -> dict[s
     out.mkdir(parents=True, exist_ok=True)
     written: dict[str, Path] = {}
     pngs = {_png_name(f.name): f.png for f in figures if f.ok and f.png is not None}
-    if pngs:
-        (out / "figures").mkdir(exist_ok=True)
-    for name, png in pngs.items():
-        written[name] = atomic_write(out / name, png)
+    if pngs or (out / "figures").is_dir():  # replaced as a whole: none of an earlier sweep stays
+        pngs = {name.removeprefix("figures/"): png for name, png in pngs.items()}
+        found = write_folder(out / "figures", pngs, carry=False)
+        written |= {f"figures/{name}": path for name, path in found.items()}
     written[REPORT] = atomic_write(out / REPORT, page)
     return written
 
