@@ -327,7 +327,8 @@ def test_write_json_only(tmp_path):
         "name": "analyses.0.results.shapes",
         "shape": [BIG_ARRAY + 1],
     }
-    assert sorted(p.name for p in (tmp_path / "b").iterdir()) == ["arrays.npz"]
+    assert sorted(p.name for p in (tmp_path / "b").iterdir()) == ["arrays.npz", "results.json"]
+    assert (tmp_path / "b" / "results.json").read_text() == text  # the set the JSON refers to
     with np.load(tmp_path / "b" / "arrays.npz") as arrays:
         assert arrays[ref["name"]].shape == (BIG_ARRAY + 1,)
 

@@ -414,8 +414,10 @@ def _fsync_folder(folder: Path) -> None:
 def write_json_only(run: RunResult, out_dir: str | os.PathLike[str]) -> str:
     """The results.json text of a run, for ``aerovib run --json``.
 
-    Only ``arrays.npz`` is written (atomically, into ``out_dir``), and only when some array
-    was too big for the JSON; nothing else is touched.
+    Nothing is written unless some array was too big for the JSON; then ``out_dir`` becomes
+    the set of this run that the printed JSON refers to, ``results.json`` (the same text) and
+    ``arrays.npz``, written as one transaction like :func:`write_outputs` (a report and
+    figures of an earlier run go: they would describe other arrays).
 
     Parameters
     ----------
@@ -431,9 +433,7 @@ def write_json_only(run: RunResult, out_dir: str | os.PathLike[str]) -> str:
     """
     text, npz = _json_and_arrays(run)
     if npz is not None:
-        out = Path(out_dir)
-        out.mkdir(parents=True, exist_ok=True)
-        atomic_write(out / ARRAYS, npz)
+        write_folder(out_dir, {RESULTS: text, ARRAYS: npz})
     return text
 
 
