@@ -11,8 +11,10 @@ everything and reports every problem at once::
 
 from __future__ import annotations
 
+import dataclasses
 import tomllib
 import warnings
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -21,6 +23,8 @@ import numpy as np
 
 from .. import __version__
 from ..errors import AnalysisError, ModelError, Problem
+from ..io.files import MAX_MODEL_BYTES, read_bytes
+from ..io.paths import allowing
 from ..results import Result, jsonable
 from .schema import problems_from, shown, suggest, system_keys, unknown_keys
 
@@ -58,6 +62,7 @@ class Model:
     description: str = ""
     reference: str = ""
     sweep: dict[str, Any] | None = None  # the [sweep] table as written (aerovib.sweep)
+    allow_paths: tuple[str, ...] = ()  # folders opened to its data files (aerovib.io.paths)
 
     @property
     def base_dir(self) -> Path:
@@ -99,23 +104,25 @@ class RunResult:
         }
 
 
-def load(path: str | Path) -> Model:
-    """Read and validate a model file; raise ModelError naming the file on any problem."""
+def load(path: str | Path, *, allow_paths: Iterable[str | Path] = ()) -> Model:
+    """Read and validate a model file; raise ModelError naming the file on any problem.
+
+    ``allow_paths``: folders its data files may be read from besides the model file's own
+    (``aerovib run --allow-path DIR``); see :mod:`aerovib.io.paths`.
+    """
     name = str(path)
     try:
-        text = Path(path).read_text(encoding="utf-8-sig")  # a byte-order mark is dropped
-    except FileNotFoundError:
-        raise ModelError("no such file", file=name) from None
-    except IsADirectoryError:
-        raise ModelError("is a directory, not a model file", file=name) from None
+        raw = read_bytes(path, "model file", MAX_MODEL_BYTES)
+    except ModelError as error:
+        raise error.within(file=name) from None
+    try:
+        text = raw.decode("utf-8-sig")  # a byte-order mark is dropped
     except UnicodeDecodeError:
         raise ModelError("is not UTF-8 text", file=name) from None
-    except OSError as error:
-        raise ModelError(f"cannot be read ({error.strerror})", file=name) from None
-    return loads(text, source=name)
+    return loads(text, source=name, allow_paths=allow_paths)
 
 
-def loads(text: str, source: str = "<string>") -> Model:
+def loads(text: str, source: str = "<string>", *, allow_paths: Iterable[str | Path] = ()) -> Model:
     """Validate a model given as TOML text (``source`` names it in messages)."""
     text = text.removeprefix("\ufeff")  # a byte-order mark (Windows editors write one)
     try:
@@ -128,7 +135,7 @@ def loads(text: str, source: str = "<string>") -> Model:
         raise ModelError(
             "invalid TOML: an integer has more than 4300 digits", file=source
         ) from None
-    return from_data(data, text, source)
+    return from_data(data, text, source, allow_paths=allow_paths)
 
 
 ARITHMETIC = (OverflowError, ZeroDivisionError, FloatingPointError)
@@ -181,8 +188,17 @@ def _deepest(data: Any) -> tuple[int, str]:
     return deepest, where
 
 
-def from_data(data: dict[str, Any], text: str = "", source: str = "<data>") -> Model:
-    """Validate a model given as the parsed TOML tables (``text`` is kept for the report)."""
+def from_data(
+    data: dict[str, Any],
+    text: str = "",
+    source: str = "<data>",
+    *,
+    allow_paths: Iterable[str | Path] = (),
+) -> Model:
+    """Validate a model given as the parsed TOML tables (``text`` is kept for the report).
+
+    ``allow_paths``: folders its data files may be read from besides the model file's own.
+    """
     depth, where = _deepest(data)
     if depth > MAX_NESTING:
         raise ModelError([Problem(_cut(where, 80), _too_deep())], file=source)
@@ -190,10 +206,12 @@ def from_data(data: dict[str, Any], text: str = "", source: str = "<data>") -> M
         with warnings.catch_warnings():
             # an overflow while reading a value ends as a "must be finite" problem
             warnings.simplefilter("ignore", RuntimeWarning)
-            return _from_data(data, text, source)
+            with allowing(allow_paths) as allowed:
+                model = _from_data(data, text, source)
     except ModelError as error:
         problems = [Problem(_cut(p.key, 120), _cut(p.message)) for p in error.problems]
         raise ModelError(problems, file=error.file) from None
+    return dataclasses.replace(model, allow_paths=tuple(str(p) for p in allowed))
 
 
 def _from_data(data: dict[str, Any], text: str, source: str) -> Model:

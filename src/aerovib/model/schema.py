@@ -34,6 +34,7 @@ from pydantic import BeforeValidator, ConfigDict, ValidationError, ValidationInf
 from pydantic_core import PydanticCustomError
 
 from ..errors import ModelError, Problem
+from ..io.paths import confine
 from ..units import shown
 
 __all__ = [
@@ -173,10 +174,21 @@ def _data_file(value: Any, info: ValidationInfo) -> Path:
     base = (info.context or {}).get("base_dir")
     if not path.is_absolute() and base is not None:
         path = Path(base) / path
+    if base is not None:  # named in a model file: its folder, or one opened by the user
+        try:
+            path = confine(path, base, value)
+        except ValueError as error:
+            raise fail(str(error)) from None
     try:
         found = path.is_file()
+        present = found or path.exists()
     except (OSError, ValueError):
-        found = False
+        found = present = False
+    if not found and present:
+        raise fail(
+            f"is not a regular file: {shown(str(value))} ({shown(str(path))[1:-1]} is a folder,"
+            " FIFO or device)"
+        )
     if not found:
         raise fail(f"no such file: {shown(str(value))} (looked for {shown(str(path))[1:-1]})")
     return path
