@@ -76,7 +76,8 @@ def test_critical_damping_is_exact_and_continuous(zeta):
     if zeta == 1.0:
         np.testing.assert_allclose(r.displacement, expected, rtol=1e-12, atol=1e-17)
         assert r.damping_class == "critically_damped"
-        assert r.amplitude is None and r.phase is None
+        assert r.phase is None  # no oscillation; the amplitude is the peak |x(t)|
+        assert r.amplitude == pytest.approx(abs(r.peak_displacement), rel=1e-15)
 
 
 def test_overdamped_closed_form():
@@ -244,3 +245,101 @@ def test_coulomb_too_many_half_cycles_is_an_analysis_error():
     s = SDOF(mass=1, stiffness=1e12, friction_force=1e-3)  # half period 3 us
     with pytest.raises(AnalysisError, match="half cycles"):
         free_vibration(s, initial_displacement=0.1, duration=1e3)
+
+
+# -- the peak of the motion, and near-critical damping ------------------------------------
+
+
+def _critical_peak(wn, x0, v0):
+    """Rao eq. (2.80), x = (x0 + (v0 + wn x0) t) e^{-wn t}: v = 0 at t* = v0 / (wn (v0 +
+    wn x0)) (derivative of eq. 2.80); the peak |x| is at t* when t* > 0, else at t = 0."""
+    t_star = v0 / (wn * (v0 + wn * x0)) if v0 + wn * x0 != 0 else -1.0
+    x_star = (x0 + (v0 + wn * x0) * t_star) * math.exp(-wn * t_star) if t_star > 0 else x0
+    return (t_star, x_star) if t_star > 0 and abs(x_star) > abs(x0) else (0.0, x0)
+
+
+def test_near_critical_amplitude_is_the_peak_not_one_over_omega_d():
+    # reported: zeta = 0.999999999999999, classed critically damped, gave X = 2.2e7 m for
+    # x0 = 1 m (X = x0 / sqrt(1 - zeta^2)); the motion never exceeds its start (Rao 2.80)
+    s = SDOF(mass=1, stiffness=1, damping_ratio=0.999999999999999)
+    r = free_vibration(s, initial_displacement=1.0)
+    assert r.damping_class == "critically_damped"
+    assert r.amplitude == pytest.approx(1.0, rel=1e-12) and r.phase is None
+    assert r.peak_time == 0.0 and r.peak_displacement == 1.0
+    # at exactly 1 the amplitude was null: now the same peak
+    r1 = free_vibration(SDOF(mass=1, stiffness=1, damping_ratio=1.0), initial_displacement=1.0)
+    assert r1.amplitude == 1.0 and r1.peak_displacement == 1.0
+
+
+@pytest.mark.parametrize("x0, v0", [(0.0, 1.0), (0.01, 1.0), (0.02, -0.5), (-0.3, 4.0)])
+def test_critical_peak_against_the_closed_form(x0, v0):
+    wn = 10.0
+    r = free_vibration(
+        SDOF(mass=1, stiffness=100, damping_ratio=1.0),
+        initial_displacement=x0,
+        initial_velocity=v0,
+        points=200_001,
+        duration=2.0,
+    )
+    t_star, x_star = _critical_peak(wn, x0, v0)
+    assert r.peak_time == pytest.approx(t_star, rel=1e-12, abs=1e-15)
+    assert r.peak_displacement == pytest.approx(x_star, rel=1e-12)
+    assert r.amplitude == pytest.approx(abs(x_star), rel=1e-12)
+    # the largest sample of x(t) lies just below the peak (dense sampling, 1e-5 s apart)
+    assert abs(r.displacement).max() == pytest.approx(abs(x_star), rel=1e-8)
+    assert abs(r.displacement).max() <= abs(x_star) * (1 + 1e-14)
+
+
+def test_underdamped_and_overdamped_peaks_against_closed_forms():
+    # from x0 = 0: underdamped x = (v0/wd) e^{-sigma t} sin(wd t) (Rao 2.70) peaks at
+    # tan(wd t) = wd / sigma, x* = (v0/wn) e^{-sigma t*}; overdamped x = v0 (e^{s1 t} -
+    # e^{s2 t}) / (s1 - s2) (Rao 2.82) peaks at t* = ln(s2/s1) / (s1 - s2)
+    wn, v0 = 10.0, 2.0
+    for zeta in (0.05, 0.7):
+        sigma, wd = zeta * wn, wn * math.sqrt(1 - zeta**2)
+        r = free_vibration(SDOF(mass=1, stiffness=100, damping_ratio=zeta), initial_velocity=v0)
+        t_star = math.atan2(wd, sigma) / wd
+        assert r.peak_time == pytest.approx(t_star, rel=1e-12)
+        assert r.peak_displacement == pytest.approx(v0 / wn * math.exp(-sigma * t_star), rel=1e-12)
+    zeta = 3.0
+    s1, s2 = (-zeta + math.sqrt(zeta**2 - 1)) * wn, (-zeta - math.sqrt(zeta**2 - 1)) * wn
+    r = free_vibration(SDOF(mass=1, stiffness=100, damping_ratio=zeta), initial_velocity=v0)
+    t_star = math.log(s2 / s1) / (s1 - s2)
+    x_star = v0 * (math.exp(s1 * t_star) - math.exp(s2 * t_star)) / (s1 - s2)
+    assert r.peak_time == pytest.approx(t_star, rel=1e-12)
+    assert r.peak_displacement == pytest.approx(x_star, rel=1e-12)
+    assert r.amplitude == pytest.approx(x_star, rel=1e-12) and r.phase is None
+    # undamped: the peak is X itself (Rao eq. 2.18)
+    r = free_vibration(SDOF(mass=1, stiffness=100), initial_displacement=0.1, initial_velocity=v0)
+    assert abs(r.peak_displacement) == pytest.approx(math.hypot(0.1, v0 / wn), rel=1e-12)
+    # growing motion: no peak
+    r = free_vibration(SDOF(mass=1, stiffness=100, damping=-0.1), initial_displacement=0.1)
+    assert r.peak_displacement is None and r.peak_time is None
+
+
+@pytest.mark.parametrize("eps", [1e-15, 1e-9, 1e-6])
+@pytest.mark.parametrize("x0, v0", [(1.0, 0.0), (0.0, 1.0), (0.01, 1.0)])
+def test_peak_is_continuous_through_critical_damping(eps, x0, v0):
+    # the motion, hence its peak, is continuous in zeta: within O(eps) of Rao eq. (2.80)
+    wn = 10.0
+    t_star, x_star = _critical_peak(wn, x0, v0)
+    for zeta in (1 - eps, 1 + eps):
+        r = free_vibration(
+            SDOF(mass=1, stiffness=100, damping_ratio=zeta),
+            initial_displacement=x0,
+            initial_velocity=v0,
+            duration=2.0,
+            points=401,
+        )
+        assert r.peak_displacement == pytest.approx(x_star, rel=10 * eps + 1e-13)
+        assert r.peak_time == pytest.approx(t_star, rel=10 * eps + 1e-12, abs=1e-15)
+        t = r.time
+        exact = (x0 + (v0 + wn * x0) * t) * np.exp(-wn * t)
+        np.testing.assert_allclose(r.displacement, exact, rtol=0, atol=10 * eps + 1e-15)
+        if r.damping_class != "underdamped":  # not oscillatory: amplitude = the peak
+            assert r.amplitude == pytest.approx(abs(x_star), rel=10 * eps + 1e-13)
+            assert r.phase is None
+        else:  # X of x = X e^{-sigma t} cos(wd t - phi) still reproduces the motion
+            wd = wn * math.sqrt((1 - zeta) * (1 + zeta))
+            recon = r.amplitude * np.exp(-zeta * wn * t) * np.cos(wd * t - r.phase)
+            np.testing.assert_allclose(recon, exact, rtol=0, atol=1e-6 * r.amplitude)

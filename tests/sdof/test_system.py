@@ -138,7 +138,11 @@ def test_properties_and_responses_survive_a_json_round_trip(m, k, c, friction):
     """to_dict() is JSON-ready for every system: NaN/inf become null, arrays lists."""
     if friction and k <= 0:
         k = 1.0
-    s = SDOF(mass=m, stiffness=k, damping=c, friction_force=friction)
+    try:
+        s = SDOF(mass=m, stiffness=k, damping=c, friction_force=friction)
+    except ModelError:  # rates beyond float64 (test_values_beyond_float64_are_refused_...)
+        assert 0 < abs(k) < 1e-290 or 0 < abs(c) < 1e-290
+        return
     p = s.properties()
     back = json.loads(json.dumps(p.to_dict(), allow_nan=False))
     assert back["damping_class"] == p.damping_class and back["stability"] == p.stability
@@ -149,3 +153,108 @@ def test_properties_and_responses_survive_a_json_round_trip(m, k, c, friction):
     r = free_vibration(s, initial_displacement=0.01, points=21)
     back = json.loads(json.dumps(r.to_dict(), allow_nan=False))
     assert len(back["time"]) == 21
+
+
+# -- the edges of float64 ---------------------------------------------------------------
+
+
+def test_huge_mass_and_stiffness_compute_in_scaled_form():
+    # omega_n = sqrt(k/m) = 1 rad/s, poles -zeta +- i sqrt(1 - zeta^2) (Rao eq. 2.64): the
+    # same numbers as m = k = 1, though k m = 1e600 is beyond float64
+    big = SDOF(mass=1e300, stiffness=1e300, damping_ratio=0.5).properties()
+    unit = SDOF(mass=1, stiffness=1, damping_ratio=0.5).properties()
+    assert big.natural_frequency_rad_s == pytest.approx(1.0, rel=1e-15)
+    assert big.damping_class == "underdamped" and big.stability == "asymptotically_stable"
+    assert big.poles[0] == pytest.approx(complex(-0.5, math.sqrt(0.75)), rel=1e-14)
+    assert big.critical_damping == pytest.approx(2e300, rel=1e-14)
+    assert big.damped_frequency_rad_s == pytest.approx(unit.damped_frequency_rad_s, rel=1e-14)
+    r = free_vibration(SDOF(mass=1e300, stiffness=1e300, damping_ratio=0.5), initial_displacement=1)
+    ref = free_vibration(SDOF(mass=1, stiffness=1, damping_ratio=0.5), initial_displacement=1)
+    assert r.displacement == pytest.approx(ref.displacement, rel=1e-12, abs=1e-15)
+
+
+@pytest.mark.parametrize(
+    "kwargs, key",
+    [
+        ({"mass": 1e308, "stiffness": 1}, "mass"),  # omega_n = 1e-154 rad/s
+        ({"mass": 1e-320, "stiffness": 1}, "mass"),  # subnormal: digits lost
+        ({"mass": 1, "stiffness": 1e308}, "stiffness"),
+        ({"mass": 1, "stiffness": 1e-320}, "stiffness"),
+        ({"mass": 1e308, "stiffness": 1e-320}, "stiffness"),  # reported: w = 0, "underdamped"
+        ({"mass": 1e308, "stiffness": 1e308, "damping_ratio": 0.1}, "stiffness"),  # c_c = 2e308
+        ({"mass": 1, "stiffness": 1, "damping_ratio": 1e308}, "damping_ratio"),
+        ({"mass": 1, "stiffness": 1, "damping_ratio": 1e-320}, "damping_ratio"),
+        ({"mass": 1, "stiffness": 1, "damping": 1e308}, "damping"),  # c/2m = 5e307 1/s
+        ({"mass": 1, "stiffness": 1, "damping_ratio": 1e200}, "damping_ratio"),  # c/2m = 1e200
+        ({"mass": 1, "stiffness": 1e-300, "damping": 1e150}, "damping"),  # slow pole 1e-450
+        ({"mass": 1, "stiffness": 1e-34, "damping_ratio": 1e-307}, "damping_ratio"),  # c = 2e-324
+        ({"mass": 1, "stiffness": -1e-320}, "stiffness"),
+    ],
+)
+def test_values_beyond_float64_are_refused_naming_the_key(kwargs, key):
+    with pytest.raises(ModelError) as info:
+        SDOF(**kwargs)
+    assert str(info.value).startswith(f"{key}: ")
+    assert len(str(info.value).splitlines()) == 1
+
+
+def test_model_file_names_the_key_beyond_float64(tmp_path):
+    from aerovib.model.loader import loads
+
+    text = '[system]\nkind = "sdof"\nmass = 1e308\nstiffness = 1e-320\n'
+    with pytest.raises(ModelError, match=r"^m\.toml: \[system\]\.stiffness: is 1e-320, below"):
+        loads(text, source="m.toml")
+
+
+def test_scaled_poles_keep_both_roots():
+    # m s^2 + c s + k with c^2 = 1e400 beyond float64: s1 s2 = k/m, s1 + s2 = -c/m (Vieta)
+    from aerovib.sdof.system import poles
+
+    s1, s2 = poles(1.0, 1e200, 1.0)
+    assert s2.real == pytest.approx(-1e200, rel=1e-15)
+    assert s1.real == pytest.approx(-1e-200, rel=1e-15)
+    s1, s2 = poles(1e-300, 0.0, 1e-300)  # k/m = 1: +- i
+    assert (s1, s2) == (pytest.approx(1j), pytest.approx(-1j))
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    log_m=st.floats(-330, 308.2),
+    log_k=st.floats(-330, 308.2),
+    log_zeta=st.one_of(st.none(), st.floats(-330, 308.2)),
+)
+def test_any_accepted_system_is_consistent(log_m, log_k, log_zeta):
+    """Accepted or refused in one line; when accepted, finite and one classification."""
+    kwargs = {"mass": 10.0**log_m, "stiffness": 10.0**log_k}
+    if log_zeta is not None:
+        kwargs["damping_ratio"] = 10.0**log_zeta
+    try:
+        s = SDOF(**kwargs)
+    except ModelError as error:
+        assert len(str(error).splitlines()) >= 1
+        assert all(": " in line for line in str(error).splitlines())
+        return
+    p = s.properties()
+    wn = p.natural_frequency_rad_s
+    assert wn is not None and 0 < wn < math.inf
+    assert wn == pytest.approx(math.sqrt(s.k) / math.sqrt(s.m), rel=1e-15)
+    s1, s2 = p.poles
+    assert all(math.isfinite(abs(x)) and x != 0 for x in (s1, s2))
+    zeta = p.damping_ratio
+    if not kwargs.get("damping_ratio"):  # none, or 10^-324 = 0
+        assert p.damping_class == "undamped" and p.stability == "marginally_stable"
+        assert s1.imag == pytest.approx(wn, rel=1e-14)
+    else:
+        assert p.stability == "asymptotically_stable"
+        assert p.damping_class == (
+            "critically_damped"
+            if abs(zeta - 1) <= 1e-12
+            else "underdamped"
+            if zeta < 1
+            else "overdamped"
+        )
+        assert (s1.imag != 0) == (p.damping_class == "underdamped")
+        assert s1.real * s2.real == pytest.approx(wn * wn if s1.imag == 0 else s1.real**2)
+    r = free_vibration(s, initial_displacement=1.0, points=11)
+    assert all(math.isfinite(x) for x in r.displacement)
+    assert r.displacement[0] == 1.0

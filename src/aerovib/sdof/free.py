@@ -35,7 +35,14 @@ from ..results import Result, new_axes, value
 from ..units import quantity
 from .system import SDOF, rotational_rows
 
-__all__ = ["CoulombMotion", "FreeResponse", "coulomb_response", "free_response", "free_vibration"]
+__all__ = [
+    "CoulombMotion",
+    "FreeResponse",
+    "coulomb_response",
+    "free_response",
+    "free_vibration",
+    "peak_motion",
+]
 
 MAX_HALF_CYCLES = 1_000_000
 
@@ -112,6 +119,24 @@ def _time_to_rest(m: float, c: float, k: float, y0: float, v0: float) -> float |
     mu = math.sqrt(-beta2)
     r = mu * a / b if b != 0 else math.inf  # tanh(mu t) = r
     return math.atanh(r) / mu if 0 < r < 1 else None
+
+
+def peak_motion(m: float, c: float, k: float, x0: float, v0: float) -> tuple[float, float] | None:
+    """The time and value of the largest |x(t)| over all t >= 0 of the free motion (viscous).
+
+    The peak is at t = 0 or at the first turning point t1 > 0 (the first zero of v(t),
+    :func:`_time_to_rest`): with c >= 0 every later turning point is smaller, by e^{-sigma
+    pi / omega_d} a half cycle (underdamped), and a critically or overdamped motion turns at
+    most once. Closed form and continuous through zeta = 1, like the motion itself.
+    None when the motion is not bounded (c < 0 or k <= 0).
+    """
+    if c < 0 or k <= 0:
+        return None
+    t1 = _time_to_rest(m, c, k, x0, v0)
+    if t1 is None or not math.isfinite(t1):
+        return 0.0, float(x0)
+    x1 = float(free_response(m, c, k, x0, v0, np.array([t1]))[0][0])
+    return (t1, x1) if abs(x1) > abs(x0) else (0.0, float(x0))
 
 
 @dataclass(frozen=True)
@@ -203,8 +228,14 @@ class FreeResponse(Result):
     time: np.ndarray = value("s", "sample times")
     displacement: np.ndarray = value("m", "x(t)")
     velocity: np.ndarray = value("m/s", "x'(t)")
-    amplitude: float | None = value("m", "X of x = X e^{-zeta wn t} cos(wd t - phi) (oscillatory)")
-    phase: float | None = value("rad", "phi of x = X e^{-zeta wn t} cos(wd t - phi)")
+    amplitude: float | None = value(
+        "m",
+        "X of x = X e^{-zeta wn t} cos(wd t - phi) (oscillatory); the peak |x(t)| when "
+        "critically or overdamped",
+    )
+    phase: float | None = value("rad", "phi of x = X e^{-zeta wn t} cos(wd t - phi) (oscillatory)")
+    peak_time: float | None = value("s", "when |x(t)| is largest over t >= 0 (viscous, bounded)")
+    peak_displacement: float | None = value("m", "x at peak_time (the largest |x|, closed form)")
     decay_rate: float = value("1/s", "sigma = c / 2m, the exponent of the envelope")
     rest_position: float | None = value("m", "where the mass stops (Coulomb friction)")
     stop_time: float | None = value("s", "when the mass stops (Coulomb friction)")
@@ -227,7 +258,8 @@ class FreeResponse(Result):
         ax = new_axes(ax)
         unit = "rad" if self.coordinate == "rotation" else "m"
         ax.plot(self.time, self.displacement, color="C0", label="x(t)")
-        if self.amplitude is not None:
+        peak = abs(self.peak_displacement) if self.peak_displacement is not None else None
+        if self.phase is not None and (peak is None or self.amplitude <= 10 * peak):
             env = self.amplitude * np.exp(-self.decay_rate * self.time)
             ax.plot(self.time, env, "--", color="C1", lw=1, label="envelope ±X e^{-σt}")
             ax.plot(self.time, -env, "--", color="C1", lw=1)
@@ -298,7 +330,9 @@ def free_vibration(
     -------
     FreeResponse
         ``time``, ``displacement``, ``velocity``, ``amplitude`` and ``phase`` (oscillatory
-        cases: x = X e^{-sigma t} cos(omega_d t - phi)); with friction also
+        cases: x = X e^{-sigma t} cos(omega_d t - phi); critically and overdamped: the
+        amplitude is the peak |x(t)| and there is no phase), ``peak_time`` and
+        ``peak_displacement`` (the largest |x(t)| over t >= 0, closed form); with friction also
         ``rest_position``, ``stop_time``, ``half_cycles``, ``amplitude_loss_per_cycle``.
 
     Examples
@@ -334,12 +368,15 @@ def free_vibration(
         x, v = free_response(m, c, k, x0, v0, t)
 
     amplitude = phase = None
+    peak = peak_motion(m, c, k, x0, v0) if coulomb is None else None
     wd = props.damped_frequency_rad_s
     if props.damping_class == "undamped" and props.natural_frequency_rad_s:
         wd = props.natural_frequency_rad_s
-    if wd and coulomb is None:
-        sigma = c / (2 * m)
-        b = (v0 + sigma * x0) / wd
+    if props.damping_class in ("critically_damped", "overdamped"):
+        # no oscillation, hence no X and phi; X = 1/omega_d grows without bound as zeta -> 1
+        amplitude = abs(peak[1]) if peak is not None else None
+    elif wd and coulomb is None:
+        b = (v0 + system.decay_rate * x0) / wd
         amplitude, phase = math.hypot(x0, b), math.atan2(b, x0)
     return FreeResponse(
         coordinate=system.coordinate,
@@ -349,7 +386,9 @@ def free_vibration(
         velocity=v,
         amplitude=amplitude,
         phase=phase,
-        decay_rate=c / (2 * m),
+        peak_time=peak[0] if peak is not None else None,
+        peak_displacement=peak[1] if peak is not None else None,
+        decay_rate=system.decay_rate,
         rest_position=coulomb.rest_position if coulomb else None,
         stop_time=coulomb.stop_time if coulomb else None,
         half_cycles=coulomb.half_cycles if coulomb else None,

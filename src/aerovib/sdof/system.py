@@ -18,6 +18,7 @@ Its properties follow from the roots of m s^2 + c s + k = 0 (Rao, *Mechanical Vi
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import dataclass
 from typing import Any, Literal
 
@@ -29,7 +30,7 @@ from ..model.schema import system
 from ..results import Result, new_axes, value
 from ..units import quantity
 
-__all__ = ["SDOF", "SDOFProperties", "poles", "rotational_rows"]
+__all__ = ["RATE_MAX", "RATE_MIN", "SDOF", "SDOFProperties", "poles", "rotational_rows"]
 
 CRITICAL_TOLERANCE = 1e-12
 """|zeta - 1| at or below this is critical damping (the closed forms are continuous there)."""
@@ -44,21 +45,49 @@ ROTATION_UNITS = {
 }
 
 
-def poles(m: float, c: float, k: float) -> tuple[complex, complex]:
-    """Roots of ``m s^2 + c s + k = 0``, computed without cancellation.
+RATE_MIN, RATE_MAX = 1e-150, 1e150
+"""The range of the rates omega_n, zeta omega_n and |s| [1/s] the closed forms compute with:
+their squares and products stay inside float64 (2.2e-308 to 1.8e308)."""
 
-    The larger-magnitude root comes from the sum of like signs; the other is ``k / (m s1)``
-    (Vieta), so that a heavily overdamped system keeps its slow root to full precision.
+NORMAL_MIN = sys.float_info.min
+"""The smallest normal float64 (2.2e-308); a nonzero input below it has lost digits."""
+
+
+def _roots(sigma: float, rate: float, sign: float) -> tuple[complex, complex]:
+    """Roots of s^2 + 2 sigma s + sign rate^2 = 0 (larger real part first), scaled.
+
+    Both coefficients are divided by r = max(|sigma|, rate) first, so that no square of a
+    rate is formed: the roots are exact to a few ulps for rates anywhere in float64. The
+    larger-magnitude real root comes from the sum of like signs, the other from Vieta
+    (product sign rate^2), so that a heavily overdamped system keeps its slow root.
     """
-    disc = c * c - 4.0 * m * k
+    r = max(abs(sigma), rate)
+    if r == 0:
+        return 0j, 0j
+    a, b = sigma / r, rate / r
+    disc = a * a - sign * b * b
     if disc >= 0:
-        q = -0.5 * (c + math.copysign(math.sqrt(disc), c if c != 0 else 1.0))
-        if q == 0:
-            return 0j, 0j
-        roots = sorted([q / m, k / q if q else 0.0])
-        return complex(roots[1]), complex(roots[0])
-    re, im = -c / (2 * m), math.sqrt(-disc) / (2 * m)
+        q = -(a + math.copysign(math.sqrt(disc), a if a != 0 else 1.0))
+        other = (sign * b) * (b / q)
+        fast, slow = q * r, other * r
+        return complex(max(fast, slow)), complex(min(fast, slow))
+    re, im = -a * r, math.sqrt(-disc) * r
     return complex(re, im), complex(re, -im)
+
+
+def poles(m: float, c: float, k: float) -> tuple[complex, complex]:
+    """Roots of ``m s^2 + c s + k = 0`` (larger real part first), without cancellation.
+
+    Computed from sigma = c / 2m and sqrt(|k| / m), scaled (see :func:`_roots`), so that
+    neither c^2 nor 4mk is formed and a heavily overdamped system keeps its slow root to
+    full precision.
+    """
+    rate = math.sqrt(abs(k)) / math.sqrt(m)
+    return _roots((c / m) / 2.0, rate, math.copysign(1.0, k) if k else 0.0)
+
+
+def _magnitude(x: float) -> float:
+    return abs(math.log10(abs(x))) if x else 0.0
 
 
 @system
@@ -157,8 +186,86 @@ class SDOF:
             problems.append(
                 Problem("gravity", "needs coordinate = 'translation' and a positive stiffness")
             )
+        if not problems:
+            problems = self._range_problems(inertial)
         if problems:
             raise ModelError(problems)
+
+    def _range_problems(self, inertial: str) -> list[Problem]:
+        """Values float64 cannot compute with: subnormal inputs; omega_n outside
+        :data:`RATE_MIN` to :data:`RATE_MAX` or zeta omega_n above it (their squares enter the
+        closed forms); c or c_c beyond 1.8e308; a damping whose c, zeta, c/2m or slow pole
+        would be subnormal (it would read as no damping). Refused, naming the key, rather
+        than answered with zeros, infinities or a damping class the numbers do not support."""
+        given = {
+            inertial: self.m,
+            "stiffness": self.k,
+            "damping": self.damping,
+            "damping_ratio": self.damping_ratio,
+            "friction_force": self.friction_force,
+            "friction_torque": self.friction_torque,
+        }
+        lost = [
+            Problem(key, f"is {v:.3g}, below 2.2e-308 where float64 loses its digits; rescale")
+            for key, v in given.items()
+            if v and abs(v) < NORMAL_MIN
+        ]
+        if lost:
+            return lost
+        damper = "damping_ratio" if self.damping_ratio is not None else "damping"
+        rescale = "give the model in other units"
+        rate = math.sqrt(abs(self.k)) / math.sqrt(self.m)
+        if self.k and not RATE_MIN <= rate <= RATE_MAX:
+            key = inertial if _magnitude(self.m) > _magnitude(self.k) else "stiffness"
+            return [
+                Problem(
+                    key,
+                    f"gives sqrt(|k| / m) = {rate:.3g} rad/s (mass {self.m:.3g}, stiffness "
+                    f"{self.k:.3g}), outside {RATE_MIN:g} to {RATE_MAX:g} rad/s where float64 "
+                    f"keeps its squares; {rescale}",
+                )
+            ]
+        if self.k > 0 and not math.isfinite(2.0 * math.sqrt(self.k) * math.sqrt(self.m)):
+            return [
+                Problem(
+                    inertial if _magnitude(self.m) > _magnitude(self.k) else "stiffness",
+                    "gives a critical damping 2 sqrt(k m) beyond float64 (1.8e308); " + rescale,
+                )
+            ]
+        if not math.isfinite(self.c):
+            return [Problem(damper, "gives c = 2 zeta sqrt(k m) beyond float64; " + rescale)]
+        sigma = self.decay_rate
+        if abs(sigma) > RATE_MAX:
+            return [
+                Problem(
+                    damper,
+                    f"gives c / 2m = {abs(sigma):.3g} 1/s, above {RATE_MAX:g} 1/s where float64 "
+                    f"keeps its squares; {rescale}",
+                )
+            ]
+        damped = bool(self.damping or self.damping_ratio)
+        zeta = self.zeta
+        rates = (self.c, sigma) if zeta is None else (self.c, sigma, zeta)
+        tiny = [abs(x) for x in rates if abs(x) < NORMAL_MIN]
+        if damped and tiny:  # the damping would vanish: "undamped", "marginally stable"
+            return [
+                Problem(
+                    damper,
+                    f"gives c = {self.c:.3g} N s/m, c / 2m = {sigma:.3g} 1/s and zeta = "
+                    f"{zeta or 0.0:.3g}, of which one is below 2.2e-308 where float64 "
+                    f"loses its digits; {rescale}",
+                )
+            ]
+        slow = min(abs(s) for s in self.poles)
+        if sigma and self.k and slow < NORMAL_MIN:  # it would read 0: "marginally stable"
+            return [
+                Problem(
+                    damper,
+                    f"makes the slow pole {slow:.3g} 1/s, below 2.2e-308 where float64 loses "
+                    f"its digits (zeta = {self.zeta or 0.0:.3g}); {rescale}",
+                )
+            ]
+        return []
 
     # -- the three coefficients, in SI ---------------------------------------------------
     @property
@@ -174,7 +281,7 @@ class SDOF:
     def c(self) -> float:
         """Viscous damping coefficient (from ``damping_ratio`` when that is given)."""
         if self.damping_ratio is not None:
-            return self.damping_ratio * self.critical_damping
+            return 2.0 * self.damping_ratio * math.sqrt(self.k) * math.sqrt(self.m)
         return self.damping or 0.0
 
     @property
@@ -184,23 +291,31 @@ class SDOF:
             return self.friction_coefficient * self.normal_force
         return self.friction_force or self.friction_torque or 0.0
 
-    # -- properties (Rao section 2.6) -----------------------------------------------------
+    # -- properties (Rao section 2.6), each from the rates sqrt(k)/sqrt(m) and c/m: scaled,
+    # so that a mass of 1e300 kg on a stiffness of 1e300 N/m is omega_n = 1 rad/s exactly
     @property
     def natural_frequency_rad_s(self) -> float | None:
         """omega_n = sqrt(k / m); None when k <= 0 (no oscillation about the equilibrium)."""
-        return math.sqrt(self.k / self.m) if self.k > 0 else None
+        return math.sqrt(self.k) / math.sqrt(self.m) if self.k > 0 else None
 
     @property
     def critical_damping(self) -> float | None:
         """c_c = 2 sqrt(k m) = 2 m omega_n."""
-        return 2.0 * math.sqrt(self.k * self.m) if self.k > 0 else None
+        return 2.0 * math.sqrt(self.k) * math.sqrt(self.m) if self.k > 0 else None
+
+    @property
+    def decay_rate(self) -> float:
+        """sigma = c / 2m = zeta omega_n [1/s], the exponent of the envelope."""
+        if self.damping_ratio is not None:
+            return self.damping_ratio * self.natural_frequency_rad_s
+        return (self.c / self.m) / 2.0
 
     @property
     def zeta(self) -> float | None:
         """Damping ratio c / c_c (the given ratio itself when it was given)."""
         if self.damping_ratio is not None:
             return self.damping_ratio
-        return self.c / self.critical_damping if self.k > 0 else None
+        return self.decay_rate / self.natural_frequency_rad_s if self.k > 0 else None
 
     @property
     def damping_class(self) -> str:
@@ -218,10 +333,11 @@ class SDOF:
     @property
     def poles(self) -> tuple[complex, complex]:
         """The two roots of m s^2 + c s + k = 0 (larger real part first)."""
+        wn = self.natural_frequency_rad_s
         if self.damping_class == "critically_damped":
-            s = complex(-self.natural_frequency_rad_s)
-            return s, s
-        return poles(self.m, self.c, self.k)
+            return complex(-wn), complex(-wn)
+        rate = wn if wn is not None else math.sqrt(-self.k) / math.sqrt(self.m)
+        return _roots(self.decay_rate, rate, math.copysign(1.0, self.k) if self.k else 0.0)
 
     @property
     def stability(self) -> str:
@@ -263,7 +379,7 @@ class SDOF:
             damping_class=self.damping_class,
             stability=self.stability,
             poles=np.array([s1, s2]),
-            static_deflection=self.m * self.gravity / self.k if self.gravity else None,
+            static_deflection=(self.m / self.k) * self.gravity if self.gravity else None,
         )
 
     # -- analyses as methods (thin calls) ---------------------------------------------------
