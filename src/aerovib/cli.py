@@ -48,6 +48,23 @@ def _main(
     """aerovib: mechanical vibration and aeroelasticity from model files."""
 
 
+MemoryOption = Annotated[
+    str | None,
+    typer.Option(
+        "--max-memory",
+        help="Refuse analyses estimated to need more memory, e.g. 8GB (default: half the RAM).",
+    ),
+]
+
+
+def _limits(max_memory: str | None, progress: bool = True) -> None:
+    from . import budget
+
+    if max_memory is not None:
+        budget.set_max_memory(max_memory)
+    budget.set_progress(progress, console if progress else None)
+
+
 @app.command()
 def run(
     model: Annotated[Path, typer.Argument(help="The model file (TOML).")],
@@ -55,12 +72,14 @@ def run(
         Path | None, typer.Option("--out", help="Output folder (default out/<model-stem>/).")
     ] = None,
     json: Annotated[bool, typer.Option("--json", help="Print only the results JSON.")] = False,
+    max_memory: MemoryOption = None,
 ) -> None:
     """Run every analysis of MODEL; write results.json, report.html and figures/."""
     from .model.loader import load
     from .model.loader import run as run_model
     from .report.output import write_json_only, write_outputs
 
+    _limits(max_memory, progress=not json)
     loaded = load(model)
     out_dir = out if out is not None else Path("out") / model.stem
     if json:
@@ -79,10 +98,14 @@ def run(
 
 
 @app.command()
-def check(model: Annotated[Path, typer.Argument(help="The model file (TOML).")]) -> None:
+def check(
+    model: Annotated[Path, typer.Argument(help="The model file (TOML).")],
+    max_memory: MemoryOption = None,
+) -> None:
     """Validate MODEL without running it: every key, and each analysis's rules across keys."""
     from .model.loader import load
 
+    _limits(max_memory, progress=False)
     loaded = load(model)
     n = len(loaded.analyses)
     swept = ""
@@ -120,6 +143,7 @@ def sweep(
             "--format", help="Records as jsonl (DIR/sweep.jsonl, the default) or parquet."
         ),
     ] = None,
+    max_memory: MemoryOption = None,
 ) -> None:
     """Run the [sweep] of MODEL: DIR/sweep.jsonl as points finish, then DIR/report.html."""
     from .model.loader import load
@@ -127,6 +151,7 @@ def sweep(
     from .sweep.run import read_records, run_sweep
     from .sweep.store import stored_format, where
 
+    _limits(max_memory, progress=False)  # the sweep's own bar shows the progress
     loaded = load(model)
     if loaded.sweep is None:
         text = "is required by 'aerovib sweep': a table with [[sweep.parameter]] tables"

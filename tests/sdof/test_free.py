@@ -239,12 +239,28 @@ def test_coulomb_with_negative_damping_is_followed_only_over_the_duration():
     assert np.abs(r.displacement[-200:]).max() > 0.1
 
 
-def test_coulomb_too_many_half_cycles_is_an_analysis_error():
-    from aerovib import AnalysisError
-
-    s = SDOF(mass=1, stiffness=1e12, friction_force=1e-3)  # half period 3 us
-    with pytest.raises(AnalysisError, match="half cycles"):
+def test_coulomb_too_many_half_cycles_is_refused_before_it_starts():
+    # half period pi / wn = 3.1 us, and 1e3 s of motion: the amplitude 0.1 m drops by 2F/k =
+    # 2e-15 m a half cycle (Rao section 2.9), so it moves for min(3.2e8, 5e13) half cycles
+    s = SDOF(mass=1, stiffness=1e12, friction_force=1e-3)
+    with pytest.raises(ModelError, match=r"^duration: Coulomb friction: about 318,309,88\d half"):
         free_vibration(s, initial_displacement=0.1, duration=1e3)
+    from aerovib.sdof.free import free_vibration as analysis
+
+    problems = analysis.problems(
+        s, {"points": 1001, "initial_displacement": 0.1, "initial_velocity": 0.0, "duration": 1e3}
+    )
+    assert [p.key for p in problems] == ["duration"]  # also in 'aerovib check'
+    # until it stops (no duration): 0.1 m / 2e-15 m = 5e13 half cycles
+    with pytest.raises(ModelError, match="half cycles of motion, more than 1,000,000"):
+        free_vibration(s, initial_displacement=0.1)
+    # a motion that stops within the bound runs: 0.1 / (2 * 1e-3 / 1) = 50 half cycles
+    r = free_vibration(SDOF(mass=1, stiffness=1, friction_force=1e-3), initial_displacement=0.1)
+    assert r.half_cycles <= _half_cycles_bound(0.1, 1e-3, 1.0)
+
+
+def _half_cycles_bound(x0, friction, k):
+    return (x0 + friction / k) / (2 * friction / k) + 2
 
 
 # -- the peak of the motion, and near-critical damping ------------------------------------

@@ -34,6 +34,7 @@ import pydantic
 import scipy.sparse.linalg as spla
 from pydantic import Field
 
+from ..budget import require_memory
 from ..errors import ModelError, Problem
 from ..model.schema import CONFIG, analysis
 from ..results import Result, new_axes, value
@@ -422,14 +423,38 @@ class MemberProperties(Result):
 Count = Annotated[int, Field(ge=1, le=100_000)]
 
 
+SAMPLE_BYTES = 21 * 8
+"""Peak memory per mode per sampled point of a mode shape [bytes] (measured: 20.3 x 8 for
+the beam's closed form, about 7 x 8 for finite elements)."""
+
+
+def _memory_problems(system: Member, count: int, points: int, key: str, fem: bool) -> list[Problem]:
+    """Mode shapes sampled at ``points``, and the nodal-point search of _nodal_points (all
+    but the closed forms of strings, rods and shafts, whose nodes are known)."""
+    searched = fem or system.analytic_reason() is not None or system.kind == "beam"
+    grid = max(2001, 40 * count + 1) if searched else 0
+    try:
+        what = f"{count:,} modes sampled at {points + grid:,} points"
+        require_memory(SAMPLE_BYTES * count * (points + grid), what, key)
+    except ModelError as error:
+        return error.problems
+    return []
+
+
 def _modes_problems(system: Member, settings: Mapping[str, Any]) -> list[Problem]:
-    """The method's settings (see _method_problems)."""
+    """The method's settings (see _method_problems), and the memory of the modes."""
     return _method_problems(
         system,
         settings["method"],
         settings["elements"],
         settings["tolerance"],
         settings["mass_matrix"] == "lumped",
+    ) or _memory_problems(
+        system,
+        settings["count"],
+        settings["points"],
+        "count",
+        settings["method"] == "fem" or bool(settings["elements"] or settings["tolerance"]),
     )
 
 
@@ -583,7 +608,16 @@ def _response_problems(system: Member, settings: Mapping[str, Any]) -> list[Prob
         x = get(key)
         if x is not None and x > length * (1 + 1e-12):
             problems.append(Problem(key, f"must lie on the member, 0 to {length:g} m (got {x:g})"))
-    return problems + _method_problems(system, get("method"), get("elements"), None, False)
+    problems += _method_problems(system, get("method"), get("elements"), None, False)
+    modes, points = get("modes") or 2000, 1 if frequency is not None else get("points")
+    samples = get("samples") + 1
+    try:  # complex sums over modes x frequencies, responses over frequencies x samples
+        what = f"{modes:,} modes at {points:,} frequencies and {samples:,} positions"
+        require_memory(16 * 4 * points * (modes + samples), what, "points")
+    except ModelError as error:
+        problems += error.problems
+    fem = get("method") == "fem"
+    return problems + _memory_problems(system, modes, samples, "modes", fem)
 
 
 @analysis(check=_response_problems)

@@ -71,6 +71,7 @@ from pydantic import (
 from pydantic.dataclasses import dataclass as pydantic_dataclass
 
 from .. import eigen
+from ..budget import require_memory
 from ..elements import ElementSpec, evaluate
 from ..errors import ModelError, Problem
 from ..model.schema import CONFIG, DataFile, fail, problems_from, system
@@ -204,6 +205,8 @@ class Chain:
     def __post_init__(self) -> None:
         if self.ends == "free-free" and self.count < 2:
             raise ModelError([Problem("count", "must be at least 2 for a free-free chain")])
+        # sparse M, K (and C) with their assembly: 172 bytes a DOF measured, int64 indices more
+        require_memory(250 * self.count, f"a chain of {self.count:,} masses", "count")
 
 
 @pydantic_dataclass(frozen=True, kw_only=True, config=CONFIG)

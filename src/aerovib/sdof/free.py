@@ -23,13 +23,15 @@ turning point where |k x| <= F. Without viscous damping the amplitude drops by 4
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Annotated, Any
 
 import numpy as np
 from pydantic import Field
 
-from ..errors import AnalysisError
+from ..budget import require_memory
+from ..errors import AnalysisError, ModelError, Problem
 from ..model.schema import analysis
 from ..results import Result, new_axes, value
 from ..units import quantity
@@ -304,7 +306,47 @@ def _default_duration(system: SDOF) -> float:
     return 10.0 / slowest if slowest > 1e-300 else 10.0
 
 
-@analysis
+FREE_BYTES_PER_POINT = 8 * 8
+"""Memory of one sample of a free response [bytes]: time, x, v and the closed form's
+temporaries (e^{-sigma t} C, S and their products), eight float64 arrays at the peak."""
+
+
+def _half_cycles(system: SDOF, x0: float, v0: float, duration: float | None) -> float:
+    """An upper bound on the half cycles of Coulomb motion before it stops or ``duration``
+    ends: about the centre -F sign(x')/k the amplitude drops by at least 2F/k a half cycle
+    (Rao section 2.9; viscous damping only shortens it), and a half cycle lasts pi/omega_d."""
+    wn, friction, k = system.natural_frequency_rad_s, system.friction, system.k
+    start = math.hypot(abs(x0) + friction / k, v0 / wn)
+    until_rest = start / (2 * friction / k) + 2
+    zeta = system.zeta or 0.0
+    if duration is None or zeta >= 1:
+        return until_rest
+    return min(until_rest, duration * wn * math.sqrt(1 - zeta * zeta) / math.pi + 2)
+
+
+def _free_problems(system: SDOF, settings: Mapping[str, Any]) -> list[Problem]:
+    """The work it asks for: the samples' memory, Coulomb motion's half cycles."""
+    problems = []
+    points = settings["points"]
+    try:
+        require_memory(FREE_BYTES_PER_POINT * points, f"{points:,} samples", "points")
+    except ModelError as error:
+        problems += error.problems
+    if system.friction > 0:
+        x0, v0 = settings["initial_displacement"], settings["initial_velocity"]
+        n = _half_cycles(system, x0, v0, settings["duration"])
+        if n > MAX_HALF_CYCLES:
+            problems.append(
+                Problem(
+                    "duration",
+                    f"Coulomb friction: about {n:,.0f} half cycles of motion, more than "
+                    f"{MAX_HALF_CYCLES:,}; ask for a shorter duration",
+                )
+            )
+    return problems
+
+
+@analysis(check=_free_problems)
 def free_vibration(
     system: SDOF,
     *,

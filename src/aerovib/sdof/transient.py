@@ -55,6 +55,7 @@ import numpy as np
 import pydantic
 from pydantic import BeforeValidator, Field, ValidationInfo, WithJsonSchema
 
+from ..budget import require_memory
 from ..discretize import peak, second_order_response, settling_time
 from ..errors import ModelError, Problem
 from ..model.schema import DataFile, analysis, fail, suggest
@@ -103,6 +104,10 @@ SMOOTH_PULSE_SAMPLES = 2000
 """At least this many steps across a half-sine pulse (FOH error (pi / n)^2 / 12)."""
 
 MAX_STEPS = 20_000_000
+
+BYTES_PER_SAMPLE = 160
+"""Peak memory of one time sample of a response [bytes]: time, force, x, v and the
+recurrence's temporaries (measured: 94 for a force history, 130 for a step)."""
 
 
 # -- force definitions (model-file tables) -------------------------------------------------------
@@ -498,7 +503,18 @@ def _steps(duration: float, dt: float, key: str) -> int:
                 "duration or give a longer time_step",
             )
         )
+    require_memory(BYTES_PER_SAMPLE * n, f"{n:,} time steps", key)
     return n
+
+
+def _sample_problems(system: SDOF, settings: Mapping[str, Any]) -> list[Problem]:
+    """The memory of ``points`` samples."""
+    points = settings["points"]
+    try:
+        require_memory(BYTES_PER_SAMPLE * points, f"{points:,} samples", "points")
+    except ModelError as error:
+        return error.problems
+    return []
 
 
 def _integrate(
@@ -704,7 +720,7 @@ def _step_problems(system: SDOF, settings: Mapping[str, Any]) -> list[Problem]:
     """A positive stiffness: the response tends to F0 / k."""
     if system.k <= 0:
         return [Problem("stiffness", "must be positive for a step response (x -> F0/k)")]
-    return []
+    return _sample_problems(system, settings)
 
 
 @analysis(check=_step_problems)
@@ -785,7 +801,7 @@ def step_response(
     )
 
 
-@analysis
+@analysis(check=_sample_problems)
 def impulse_response(
     system: SDOF,
     *,

@@ -71,6 +71,7 @@ import scipy.optimize
 import sympy
 from pydantic import Field, PlainValidator, WithJsonSchema
 
+from ..budget import progress, require_memory, require_steps
 from ..errors import AnalysisError, ModelError, Problem
 from ..mdof import MDOF, ModalResult, modal_analysis
 from ..mdof.modal import count_problems
@@ -1269,8 +1270,43 @@ def _positive_frequencies(system: LagrangeSystem) -> list[float]:
     return [] if lin is None else [w for w in lin.natural_frequencies if w > 0]
 
 
+MAX_STEPS = 100_000
+"""Default ``max_steps`` of ``simulate``: about a minute or two of integration."""
+
+STEPS_PER_PERIOD = {
+    "DOP853": (1.5, 8),
+    "RK45": (2.5, 5),
+    "Radau": (2.5, 4),
+    "BDF": (4.0, 5),
+    "LSODA": (7.0, 6),
+}
+"""(a, p) of the integrator's steps per period of the fastest motion, a rtol^(-1/p): p is
+about the method's order; a bounds the counts measured on a pendulum at rtol 1e-6 and 1e-10
+(DOP853 7 and 20 steps a period, RK45 31 and 192, Radau 61 and 660, BDF 65 and 263, LSODA
+70 and 114; scipy 1.17)."""
+
+
+def _simulation_duration(system: LagrangeSystem, duration: float | None) -> float:
+    """The duration asked for, or ten periods of the lowest linearized natural frequency."""
+    return (
+        duration if duration is not None else 10 * 2 * math.pi / min(_positive_frequencies(system))
+    )
+
+
+def _estimated_steps(system: LagrangeSystem, duration: float, method: str, rtol: float) -> float:
+    """Integrator steps over ``duration``: periods of the fastest linearized pole (its
+    magnitude) times :data:`STEPS_PER_PERIOD`; 0 without a linearization (then the steps
+    are only counted as they are taken)."""
+    lin = system._linear
+    rates = [] if lin is None else [abs(complex(s)) for s in np.ravel(lin.poles)]
+    fastest = max((r for r in rates if math.isfinite(r)), default=0.0)
+    a, order = STEPS_PER_PERIOD[method]
+    return duration * fastest / (2 * math.pi) * a * rtol ** (-1.0 / order)
+
+
 def _simulate_problems(system: LagrangeSystem, settings: Mapping[str, Any]) -> list[Problem]:
-    """Initial values of coordinates and velocities only; a duration unless one follows."""
+    """Initial values of coordinates and velocities only; a duration unless one follows;
+    the work (steps, memory) within its bounds."""
     coords = list(system.coordinates)
     names = coords + [c + VELOCITY for c in coords]
     problems = [
@@ -1284,7 +1320,46 @@ def _simulate_problems(system: LagrangeSystem, settings: Mapping[str, Any]) -> l
         problems.append(
             Problem("duration", "is required (the system has no natural frequency to use)")
         )
+        return problems
+    duration = _simulation_duration(system, settings["duration"])
+    steps = _estimated_steps(system, duration, settings["method"], settings["rtol"])
+    points, n = settings["points"], len(system.coordinates)
+    try:
+        what = f"{settings['method']} over {duration:.4g} s at rtol = {settings['rtol']:g}"
+        require_steps(steps, what, settings["max_steps"])
+    except ModelError as error:
+        problems += error.problems
+    try:  # states, linearized coordinates, energies and their temporaries, per sample
+        what = f"{points:,} samples of {2 * n} states"
+        require_memory(8 * points * (8 * n + 8), what, "points")
+    except ModelError as error:
+        problems += error.problems
     return problems
+
+
+class _StepCounter:
+    """An event function called once per integrator step: it counts the steps, reports the
+    progress, and stops the integration past ``max_steps`` (it never crosses zero)."""
+
+    def __init__(self, max_steps: int, duration: float, report: Any):
+        self.max_steps, self.duration, self.report = max_steps, duration, report
+        self.steps = -1  # the first call is at t = 0, before any step
+
+    def __call__(self, t: float, y: np.ndarray) -> float:
+        self.steps += 1
+        self.report(t)
+        if self.steps > self.max_steps:
+            projected = self.steps * self.duration / t if t > 0 else math.inf
+            raise ModelError(
+                Problem(
+                    "max_steps",
+                    f"the integration passed max_steps = {self.max_steps:,} steps at t = "
+                    f"{t:.4g} s of {self.duration:.4g} s (about {projected:,.0f} in all); raise "
+                    "max_steps, shorten the duration, or take method = 'Radau' or 'BDF' if the "
+                    "system is stiff",
+                )
+            )
+        return 1.0
 
 
 @analysis(check=_simulate_problems)
@@ -1298,6 +1373,7 @@ def simulate(
     rtol: Annotated[float, Field(gt=0, lt=0.1)] = 1e-10,
     atol: Annotated[float, Field(gt=0)] = 1e-12,
     linearized: bool = True,
+    max_steps: Annotated[int, Field(ge=1)] = MAX_STEPS,
 ) -> Simulation:
     """Integrate the full nonlinear equations of motion from initial values.
 
@@ -1326,6 +1402,11 @@ def simulate(
         Relative and absolute tolerances of the integrator.
     linearized : bool
         Also integrate the linearized equations from the same start, for comparison.
+    max_steps : int
+        Most integrator steps allowed (default 100,000). The steps are estimated before the
+        start from the fastest linearized pole, the duration and rtol, and counted as they
+        are taken (a motion faster than its linearization); more is refused, naming
+        ``max_steps``. Long integrations show a progress bar on a terminal.
 
     Returns
     -------
@@ -1348,8 +1429,7 @@ def simulate(
     p = system._values
     y0 = _initial_state(system, initial or {})
     lin = system._linear
-    if duration is None:
-        duration = 10 * 2 * math.pi / min(_positive_frequencies(system))
+    duration = _simulation_duration(system, duration)
     t_eval = np.linspace(0.0, duration, points)
 
     values = p.tolist()
@@ -1380,16 +1460,17 @@ def simulate(
         section.direction = 1.0
         events = [section]
     try:
-        sol = scipy.integrate.solve_ivp(
-            rhs,
-            (0.0, duration),
-            y0,
-            method=method,
-            t_eval=t_eval,
-            rtol=rtol,
-            atol=atol,
-            events=events,
-        )
+        with progress(duration, "simulate") as report:
+            sol = scipy.integrate.solve_ivp(
+                rhs,
+                (0.0, duration),
+                y0,
+                method=method,
+                t_eval=t_eval,
+                rtol=rtol,
+                atol=atol,
+                events=[*(events or []), _StepCounter(max_steps, duration, report)],
+            )
     except _NotFinite as error:
         raise AnalysisError(str(error)) from None
     if sol.status < 0:
@@ -1408,7 +1489,12 @@ def simulate(
                 t_eval,
                 p,
                 d.time_dependent,
-                {"method": method, "rtol": rtol, "atol": atol},
+                {
+                    "method": method,
+                    "rtol": rtol,
+                    "atol": atol,
+                    "events": [_StepCounter(max_steps, duration, lambda t: None)],
+                },
             )
     energy = drift = relative = None
     if d.conservative:
