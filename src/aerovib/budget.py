@@ -95,7 +95,8 @@ def parse_bytes(value: int | float | str, key: str = "--max-memory") -> int:
     if isinstance(value, int | float):
         number, unit = float(value), ""
     else:
-        match = _SIZE.fullmatch(str(value)[:40])
+        text = str(value)
+        match = _SIZE.fullmatch(text) if len(text) <= 40 else None
         if match is None or match.group(2).lower() not in _UNITS:
             shown = str(value)[:40]
             raise ModelError(

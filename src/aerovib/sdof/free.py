@@ -306,9 +306,10 @@ def _default_duration(system: SDOF) -> float:
     return 10.0 / slowest if slowest > 1e-300 else 10.0
 
 
-FREE_BYTES_PER_POINT = 8 * 8
+FREE_BYTES_PER_POINT = 10 * 8
 """Memory of one sample of a free response [bytes]: time, x, v and the closed form's
-temporaries (e^{-sigma t} C, S and their products), eight float64 arrays at the peak."""
+temporaries (e^{-sigma t} C, S and their products), eight float64 arrays at the peak
+(measured), and two to spare."""
 
 
 def _half_cycles(system: SDOF, x0: float, v0: float, duration: float | None) -> float:

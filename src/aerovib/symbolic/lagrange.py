@@ -1274,7 +1274,7 @@ MAX_STEPS = 100_000
 """Default ``max_steps`` of ``simulate``: about a minute or two of integration."""
 
 STEPS_PER_PERIOD = {
-    "DOP853": (1.5, 8),
+    "DOP853": (2.0, 8),
     "RK45": (2.5, 5),
     "Radau": (2.5, 4),
     "BDF": (4.0, 5),
@@ -1282,7 +1282,7 @@ STEPS_PER_PERIOD = {
 }
 """(a, p) of the integrator's steps per period of the fastest motion, a rtol^(-1/p): p is
 about the method's order; a bounds the counts measured on a pendulum at rtol 1e-6 and 1e-10
-(DOP853 7 and 20 steps a period, RK45 31 and 192, Radau 61 and 660, BDF 65 and 263, LSODA
+(DOP853 7 to 8.4 and 20 steps a period, RK45 31 and 192, Radau 61 and 660, BDF 65 and 263, LSODA
 70 and 114; scipy 1.17)."""
 
 
