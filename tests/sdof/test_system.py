@@ -219,8 +219,8 @@ def test_scaled_poles_keep_both_roots():
 
 @settings(max_examples=300, deadline=None)
 @given(
-    log_m=st.floats(-330, 308.2),
-    log_k=st.floats(-330, 308.2),
+    log_m=st.floats(-323, 308.2),  # 10^-323.5 is the smallest float, 10^-324 is 0
+    log_k=st.floats(-323, 308.2),
     log_zeta=st.one_of(st.none(), st.floats(-330, 308.2)),
 )
 def test_any_accepted_system_is_consistent(log_m, log_k, log_zeta):
