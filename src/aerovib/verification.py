@@ -1276,6 +1276,23 @@ CASES: tuple[Case, ...] = (
         ),
         0.0,
     ),
+    Case(
+        "sdof-gun-recoil-peak",
+        "sdof free",
+        "the barrel recoils critically damped from v0 = 4.86261 m/s: the peak of x(t)",
+        f"{RAO}, section 2.6 (gun recoil example: maximum recoil 0.4 m)",
+        0.4,
+        lambda: (
+            _aerovib()
+            .free_vibration(
+                _sdof(mass="500 kg", stiffness="10 kN/m", damping_ratio=1.0),
+                initial_velocity="4.86261 m/s",
+            )
+            .peak_displacement
+        ),
+        1e-5,
+        "m",
+    ),
     # -- sdof forced -----------------------------------------------------------------------
     Case(
         "forced-peak",

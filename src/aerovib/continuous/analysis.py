@@ -428,10 +428,13 @@ SAMPLE_BYTES = 21 * 8
 the beam's closed form, about 7 x 8 for finite elements)."""
 
 
-def _memory_problems(system: Member, count: int, points: int, key: str, fem: bool) -> list[Problem]:
-    """Mode shapes sampled at ``points``, and the nodal-point search of _nodal_points (all
-    but the closed forms of strings, rods and shafts, whose nodes are known)."""
-    searched = fem or system.analytic_reason() is not None or system.kind == "beam"
+def _memory_problems(
+    system: Member, count: int, points: int, key: str, fem: bool, nodal: bool = True
+) -> list[Problem]:
+    """Mode shapes sampled at ``points``, and (``nodal``) the nodal-point search of
+    _nodal_points (all but the closed forms of strings, rods and shafts, whose nodes are
+    known)."""
+    searched = nodal and (fem or system.analytic_reason() is not None or system.kind == "beam")
     grid = max(2001, 40 * count + 1) if searched else 0
     try:
         what = f"{count:,} modes sampled at {points + grid:,} points"
@@ -617,7 +620,7 @@ def _response_problems(system: Member, settings: Mapping[str, Any]) -> list[Prob
     except ModelError as error:
         problems += error.problems
     fem = get("method") == "fem"
-    return problems + _memory_problems(system, modes, samples, "modes", fem)
+    return problems + _memory_problems(system, modes, samples, "modes", fem, nodal=False)
 
 
 @analysis(check=_response_problems)
