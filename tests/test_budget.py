@@ -334,3 +334,34 @@ def test_max_memory_option(tmp_path):
     r = aerovib("check", str(path), "--max-memory", "lots", cwd=tmp_path)
     assert r.returncode == 2
     assert r.stderr.startswith("--max-memory: must be a memory size like '8GB'")
+
+
+def test_sweep_grid_memory_is_estimated_in_check():
+    text = """
+[system]
+kind = "sdof"
+mass = 1
+stiffness = 100
+[sweep]
+outputs = ["system.natural_frequency_rad_s"]
+[[sweep.parameter]]
+path = "system.mass"
+start = 1
+stop = 2
+num = 1000
+[[sweep.parameter]]
+path = "system.stiffness"
+start = 100
+stop = 200
+num = 1000
+"""
+    loads(text, source="grid.toml")  # 1e6 points of 72 bytes: 72 MB
+    with budget.memory_limit("10MB"), pytest.raises(ModelError) as info:
+        loads(text, source="grid.toml")
+    assert str(info.value).startswith(
+        "grid.toml: [sweep]: a sweep of 1,000,000 points would need about 72 MB of memory"
+    )
+    from aerovib.sweep import spec_of
+
+    spec = spec_of(loads(text, source="grid.toml"))
+    assert 64 * spec.size <= peak_bytes(lambda: spec.points) <= 72 * spec.size

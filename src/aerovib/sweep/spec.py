@@ -59,6 +59,7 @@ from typing import Any
 
 import numpy as np
 
+from ..budget import require_memory
 from ..errors import ModelError, Problem
 from ..model.schema import suggest, unknown_keys
 from ..units import DIMENSIONS, QuantitySpec, to_si
@@ -427,6 +428,11 @@ def _parse(
         return None, [
             Problem("[sweep]", f"the grid has {spec.size:,} points (at most {MAX_POINTS:,})")
         ]
+    try:  # the points: tuples of 48 + 8 d bytes (measured), and the grids
+        nbytes = (56 + 8 * len(parameters)) * spec.size
+        require_memory(nbytes, f"a sweep of {spec.size:,} points", "[sweep]")
+    except ModelError as error:
+        return None, error.problems
     return spec, []
 
 
