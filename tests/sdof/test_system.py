@@ -211,10 +211,15 @@ def test_scaled_poles_keep_both_roots():
     from aerovib.sdof.system import poles
 
     s1, s2 = poles(1.0, 1e200, 1.0)
-    assert s2.real == pytest.approx(-1e200, rel=1e-15)
-    assert s1.real == pytest.approx(-1e-200, rel=1e-15)
+    assert s2.real == pytest.approx(-1e200, rel=1e-15, abs=0)
+    assert s1.real == pytest.approx(-1e-200, rel=1e-15, abs=0)
+    s1, s2 = poles(1.0, 2e100, 1e-200)  # slow root k/c = 5e-301, though (k/m) / (c/m)^2 = 0
+    assert s1.real == pytest.approx(-5e-301, rel=1e-15, abs=0)
+    assert s2.real == pytest.approx(-2e100, rel=1e-15, abs=0)
     s1, s2 = poles(1e-300, 0.0, 1e-300)  # k/m = 1: +- i
-    assert (s1, s2) == (pytest.approx(1j), pytest.approx(-1j))
+    assert (s1, s2) == (pytest.approx(1j, abs=0), pytest.approx(-1j, abs=0))
+    s1, s2 = poles(1.0, 0.0, -4.0)  # +- 2
+    assert (s1, s2) == (2.0, -2.0)
 
 
 @settings(max_examples=300, deadline=None)
@@ -237,13 +242,13 @@ def test_any_accepted_system_is_consistent(log_m, log_k, log_zeta):
     p = s.properties()
     wn = p.natural_frequency_rad_s
     assert wn is not None and 0 < wn < math.inf
-    assert wn == pytest.approx(math.sqrt(s.k) / math.sqrt(s.m), rel=1e-15)
+    assert wn == pytest.approx(math.sqrt(s.k) / math.sqrt(s.m), rel=1e-15, abs=0)
     s1, s2 = p.poles
     assert all(math.isfinite(abs(x)) and x != 0 for x in (s1, s2))
     zeta = p.damping_ratio
     if not kwargs.get("damping_ratio"):  # none, or 10^-324 = 0
         assert p.damping_class == "undamped" and p.stability == "marginally_stable"
-        assert s1.imag == pytest.approx(wn, rel=1e-14)
+        assert s1.imag == pytest.approx(wn, rel=1e-14, abs=0)
     else:
         assert p.stability == "asymptotically_stable"
         assert p.damping_class == (
@@ -254,7 +259,8 @@ def test_any_accepted_system_is_consistent(log_m, log_k, log_zeta):
             else "overdamped"
         )
         assert (s1.imag != 0) == (p.damping_class == "underdamped")
-        assert s1.real * s2.real == pytest.approx(wn * wn if s1.imag == 0 else s1.real**2)
+        product = s1.real * s2.real if s1.imag == 0 else abs(s1) ** 2  # Vieta: k/m
+        assert product == pytest.approx(wn * wn, rel=1e-12, abs=0)
     r = free_vibration(s, initial_displacement=1.0, points=11)
     assert all(math.isfinite(x) for x in r.displacement)
     assert r.displacement[0] == 1.0

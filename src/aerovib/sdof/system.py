@@ -46,8 +46,8 @@ ROTATION_UNITS = {
 
 
 RATE_MIN, RATE_MAX = 1e-150, 1e150
-"""The range of the rates omega_n, zeta omega_n and |s| [1/s] the closed forms compute with:
-their squares and products stay inside float64 (2.2e-308 to 1.8e308)."""
+"""The range of omega_n [rad/s] (and the upper bound of zeta omega_n [1/s]) the closed forms
+compute with: their squares stay inside float64 (2.2e-308 to 1.8e308)."""
 
 NORMAL_MIN = sys.float_info.min
 """The smallest normal float64 (2.2e-308); a nonzero input below it has lost digits."""
@@ -67,9 +67,8 @@ def _roots(sigma: float, rate: float, sign: float) -> tuple[complex, complex]:
     a, b = sigma / r, rate / r
     disc = a * a - sign * b * b
     if disc >= 0:
-        q = -(a + math.copysign(math.sqrt(disc), a if a != 0 else 1.0))
-        other = (sign * b) * (b / q)
-        fast, slow = q * r, other * r
+        fast = -(a + math.copysign(math.sqrt(disc), a if a != 0 else 1.0)) * r
+        slow = (sign * rate) * (rate / fast)  # not from a, b: b^2 may underflow
         return complex(max(fast, slow)), complex(min(fast, slow))
     re, im = -a * r, math.sqrt(-disc) * r
     return complex(re, im), complex(re, -im)
@@ -206,7 +205,11 @@ class SDOF:
             "friction_torque": self.friction_torque,
         }
         lost = [
-            Problem(key, f"is {v:.3g}, below 2.2e-308 where float64 loses its digits; rescale")
+            Problem(
+                key,
+                f"is {v:.3g}, below 2.2e-308 where float64 loses its digits; give the model "
+                "in other units (or 0)",
+            )
             for key, v in given.items()
             if v and abs(v) < NORMAL_MIN
         ]
