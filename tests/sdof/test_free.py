@@ -251,9 +251,8 @@ def test_coulomb_too_many_half_cycles_is_refused_before_it_starts():
         s, {"points": 1001, "initial_displacement": 0.1, "initial_velocity": 0.0, "duration": 1e3}
     )
     assert [p.key for p in problems] == ["duration"]  # also in 'aerovib check'
-    # until it stops (no duration): 0.1 m / 2e-15 m = 5e13 half cycles
-    with pytest.raises(ModelError, match="half cycles of motion, more than 1,000,000"):
-        free_vibration(s, initial_displacement=0.1)
+    # no duration: followed for 1000 periods at most, then ten periods are sampled
+    assert free_vibration(s, initial_displacement=0.1).half_cycles <= 20
     # a motion that stops within the bound runs: 0.1 / (2 * 1e-3 / 1) = 50 half cycles
     r = free_vibration(SDOF(mass=1, stiffness=1, friction_force=1e-3), initial_displacement=0.1)
     assert r.half_cycles <= _half_cycles_bound(0.1, 1e-3, 1.0)

@@ -315,14 +315,17 @@ temporaries (e^{-sigma t} C, S and their products), eight float64 arrays at the 
 def _half_cycles(system: SDOF, x0: float, v0: float, duration: float | None) -> float:
     """An upper bound on the half cycles of Coulomb motion before it stops or ``duration``
     ends: about the centre -F sign(x')/k the amplitude drops by at least 2F/k a half cycle
-    (Rao section 2.9; viscous damping only shortens it), and a half cycle lasts pi/omega_d."""
+    (Rao section 2.9; positive viscous damping only shortens it), and a half cycle lasts
+    pi/omega_d."""
     wn, friction, k = system.natural_frequency_rad_s, system.friction, system.k
     start = math.hypot(abs(x0) + friction / k, v0 / wn)
-    until_rest = start / (2 * friction / k) + 2
+    bounds = [start / (2 * friction / k) + 2 if system.c >= 0 else math.inf]
     zeta = system.zeta or 0.0
-    if duration is None or zeta >= 1:
-        return until_rest
-    return min(until_rest, duration * wn * math.sqrt(1 - zeta * zeta) / math.pi + 2)
+    if duration is None:  # followed for at most 1000 natural periods (see free_vibration)
+        bounds.append(2002)
+    elif zeta < 1:
+        bounds.append(duration * wn * math.sqrt(1 - zeta * zeta) / math.pi + 2)
+    return min(bounds)
 
 
 def _free_problems(system: SDOF, settings: Mapping[str, Any]) -> list[Problem]:
