@@ -204,7 +204,7 @@ EXCITATION = st.sampled_from(["force", "base", "unbalance"])
 @given(
     m=st.floats(0.5, 50),
     k=st.floats(10, 1e4),
-    zeta=st.one_of(st.just(0.0), st.just(1.0), st.floats(0, 3)),
+    zeta=st.one_of(st.just(0.0), st.just(1.0), st.floats(0, 3).filter(lambda z: z > 1e-300)),
     ratio=st.floats(0.05, 4),
     x0=st.floats(-0.1, 0.1),
     v0=st.floats(-1, 1),

@@ -183,11 +183,12 @@ def test_huge_mass_and_stiffness_compute_in_scaled_form():
         ({"mass": 1e308, "stiffness": 1e-320}, "stiffness"),  # reported: w = 0, "underdamped"
         ({"mass": 1e308, "stiffness": 1e308, "damping_ratio": 0.1}, "stiffness"),  # c_c = 2e308
         ({"mass": 1, "stiffness": 1, "damping_ratio": 1e308}, "damping_ratio"),
-        ({"mass": 1, "stiffness": 1, "damping_ratio": 1e-320}, "damping_ratio"),
         ({"mass": 1, "stiffness": 1, "damping": 1e308}, "damping"),  # c/2m = 5e307 1/s
         ({"mass": 1, "stiffness": 1, "damping_ratio": 1e200}, "damping_ratio"),  # c/2m = 1e200
         ({"mass": 1, "stiffness": 1e-300, "damping": 1e150}, "damping"),  # slow pole 1e-450
-        ({"mass": 1, "stiffness": 1e-34, "damping_ratio": 1e-307}, "damping_ratio"),  # c = 2e-324
+        ({"mass": 1, "stiffness": 1e-34, "damping_ratio": 1e-307}, "damping_ratio"),  # c -> 0
+        ({"mass": 4, "stiffness": 1, "damping_ratio": 5e-324}, "damping_ratio"),  # c/2m -> 0
+        ({"mass": 1, "stiffness": 1, "damping": 5e-324}, "damping"),  # c/2m -> 0
         ({"mass": 1, "stiffness": -1e-320}, "stiffness"),
     ],
 )
@@ -196,6 +197,13 @@ def test_values_beyond_float64_are_refused_naming_the_key(kwargs, key):
         SDOF(**kwargs)
     assert str(info.value).startswith(f"{key}: ")
     assert len(str(info.value).splitlines()) == 1
+
+
+def test_a_subnormal_damping_that_keeps_its_sign_is_consistent():
+    # zeta = 1e-320 has few digits but a sign: underdamped and decaying, poles -1e-320 +- i
+    p = SDOF(mass=1, stiffness=1, damping_ratio=1e-320).properties()
+    assert p.damping_class == "underdamped" and p.stability == "asymptotically_stable"
+    assert p.poles[0].real == -1e-320 and p.poles[0].imag == 1.0
 
 
 def test_model_file_names_the_key_beyond_float64(tmp_path):

@@ -269,7 +269,7 @@ def test_damped_system_through_rayleigh_dissipation():
 @given(
     st.floats(0.1, 10.0),
     st.floats(-1e3, 1e3).filter(lambda k: abs(k) > 1e-3),
-    st.floats(-20.0, 20.0).filter(lambda c: c == 0 or abs(c) > 1e-300),  # sdof refuses less
+    st.floats(-20.0, 20.0).filter(lambda c: c == 0 or abs(c) > 1e-320),  # sdof refuses c/2m = 0
 )
 def test_property_poles_and_stability_match_the_sdof_closed_form(m, k, c):
     # m x'' + c x' + k x = 0 through T, V and D: the poles are the roots of m s^2 + c s + k

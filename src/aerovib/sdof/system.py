@@ -194,13 +194,11 @@ class SDOF:
         """Values float64 cannot compute with: subnormal inputs; omega_n outside
         :data:`RATE_MIN` to :data:`RATE_MAX` or zeta omega_n above it (their squares enter the
         closed forms); c or c_c beyond 1.8e308; a damping whose c, zeta, c/2m or slow pole
-        would be subnormal (it would read as no damping). Refused, naming the key, rather
+        would underflow to 0 (it would read as no damping). Refused, naming the key, rather
         than answered with zeros, infinities or a damping class the numbers do not support."""
         given = {
             inertial: self.m,
             "stiffness": self.k,
-            "damping": self.damping,
-            "damping_ratio": self.damping_ratio,
             "friction_force": self.friction_force,
             "friction_torque": self.friction_torque,
         }
@@ -246,26 +244,27 @@ class SDOF:
                     f"keeps its squares; {rescale}",
                 )
             ]
+        # a damping so small that c, c/2m, zeta or the slow pole underflows to 0 would read
+        # "underdamped" beside "marginally stable" (a subnormal one keeps its sign: allowed)
         damped = bool(self.damping or self.damping_ratio)
         zeta = self.zeta
         rates = (self.c, sigma) if zeta is None else (self.c, sigma, zeta)
-        tiny = [abs(x) for x in rates if abs(x) < NORMAL_MIN]
-        if damped and tiny:  # the damping would vanish: "undamped", "marginally stable"
+        if damped and not all(rates):
             return [
                 Problem(
                     damper,
                     f"gives c = {self.c:.3g} N s/m, c / 2m = {sigma:.3g} 1/s and zeta = "
-                    f"{zeta or 0.0:.3g}, of which one is below 2.2e-308 where float64 "
-                    f"loses its digits; {rescale}",
+                    f"{zeta or 0.0:.3g}: below float64's smallest number, it would vanish; "
+                    "give 0, or the model in other units",
                 )
             ]
         slow = min(abs(s) for s in self.poles)
-        if sigma and self.k and slow < NORMAL_MIN:  # it would read 0: "marginally stable"
+        if sigma and self.k and slow == 0:
             return [
                 Problem(
                     damper,
-                    f"makes the slow pole {slow:.3g} 1/s, below 2.2e-308 where float64 loses "
-                    f"its digits (zeta = {self.zeta or 0.0:.3g}); {rescale}",
+                    f"makes the slow pole k / c = {self.k / self.c:.3g} 1/s underflow to 0 "
+                    f"(zeta = {self.zeta or 0.0:.3g}); {rescale}",
                 )
             ]
         return []
