@@ -293,6 +293,15 @@ def test_no_progress_output_in_tests(capfd):
     assert out == "" and err == ""
 
 
+def test_progress_off_reaches_worker_processes(monkeypatch):
+    monkeypatch.delenv(budget.PROGRESS_ENVIRONMENT, raising=False)
+    monkeypatch.setattr(budget, "_progress", {"enabled": True, "console": None})
+    budget.set_progress(False)  # aerovib sweep, --json
+    assert os.environ[budget.PROGRESS_ENVIRONMENT] == "0"
+    budget.set_progress(True)
+    assert budget.PROGRESS_ENVIRONMENT not in os.environ
+
+
 def test_progress_bar_on_a_terminal(monkeypatch):
     from rich.console import Console
 

@@ -33,6 +33,7 @@ from .errors import ModelError, Problem
 
 __all__ = [
     "ENVIRONMENT",
+    "PROGRESS_ENVIRONMENT",
     "format_bytes",
     "max_memory",
     "memory_limit",
@@ -47,6 +48,9 @@ __all__ = [
 
 ENVIRONMENT = "AEROVIB_MAX_MEMORY"
 """The environment variable holding the memory limit [bytes, or a size like ``8GB``]."""
+
+PROGRESS_ENVIRONMENT = "AEROVIB_PROGRESS"
+"""``0`` in the environment: no progress bars (set by :func:`set_progress`)."""
 
 FALLBACK_MEMORY = 8 * 2**30
 """Physical memory assumed where the system does not say [bytes]."""
@@ -204,13 +208,21 @@ def set_progress(enabled: bool, console: Any = None) -> None:
 
     ``console``: a rich Console already showing a live status (the command line's); the
     bar then joins its display instead of drawing over it. Default: a console on stderr.
+    The choice is kept in ``AEROVIB_PROGRESS`` too, so that a sweep's worker processes,
+    whose progress is the sweep's own bar, draw none.
     """
     _progress.update(enabled=bool(enabled), console=console)
+    if enabled:
+        os.environ.pop(PROGRESS_ENVIRONMENT, None)
+    else:
+        os.environ[PROGRESS_ENVIRONMENT] = "0"
 
 
 def _console() -> Any:
     """The console for a progress bar, or None when no bar may be shown."""
     if not _progress["enabled"] or "PYTEST_CURRENT_TEST" in os.environ:
+        return None
+    if os.environ.get(PROGRESS_ENVIRONMENT) == "0":
         return None
     console = _progress["console"]
     if console is None:
