@@ -108,6 +108,23 @@ FiguresOption = Annotated[
 ]
 
 
+MemoryOption = Annotated[
+    str | None,
+    typer.Option(
+        "--max-memory",
+        help="Refuse analyses estimated to need more memory, e.g. 8GB (default: half the RAM).",
+    ),
+]
+
+
+def _limits(max_memory: str | None, progress: bool = True) -> None:
+    from . import budget
+
+    if max_memory is not None:
+        budget.set_max_memory(max_memory)
+    budget.set_progress(progress, console if progress else None)
+
+
 @app.command()
 def run(
     model: Annotated[Path, typer.Argument(help="The model file (TOML).")],
@@ -117,6 +134,7 @@ def run(
     json: Annotated[bool, typer.Option("--json", help="Print only the results JSON.")] = False,
     figures: FiguresOption = "both",
     allow_path: AllowOption = None,
+    max_memory: MemoryOption = None,
 ) -> None:
     """Run every analysis of MODEL; write results.json, report.html and figures/."""
     from .model.loader import load
@@ -124,6 +142,7 @@ def run(
     from .report.output import check_out_dir, write_json_only, write_outputs
 
     _check_choice(figures, "--figures", ("both", "svg", "png", "none"), model)
+    _limits(max_memory, progress=not json)
     loaded = load(model, allow_paths=allow_path or ())
     out_dir = out if out is not None else Path("out") / model.stem
     if json:
@@ -146,10 +165,12 @@ def run(
 def check(
     model: Annotated[Path, typer.Argument(help="The model file (TOML).")],
     allow_path: AllowOption = None,
+    max_memory: MemoryOption = None,
 ) -> None:
     """Validate MODEL without running it: every key, and each analysis's rules across keys."""
     from .model.loader import load
 
+    _limits(max_memory, progress=False)
     loaded = load(model, allow_paths=allow_path or ())
     n = len(loaded.analyses)
     swept = ""
@@ -190,6 +211,7 @@ def sweep(
         ),
     ] = None,
     allow_path: AllowOption = None,
+    max_memory: MemoryOption = None,
 ) -> None:
     """Run the [sweep] of MODEL: DIR/sweep.jsonl as points finish, then DIR/report.html."""
     from .model.loader import load
@@ -199,6 +221,7 @@ def sweep(
 
     if workers is not None and workers < 1:
         raise ModelError(Problem("--workers", f"must be at least 1 (got {workers})"), str(model))
+    _limits(max_memory, progress=False)  # the sweep's own bar shows the progress
     loaded = load(model, allow_paths=allow_path or ())
     if loaded.sweep is None:
         text = "is required by 'aerovib sweep': a table with [[sweep.parameter]] tables"
