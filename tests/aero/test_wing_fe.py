@@ -389,9 +389,10 @@ def test_gust_response_is_the_same_with_either_structure():
 
 def test_fine_meshes_take_the_sparse_static_path(monkeypatch):
     # above STATIC_DENSE DOFs the static model is sparse (ARPACK on K^-1 A0, sparse LU per
-    # q); it must give what the dense solve of the same matrices gives (to the dense solver's
-    # own round-off on this stiff pencil, ~1e-9: DESIGN.md section 6) and the uniform wing's
-    # closed form q_D = pi^2 GJ / (4 e c a0 L^2) (H&P chapter 3)
+    # q); it must give what the dense solve of the same matrices gives and the uniform wing's
+    # closed form q_D = pi^2 GJ / (4 e c a0 L^2) (H&P chapter 3). Unrefined, QZ and ARPACK
+    # differ by 2.2e-8 on this stiff pencil; Newton's method on (K - q A0) x = 0 takes both
+    # to round-off (5e-13 apart), and the mesh's own error is 2e-11 against the closed form
     import aerovib.aero.wing as wing_module
 
     keys = GOLAND | {"aileron_start": 0.6, "aileron_end": 0.9, "aileron_chord": 0.2}
@@ -403,11 +404,12 @@ def test_fine_meshes_take_the_sparse_static_path(monkeypatch):
     monkeypatch.setattr(wing_module, "STATIC_DENSE", 10_000)
     dense_wing = Wing(**keys, structure="finite_elements", elements=150)
     dense = wing_divergence(dense_wing), wing_module.wing_reversal(dense_wing)
+    assert dense[0].divergence_dynamic_pressure == pytest.approx(q_closed, rel=1e-9)
     assert sparse[0].divergence_dynamic_pressure == pytest.approx(
-        dense[0].divergence_dynamic_pressure, rel=1e-8
+        dense[0].divergence_dynamic_pressure, rel=1e-10
     )
     assert sparse[1].reversal_dynamic_pressure == pytest.approx(
-        dense[1].reversal_dynamic_pressure, rel=1e-8
+        dense[1].reversal_dynamic_pressure, rel=1e-10
     )
     finite = np.abs(dense[0].lift_effectiveness) < 50  # q_D's 2e-9 grows as 1/(1 - q/q_D)
     assert sparse[0].lift_effectiveness[finite] == pytest.approx(

@@ -972,6 +972,7 @@ def solve_flutter(
     tolerance: float = 1e-10,
     max_iterations: int = 100,
     label: str = "",
+    divergence: Any = None,
 ) -> FlutterResult:
     """Flutter and divergence of ``system`` over a speed range.
 
@@ -990,6 +991,10 @@ def solve_flutter(
         p-k convergence in k, per point.
     label : str
         Name of the aerodynamic model in the result.
+    divergence : array_like [Pa], optional
+        Divergence dynamic pressures found on a finer model than ``system`` (a wing's static
+        model on every DOF of its mesh), reported in place of the roots of
+        det(K - q Q(0)) = 0 on the coordinates of ``system``.
 
     Returns
     -------
@@ -1042,8 +1047,11 @@ def solve_flutter(
                 "shape": _normalize(v) * system.coordinate_scales,
             }
         )
-    a0 = system.aerodynamics(np.array([0.0]))[0].real
-    for q in divergence_pressures(system.stiffness, a0):
+    if divergence is None:
+        divergence = divergence_pressures(
+            system.stiffness, system.aerodynamics(np.array([0.0]))[0].real
+        )
+    for q in np.sort(np.asarray(divergence, dtype=float)):
         speed = math.sqrt(2 * q / rho)
         if speeds[0] <= speed <= speeds[-1]:
             crossings.append(
