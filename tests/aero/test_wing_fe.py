@@ -473,3 +473,15 @@ def test_linearly_tapered_wing_and_a_disturbance():
         wing, speed=100, duration=1, points=1001, gust="none", initial_angle=0.01, closed_loop=False
     )
     assert r.responses["tip_twist"][0] == pytest.approx(0.01, rel=1e-12)
+
+
+def test_flutter_reports_the_divergence_of_every_dof():
+    # one divergence speed per wing: the flutter analysis takes it from the static model (every
+    # DOF of the mesh), not from its 6 truncated modes (which gave 252.342 m/s); reference the
+    # closed form q_D = pi^2 GJ / (4 e c a0 L^2) (H&P chapter 3), U_D = 252.27796 m/s
+    wing = Wing(**GOLAND, structure="finite_elements")
+    r = wing_flutter(wing, speed_max=300.0, points=61, convergence=False)
+    q_closed = math.pi**2 * 0.987e6 / (4 * 0.08 * 1.8288**2 * 2 * math.pi * 6.096**2)
+    assert r.divergence_speed == pytest.approx(math.sqrt(2 * q_closed / 1.225), rel=1e-8)
+    assert r.divergence_speed == wing_divergence(wing).divergence_speed
+    assert [c["type"] for c in r.crossings] == ["flutter", "divergence"]

@@ -1857,7 +1857,7 @@ def wing_flutter(
     )
     speeds = np.linspace(speed_min, top, points)
 
-    def solve(aero: AeroelasticSystem) -> FlutterResult:
+    def solve(aero: AeroelasticSystem, divergence: np.ndarray | None = None) -> FlutterResult:
         k_grid = None
         if method == "k":
             w = aero.still_air_modes()[0]
@@ -1871,9 +1871,10 @@ def wing_flutter(
             reduced_frequencies=k_grid,
             tolerance=tolerance,
             max_iterations=max_iterations,
+            divergence=divergence,
         )
 
-    result = solve(full)
+    result = solve(full, system.static.divergence()[0])
     table = []
     if convergence:
         for idx in system.basis.subsets():
