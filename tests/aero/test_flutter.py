@@ -326,3 +326,125 @@ def test_plots():
         k = flutter_analysis(TypicalSection(**HP), method="k", speed_max=3, points=31)
     assert set(k.figures()) == {"v_g", "v_f", "flutter_mode"}
     assert k.plot().get_lines()
+
+
+def _vg_flutter_mode_g(system, k):
+    """The k method's largest g at reduced frequency k, computed here from M, K and Q(k):
+    K x (1 + i g) / omega^2 = [M + rho b^2 Q(k) / (2 k^2)] x (H&P chapter 5, the V-g method)."""
+    rho, b = system.air_density, system.semichord
+    a = system.mass + 0.5 * rho * b * b / k**2 * system.aerodynamics(np.array([k]))[0]
+    lam = np.linalg.eigvals(np.linalg.solve(system.stiffness, a))
+    lam = lam[lam.real > 0]
+    j = np.argmax(lam.imag / lam.real)
+    return lam.imag[j] / lam.real[j], 1 / math.sqrt(lam.real[j])
+
+
+@pytest.mark.parametrize("g", [0.01, 0.03, 0.05])
+def test_structural_damping_in_the_k_method_is_the_v_g_crossing_at_g(g):
+    # with K (1 + i g_s) the k method's eigenvalue (1 + i g') / omega'^2 is the undamped one
+    # divided by (1 + i g_s), so g' = (g - g_s) / (1 + g g_s): the flutter point is where the
+    # undamped V-g curve of the flutter mode reaches g = g_s (Bisplinghoff, Ashley & Halfman
+    # 1955, chapter 9), found here by Brent's method on the undamped eigenvalues, U = omega b / k
+    import scipy.linalg
+    import scipy.optimize
+
+    s = TypicalSection(**HP)
+    damped = flutter_analysis(s, method="k", speed_max=3.2, points=150, structural_damping=g)
+    system = s.aeroelastic_system()
+    k_f = scipy.optimize.brentq(
+        lambda k: _vg_flutter_mode_g(system, k)[0] - g, 0.2, 0.5, xtol=1e-15, rtol=1e-15
+    )
+    omega = _vg_flutter_mode_g(system, k_f)[1]
+    assert damped.reduced_frequency == pytest.approx(k_f, rel=1e-9)
+    assert damped.flutter_speed == pytest.approx(omega * system.semichord / k_f, rel=1e-9)
+    assert damped.flutter_frequency_rad_s == pytest.approx(omega, rel=1e-9)
+    free = flutter_analysis(s, method="k", speed_max=3.2, points=150)
+    assert damped.flutter_speed > free.flutter_speed  # g stabilizes this flutter
+
+
+@pytest.mark.parametrize("g", [0.02, [0.01, 0.04]])
+def test_structural_damping_in_p_k_against_the_complex_stiffness_determinant(g):
+    # p-k takes g as the equivalent viscous damping G / omega; at the flutter point s = i omega
+    # this is the harmonic equation [-omega^2 M + K + iG - q Q(k)] x = 0 with complex
+    # stiffness, solved here directly for the two real unknowns (U, omega): det = 0
+    import scipy.linalg
+    import scipy.optimize
+
+    s = TypicalSection(**HP)
+    r = flutter_analysis(s, speed_max=3.2, structural_damping=g)
+    system = s.aeroelastic_system()
+    m, k_mat = system.mass, system.stiffness
+    g_j = np.broadcast_to(np.asarray(g, dtype=float), (2,))
+    lam, vec = scipy.linalg.eigh(k_mat, m)
+    hyst = (m @ vec) @ np.diag(g_j * lam) @ (m @ vec).T  # sum_j g_j omega_j^2 M phi phi^T M
+    rho, b = system.air_density, system.semichord
+
+    def det(z):
+        u, omega = z
+        q = 0.5 * rho * u * u
+        d = np.linalg.det(
+            -(omega**2) * m
+            + k_mat
+            + 1j * hyst
+            - q * system.aerodynamics(np.array([omega * b / u]))[0]
+        )
+        return [d.real, d.imag]
+
+    u, omega = scipy.optimize.fsolve(
+        det, [r.flutter_speed * 1.001, r.flutter_frequency_rad_s], xtol=1e-14
+    )
+    assert r.flutter_speed == pytest.approx(u, rel=1e-8)
+    assert r.flutter_frequency_rad_s == pytest.approx(omega, rel=1e-8)
+    k = flutter_analysis(s, method="k", speed_max=3.2, points=150, structural_damping=g)
+    assert k.flutter_speed == pytest.approx(u, rel=1e-8)
+
+
+def test_structural_damping_settings_and_the_wing():
+    with pytest.raises(ModelError, match=r"^method: 'p' takes no structural_damping"):
+        flutter_analysis(
+            TypicalSection(**HP), method="p", aerodynamics="steady", structural_damping=0.02
+        )
+    with pytest.raises(ModelError, match=r"^structural_damping: must be one number or one per"):
+        flutter_analysis(TypicalSection(**HP), structural_damping=[0.01, 0.02, 0.03])
+    from aerovib.aero.wing import Wing, wing_flutter
+
+    goland = {
+        "semispan": 6.096,
+        "chord": 1.8288,
+        "mass_per_length": 35.71,
+        "inertia_per_length": 8.64,
+        "bending_stiffness": 9.77e6,
+        "torsional_stiffness": 0.987e6,
+        "elastic_axis": 0.33,
+        "center_of_gravity": 0.43,
+        "modes": [2, 2],
+    }
+    pk = wing_flutter(Wing(**goland), speed_max=200, points=41, structural_damping=0.03)
+    k = wing_flutter(
+        Wing(**goland), method="k", speed_max=200, convergence=False, structural_damping=0.03
+    )
+    free = wing_flutter(Wing(**goland), speed_max=200, points=41, convergence=False)
+    assert k.flutter_speed == pytest.approx(pk.flutter_speed, rel=1e-7)
+    assert pk.flutter_speed > free.flutter_speed
+
+
+def test_k_method_curves_stay_inside_the_requested_speeds():
+    # the V-g curves of every mode end at speed_max (they ran to U/(b w_ref) = 320 on a wing
+    # whose speed_max was 4.6 b w_ref)
+    from aerovib.aero.wing import Wing, wing_flutter
+
+    wing = Wing(
+        semispan=6.096,
+        chord=1.8288,
+        mass_per_length=35.71,
+        inertia_per_length=8.64,
+        bending_stiffness=9.77e6,
+        torsional_stiffness=0.987e6,
+        elastic_axis=0.33,
+        center_of_gravity=0.43,
+    )
+    r = wing_flutter(wing, method="k", speed_max=200.0, convergence=False)
+    speeds = np.asarray(r.speeds, dtype=float)
+    assert np.nanmax(speeds) <= 200.0 and np.nanmin(speeds) >= 0.0
+    assert np.all(np.isfinite(speeds).sum(axis=1) > 0)  # every mode has points inside
+    assert np.nanmax(np.asarray(r.speed_ratios, dtype=float)) <= 200.0 / r.reference_speed

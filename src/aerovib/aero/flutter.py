@@ -66,6 +66,8 @@ __all__ = [
     "FlutterResult",
     "RootSweep",
     "divergence_pressures",
+    "hysteretic_damping",
+    "k_grid",
     "k_sweep",
     "p_sweep",
     "pk_sweep",
@@ -178,6 +180,10 @@ class AeroelasticSystem:
         omega_ref of the speed ratio U / (b omega_ref); default the highest in-vacuo one.
     mode_names : tuple of str, optional
         A name per in-vacuo mode (lowest first).
+    hysteretic : array (n, n), optional
+        Structural (hysteretic) damping G: the stiffness is K + iG in harmonic motion
+        (:func:`hysteretic_damping`); the k method takes it as it is, the p-k method as the
+        equivalent viscous damping G / omega at the root's frequency.
     """
 
     mass: np.ndarray
@@ -190,6 +196,7 @@ class AeroelasticSystem:
     scales: np.ndarray | None = None
     reference_frequency: float | None = None
     mode_names: tuple[str, ...] = ()
+    hysteretic: np.ndarray | None = None
     _cache: dict = field(default_factory=dict, repr=False)
 
     @property
@@ -245,6 +252,38 @@ class AeroelasticSystem:
     def _reference_shapes(self) -> np.ndarray:
         """Still-air mode shapes, scaled, one row per mode: where the tracking starts."""
         return (self.still_air_modes()[1] / self.coordinate_scales[:, None]).T.astype(complex)
+
+
+def hysteretic_damping(
+    mass: np.ndarray, stiffness: np.ndarray, g: float | Any
+) -> np.ndarray | None:
+    """G with K + iG = sum_j (1 + i g_j) omega_j^2 M phi_j phi_j^T M: the structural
+    (hysteretic) damping g_j of every in-vacuo mode (Bisplinghoff, Ashley & Halfman,
+    *Aeroelasticity*, 1955, chapter 9; H&P chapter 5). One number g gives G = g K.
+
+    Returns None when every g_j is zero.
+    """
+    g_j = np.atleast_1d(np.asarray(g, dtype=float))
+    if not np.any(g_j):
+        return None
+    if g_j.size == 1:
+        return float(g_j[0]) * np.asarray(stiffness, dtype=float)
+    w2, phi = scipy.linalg.eigh(stiffness, mass)
+    if g_j.size != w2.size:
+        raise ValueError(f"structural_damping needs one value per mode ({w2.size})")
+    mp = mass @ phi
+    return (mp * (g_j * w2)) @ mp.T
+
+
+def k_grid(system: AeroelasticSystem, speed_min: float, speed_max: float, points: int):
+    """Reduced frequencies of a k-method sweep, decreasing: from the highest still-air mode
+    at the lowest speed (max(speed_min, speed_max / 50)) to the lowest mode at twice
+    ``speed_max``. Points outside the speeds are left out of the curves
+    (:func:`solve_flutter`)."""
+    w = system.still_air_modes()[0]
+    b = system.semichord
+    lo = max(speed_min, speed_max / 50)
+    return np.geomspace(2 * w[-1] * b / lo, 0.5 * max(w[0], 1e-3 * w[-1]) * b / speed_max, points)
 
 
 # -- small helpers -------------------------------------------------------------------------
@@ -312,6 +351,9 @@ def _pk_state(system: AeroelasticSystem, u: np.ndarray, k: np.ndarray) -> np.nda
         rho, b = system.air_density, system.semichord
         keff[moving] -= (0.5 * rho * um**2)[:, None, None] * q.real
         ceff[moving] -= (0.5 * rho * um * b)[:, None, None] * d
+        if system.hysteretic is not None:  # the equivalent viscous damping G / omega
+            omega = np.maximum(km, K_FLOOR) * um / b
+            ceff[moving] += system.hysteretic[None] / omega[:, None, None]
     a = _first_order(system._minv(), keff, ceff)
     if not moving.all():  # U = 0: still air, the apparent mass only
         a[~moving] = _first_order(system._minv(still=True), keff[~moving], ceff[~moving])
@@ -648,6 +690,8 @@ def _g(roots: np.ndarray) -> np.ndarray:
 def _p_state(system: AeroelasticSystem, u: np.ndarray) -> np.ndarray:
     if system.aerodynamics.polynomial is None:
         raise ValueError("the p method needs aerodynamics polynomial in p (steady, quasi-steady)")
+    if system.hysteretic is not None:
+        raise ValueError("the p method takes no structural (hysteretic) damping (use pk or k)")
     a0, a1, a2 = system.aerodynamics.polynomial
     rho, b = system.air_density, system.semichord
     m_inv = np.linalg.inv(system.mass - 0.5 * rho * b * b * a2)
@@ -674,7 +718,10 @@ def _k_matrices(system: AeroelasticSystem, k: np.ndarray) -> np.ndarray:
         raise ValueError("the k method takes no viscous damping")
     rho, b = system.air_density, system.semichord
     a = system.mass + (0.5 * rho * b * b / k**2)[:, None, None] * system.aerodynamics(k)
-    return np.linalg.solve(system.stiffness, a)
+    stiffness = system.stiffness
+    if system.hysteretic is not None:  # K + iG: the structural damping g
+        stiffness = stiffness + 1j * system.hysteretic
+    return np.linalg.solve(stiffness, a)
 
 
 def _k_eig(system: AeroelasticSystem, k: np.ndarray):
@@ -1012,11 +1059,7 @@ def solve_flutter(
         sweep = p_sweep(system, speeds)
     elif method == "k":
         if reduced_frequencies is None:
-            w = system.still_air_modes()[0]
-            u_lo = max(speeds[0], speeds[-1] / 50)
-            reduced_frequencies = np.geomspace(
-                2 * w[-1] * b / u_lo, 0.5 * max(w[0], 1e-3 * w[-1]) * b / speeds[-1], 400
-            )
+            reduced_frequencies = k_grid(system, speeds[0], speeds[-1], 400)
         sweep = k_sweep(system, np.sort(np.asarray(reduced_frequencies, dtype=float))[::-1])
     else:
         raise ValueError(f"unknown method {method!r}")
@@ -1107,9 +1150,19 @@ def solve_flutter(
     for c in crossings:
         c.pop("shape", None)
 
-    if method == "k":
+    if method == "k":  # the curves inside the requested speeds only
+        inside = (sweep.speeds >= speeds[0]) & (sweep.speeds <= speeds[-1])
+        sweep = RootSweep(
+            sweep.parameter,
+            sweep.roots,
+            sweep.shapes,
+            np.where(inside, sweep.k, np.nan),
+            np.where(inside, sweep.speeds, np.nan),
+            np.where(inside, sweep.damping, np.nan),
+            sweep.converged,
+        )
         sp = sweep.speeds.T
-        freqs = np.abs(sweep.roots.imag).T
+        freqs = np.where(inside, np.abs(sweep.roots.imag), np.nan).T
         eigen = None
     else:
         sp = sweep.speeds

@@ -47,6 +47,7 @@ chapter 5); ``quasi_steady``: C = 1; ``unsteady``: Theodorsen's C(k) (or an appr
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -59,7 +60,14 @@ from ..errors import ModelError, Problem
 from ..model.schema import analysis, system
 from ..results import Result, new_axes, value
 from ..units import quantity
-from .flutter import Aerodynamics, AeroelasticSystem, FlutterResult, solve_flutter
+from .flutter import (
+    Aerodynamics,
+    AeroelasticSystem,
+    FlutterResult,
+    hysteretic_damping,
+    k_grid,
+    solve_flutter,
+)
 from .theodorsen import FlapGeometry, theodorsen
 
 __all__ = [
@@ -571,15 +579,31 @@ def _default_speed_max(section: TypicalSection) -> float:
     return 3.0 * section.reference_speed * math.sqrt(section.mu_value * section.r2_value)
 
 
+StructuralDamping = (
+    quantity("dimensionless", "nonnegative") | list[quantity("dimensionless", "nonnegative")]
+)
+"""``structural_damping``: g of every mode, or one g per in-vacuo mode."""
+
+
+def with_structural_damping(system: AeroelasticSystem, g: float | list[float]):
+    """``system`` with the hysteretic damping G of g (:func:`.flutter.hysteretic_damping`)."""
+    hysteretic = hysteretic_damping(system.mass, system.stiffness, g)
+    return system if hysteretic is None else dataclasses.replace(system, hysteretic=hysteretic)
+
+
 def flutter_setting_problems(
-    settings: Mapping[str, Any], speed_max: float, damping: str | None = None
+    settings: Mapping[str, Any],
+    speed_max: float,
+    damping: str | None = None,
+    modes: int | None = None,
 ) -> list[Problem]:
     """The cross-key rules of a flutter analysis's settings, for any system (model.schema).
 
     ``method = "p"`` needs aerodynamics without C(k) (steady or quasi-steady), ``"k"`` forces
     that depend on k, and no structural damping (``damping`` names the system's, when it has
     some); ``speed_max`` (the one used: given, or the system's default) exceeds
-    ``speed_min``.
+    ``speed_min``; ``structural_damping`` is one number or one per mode (``modes``), and
+    not with ``"p"``.
     """
     method, aerodynamics = settings["method"], settings["aerodynamics"]
     problems = []
@@ -593,6 +617,16 @@ def flutter_setting_problems(
         )
     if method == "k" and damping is not None:
         problems.append(Problem("method", f"'k' takes no {damping} (use 'pk')"))
+    g = np.atleast_1d(np.asarray(settings.get("structural_damping", 0.0), dtype=float))
+    if method == "p" and np.any(g):
+        problems.append(Problem("method", "'p' takes no structural_damping (use 'pk' or 'k')"))
+    if modes is not None and g.size not in (1, modes):
+        problems.append(
+            Problem(
+                "structural_damping",
+                f"must be one number or one per mode ({modes} modes, got {g.size})",
+            )
+        )
     low = settings["speed_min"]
     if speed_max <= low:
         problems.append(Problem("speed_max", f"must exceed speed_min ({low:g} m/s)"))
@@ -609,7 +643,7 @@ def _flutter_problems(system: TypicalSection, settings: Mapping[str, Any]) -> li
     flexible flap."""
     damping = "structural damping ratios" if np.any(system.damping_matrix) else None
     top = _speed_max(system, settings["speed_max"])
-    problems = flutter_setting_problems(settings, top, damping)
+    problems = flutter_setting_problems(settings, top, damping, len(system.coordinates))
     if system.flexible_flap and system.flap_inertia is None:
         problems.append(
             Problem("flap_inertia", "is required for flutter with a flexible flap (flap_stiffness)")
@@ -630,6 +664,7 @@ def flutter_analysis(
     points: Annotated[int, Field(ge=2, le=1_000_000)] = 201,
     tolerance: Annotated[float, Field(gt=0, lt=0.1)] = 1e-10,
     max_iterations: Annotated[int, Field(ge=1, le=10_000)] = 100,
+    structural_damping: StructuralDamping = 0.0,
 ) -> FlutterResult:
     """Flutter (and divergence) of a typical section by the p, k or p-k method.
 
@@ -657,6 +692,10 @@ def flutter_analysis(
         p-k convergence in k (relative).
     max_iterations : int
         p-k iterations per point.
+    structural_damping : float or list of float
+        Structural (hysteretic) damping g: one for every mode (the stiffness K (1 + i g)), or
+        one per in-vacuo mode, lowest first. The k method takes K + iG as it is; the p-k
+        method the equivalent viscous damping G / omega (H&P chapter 5); not with ``p``.
 
     Returns
     -------
@@ -677,17 +716,13 @@ def flutter_analysis(
     aero = system.aeroelastic_system(
         model=aerodynamics, apparent_mass=apparent_mass, theodorsen_function=theodorsen_function
     )
+    aero = with_structural_damping(aero, structural_damping)
     speeds = np.linspace(speed_min, top, points)
-    k_grid = None
-    if method == "k":
-        w = aero.still_air_modes()[0]
-        lo = max(speed_min, top / 50)
-        k_grid = np.geomspace(2 * w[-1] * system.b / lo, 0.5 * w[0] * system.b / top, points)
     return solve_flutter(
         aero,
         method=method,
         speeds=speeds,
-        reduced_frequencies=k_grid,
+        reduced_frequencies=k_grid(aero, speed_min, top, points) if method == "k" else None,
         tolerance=tolerance,
         max_iterations=max_iterations,
     )

@@ -102,9 +102,15 @@ from .flutter import (
     Aerodynamics,
     AeroelasticSystem,
     FlutterResult,
+    k_grid,
     solve_flutter,
 )
-from .section import aerodynamic_terms, flutter_setting_problems
+from .section import (
+    StructuralDamping,
+    aerodynamic_terms,
+    flutter_setting_problems,
+    with_structural_damping,
+)
 from .theodorsen import FlapGeometry, theodorsen
 
 __all__ = [
@@ -1794,6 +1800,7 @@ def _subsystem(full: AeroelasticSystem, wing: Wing, idx: np.ndarray) -> Aeroelas
         scales=full.coordinate_scales[idx],
         reference_frequency=_reference_frequency(w, names),
         mode_names=tuple(names),
+        hysteretic=None if full.hysteretic is None else full.hysteretic[np.ix_(idx, idx)],
     )
 
 
@@ -1801,7 +1808,7 @@ def _flutter_problems(wing: Wing, settings: Mapping[str, Any]) -> list[Problem]:
     top = settings["speed_max"]
     top = top if top is not None else _default_speed_max(wing)
     damping = "structural damping_ratio" if wing.damping_ratio else None
-    return flutter_setting_problems(settings, top, damping)
+    return flutter_setting_problems(settings, top, damping, wing.n)
 
 
 @analysis(check=_flutter_problems)
@@ -1818,6 +1825,7 @@ def wing_flutter(
     tolerance: Annotated[float, Field(gt=0, lt=0.1)] = 1e-10,
     max_iterations: Annotated[int, Field(ge=1, le=10_000)] = 100,
     convergence: bool = True,
+    structural_damping: StructuralDamping = 0.0,
 ) -> WingFlutterResult:
     """Flutter (and divergence) of the wing by the p, k or p-k method on its modal Q(k).
 
@@ -1844,6 +1852,9 @@ def wing_flutter(
         p-k iterations per point.
     convergence : bool
         Also solve with fewer assumed modes (1+1, 2+2, ...) and report the flutter speeds.
+    structural_damping : float or list of float
+        Structural (hysteretic) damping g of every coupled in-vacuo mode, or one per mode
+        (as for the typical section; not with ``p``).
 
     Returns
     -------
@@ -1855,20 +1866,15 @@ def wing_flutter(
     full = system.aeroelastic_system(
         model=aerodynamics, apparent_mass=apparent_mass, theodorsen_function=theodorsen_function
     )
+    full = with_structural_damping(full, structural_damping)
     speeds = np.linspace(speed_min, top, points)
 
     def solve(aero: AeroelasticSystem, divergence: np.ndarray | None = None) -> FlutterResult:
-        k_grid = None
-        if method == "k":
-            w = aero.still_air_modes()[0]
-            lo = max(speed_min, top / 50)
-            b = aero.semichord
-            k_grid = np.geomspace(2 * w[-1] * b / lo, 0.5 * w[0] * b / top, points)
         return solve_flutter(
             aero,
             method=method,
             speeds=speeds,
-            reduced_frequencies=k_grid,
+            reduced_frequencies=k_grid(aero, speed_min, top, points) if method == "k" else None,
             tolerance=tolerance,
             max_iterations=max_iterations,
             divergence=divergence,
