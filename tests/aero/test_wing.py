@@ -179,8 +179,10 @@ def test_single_mode_wing_is_the_typical_section_weighted_by_the_mode_integrals(
     speeds = np.linspace(0, 200, 201)
     reference = solve_flutter(weighted, speeds=speeds)
     result = wing_flutter(wing, speed_max=200, convergence=False)
-    assert result.flutter_speed == pytest.approx(reference.flutter_speed, rel=1e-8)
-    assert result.flutter_frequency_rad_s == pytest.approx(
+    # the model's own sweep (flutter_speed itself is refined on more modes)
+    assert result.modal_flutter_speed == pytest.approx(reference.flutter_speed, rel=1e-8)
+    crossing = next(c for c in result.crossings if c["type"] == "flutter")
+    assert crossing["frequency_rad_s"] == pytest.approx(
         reference.flutter_frequency_rad_s, rel=1e-8
     )
 
@@ -198,9 +200,17 @@ def test_goland_wing_flutter_against_published_values(goland_example):
     assert r.flutter_mode_name == "torsion 1"
     # converged in the modes: 3+3 and 4+3 agree to 1e-6, 1+1 is within 0.2 %
     speeds = {(c["bending_modes"], c["torsion_modes"]): c["flutter_speed"] for c in r.convergence}
-    assert speeds[(1, 1)] == pytest.approx(r.flutter_speed, rel=2e-3)
-    assert speeds[(3, 3)] == pytest.approx(r.flutter_speed, rel=1e-6)
+    assert speeds[(1, 1)] == pytest.approx(r.modal_flutter_speed, rel=2e-3)
+    assert speeds[(3, 3)] == pytest.approx(r.modal_flutter_speed, rel=1e-6)
+    assert speeds[(4, 3)] == r.modal_flutter_speed
     assert r.convergence_change < 1e-6
+    # refined on 8+6 and 16+12 modes to the accuracy asked (1e-6): 136.950431 m/s
+    assert [(c["bending_modes"], c["torsion_modes"]) for c in r.refinement] == [
+        (4, 3),
+        (8, 6),
+        (16, 12),
+    ]
+    assert r.accuracy_met and r.flutter_speed_error_estimate < 1e-6 * r.flutter_speed
     # the flutter mode along the span, normalized
     w, t = np.asarray(r.flutter_deflection), np.asarray(r.flutter_twist)
     assert max(np.abs(w).max() / r.semichord, np.abs(t).max()) == pytest.approx(1.0, rel=1e-12)
@@ -447,7 +457,7 @@ def test_a_heavily_damped_root_without_a_p_k_match_is_aperiodic(semispan):
     )
     r = wing_flutter(wing, speed_max=200, points=41)  # warnings are errors here
     assert r.unconverged_points == 0
-    assert r.flutter_speed == pytest.approx(136.80739223, rel=1e-9)
+    assert r.modal_flutter_speed == pytest.approx(136.80739223, rel=1e-9)  # 2+2 modes
     i = int(np.argmin(np.abs(r.speeds - 170.0)))
     assert np.asarray(r.frequencies_rad_s)[0, i] == 0.0  # aperiodic
     # independently: f(k) < 0 for the heavily damped root

@@ -189,7 +189,7 @@ def test_uniform_goland_wing_flutter_is_the_same_with_finite_elements():
     assert fe.flutter_frequency_rad_s == pytest.approx(ritz.flutter_frequency_rad_s, rel=1e-5)
     modes = [c["modes"] for c in fe.convergence]
     assert modes == [2, 3, 4, 5, 6]
-    assert fe.convergence[-1]["flutter_speed"] == fe.flutter_speed
+    assert fe.convergence[-1]["flutter_speed"] == fe.modal_flutter_speed
     assert fe.convergence_change < 1e-4
     assert fe.bending_modes + fe.torsion_modes == 6
     text = "\n".join(" ".join(row) for row in fe.summary())

@@ -55,6 +55,8 @@ from typing import Any, Literal
 import numpy as np
 import scipy.linalg
 import scipy.optimize
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
 
 from ..results import Result, new_axes, value
 
@@ -66,6 +68,7 @@ __all__ = [
     "FlutterResult",
     "RootSweep",
     "divergence_pressures",
+    "flutter_point",
     "hysteretic_damping",
     "k_grid",
     "k_sweep",
@@ -753,6 +756,113 @@ def k_sweep(system: AeroelasticSystem, reduced_frequencies: Any) -> RootSweep:
     omega = np.where(roots.real > 0, 1 / np.sqrt(np.abs(roots.real)), np.nan)
     kk = np.broadcast_to(k[:, None], omega.shape).copy()
     return RootSweep(k, 1j * omega, shapes, kk, uu, gg, conv)
+
+
+# -- one flutter point by Newton's method ----------------------------------------------------
+NEWTON_STEP = 1e-10
+"""Newton's method on a flutter point stops after a relative step in U and omega below this
+(its error then is of order the step squared; the round-off of a stiff mesh is ~1e-11)."""
+
+
+def flutter_point(
+    system: AeroelasticSystem,
+    speed: float,
+    frequency: float,
+    shape: np.ndarray,
+    *,
+    max_iterations: int = 30,
+) -> tuple[float, float, np.ndarray] | None:
+    r"""The flutter point (U, omega, x) nearest a guess, by Newton's method on
+
+    .. math:: D(U, \omega)\,x = [K + iG + i\omega C - \omega^2 M - q\,Q(k)]\,x = 0,
+              \qquad c^T x = 1
+
+    (k = omega b / U, q = rho U^2 / 2, c = conj(x_0) / |x_0|^2): 2n + 2 real equations in
+    x, U and omega (real), the harmonic root s = i omega of the p-k equation with the
+    structural damping in its equivalent form, the k method's g = 0 (Hassig 1971). The
+    Jacobian takes dQ/dk by central differences (it sets only the rate of convergence).
+    ``system`` may hold sparse matrices and an aerodynamic matrix callable that returns a
+    list of sparse ones: the flutter point of every DOF of a mesh.
+
+    Returns None when Newton's method does not converge (a step below :data:`NEWTON_STEP`
+    of U and omega, the error then of the order of its square, or below 1e-7 when the steps
+    stop shrinking quadratically: the round-off floor of a fine mesh).
+    """
+    sparse = sp.issparse(system.stiffness)
+    n = system.stiffness.shape[0]
+    # Jacobi scaling x = S y, S = diag(K)^(-1/2): a fine mesh's K spans many decades
+    diag = np.abs(system.stiffness.diagonal())
+    scale = 1.0 / np.sqrt(np.where(diag > 0, diag, 1.0))
+    s_mat = sp.diags_array(scale) if sparse else np.diag(scale)
+
+    def scaled(a: Any) -> Any:
+        return None if a is None else s_mat @ a @ s_mat
+
+    m, k_mat = scaled(system.mass), scaled(system.stiffness)
+    rho, b = system.air_density, system.semichord
+    extra = 0 if system.hysteretic is None else 1j * scaled(system.hysteretic)
+    damping = scaled(system.damping)
+    x = np.asarray(shape, dtype=complex) / scale
+    x = x / np.linalg.norm(x)
+    c = np.conj(x)
+    u, w = float(speed), float(frequency)
+    previous = math.inf
+
+    def q_of(kk: float) -> Any:
+        return scaled(system.aerodynamics.matrix(np.array([kk]))[0])
+
+    for _ in range(max_iterations):
+        kk = w * b / u
+        q = 0.5 * rho * u * u
+        qa = q_of(kk)
+        dq = (q_of(kk * (1 + 1e-6)) - q_of(kk * (1 - 1e-6))) / (2e-6 * kk)
+        d = k_mat + extra - w * w * m - q * qa
+        d_w = -2 * w * m - q * dq * (b / u)
+        if damping is not None:
+            d = d + 1j * w * damping
+            d_w = d_w + 1j * damping
+        d_u = -rho * u * qa + q * dq * (kk / u)
+        r = np.concatenate([d @ x, [c @ x - 1]])
+        a_u, a_w = u * (d_u @ x), w * (d_w @ x)  # columns of the relative steps dU/U, dw/w
+        if sparse:
+            dr, di = sp.csr_array(d.real), sp.csr_array(d.imag)
+            jac = sp.block_array(
+                [
+                    [dr, -di, sp.csr_array(a_u.real[:, None]), sp.csr_array(a_w.real[:, None])],
+                    [di, dr, sp.csr_array(a_u.imag[:, None]), sp.csr_array(a_w.imag[:, None])],
+                    [sp.csr_array(c.real[None]), sp.csr_array(-c.imag[None]), None, None],
+                    [sp.csr_array(c.imag[None]), sp.csr_array(c.real[None]), None, None],
+                ],
+                format="csc",
+            )
+        else:
+            d = np.asarray(d)
+            jac = np.zeros((2 * n + 2, 2 * n + 2))
+            jac[:n, :n], jac[:n, n : 2 * n] = d.real, -d.imag
+            jac[n : 2 * n, :n], jac[n : 2 * n, n : 2 * n] = d.imag, d.real
+            jac[:n, 2 * n], jac[n : 2 * n, 2 * n] = a_u.real, a_u.imag
+            jac[:n, 2 * n + 1], jac[n : 2 * n, 2 * n + 1] = a_w.real, a_w.imag
+            jac[2 * n, :n], jac[2 * n, n : 2 * n] = c.real, -c.imag
+            jac[2 * n + 1, :n], jac[2 * n + 1, n : 2 * n] = c.imag, c.real
+        rhs = -np.concatenate([r[:n].real, r[:n].imag, [r[n].real, r[n].imag]])
+        try:
+            if sparse:
+                lu = spla.splu(jac)
+                step = lu.solve(rhs)
+                step = step + lu.solve(rhs - jac @ step)  # one step of iterative refinement
+            else:
+                step = np.linalg.solve(jac, rhs)
+        except (RuntimeError, np.linalg.LinAlgError):
+            return None
+        x = x + step[:n] + 1j * step[n : 2 * n]
+        u, w = u * (1 + step[2 * n]), w * (1 + step[2 * n + 1])
+        if not (u > 0 and w > 0):
+            return None
+        rel = max(abs(step[2 * n]), abs(step[2 * n + 1]))
+        if rel <= NEWTON_STEP or (rel <= 1e-7 and rel > 0.3 * previous):  # round-off floor
+            return u, w, x * scale
+        previous = rel
+    return None
 
 
 # -- divergence ----------------------------------------------------------------------------

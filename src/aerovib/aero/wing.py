@@ -102,6 +102,7 @@ from .flutter import (
     Aerodynamics,
     AeroelasticSystem,
     FlutterResult,
+    flutter_point,
     k_grid,
     solve_flutter,
 )
@@ -128,6 +129,9 @@ __all__ = [
 
 GAUSS_POINTS = 10
 """Gauss-Legendre points per spanwise panel."""
+
+ACCURACY = 1e-6
+"""Default relative accuracy of the flutter and divergence results (``accuracy``)."""
 
 CONVENTIONS = (
     "y from the root (0) to the tip (L); w bending deflection down, theta twist nose up, "
@@ -758,26 +762,101 @@ class Wing:
             twist=lambda x, y: np.asarray(x) @ self.basis.fields(y)[2].T,
         )
 
+    @cached_property
+    def _fe_projection(self) -> tuple[sp.csr_array, Callable[[np.ndarray], sp.csr_array]]:
+        """T (2G x N), the sparse interpolation of (w, theta) at the strips on the free DOFs
+        of the mesh, and ``blocks(values)``: the block-diagonal (2G x 2G) of the strips'
+        2 x 2 matrices ``values`` (G, 2, 2)."""
+        model = self.basis.model
+        y = self.strips.y
+        dofs, (w, _, t, _) = model.local(y)
+        g = y.size
+        cols = np.concatenate([dofs, dofs], axis=1) - 3  # free DOFs (the root's are < 0)
+        rows = np.repeat(np.stack([2 * np.arange(g), 2 * np.arange(g) + 1], axis=1), 7, axis=1)
+        vals = np.concatenate([w, t], axis=1)
+        keep = cols >= 0
+        T = sp.csr_array((vals[keep], (rows[keep], cols[keep])), shape=(2 * g, model.dofs - 3))
+        i = 2 * np.arange(g)[:, None, None] + np.arange(2)[None, :, None]
+        j = 2 * np.arange(g)[:, None, None] + np.arange(2)[None, None, :]
+        i, j = (x.ravel() for x in np.broadcast_arrays(i, j))
+
+        def blocks(values: np.ndarray) -> sp.csr_array:
+            return sp.csr_array((values.ravel(), (i, j)), shape=(2 * g,) * 2)
+
+        return T, blocks
+
+    def full_system(
+        self,
+        structural_damping: float | list[float] = 0.0,
+        *,
+        model: Literal["steady", "quasi_steady", "unsteady"] = "unsteady",
+        apparent_mass: bool = True,
+        theodorsen_function: Literal["exact", "rt_jones", "wp_jones"] = "exact",
+    ) -> AeroelasticSystem:
+        """The finite-element wing on every free DOF of its mesh, sparse, with the strips
+        Q(k) = T^T blockdiag(w_g Q_g(k b_g / b_ref)) T (no aileron; the options of
+        :meth:`aerodynamics`): for :func:`aerovib.aero.flutter.flutter_point`, free of modal
+        truncation. The damping (``damping_ratio``, and ``structural_damping`` given per
+        mode) acts on the kept coupled modes as in the modal model; one structural_damping
+        g gives G = g K."""
+        fe, basis = self.basis.model, self.basis
+        T, blocks = self._fe_projection
+        s = self.strips
+        n0, n1, n2, r, w0, w1 = self._strip_terms
+        n0, n1, n2, w0, w1 = n0[..., :2], n1[..., :2], n2[..., :2], w0[:, :2], w1[:, :2]
+        if model == "steady":
+            n1, n2, w1 = 0 * n1, 0 * n2, 0 * w1
+        if not apparent_mass:
+            n2 = 0 * n2
+        beta = s.chord / 2 / self.reference_semichord
+        weight = s.weight[:, None, None]
+        keys, group = np.unique(np.round(beta, 12), return_inverse=True)
+
+        def matrix(k: np.ndarray) -> list:
+            out = []
+            for kk in np.asarray(k, dtype=float):
+                ks = kk * beta
+                c = np.ones(keys.size, complex)
+                if model == "unsteady":
+                    c = theodorsen(kk * keys, theodorsen_function)
+                c = c[group][:, None, None]
+                q = n0 + 1j * ks[:, None, None] * n1 - ks[:, None, None] ** 2 * n2
+                q = q + c * (r[:, :, None] * (w0 + 1j * ks[:, None] * w1)[:, None, :])
+                out.append((T.T @ blocks(q * weight) @ T).tocsr())
+            return out
+
+        vectors = basis.vectors[3:]  # (N, n) on the free DOFs
+        w, phi = self._vacuum
+        mv = fe.mass @ (vectors @ phi)  # M V phi, phi mass-normalized on the modes
+        damping = None
+        if self.damping_ratio:
+            damping = sp.csr_array((mv * (2 * self.damping_ratio * w)) @ mv.T)
+        g = np.atleast_1d(np.asarray(structural_damping, dtype=float))
+        hysteretic = None
+        if g.size == 1 and g[0]:
+            hysteretic = g[0] * fe.stiffness
+        elif g.size > 1 and np.any(g):
+            hysteretic = sp.csr_array((mv * (g * w * w)) @ mv.T)
+        return AeroelasticSystem(
+            mass=fe.mass,
+            stiffness=fe.stiffness,
+            aerodynamics=Aerodynamics(matrix, None, "strips on every DOF"),
+            semichord=self.reference_semichord,
+            air_density=self.air_density,
+            damping=damping,
+            hysteretic=hysteretic,
+        )
+
     def _fe_static(self) -> StaticModel:
         """Strip theory on every free DOF: A0 = T^T blockdiag(w_g A0_g) T with T (2G x N) the
         sparse interpolation of (w, theta) at the strips."""
         model = self.basis.model
         s = self.strips
         y, weight = s.y, s.weight
-        dofs, (w, _, t, _) = model.local(y)
-        g = y.size
-        n = model.dofs - 3
-        cols = np.concatenate([dofs, dofs], axis=1) - 3  # free DOFs (the root's are < 0)
-        rows = np.repeat(np.stack([2 * np.arange(g), 2 * np.arange(g) + 1], axis=1), 7, axis=1)
-        vals = np.concatenate([w, t], axis=1)
-        keep = cols >= 0
-        T = sp.csr_array((vals[keep], (rows[keep], cols[keep])), shape=(2 * g, n))
+        T, blocks = self._fe_projection
         n0, _, _, r, w0, _ = self._strip_terms
         a0 = (n0 + r[:, :, None] * w0[:, None, :]) * weight[:, None, None]  # (G, 2, 3)
-        i = 2 * np.arange(g)[:, None, None] + np.arange(2)[None, :, None]
-        j = 2 * np.arange(g)[:, None, None] + np.arange(2)[None, None, :]
-        i, j = np.broadcast_arrays(i, j)
-        blocks = sp.csr_array((a0[:, :, :2].ravel(), (i.ravel(), j.ravel())), shape=(2 * g,) * 2)
+        blocks = blocks(a0[:, :, :2])
         lift = -a0[:, 0, :]  # per strip, on (w, theta, beta), weighted
 
         def row(values: np.ndarray) -> np.ndarray:  # (G, 3) -> [x, beta] row
@@ -807,6 +886,16 @@ class Wing:
         """q_D: the lowest positive root of det(K - q A0) = 0 (the static model)."""
         q, _ = self.static.divergence()
         return float(q[0]) if q.size else None
+
+    @cached_property
+    def _refined(self) -> dict:
+        return {}
+
+    def refined_divergence(self, accuracy: float = ACCURACY) -> Refinement | None:
+        """q_D on finer static models to ``accuracy`` (:func:`refine_divergence`), once."""
+        if accuracy not in self._refined:
+            self._refined[accuracy] = refine_divergence(self, accuracy)
+        return self._refined[accuracy]
 
     def closed_form_divergence(self) -> float | None:
         """q_D = pi^2 GJ / (4 e c a0 L^2) of the uniform wing (None: not uniform, no tip loss,
@@ -1014,8 +1103,9 @@ def _static_roots(a: Any, b: Any, tolerance: float) -> tuple[np.ndarray, np.ndar
         mu, vec = spla.eigs(op, k=min(8, n - 2), which="LR")
     else:
         dense = [m.toarray() if sp.issparse(m) else np.asarray(m, dtype=float) for m in (a, b)]
-        a, b = dense
-        mu, vec = scipy.linalg.eig(b, a)
+        mu, vec = scipy.linalg.eig(dense[1], dense[0])
+        if not sp.issparse(a):  # Newton on the sparse matrices where there are some
+            a, b = dense
     ok = np.isfinite(mu) & (np.abs(mu.imag) <= tolerance * np.abs(mu)) & (mu.real > 0)
     q = 1.0 / mu.real[ok]
     order = np.argsort(q)
@@ -1427,6 +1517,22 @@ class WingDivergenceResult(Result):
     divergence_speed: float | None = value("m/s", "U_D (null: no divergence)")
     divergence_dynamic_pressure: float | None = value("Pa", "q_D")
     divergence_speed_ratio: float | None = value("", "U_D / (b_ref omega_ref)")
+    divergence_dynamic_pressure_error_estimate: float | None = value(
+        "Pa", "bound on the error of q_D against converged strip theory (Richardson)"
+    )
+    divergence_speed_error_estimate: float | None = value("m/s", "the same for U_D")
+    model_divergence_dynamic_pressure: float | None = value(
+        "Pa", "q_D of the model's own static coordinates (the curves)"
+    )
+    divergence_dynamic_pressure_extrapolated: float | None = value(
+        "Pa", "Richardson extrapolation of the refinement"
+    )
+    convergence_rate: float | None = value("", "observed rate per halving of the refinement")
+    accuracy: float | None = value("", "relative accuracy asked of q_D")
+    accuracy_met: bool | None = value("", "the error estimate <= accuracy q_D")
+    refinement: list = value(
+        "", "q_D on each finer static model (modes doubled, or elements halved)", default=None
+    )
     closed_form_dynamic_pressure: float | None = value(
         "Pa", "pi^2 GJ / (4 e c a0 L^2) (uniform wing)"
     )
@@ -1562,6 +1668,29 @@ class WingFlutterResult(FlutterResult):
     convergence_change: float | None = value(
         "", "relative change of U_F from the previous mode set to the full one"
     )
+    modal_flutter_speed: float | None = value(
+        "m/s", "U_F of the sweep on the model's own modes (the curves and crossings)"
+    )
+    flutter_speed_error_estimate: float | None = value(
+        "m/s", "bound on the error of flutter_speed against converged strip theory (Richardson)"
+    )
+    flutter_speed_extrapolated: float | None = value(
+        "m/s", "Richardson extrapolation of the refinement (the error estimate is 2x its step)"
+    )
+    convergence_rate: float | None = value(
+        "", "observed rate of the refinement, per halving (assumed: modes; FE: 2 assumed)"
+    )
+    accuracy: float | None = value("", "relative accuracy asked of flutter_speed")
+    accuracy_met: bool | None = value("", "flutter_speed_error_estimate <= accuracy U_F")
+    refinement: list = value(
+        "",
+        "the flutter point on each finer model: assumed modes doubled, or every DOF of "
+        "meshes with the element length halved",
+        default=None,
+    )
+    divergence_speed_error_estimate: float | None = value(
+        "m/s", "bound on the error of divergence_speed (refined static models)"
+    )
 
     def summary(self) -> list[tuple[str, str, str]]:
         rows = super().summary()
@@ -1649,6 +1778,7 @@ def wing_divergence(
     *,
     speed_max: quantity("velocity", "positive") | None = None,
     points: Annotated[int, Field(ge=2, le=1_000_000)] = 201,
+    accuracy: Annotated[float, Field(gt=0, lt=0.1)] = ACCURACY,
 ) -> WingDivergenceResult:
     """Static divergence of the wing: det(K - q A0) = 0, and the lift effectiveness curve.
 
@@ -1659,19 +1789,26 @@ def wing_divergence(
         End of the curves (default 1.5 U_D).
     points : int
         Points of the curves.
+    accuracy : float
+        Relative accuracy wanted on q_D (default 1e-6): the static model is refined
+        (assumed modes doubled, up to 40 of each kind; finite elements: the element length
+        halved) until the Richardson error estimate is within it (:func:`refine_divergence`).
 
     Returns
     -------
     WingDivergenceResult
-        ``divergence_speed``, ``divergence_dynamic_pressure``, ``divergence_speed_ratio``,
-        the closed form of the uniform wing, the lift effectiveness and the divergence shape.
+        ``divergence_speed``, ``divergence_dynamic_pressure`` (refined to ``accuracy``, with
+        ``divergence_dynamic_pressure_error_estimate``), ``divergence_speed_ratio``, the
+        closed form of the uniform wing, the lift effectiveness and the divergence shape
+        (these on the model's own static coordinates).
     """
     model = system.static
     qs, vectors = model.divergence()
     q_d, shape = None, None
     y = np.linspace(0.0, system.semispan, 41)
+    refined = system.refined_divergence(accuracy)
     if qs.size:
-        q_d = float(qs[0])
+        q_d = refined.value
         twist = model.twist(vectors[:, 0], y)
         shape = twist / twist[-1] if twist[-1] != 0 else twist / np.max(np.abs(twist))
     speeds, q = _static_speeds(system, speed_max, [q_d], points)
@@ -1684,9 +1821,18 @@ def wing_divergence(
     tip = model.tip_twist
     u_d = math.sqrt(2 * q_d / system.air_density) if q_d else None
     u_ref = system.reference_semichord * system.reference_frequency
+    estimate = refined.error_estimate if refined else None
     return WingDivergenceResult(
         divergence_speed=u_d,
         divergence_dynamic_pressure=q_d,
+        divergence_dynamic_pressure_error_estimate=estimate,
+        divergence_speed_error_estimate=u_d * estimate / (2 * q_d) if refined else None,
+        model_divergence_dynamic_pressure=float(qs[0]) if qs.size else None,
+        divergence_dynamic_pressure_extrapolated=refined.extrapolated if refined else None,
+        convergence_rate=refined.rate if refined else None,
+        accuracy=accuracy,
+        accuracy_met=bool(estimate <= accuracy * q_d) if refined else None,
+        refinement=refined.levels if refined else [],
         divergence_speed_ratio=u_d / u_ref if u_d else None,
         closed_form_dynamic_pressure=system.closed_form_divergence(),
         reference_speed=u_ref,
@@ -1744,7 +1890,8 @@ def wing_reversal(
     """
     model = system.static
     q_r, q_l = model.reversal(model.roll), model.reversal(model.lift)
-    q_d = system.divergence_dynamic_pressure()
+    refined = system.refined_divergence()
+    q_d = refined.value if refined else None
     speeds, q = _static_speeds(system, speed_max, [q_r, q_d], points)
     x = model.solve(q, q[:, None] * model.a0_aileron)
     roll = q * (x @ model.roll[:-1] + model.roll[-1])
@@ -1826,6 +1973,7 @@ def wing_flutter(
     max_iterations: Annotated[int, Field(ge=1, le=10_000)] = 100,
     convergence: bool = True,
     structural_damping: StructuralDamping = 0.0,
+    accuracy: Annotated[float, Field(gt=0, lt=0.1)] = ACCURACY,
 ) -> WingFlutterResult:
     """Flutter (and divergence) of the wing by the p, k or p-k method on its modal Q(k).
 
@@ -1855,6 +2003,12 @@ def wing_flutter(
     structural_damping : float or list of float
         Structural (hysteretic) damping g of every coupled in-vacuo mode, or one per mode
         (as for the typical section; not with ``p``).
+    accuracy : float
+        Relative accuracy wanted on the flutter speed and the divergence pressure (default
+        1e-6): the flutter point of the sweep is solved again by Newton's method on finer
+        models (finite elements: every DOF of the mesh, then meshes of half the element
+        length; assumed modes: twice the modes, up to 40 of each kind) until the Richardson
+        error estimate is within it (:func:`refine_flutter`).
 
     Returns
     -------
@@ -1880,13 +2034,39 @@ def wing_flutter(
             divergence=divergence,
         )
 
-    result = solve(full, system.static.divergence()[0])
+    divergence = system.static.divergence()[0]
+    q_d = system.refined_divergence(accuracy)
+    if q_d is not None and divergence.size:
+        divergence = np.concatenate([[q_d.value], divergence[1:]])
+    result = solve(full, divergence)
+    onset = next(
+        (c for c in result.crossings if c["type"] == "flutter" and c["direction"] == "unstable"),
+        None,
+    )
+    refined = point = None
+    if onset is not None and not onset.get("at_speed_min"):
+        # the sweep's crossing polished by Newton's method on the same model (the p-k
+        # tolerance in k leaves ~1e-7 in U), then refined on finer models
+        point = flutter_point(
+            full,
+            result.flutter_speed,
+            result.flutter_frequency_rad_s,
+            np.asarray(result.flutter_mode_shape),
+        )
+    if point is not None:
+        aero = {
+            "model": aerodynamics,
+            "apparent_mass": apparent_mass,
+            "theodorsen_function": theodorsen_function,
+        }
+        refined = refine_flutter(system, *point, accuracy, structural_damping, **aero)
     table = []
-    if convergence:
-        for idx in system.basis.subsets():
+    if convergence and point is not None:
+        for idx in system.basis.subsets():  # Newton from the full model's point
             sub = _subsystem(full, system, idx)
-            table.append(_convergence_row(system, idx, sub.mode_names, solve(sub)))
-    table.append(_convergence_row(system, np.arange(system.n), full.mode_names, result))
+            found = flutter_point(sub, point[0], point[1], point[2][idx])
+            table.append(_convergence_row(system, idx, sub.mode_names, found))
+    table.append(_convergence_row(system, np.arange(system.n), full.mode_names, point))
     change = None
     if len(table) > 1 and table[-1]["flutter_speed"] and table[-2]["flutter_speed"]:
         change = abs(table[-1]["flutter_speed"] / table[-2]["flutter_speed"] - 1)
@@ -1897,8 +2077,32 @@ def wing_flutter(
         size = max(np.max(np.abs(deflection)) / system.reference_semichord, np.max(np.abs(twist)))
         deflection, twist = deflection / size, twist / size
     base = {f.name: getattr(result, f.name) for f in fields(FlutterResult)}
+    modal = float(point[0]) if point is not None else result.flutter_speed
+    if refined is not None:  # the flutter point of the finest model
+        u, omega = refined.value, refined.levels[-1]["flutter_frequency_rad_s"]
+        base |= {
+            "flutter_speed": u,
+            "flutter_speed_ratio": u / result.reference_speed,
+            "flutter_dynamic_pressure": 0.5 * system.air_density * u * u,
+            "flutter_frequency_rad_s": omega,
+            "flutter_frequency_hz": omega / (2 * math.pi),
+            "flutter_frequency_ratio": omega / result.reference_frequency_rad_s,
+            "reduced_frequency": omega * result.semichord / u,
+        }
     return WingFlutterResult(
         **base,
+        modal_flutter_speed=modal,
+        flutter_speed_error_estimate=refined.error_estimate if refined else None,
+        flutter_speed_extrapolated=refined.extrapolated if refined else None,
+        convergence_rate=refined.rate if refined else None,
+        accuracy=accuracy,
+        accuracy_met=bool(refined.error_estimate <= accuracy * refined.value) if refined else None,
+        refinement=refined.levels if refined else [],
+        divergence_speed_error_estimate=(
+            result.divergence_speed * q_d.error_estimate / (2 * q_d.value)
+            if q_d and result.divergence_speed is not None
+            else None
+        ),
         structure=system.structure,
         bending_modes=system.bending_modes,
         torsion_modes=system.torsion_modes,
@@ -1911,13 +2115,182 @@ def wing_flutter(
 
 
 def _convergence_row(
-    wing: Wing, idx: np.ndarray, names: tuple[str, ...], r: FlutterResult
+    wing: Wing, idx: np.ndarray, names: tuple[str, ...], point: tuple | None
 ) -> dict[str, Any]:
     bending, torsion = wing.basis.counts(idx, list(names))
     return {
         "modes": len(names),
         "bending_modes": bending,
         "torsion_modes": torsion,
-        "flutter_speed": r.flutter_speed,
-        "flutter_frequency_rad_s": r.flutter_frequency_rad_s,
+        "flutter_speed": None if point is None else float(point[0]),
+        "flutter_frequency_rad_s": None if point is None else float(point[1]),
     }
+
+
+# -- refinement to an accuracy ------------------------------------------------------------
+SAFETY = 2.0
+"""The error estimate is SAFETY times the Richardson correction |extrapolated - finest|."""
+
+RATES = (1.0, 4.0)
+"""Bounds of the observed convergence rate (in halvings of the mode spacing or the element
+length): below 1 the sequence is not yet asymptotic, above 4 round-off sets the differences."""
+
+MESH_RATE = 2.0
+"""The rate assumed from two meshes (finite elements; 3 to 4 is observed): a lower rate than
+the true one overestimates the error, so the estimate stays a bound."""
+
+ASSUMED_MAX = 40
+"""Most assumed modes of either kind (``modes``)."""
+
+
+@dataclass(frozen=True)
+class Refinement:
+    """A result on a sequence of finer models, with its Richardson extrapolation.
+
+    ``values`` are on models each twice as fine as the one before (modes doubled, or the
+    element length halved); the observed rate p = log2(|v_1 - v_0| / |v_2 - v_1|) of the
+    last three (bounded by :data:`RATES`; with two values :data:`MESH_RATE` for meshes, 1
+    for modes) gives v_oo = v_n + (v_n - v_n-1) / (2^p - 1) and the error estimate of the
+    finest, SAFETY |v_oo - v_n| (Richardson; Roache, *Verification and Validation in
+    Computational Science and Engineering*, 1998, chapter 5, the grid convergence index).
+    """
+
+    values: list[float]
+    extrapolated: float
+    error_estimate: float
+    rate: float
+    levels: list[dict]
+
+    @property
+    def value(self) -> float:
+        return self.values[-1]
+
+
+def extrapolate(values: list[float], mesh: bool) -> tuple[float, float, float]:
+    """(extrapolated value, error estimate of the last value, rate) (:class:`Refinement`)."""
+    v = [float(x) for x in values]
+    if len(v) < 2:
+        return v[-1], math.inf, math.nan
+    d = v[-1] - v[-2]
+    p = MESH_RATE if mesh else RATES[0]
+    if len(v) >= 3:
+        d0 = v[-2] - v[-3]
+        p = math.log2(abs(d0) / abs(d)) if d and d0 else RATES[1]
+        p = min(max(p, RATES[0]), RATES[1])
+    correction = d / (2.0**p - 1.0)
+    return v[-1] + correction, SAFETY * abs(correction), p
+
+
+def _finer(wing: Wing) -> Wing | None:
+    """The wing with its element length halved (FE) or its assumed modes of both kinds
+    doubled (None past 2000 elements or :data:`ASSUMED_MAX` modes)."""
+    import dataclasses
+
+    if wing.finite_elements:
+        e = 2 * wing.mesh_elements
+        return None if e > 2000 else dataclasses.replace(wing, elements=e)
+    nb, nt = wing.modes or ASSUMED_MODES
+    if 2 * max(nb, nt) > ASSUMED_MAX:  # only whole doublings keep the Richardson ratio
+        return None
+    return dataclasses.replace(wing, modes=(2 * nb, 2 * nt))
+
+
+def _level(wing: Wing, **values: Any) -> dict[str, Any]:
+    if wing.finite_elements:
+        return {"elements": wing.mesh_elements, "every_dof": True, **values}
+    nb, nt = wing.modes or ASSUMED_MODES
+    return {"bending_modes": nb, "torsion_modes": nt, **values}
+
+
+def _lift(x: np.ndarray, counts: tuple[int, int], finer: tuple[int, int]) -> np.ndarray:
+    """Assumed-mode coordinates on more modes (the new ones zero)."""
+    out = np.zeros(sum(finer), complex)
+    out[: counts[0]] = x[: counts[0]]
+    out[finer[0] : finer[0] + counts[1]] = x[counts[0] :]
+    return out
+
+
+def _per_mode(g: float | list[float], n: int) -> float | list[float]:
+    """Structural damping on a model with n modes: a list is extended by its last value."""
+    if isinstance(g, list | tuple) and len(g) < n:
+        return [*g, *[g[-1]] * (n - len(g))]
+    return g
+
+
+def refine_flutter(
+    wing: Wing,
+    speed: float,
+    frequency: float,
+    shape: np.ndarray,
+    accuracy: float,
+    structural_damping: float | list[float] = 0.0,
+    **aerodynamics: Any,
+) -> Refinement | None:
+    """The flutter point (U, omega, the modal shape) of ``wing`` on finer models until its
+    error estimate is within ``accuracy`` (relative), by Newton's method from the coarser
+    model's point (:func:`aerovib.aero.flutter.flutter_point`).
+
+    Finite elements: every DOF of the mesh (no modal truncation), then meshes of half the
+    element length. Assumed modes: the model itself, then twice the modes of each kind.
+    None when Newton's method fails on the first finer model.
+    """
+    values, levels = [], []
+    u, w = speed, frequency
+    mesh = wing.finite_elements
+    current: Wing | None = wing
+    x = np.asarray(shape, dtype=complex)
+    if not mesh:
+        values.append(u)
+        levels.append(_level(wing, flutter_speed=u, flutter_frequency_rad_s=w))
+        current = _finer(wing)
+    estimate = (math.inf, math.inf, math.nan)
+    while current is not None:
+        if mesh:
+            system = current.full_system(structural_damping, **aerodynamics)
+            start = current.basis.vectors[3:] @ np.asarray(shape, dtype=complex)
+        else:
+            system = with_structural_damping(
+                current.aeroelastic_system(**aerodynamics),
+                _per_mode(structural_damping, current.n),
+            )
+            previous = levels[-1]["bending_modes"], levels[-1]["torsion_modes"]
+            start = _lift(x, previous, current.modes)
+        found = flutter_point(system, u, w, start)
+        if found is None:
+            break
+        u, w, x = found
+        values.append(u)
+        levels.append(_level(current, flutter_speed=u, flutter_frequency_rad_s=w))
+        if len(values) >= 2:
+            estimate = extrapolate(values, mesh)
+            if len(values) >= (2 if mesh else 3) and estimate[1] <= accuracy * abs(u):
+                break
+        current = _finer(current)
+    if len(values) < 2:
+        return None
+    return Refinement(values, *estimate, levels)
+
+
+def refine_divergence(wing: Wing, accuracy: float) -> Refinement | None:
+    """The lowest divergence pressure q_D on finer static models (:func:`_finer`) until its
+    error estimate is within ``accuracy`` (relative); None without divergence."""
+    values, levels = [], []
+    mesh = wing.finite_elements
+    current: Wing | None = wing
+    estimate = (math.inf, math.inf, math.nan)
+    while current is not None:
+        q = current.divergence_dynamic_pressure()
+        if q is None:
+            break
+        values.append(q)
+        levels.append(_level(current, divergence_dynamic_pressure=q))
+        if len(values) >= 2:
+            estimate = extrapolate(values, mesh)
+            if len(values) >= (2 if mesh else 3) and estimate[1] <= accuracy * q:
+                break
+        current = _finer(current)
+    if not values:
+        return None
+    if len(values) < 2:
+        return Refinement(values, values[-1], math.inf, math.nan, levels)
+    return Refinement(values, *estimate, levels)
