@@ -924,6 +924,53 @@ def _hale_divergence() -> float:
     return wing_divergence(_aerovib().Wing(**_HALE)).divergence_speed
 
 
+_STORE = {"position": 1.0, "mass": 40.0, "inertia": 1.0, "offset": 0.2}
+"""A 40 kg store at the Goland wing's tip, 0.2 m aft of the elastic axis, 1 kg m^2."""
+
+STRIP_EXACT = (
+    "exact strip theory: the transfer matrices of the wing's pieces in harmonic motion with "
+    "Theodorsen's lift and moment (NACA Report 496, 1935) and the store's jumps, det = 0 in "
+    "(U, omega) by Newton's method (tests/aero/test_wing_fe.py, flutter_determinant)"
+)
+
+
+@cache
+def _store_flutter(structure: str) -> Any:
+    modes = 10 if structure == "finite_elements" else (8, 8)
+    wing = _wing(structure=structure, modes=modes, point_masses=[_STORE])
+    return _aerovib().wing_flutter(wing, speed_max="300 m/s", points=61, convergence=False)
+
+
+@cache
+def _tip_store_example_flutter() -> Any:
+    from .cli import examples_dir
+
+    wing = _aerovib().load(examples_dir() / "wing_tip_store.toml").system
+    return _aerovib().wing_flutter(wing, speed_max="400 m/s", points=81, convergence=False)
+
+
+def _tip_loss_divergence_exact() -> float:
+    # GJ theta'' + q e c a0 sqrt(1 - xi^2) theta = 0, theta(0) = theta'(L) = 0: shooting
+    import scipy.integrate
+    import scipy.optimize
+
+    def tip_slope(lam: float) -> float:
+        sol = scipy.integrate.solve_ivp(
+            lambda x, z: [z[1], -lam * math.sqrt(max(1 - x * x, 0.0)) * z[0]],
+            (0.0, 1.0),
+            [0.0, 1.0],
+            method="DOP853",
+            rtol=1e-13,
+            atol=1e-15,
+        )
+        return float(sol.y[1, -1])
+
+    lam = scipy.optimize.brentq(tip_slope, 3.0, 4.5, xtol=1e-15, rtol=1e-15)
+    e = 0.08 * _GOLAND["chord"]
+    gj, length = _GOLAND["torsional_stiffness"], _GOLAND["semispan"]
+    return lam * gj / (e * _GOLAND["chord"] * 2 * math.pi * length**2)
+
+
 # -- gusts ----------------------------------------------------------------------------------
 def _gust() -> Any:
     from .aero import gust
@@ -2865,6 +2912,54 @@ CASES: tuple[Case, ...] = (
         _hale_divergence,
         0.005,
         "m/s",
+    ),
+    Case(
+        "wing-flutter-store-fe",
+        "wing",
+        "Goland wing with a 40 kg tip store (0.2 m aft of the elastic axis, 1 kg m^2), 10 FE "
+        "modes refined on every DOF of 40 and 80 elements (accuracy 1e-6): flutter speed; "
+        "tolerance 1e-8 (the 10 modes alone give 154.30703, 9.5e-6 high)",
+        STRIP_EXACT + ": 154.3058388 m/s",
+        154.3058388,
+        lambda: _store_flutter("finite_elements").flutter_speed,
+        1e-8,
+        "m/s",
+    ),
+    Case(
+        "wing-flutter-store-assumed",
+        "wing",
+        "the same wing, 8+8 assumed modes refined to 16+16 and 32+32 (a point mass: about "
+        "n^-1.5): flutter speed, approximate; tolerance 3e-6, its error estimate 2.5e-6",
+        STRIP_EXACT + ": 154.3058388 m/s",
+        154.3058388,
+        lambda: _store_flutter("assumed_modes").flutter_speed,
+        3e-6,
+        "m/s",
+    ),
+    Case(
+        "wing-flutter-tip-store-example",
+        "wing",
+        "the stepped wing with a 30 kg tip store (examples/wing_tip_store.toml), 10 FE modes "
+        "refined on every DOF of 40 and 80 elements: flutter speed; tolerance 1e-8 (the 10 "
+        "modes alone give 256.0800, 2.4e-4 high)",
+        STRIP_EXACT + ": 256.0176191 m/s",
+        256.0176191,
+        lambda: _tip_store_example_flutter().flutter_speed,
+        1e-8,
+        "m/s",
+    ),
+    Case(
+        "wing-divergence-tip-loss",
+        "wing",
+        "Goland wing with tip loss (lift scaled by sqrt(1 - (y/L)^2)), 4+3 assumed modes "
+        "refined to 32+24 (accuracy 1e-6): q_D; tolerance 1e-7 (4+3 alone: 59884.89, 1.5e-4 "
+        "high)",
+        "the torsion equation GJ theta'' + q e c a0 sqrt(1 - xi^2) theta = 0 "
+        f"({HP}, chapter 3), solved by shooting (DOP853 at rtol 1e-13, Brent on q)",
+        _tip_loss_divergence_exact(),
+        lambda: _wing_divergence(tip_loss=True),
+        1e-7,
+        "Pa",
     ),
     # -- gusts -----------------------------------------------------------------------------
     Case(

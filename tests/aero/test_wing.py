@@ -469,3 +469,51 @@ def test_a_heavily_damped_root_without_a_p_k_match_is_aperiodic(semispan):
     root = lam[np.arange(k.size), np.argmin(lam.real, axis=1)]
     f = root.imag * aero.semichord / u - k
     assert np.all(f < 0) and f.max() > -1e-3  # it grazes zero, never crosses
+
+
+def tip_loss_divergence_exact():
+    """q_D of the uniform Goland wing with tip loss: the lift scaled by s = sqrt(1 - xi^2),
+    so that the steady torsion equation (H&P chapter 3) is GJ theta'' + q e c a0 s theta = 0,
+    theta(0) = 0, theta'(L) = 0; in xi = y / L, theta'' + lambda s(xi) theta = 0 with
+    lambda = q e c a0 L^2 / GJ (pi^2 / 4 without tip loss). Shooting: theta'(0) = 1,
+    theta'(1) = 0 by Brent's method on lambda, each solve by DOP853 at rtol 1e-13."""
+    import scipy.integrate
+    import scipy.optimize
+
+    def tip_slope(lam):
+        sol = scipy.integrate.solve_ivp(
+            lambda x, z: [z[1], -lam * math.sqrt(max(1 - x * x, 0.0)) * z[0]],
+            (0.0, 1.0),
+            [0.0, 1.0],
+            method="DOP853",
+            rtol=1e-13,
+            atol=1e-15,
+        )
+        return sol.y[1, -1]
+
+    lam = scipy.optimize.brentq(tip_slope, 3.0, 4.5, xtol=1e-15, rtol=1e-15)
+    c, L, gj = GOLAND["chord"], GOLAND["semispan"], GOLAND["torsional_stiffness"]
+    e = (GOLAND["elastic_axis"] - 0.25) * c
+    return lam * gj / (e * c * 2 * math.pi * L**2)
+
+
+@pytest.mark.parametrize("structure", ["assumed_modes", "finite_elements"])
+def test_tip_loss_divergence_is_refined_to_its_accuracy(structure):
+    # the default 4+3 assumed modes gave 59884.89 Pa, 1.5e-4 above the exact 59875.958 Pa,
+    # and said nothing; now the static model is refined until the Richardson estimate is
+    # within the accuracy asked, and the estimate bounds the true error
+    exact = tip_loss_divergence_exact()
+    assert exact == pytest.approx(59875.958, abs=2e-3)
+    r = wing_divergence(Wing(**GOLAND, tip_loss=True, structure=structure))
+    error = abs(r.divergence_dynamic_pressure - exact)
+    assert error <= r.divergence_dynamic_pressure_error_estimate
+    assert r.accuracy_met and r.divergence_dynamic_pressure_error_estimate <= 1e-6 * exact
+    speed = math.sqrt(2 * exact / 1.225)
+    assert abs(r.divergence_speed - speed) <= r.divergence_speed_error_estimate
+    if structure == "assumed_modes":
+        assert r.model_divergence_dynamic_pressure == pytest.approx(59884.89, abs=0.01)
+        assert [c["torsion_modes"] for c in r.refinement] == [3, 6, 12, 24]
+    tight = wing_divergence(Wing(**GOLAND, tip_loss=True, structure=structure), accuracy=1e-9)
+    assert abs(tight.divergence_dynamic_pressure - exact) <= max(
+        tight.divergence_dynamic_pressure_error_estimate, 1e-12 * exact
+    )

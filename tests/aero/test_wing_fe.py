@@ -301,6 +301,119 @@ def test_bad_structure_input_names_the_key_and_the_rule(changes, key, message):
     assert key in text and message in text and len(text.splitlines()) == 1
 
 
+def flutter_determinant(u, w, pieces, masses=(), rho=1.225):
+    """det of the tip (M, V, T) x root (M, V, T) block of the strip-theory wing in harmonic
+    motion at speed u and frequency w: the exact reference of the flutter point (no modes, no
+    mesh). On each uniform piece (length, m, S, I_EA, EI, GJ, b, a) the state
+    z = (w, w', M, V, theta, T) obeys z' = A z with V' = w^2 (m w + S theta) - L and
+    T' = -w^2 (S w + I_EA theta) - M_EA, where L (up) and M_EA (nose up) are Theodorsen's
+    lift and moment per unit span (Theodorsen, NACA Report 496, 1935; Hodges & Pierce,
+    2nd ed., eq. 5.x of chapter 5 in the h-down, theta-nose-up convention):
+
+        L = pi rho b^2 (h'' + U theta' - b a theta'') + 2 pi rho U b C(k) Q_3/4
+        M = pi rho b^2 (b a h'' - U b (1/2 - a) theta' - b^2 (1/8 + a^2) theta'')
+            + 2 pi rho U b^2 (a + 1/2) C(k) Q_3/4,   Q_3/4 = h' + U theta + b (1/2 - a) theta'
+
+    with k = w b / U per piece; a point mass makes V and T jump as in transfer_determinant.
+    """
+    from aerovib.aero.theodorsen import theodorsen
+
+    z = np.eye(6, dtype=complex)
+    y = 0.0
+    for length, m, s, i, ei, gj, b, a in pieces:
+        c = complex(theodorsen(w * b / u))
+        iw = 1j * w
+        q_w, q_t = c * iw, c * (u + b * (0.5 - a) * iw)  # C(k) Q_3/4 per unit w, theta
+        lift_w = math.pi * rho * b * b * (-(w**2)) + 2 * math.pi * rho * u * b * q_w
+        lift_t = math.pi * rho * b * b * (u * iw + b * a * w * w) + 2 * math.pi * rho * u * b * q_t
+        arm = 2 * math.pi * rho * u * b * b * (a + 0.5)
+        mom_w = math.pi * rho * b * b * (-b * a * w * w) + arm * q_w
+        mom_t = math.pi * rho * b * b * (-u * b * (0.5 - a) * iw + b * b * (0.125 + a * a) * w * w)
+        mom_t += arm * q_t
+        mat = np.zeros((6, 6), complex)
+        mat[0, 1], mat[1, 2], mat[2, 3], mat[4, 5] = 1.0, 1.0 / ei, 1.0, 1.0 / gj
+        mat[3, 0], mat[3, 4] = w * w * m - lift_w, w * w * s - lift_t
+        mat[5, 0], mat[5, 4] = -w * w * s - mom_w, -w * w * i - mom_t
+        z = scipy.linalg.expm(mat * length) @ z
+        y += length
+        for pos, mp, d, ip in masses:
+            if abs(pos - y) < 1e-12:
+                jump = np.eye(6)
+                jump[3, 0], jump[3, 4] = w * w * mp, w * w * mp * d
+                jump[5, 0], jump[5, 4] = -w * w * mp * d, -w * w * (ip + mp * d * d)
+                z = jump @ z
+    return np.linalg.det(z[np.ix_([2, 3, 5], [2, 3, 5])])
+
+
+def exact_flutter(guess, pieces, masses=()):
+    """(U_F, omega_F): det = 0, by Newton's method in (U, omega) real, the complex det's
+    derivatives by central differences; converged to a step of 1e-13."""
+    z = np.array(guess, dtype=float)
+    for _ in range(50):
+        d = flutter_determinant(*z, pieces, masses)
+        jac = np.empty((2, 2))
+        for j in range(2):
+            h = np.zeros(2)
+            h[j] = 1e-6 * z[j]
+            dd = (
+                flutter_determinant(*(z + h), pieces, masses)
+                - flutter_determinant(*(z - h), pieces, masses)
+            ) / (2 * h[j])
+            jac[:, j] = dd.real, dd.imag
+        step = np.linalg.solve(jac, [-d.real, -d.imag])
+        z = z + step
+        if np.all(np.abs(step) <= 1e-13 * z):
+            return float(z[0]), float(z[1])
+    raise AssertionError(f"no convergence from {guess}")
+
+
+def stepped_strip_pieces():
+    st = STEPPED["stations"]
+    a = 2 * STEPPED["elastic_axis"] - 1
+    return [(*p, c / 2, a) for p, c in zip(stepped_pieces(), st["chord"], strict=True)]
+
+
+GOLAND_STORE = {"position": 1.0, "mass": 40.0, "inertia": 1.0, "offset": 0.2}
+
+
+def goland_store_pieces():
+    return [(6.096, 35.71, S_GOLAND, 8.64, 9.77e6, 0.987e6, 0.9144, 2 * 0.33 - 1)]
+
+
+def test_flutter_error_estimates_bound_the_exact_strip_theory_error():
+    # the exact flutter point of strip theory by transfer matrices (flutter_determinant: no
+    # modes, no mesh), Goland's wing with a 40 kg store at the tip: 154.3058388 m/s. The
+    # refined flutter speed's error estimate must bound its true error, where the old
+    # convergence_change (between the two largest mode sets) understated the model's own
+    masses = [(6.096, 40.0, 0.2, 1.0)]
+    assumed = wing_flutter(
+        Wing(**GOLAND, modes=(8, 8), point_masses=[GOLAND_STORE]), speed_max=300.0, points=61
+    )
+    fe = wing_flutter(
+        Wing(**GOLAND, structure="finite_elements", modes=10, point_masses=[GOLAND_STORE]),
+        speed_max=300.0,
+        points=61,
+    )
+    u, w = exact_flutter(
+        [fe.flutter_speed, fe.flutter_frequency_rad_s], goland_store_pieces(), masses
+    )
+    assert u == pytest.approx(154.3058388, abs=1e-6)
+    for r in (assumed, fe):
+        error = abs(r.flutter_speed - u)
+        assert error <= r.flutter_speed_error_estimate
+        model_error = abs(r.modal_flutter_speed / u - 1)  # the model's own modes
+        assert model_error > 4 * r.convergence_change  # what convergence_change missed
+    # assumed modes with a point mass converge like n^-p, p ~ 1.5 observed: 8+8, 16+16 and
+    # 32+32 modes leave 2.0e-6 (estimate 2.5e-6), short of the 1e-6 asked, and say so
+    assert [c["bending_modes"] for c in assumed.refinement] == [8, 16, 32]
+    assert assumed.flutter_speed_error_estimate < 3 * abs(assumed.flutter_speed - u)
+    assert assumed.accuracy_met is False
+    # finite elements on every DOF: no modal truncation, h^3-h^4 in the mesh
+    assert fe.accuracy_met and fe.flutter_speed_error_estimate <= 1e-6 * u
+    assert fe.flutter_frequency_rad_s == pytest.approx(w, rel=1e-7)
+    assert [c["elements"] for c in fe.refinement] == [40, 80]
+
+
 def test_tip_store_example():
     from aerovib.cli import examples_dir
 
@@ -310,8 +423,16 @@ def test_tip_store_example():
     assert exact == pytest.approx([33.590215, 104.913710, 158.594752], rel=1e-7)
     assert w[:3] == pytest.approx(exact, rel=2e-6)  # 40 elements
     flutter, divergence = (a.result for a in r.analyses)
-    assert flutter.flutter_speed == pytest.approx(256.08, rel=1e-4)
-    assert flutter.flutter_frequency_rad_s == pytest.approx(63.6, rel=1e-3)
+    # the exact strip-theory flutter point (transfer matrices): 256.017619 m/s, 63.616264 rad/s
+    u, omega = exact_flutter(
+        [flutter.flutter_speed, flutter.flutter_frequency_rad_s],
+        stepped_strip_pieces(),
+        [(8.0, 30.0, -0.1, 2.0)],
+    )
+    assert u == pytest.approx(256.017619, abs=2e-6)
+    assert abs(flutter.flutter_speed - u) <= flutter.flutter_speed_error_estimate <= 1e-6 * u
+    assert flutter.flutter_frequency_rad_s == pytest.approx(omega, rel=1e-7)
+    assert flutter.modal_flutter_speed == pytest.approx(256.08, rel=1e-4)  # 10 modes
     assert flutter.flutter_mode_name == "torsion 1"
     speeds = {c["modes"]: c["flutter_speed"] for c in flutter.convergence}
     assert speeds[6] == pytest.approx(256.42, rel=1e-4)

@@ -321,6 +321,9 @@ class _Plant:
     gust: Any  # gust(k, sears) -> (m, n): forces per unit q and unit w_g / U
     buffet: Any  # buffet(center_of_pressure) -> (n,): forces per unit pressure
     outputs: dict  # name -> (row (n,), unit)
+    loads: Any = None  # loads(omega, k, x, applied, q) -> {name: (m,)}: force summation
+    gust_strips: Any = None  # gust_strips(k, sears) -> (m, G, 2) per strip
+    buffet_strips: Any = None  # buffet_strips(center_of_pressure) -> (G, 2)
 
 
 def _section_plant(section: TypicalSection, aerodynamics: str, apparent_mass: bool) -> _Plant:
@@ -344,8 +347,27 @@ def _section_plant(section: TypicalSection, aerodynamics: str, apparent_mass: bo
 
 
 def _wing_plant(wing: Wing, aerodynamics: str, apparent_mass: bool) -> _Plant:
+    """The wing: tip deflection and twist from the modes, root shear, moment and torque by
+    force summation (:meth:`aerovib.aero.wing.Wing.root_loads`)."""
     system = wing.aeroelastic_system(model=aerodynamics, apparent_mass=apparent_mass)
-    return _Plant(system, wing.gust_force, wing.buffet_force, wing.outputs())
+    outputs = wing.outputs()
+    outputs["root_shear"] = (None, "N")
+    outputs["root_moment"] = (None, "N m")
+    outputs["root_torque"] = (None, "N m")
+
+    def loads(omega, k, x, applied, q) -> dict:
+        aero = wing.strip_matrices(k, aerodynamics, apparent_mass)
+        return wing.root_loads(omega, x, q, aero, applied)
+
+    return _Plant(
+        system,
+        wing.gust_force,
+        wing.buffet_force,
+        outputs,
+        loads,
+        wing.gust_strips,
+        wing.buffet_strips,
+    )
 
 
 def _poles(system: AeroelasticSystem, speed: float) -> np.ndarray:
@@ -373,8 +395,10 @@ def _frf(system: AeroelasticSystem, speed: float, omega: np.ndarray, force: np.n
 def _random(plant: _Plant, speed: float, excitation, poles_extra, breakpoints, band):
     """PSDs, RMS values and N_0 of every output under one excitation.
 
-    ``excitation(omega, k) -> (forces (m, n), input psd (m,))``; ``band`` (lo, hi) limits
-    the integral to a band (buffet) or is None (to infinity).
+    ``excitation(omega, k) -> (forces (m, n), input psd (m,), strip forces (m, G, 2) or
+    None)``; ``band`` (lo, hi) limits the integral to a band (buffet) or is None (to
+    infinity). An output whose row is None is a root load by force summation
+    (``plant.loads``).
     """
     system = plant.system
     poles = np.concatenate([_poles(system, speed), np.asarray(poles_extra, dtype=complex)])
@@ -389,11 +413,21 @@ def _random(plant: _Plant, speed: float, excitation, poles_extra, breakpoints, b
             tail=False,
         )
     k = nodes * system.semichord / speed
-    force, input_psd = excitation(nodes, k)
+    force, input_psd, applied = excitation(nodes, k)
     x = _frf(system, speed, nodes, force)
+    summed = {}
+    if plant.loads is not None:
+        q = 0.5 * system.air_density * speed**2
+        for lo in range(0, nodes.size, 256):  # the strips of 256 frequencies at a time
+            part = slice(lo, lo + 256)
+            chunk = plant.loads(nodes[part], k[part], x[part], applied[part], q)
+            for name, v in chunk.items():
+                summed.setdefault(name, []).append(v)
+        summed = {name: np.concatenate(v) for name, v in summed.items()}
     psd, rms, n0, units = {}, {}, {}, {}
     for name, (row, unit) in plant.outputs.items():
-        p = np.abs(x @ row) ** 2 * input_psd
+        y = summed[name] if row is None else x @ row
+        p = np.abs(y) ** 2 * input_psd
         sigma, rate = spectral_moments(nodes, weights, p)
         psd[name], rms[name], n0[name], units[name] = p, float(sigma), float(rate), unit
     input_rms, _ = spectral_moments(nodes, weights, input_psd)
@@ -477,11 +511,20 @@ class GustResponse(_RandomPlots, Result):
     input_rms: float = value("m/s", "the gust RMS by the same quadrature (= intensity)")
     rms_tip_displacement: float | None = value("m", "wing: RMS tip deflection")
     rms_tip_twist: float | None = value("rad", "wing: RMS tip twist")
-    rms_root_moment: float | None = value("N m", "wing: RMS root bending moment EI w''(0)")
-    rms_root_torque: float | None = value("N m", "wing: RMS root torque GJ theta'(0)")
+    rms_root_moment: float | None = value(
+        "N m", "wing: RMS root bending moment EI w''(0), by force summation"
+    )
+    rms_root_torque: float | None = value(
+        "N m", "wing: RMS root torque GJ theta'(0), by force summation"
+    )
+    rms_root_shear: float | None = value("N", "wing: RMS root shear, by force summation")
     rms_plunge: float | None = value("m", "section: RMS plunge")
     rms_pitch: float | None = value("rad", "section: RMS pitch")
     rms: dict = value("", "RMS of every output")
+    rms_error_estimates: dict | None = value(
+        "", "wing: bound on each RMS's modal-truncation error, 2 |RMS(2n modes) - RMS|"
+    )
+    estimate_modes: int | None = value("", "wing: the modes of the estimate's finer model")
     zero_crossing_rates_hz: dict = value("1/s", "Rice's N_0 of every output")
     units: dict = value("", "unit of every output")
     frequencies_rad_s: np.ndarray = value("rad/s", "quadrature nodes of the PSD curves")
@@ -501,11 +544,20 @@ class BuffetResponse(_RandomPlots, Result):
     input_rms: float = value("Pa", "RMS buffet pressure (integral of the table)")
     rms_tip_displacement: float | None = value("m", "wing: RMS tip deflection")
     rms_tip_twist: float | None = value("rad", "wing: RMS tip twist")
-    rms_root_moment: float | None = value("N m", "wing: RMS root bending moment EI w''(0)")
-    rms_root_torque: float | None = value("N m", "wing: RMS root torque GJ theta'(0)")
+    rms_root_moment: float | None = value(
+        "N m", "wing: RMS root bending moment EI w''(0), by force summation"
+    )
+    rms_root_torque: float | None = value(
+        "N m", "wing: RMS root torque GJ theta'(0), by force summation"
+    )
+    rms_root_shear: float | None = value("N", "wing: RMS root shear, by force summation")
     rms_plunge: float | None = value("m", "section: RMS plunge")
     rms_pitch: float | None = value("rad", "section: RMS pitch")
     rms: dict = value("", "RMS of every output")
+    rms_error_estimates: dict | None = value(
+        "", "wing: bound on each RMS's modal-truncation error, 2 |RMS(2n modes) - RMS|"
+    )
+    estimate_modes: int | None = value("", "wing: the modes of the estimate's finer model")
     zero_crossing_rates_hz: dict = value("1/s", "Rice's N_0 of every output")
     units: dict = value("", "unit of every output")
     frequencies_rad_s: np.ndarray = value("rad/s", "quadrature nodes of the PSD curves")
@@ -516,7 +568,15 @@ class BuffetResponse(_RandomPlots, Result):
 
 
 def _named_rms(rms: dict) -> dict[str, float | None]:
-    keys = ("tip_displacement", "tip_twist", "root_moment", "root_torque", "plunge", "pitch")
+    keys = (
+        "tip_displacement",
+        "tip_twist",
+        "root_moment",
+        "root_torque",
+        "root_shear",
+        "plunge",
+        "pitch",
+    )
     return {f"rms_{k}": rms.get(k) for k in keys}
 
 
@@ -535,7 +595,8 @@ def _gust(
 
     def excitation(omega, k):
         force = q / speed * plant.gust(k, sears)
-        return force, gust_psd(spectrum, omega, intensity, scale, speed)
+        strips = None if plant.gust_strips is None else q / speed * plant.gust_strips(k, sears)
+        return force, gust_psd(spectrum, omega, intensity, scale, speed), strips
 
     nodes, psd_in, rms_in, psd, rms, n0, units, top = _random(
         plant, speed, excitation, [complex(-corner, 0.0)], (), None
@@ -645,8 +706,17 @@ def wing_gust(
     GustResponse
         ``rms_tip_displacement``, ``rms_root_moment`` (and tip twist, root torque), ``psd``.
     """
-    plant = _wing_plant(system, aerodynamics, apparent_mass)
-    return _gust(plant, speed, spectrum, intensity, scale_length, sears)
+    return _wing_estimate(
+        system,
+        lambda wing: _gust(
+            _wing_plant(wing, aerodynamics, apparent_mass),
+            speed,
+            spectrum,
+            intensity,
+            scale_length,
+            sears,
+        ),
+    )
 
 
 def _buffet_problems(system: TypicalSection | Wing, settings: Mapping[str, Any]) -> list[Problem]:
@@ -671,8 +741,12 @@ def _buffet(plant, speed, frequencies, psd, psd_unit, center_of_pressure) -> Buf
     q = 0.5 * plant.system.air_density * speed**2
     unit_force = plant.buffet(center_of_pressure)
 
+    strips = None if plant.buffet_strips is None else plant.buffet_strips(center_of_pressure)
+
     def excitation(omega, k):
-        return np.broadcast_to(unit_force, (omega.size, unit_force.size)), np.interp(omega, f, p)
+        force = np.broadcast_to(unit_force, (omega.size, unit_force.size))
+        applied = None if strips is None else np.broadcast_to(strips, (omega.size, *strips.shape))
+        return force, np.interp(omega, f, p), applied
 
     nodes, psd_in, rms_in, out, rms, n0, units, _ = _random(
         plant, speed, excitation, [], f, (float(f[0]), float(f[-1]))
@@ -771,5 +845,47 @@ def wing_buffet(
     BuffetResponse
         ``rms_tip_displacement``, ``rms_root_moment`` ..., PSDs.
     """
-    plant = _wing_plant(system, aerodynamics, apparent_mass)
-    return _buffet(plant, speed, frequencies, psd, psd_unit, center_of_pressure)
+    return _wing_estimate(
+        system,
+        lambda wing: _buffet(
+            _wing_plant(wing, aerodynamics, apparent_mass),
+            speed,
+            frequencies,
+            psd,
+            psd_unit,
+            center_of_pressure,
+        ),
+    )
+
+
+def _finer_modes(wing: Wing) -> Wing | None:
+    """The wing with twice its modes: assumed modes of both kinds doubled (up to 40), or twice
+    the coupled FE modes (up to the mesh's DOFs); None when there are no more."""
+    import dataclasses
+
+    from .wing import ASSUMED_MAX, ASSUMED_MODES, FE_MODES
+
+    if wing.finite_elements:
+        n = 2 * (wing.modes or FE_MODES)
+        return None if n > min(60, 4 * wing.mesh_elements) else dataclasses.replace(wing, modes=n)
+    nb, nt = wing.modes or ASSUMED_MODES
+    if 2 * max(nb, nt) > ASSUMED_MAX:
+        return None
+    return dataclasses.replace(wing, modes=(2 * nb, 2 * nt))
+
+
+def _wing_estimate(wing: Wing, analyse: Any) -> Any:
+    """The response of ``wing`` with error estimates: 2 |rms_2n - rms_n| per output, from the
+    same analysis with twice the modes (:func:`_finer_modes`). The error of the n-mode value
+    is |rms_n - rms_2n| (1 + 1 / (2^p - 1)) for convergence like n^-p, within the estimate
+    for any p >= 1 (the modal truncation of displacements and of loads by force summation
+    converges faster than 1/n)."""
+    import dataclasses
+
+    result = analyse(wing)
+    finer = _finer_modes(wing)
+    if finer is None:
+        return result
+    fine = analyse(finer)
+    estimates = {name: 2.0 * abs(fine.rms[name] - v) for name, v in result.rms.items()}
+    return dataclasses.replace(result, rms_error_estimates=estimates, estimate_modes=finer.n)

@@ -801,29 +801,16 @@ class Wing:
         g gives G = g K."""
         fe, basis = self.basis.model, self.basis
         T, blocks = self._fe_projection
-        s = self.strips
-        n0, n1, n2, r, w0, w1 = self._strip_terms
-        n0, n1, n2, w0, w1 = n0[..., :2], n1[..., :2], n2[..., :2], w0[:, :2], w1[:, :2]
-        if model == "steady":
-            n1, n2, w1 = 0 * n1, 0 * n2, 0 * w1
-        if not apparent_mass:
-            n2 = 0 * n2
-        beta = s.chord / 2 / self.reference_semichord
-        weight = s.weight[:, None, None]
-        keys, group = np.unique(np.round(beta, 12), return_inverse=True)
+        weight = self.strips.weight[:, None, None]
+        aero = {
+            "model": model,
+            "apparent_mass": apparent_mass,
+            "theodorsen_function": theodorsen_function,
+        }
 
         def matrix(k: np.ndarray) -> list:
-            out = []
-            for kk in np.asarray(k, dtype=float):
-                ks = kk * beta
-                c = np.ones(keys.size, complex)
-                if model == "unsteady":
-                    c = theodorsen(kk * keys, theodorsen_function)
-                c = c[group][:, None, None]
-                q = n0 + 1j * ks[:, None, None] * n1 - ks[:, None, None] ** 2 * n2
-                q = q + c * (r[:, :, None] * (w0 + 1j * ks[:, None] * w1)[:, None, :])
-                out.append((T.T @ blocks(q * weight) @ T).tocsr())
-            return out
+            strips = self.strip_matrices(k, **aero)
+            return [(T.T @ blocks(q * weight) @ T).tocsr() for q in strips]
 
         vectors = basis.vectors[3:]  # (N, n) on the free DOFs
         w, phi = self._vacuum
@@ -846,6 +833,102 @@ class Wing:
             damping=damping,
             hysteretic=hysteretic,
         )
+
+    def strip_matrices(
+        self,
+        k: np.ndarray,
+        model: Literal["steady", "quasi_steady", "unsteady"] = "unsteady",
+        apparent_mass: bool = True,
+        theodorsen_function: Literal["exact", "rt_jones", "wp_jones"] = "exact",
+    ) -> np.ndarray:
+        """Each strip's Q_s (per unit q and unit span) on its (w, theta) at reduced
+        frequencies k (of b_ref), (m, G, 2, 2): N0 + ik_s N1 - k_s^2 N2 + C(k_s)
+        (r w0^T + ik_s r w1^T), k_s = k b / b_ref (the strips of :meth:`aerodynamics`)."""
+        n0, n1, n2, r, w0, w1 = self._strip_terms
+        n0, n1, n2, w0, w1 = n0[..., :2], n1[..., :2], n2[..., :2], w0[:, :2], w1[:, :2]
+        if model == "steady":
+            n1, n2, w1 = 0 * n1, 0 * n2, 0 * w1
+        if not apparent_mass:
+            n2 = 0 * n2
+        beta = self.strips.chord / 2 / self.reference_semichord
+        keys, group = np.unique(np.round(beta, 12), return_inverse=True)
+        k = np.atleast_1d(np.asarray(k, dtype=float))
+        ks = k[:, None] * beta[None, :]  # (m, G)
+        c = np.ones((k.size, keys.size), complex)
+        if model == "unsteady":
+            c = theodorsen(k[:, None] * keys[None, :], theodorsen_function)
+        c = c[:, group][:, :, None, None]
+        kk = ks[:, :, None, None]
+        q = n0 + 1j * kk * n1 - kk**2 * n2
+        return q + c * (r[None, :, :, None] * (w0 + 1j * ks[:, :, None] * w1)[:, :, None, :])
+
+    def gust_strips(self, k: np.ndarray, sears: str = "exact") -> np.ndarray:
+        """Each strip's gust forces on its (w, theta) per unit q and unit w_g / U, (m, G, 2):
+        the circulatory lift vector r times the Sears function at the strip's own k, phase at
+        its leading edge (the strips of :meth:`gust_force`)."""
+        from .gust import sears_function
+
+        _, _, _, r, _, _ = self._strip_terms
+        beta = self.strips.chord / 2 / self.reference_semichord
+        k = np.atleast_1d(np.asarray(k, dtype=float))
+        s = sears_function(k[:, None] * beta[None, :], sears, reference="leading_edge")
+        return s[:, :, None] * r[None]
+
+    def buffet_strips(self, center_of_pressure: float = 0.5) -> np.ndarray:
+        """Each strip's forces on its (w, theta) per unit pressure (G, 2): (-c, c (x_ea -
+        x_cp) c), the strips of :meth:`buffet_force`."""
+        s = self.strips
+        arm = (s.elastic_axis - center_of_pressure) * s.chord
+        return np.stack([-s.chord, s.chord * arm], axis=1)
+
+    def root_loads(
+        self,
+        omega: np.ndarray,
+        x: np.ndarray,
+        q: float,
+        aero: np.ndarray,
+        applied: np.ndarray,
+    ) -> dict[str, np.ndarray]:
+        """Root shear, bending moment and torque by force summation (harmonic motion).
+
+        At each frequency omega (m,) with coordinates x (m, n), every strip carries the
+        D'Alembert inertia omega^2 [[m, S], [S, I_EA]] (w, theta), the motion's aerodynamic
+        forces q Q_s (w, theta) (``aero``: :meth:`strip_matrices`, (m, G, 2, 2)) and the
+        ``applied`` forces (m, G, 2), per unit span on (w, theta); the point masses their
+        inertia. With f_w the load on w (down) and t the torque (nose up), equilibrium of
+        the wing outboard of the root (the tip free) gives
+
+        V(0) = int f_w dy,  M(0) = EI w''(0) = int y f_w dy,  T(0) = GJ theta'(0) = int t dy
+
+        (the force-summation method: Bisplinghoff, Ashley & Halfman, *Aeroelasticity*, 1955;
+        Wright & Cooper, *Introduction to Aircraft Aeroelasticity and Loads*, 2nd ed., 2015,
+        on internal loads): the loads converge as fast as the displacements, where EI w''
+        and GJ theta' of the modes converge like 1/n.
+        """
+        s = self.strips
+        w = x @ s.w.T  # (m, G)
+        t = x @ s.theta.T
+        motion = np.stack([w, t], axis=-1)
+        w2 = (np.asarray(omega, dtype=float) ** 2)[:, None]
+        inertia = np.stack(
+            [w2 * (s.mass * w + s.static_moment * t), w2 * (s.static_moment * w + s.inertia * t)],
+            axis=-1,
+        )
+        total = inertia + q * np.einsum("mgab,mgb->mga", aero, motion) + applied
+        shear = total[..., 0] @ s.weight
+        moment = total[..., 0] @ (s.weight * s.y)
+        torque = total[..., 1] @ s.weight
+        for p in self.point_masses or ():
+            y = np.array([p.position * self.semispan])
+            pw, _, pt, _ = self.basis.fields(y)
+            wp, tp = x @ pw[0], x @ pt[0]
+            force = w2[:, 0] * p.mass * (wp + p.offset * tp)
+            shear = shear + force
+            moment = moment + y[0] * force
+            torque = torque + w2[:, 0] * (
+                p.mass * p.offset * wp + (p.inertia + p.mass * p.offset**2) * tp
+            )
+        return {"root_shear": shear, "root_moment": moment, "root_torque": torque}
 
     def _fe_static(self) -> StaticModel:
         """Strip theory on every free DOF: A0 = T^T blockdiag(w_g A0_g) T with T (2G x N) the
@@ -2143,6 +2226,17 @@ ASSUMED_MAX = 40
 """Most assumed modes of either kind (``modes``)."""
 
 
+def mesh_roundoff(elements: int) -> float:
+    """Relative round-off of a flutter point on every DOF of a mesh: 1e-8 (elements / 80)^4.
+
+    The stiffness grows like h^-4 against the mass, and so does the round-off of the
+    Newton solution: observed 1e-10 to 2.4e-9 at 40 to 160 elements (against the exact
+    transfer-matrix flutter point, tests/aero/test_wing_fe.py) and 6e-8 at 320; this bound
+    enters the error estimate, so that refinement stops where round-off takes over.
+    """
+    return 1e-8 * (elements / 80.0) ** 4
+
+
 @dataclass(frozen=True)
 class Refinement:
     """A result on a sequence of finer models, with its Richardson extrapolation.
@@ -2263,7 +2357,12 @@ def refine_flutter(
         levels.append(_level(current, flutter_speed=u, flutter_frequency_rad_s=w))
         if len(values) >= 2:
             estimate = extrapolate(values, mesh)
+            if mesh:  # the round-off of the finest mesh bounds the estimate from below
+                floor = mesh_roundoff(current.mesh_elements) * abs(u)
+                estimate = (estimate[0], max(estimate[1], floor), estimate[2])
             if len(values) >= (2 if mesh else 3) and estimate[1] <= accuracy * abs(u):
+                break
+            if mesh and floor > accuracy * abs(u):  # finer meshes only add round-off
                 break
         current = _finer(current)
     if len(values) < 2:
