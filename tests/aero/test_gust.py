@@ -311,3 +311,32 @@ psd_unit = "Pa^2/Hz"
     assert doc["analyses"][0]["results"]["scale_length"] == pytest.approx(533.4, rel=1e-12)
     assert set(doc["analyses"][0]["results"]["psd"]) == {"plunge", "pitch"}
     assert doc["analyses"][1]["results"]["input_rms"] == pytest.approx(math.sqrt(28), rel=1e-12)
+
+
+def test_wing_root_loads_by_force_summation_converge_with_their_estimates():
+    # force summation (the strips' inertia, motion and gust forces integrated along the
+    # span: V = int f, M = int y f, T = int t; the force-summation method of Bisplinghoff,
+    # Ashley & Halfman 1955) against a converged reference: 16 coupled FE modes on 40
+    # elements. 3+3 assumed modes are within 1e-4 on every load and within their estimates
+    # (2 |RMS(6+6) - RMS(3+3)|); the mode-displacement GJ theta'(0) of the same 3+3 modes
+    # is percents low (it converges like 1/n: 2.6 % at 6+6, 0.66 % at 24+24)
+    import dataclasses
+
+    from aerovib.aero.gust import _gust, _wing_plant
+
+    def plain(wing, **change):
+        plant = dataclasses.replace(_wing_plant(wing, "unsteady", True), **change)
+        return _gust(plant, 100.0, "von_karman", 1.0, None, "exact")
+
+    reference = plain(Wing(**GOLAND, structure="finite_elements", modes=16, damping_ratio=0.02))
+    wing = Wing(**GOLAND, modes=(3, 3), damping_ratio=0.02)
+    r = wing_gust(wing, speed=100.0)
+    assert r.estimate_modes == 12
+    for name in ("tip_displacement", "tip_twist", "root_shear", "root_moment", "root_torque"):
+        error = abs(r.rms[name] - reference.rms[name])
+        assert error <= r.rms_error_estimates[name]
+        if name.startswith("root"):
+            assert error < 1e-4 * reference.rms[name]
+    assert r.rms_root_shear == r.rms["root_shear"]
+    modal = plain(wing, outputs=wing.outputs(), loads=None)  # EI w''(0), GJ theta'(0)
+    assert modal.rms["root_torque"] < 0.98 * reference.rms["root_torque"]

@@ -182,9 +182,7 @@ def test_single_mode_wing_is_the_typical_section_weighted_by_the_mode_integrals(
     # the model's own sweep (flutter_speed itself is refined on more modes)
     assert result.modal_flutter_speed == pytest.approx(reference.flutter_speed, rel=1e-8)
     crossing = next(c for c in result.crossings if c["type"] == "flutter")
-    assert crossing["frequency_rad_s"] == pytest.approx(
-        reference.flutter_frequency_rad_s, rel=1e-8
-    )
+    assert crossing["frequency_rad_s"] == pytest.approx(reference.flutter_frequency_rad_s, rel=1e-8)
 
 
 @pytest.fixture(scope="module")
