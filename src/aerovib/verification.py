@@ -966,9 +966,9 @@ def _tip_loss_divergence_exact() -> float:
         return float(sol.y[1, -1])
 
     lam = scipy.optimize.brentq(tip_slope, 3.0, 4.5, xtol=1e-15, rtol=1e-15)
-    e = 0.08 * _GOLAND["chord"]
-    gj, length = _GOLAND["torsional_stiffness"], _GOLAND["semispan"]
-    return lam * gj / (e * _GOLAND["chord"] * 2 * math.pi * length**2)
+    wing = _wing()
+    e = 0.08 * wing.chord
+    return lam * wing.torsional_stiffness / (e * wing.chord * 2 * math.pi * wing.semispan**2)
 
 
 # -- gusts ----------------------------------------------------------------------------------

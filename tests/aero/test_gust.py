@@ -194,7 +194,8 @@ def test_wing_gust_response_against_the_lyapunov_solution():
     aero = wing.aeroelastic_system(model="quasi_steady")
     gust = wing.gust_force(np.array([0.0]), "quasi_steady")[0].real
     _, p = lyapunov_gust_rms(aero, gust, speed, sigma, length)
-    for name, (row, _) in wing.outputs().items():
+    for name in ("tip_displacement", "tip_twist"):  # the root loads: force summation, below
+        row = wing.outputs()[name][0]
         assert r.rms[name] == pytest.approx(math.sqrt(row @ p[:5, :5] @ row), rel=1e-8)
     assert r.rms_tip_displacement == r.rms["tip_displacement"]
     assert r.rms_root_moment == r.rms["root_moment"]
@@ -273,7 +274,9 @@ def test_gust_example_and_model_file():
     gust, encounter = (a.result for a in run(examples_dir() / "wing_gust.toml").analyses)
     assert gust.input_rms == pytest.approx(3.0, rel=1e-10)
     assert gust.rms_tip_displacement == pytest.approx(0.0440, abs=5e-5)
-    assert gust.rms_root_moment == pytest.approx(45.4e3, abs=50)
+    # by force summation (the mode-displacement EI w''(0) of the 4+3 modes gave 45.4 kN m)
+    assert gust.rms_root_moment == pytest.approx(45.73e3, abs=5)
+    assert gust.rms_error_estimates["root_moment"] < 5
     assert gust.zero_crossing_rates_hz["tip_displacement"] == pytest.approx(0.93, abs=5e-3)
     # the 1 - cos gust: the peak tip deflection exceeds the static one under the peak angle
     # (p L^4 / 8 EI, p = q c 2 pi w0 / U) by the dynamic overshoot
