@@ -1783,6 +1783,13 @@ class WingFlutterResult(FlutterResult):
             if c["flutter_frequency_rad_s"] is not None:
                 text += f", {c['flutter_frequency_rad_s']:.6g} rad/s"
             rows.append((f"modes {self._label(c)}", text, "convergence"))
+        for c in self.refinement or []:
+            where = (
+                f"{c['elements']} elements, every DOF"
+                if "elements" in c
+                else f"{c['bending_modes']}+{c['torsion_modes']} modes"
+            )
+            rows.append((f"refined, {where}", f"{c['flutter_speed']:.9g} m/s", "refinement"))
         return rows
 
     def _label(self, row: dict[str, Any]) -> str:
