@@ -448,3 +448,26 @@ def test_k_method_curves_stay_inside_the_requested_speeds():
     assert np.nanmax(speeds) <= 200.0 and np.nanmin(speeds) >= 0.0
     assert np.all(np.isfinite(speeds).sum(axis=1) > 0)  # every mode has points inside
     assert np.nanmax(np.asarray(r.speed_ratios, dtype=float)) <= 200.0 / r.reference_speed
+
+
+def test_newton_flutter_point_is_the_p_k_crossing():
+    # flutter_point solves [K + iG - w^2 M - q Q(k)] x = 0 by Newton's method in (x, U, w):
+    # from a guess 2 % off it lands on the p-k sweep's crossing (H&P's typical section,
+    # Theodorsen), also with structural damping and viscous damping ratios
+    from aerovib.aero.flutter import flutter_point
+    from aerovib.aero.section import with_structural_damping
+
+    for keys, g in (({}, 0.0), ({"pitch_damping_ratio": 0.01}, 0.02)):
+        s = TypicalSection(**HP, **keys)
+        pk = flutter_analysis(s, speed_max=3.2, tolerance=1e-12, structural_damping=g)
+        system = with_structural_damping(s.aeroelastic_system(), g)
+        u, w, x = flutter_point(
+            system,
+            1.02 * pk.flutter_speed,
+            0.98 * pk.flutter_frequency_rad_s,
+            np.asarray(pk.flutter_mode_shape) + 0.05,
+        )
+        assert u == pytest.approx(pk.flutter_speed, rel=1e-9)
+        assert w == pytest.approx(pk.flutter_frequency_rad_s, rel=1e-9)
+        shape = x / x[np.argmax(np.abs(x))]
+        assert shape == pytest.approx(np.asarray(pk.flutter_mode_shape), abs=1e-7)
