@@ -471,3 +471,49 @@ def test_newton_flutter_point_is_the_p_k_crossing():
         assert w == pytest.approx(pk.flutter_frequency_rad_s, rel=1e-9)
         shape = x / x[np.argmax(np.abs(x))]
         assert shape == pytest.approx(np.asarray(pk.flutter_mode_shape), abs=1e-7)
+
+
+def test_structural_damping_and_accuracy_from_a_model_file():
+    text = MODEL.replace("points = 41", "points = 41\nstructural_damping = [0.01, 0.03]")
+    r = run(loads(text, source="hp.toml"))
+    direct = flutter_analysis(
+        TypicalSection(
+            semichord=0.5,
+            a=-0.2,
+            x_theta=0.1,
+            mu=20,
+            r2=0.24,
+            sigma=0.4,
+            omega_theta="10 Hz",
+            flap_hinge=0.6,
+        ),
+        speed_max="100 m/s",
+        points=41,
+        structural_damping=[0.01, 0.03],
+    )
+    assert r.analyses[0].result.flutter_speed == direct.flutter_speed
+    with pytest.raises(ModelError) as info:
+        loads(text.replace("[0.01, 0.03]", "[0.01, 0.03, 0.1]"), source="hp.toml")
+    assert str(info.value) == (
+        "hp.toml: [analysis.0].structural_damping: must be one number or one per mode "
+        "(2 modes, got 3)"
+    )
+    wing = """
+[system]
+kind = "wing"
+semispan = "6.096 m"
+chord = "1.8288 m"
+mass_per_length = "35.71 kg/m"
+inertia_per_length = "8.64 kg*m"
+bending_stiffness = "9.77e6 N*m^2"
+torsional_stiffness = "0.987e6 N*m^2"
+elastic_axis = 0.33
+center_of_gravity = 0.43
+[[analysis]]
+kind = "divergence"
+accuracy = 0.5
+"""
+    with pytest.raises(ModelError, match=r"^w.toml: \[analysis.0\].accuracy: "):
+        loads(wing, source="w.toml")
+    r = run(loads(wing.replace("accuracy = 0.5", "accuracy = 1e-9"), source="w.toml"))
+    assert r.analyses[0].result.accuracy == 1e-9
