@@ -55,6 +55,8 @@ from typing import Any, Literal
 import numpy as np
 import scipy.linalg
 import scipy.optimize
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
 
 from ..results import Result, new_axes, value
 
@@ -66,6 +68,9 @@ __all__ = [
     "FlutterResult",
     "RootSweep",
     "divergence_pressures",
+    "flutter_point",
+    "hysteretic_damping",
+    "k_grid",
     "k_sweep",
     "p_sweep",
     "pk_sweep",
@@ -178,6 +183,10 @@ class AeroelasticSystem:
         omega_ref of the speed ratio U / (b omega_ref); default the highest in-vacuo one.
     mode_names : tuple of str, optional
         A name per in-vacuo mode (lowest first).
+    hysteretic : array (n, n), optional
+        Structural (hysteretic) damping G: the stiffness is K + iG in harmonic motion
+        (:func:`hysteretic_damping`); the k method takes it as it is, the p-k method as the
+        equivalent viscous damping G / omega at the root's frequency.
     """
 
     mass: np.ndarray
@@ -190,6 +199,7 @@ class AeroelasticSystem:
     scales: np.ndarray | None = None
     reference_frequency: float | None = None
     mode_names: tuple[str, ...] = ()
+    hysteretic: np.ndarray | None = None
     _cache: dict = field(default_factory=dict, repr=False)
 
     @property
@@ -245,6 +255,38 @@ class AeroelasticSystem:
     def _reference_shapes(self) -> np.ndarray:
         """Still-air mode shapes, scaled, one row per mode: where the tracking starts."""
         return (self.still_air_modes()[1] / self.coordinate_scales[:, None]).T.astype(complex)
+
+
+def hysteretic_damping(
+    mass: np.ndarray, stiffness: np.ndarray, g: float | Any
+) -> np.ndarray | None:
+    """G with K + iG = sum_j (1 + i g_j) omega_j^2 M phi_j phi_j^T M: the structural
+    (hysteretic) damping g_j of every in-vacuo mode (Bisplinghoff, Ashley & Halfman,
+    *Aeroelasticity*, 1955, chapter 9; H&P chapter 5). One number g gives G = g K.
+
+    Returns None when every g_j is zero.
+    """
+    g_j = np.atleast_1d(np.asarray(g, dtype=float))
+    if not np.any(g_j):
+        return None
+    if g_j.size == 1:
+        return float(g_j[0]) * np.asarray(stiffness, dtype=float)
+    w2, phi = scipy.linalg.eigh(stiffness, mass)
+    if g_j.size != w2.size:
+        raise ValueError(f"structural_damping needs one value per mode ({w2.size})")
+    mp = mass @ phi
+    return (mp * (g_j * w2)) @ mp.T
+
+
+def k_grid(system: AeroelasticSystem, speed_min: float, speed_max: float, points: int):
+    """Reduced frequencies of a k-method sweep, decreasing: from the highest still-air mode
+    at the lowest speed (max(speed_min, speed_max / 50)) to the lowest mode at twice
+    ``speed_max``. Points outside the speeds are left out of the curves
+    (:func:`solve_flutter`)."""
+    w = system.still_air_modes()[0]
+    b = system.semichord
+    lo = max(speed_min, speed_max / 50)
+    return np.geomspace(2 * w[-1] * b / lo, 0.5 * max(w[0], 1e-3 * w[-1]) * b / speed_max, points)
 
 
 # -- small helpers -------------------------------------------------------------------------
@@ -312,6 +354,9 @@ def _pk_state(system: AeroelasticSystem, u: np.ndarray, k: np.ndarray) -> np.nda
         rho, b = system.air_density, system.semichord
         keff[moving] -= (0.5 * rho * um**2)[:, None, None] * q.real
         ceff[moving] -= (0.5 * rho * um * b)[:, None, None] * d
+        if system.hysteretic is not None:  # the equivalent viscous damping G / omega
+            omega = np.maximum(km, K_FLOOR) * um / b
+            ceff[moving] += system.hysteretic[None] / omega[:, None, None]
     a = _first_order(system._minv(), keff, ceff)
     if not moving.all():  # U = 0: still air, the apparent mass only
         a[~moving] = _first_order(system._minv(still=True), keff[~moving], ceff[~moving])
@@ -648,6 +693,8 @@ def _g(roots: np.ndarray) -> np.ndarray:
 def _p_state(system: AeroelasticSystem, u: np.ndarray) -> np.ndarray:
     if system.aerodynamics.polynomial is None:
         raise ValueError("the p method needs aerodynamics polynomial in p (steady, quasi-steady)")
+    if system.hysteretic is not None:
+        raise ValueError("the p method takes no structural (hysteretic) damping (use pk or k)")
     a0, a1, a2 = system.aerodynamics.polynomial
     rho, b = system.air_density, system.semichord
     m_inv = np.linalg.inv(system.mass - 0.5 * rho * b * b * a2)
@@ -674,7 +721,10 @@ def _k_matrices(system: AeroelasticSystem, k: np.ndarray) -> np.ndarray:
         raise ValueError("the k method takes no viscous damping")
     rho, b = system.air_density, system.semichord
     a = system.mass + (0.5 * rho * b * b / k**2)[:, None, None] * system.aerodynamics(k)
-    return np.linalg.solve(system.stiffness, a)
+    stiffness = system.stiffness
+    if system.hysteretic is not None:  # K + iG: the structural damping g
+        stiffness = stiffness + 1j * system.hysteretic
+    return np.linalg.solve(stiffness, a)
 
 
 def _k_eig(system: AeroelasticSystem, k: np.ndarray):
@@ -706,6 +756,113 @@ def k_sweep(system: AeroelasticSystem, reduced_frequencies: Any) -> RootSweep:
     omega = np.where(roots.real > 0, 1 / np.sqrt(np.abs(roots.real)), np.nan)
     kk = np.broadcast_to(k[:, None], omega.shape).copy()
     return RootSweep(k, 1j * omega, shapes, kk, uu, gg, conv)
+
+
+# -- one flutter point by Newton's method ----------------------------------------------------
+NEWTON_STEP = 1e-10
+"""Newton's method on a flutter point stops after a relative step in U and omega below this
+(its error then is of order the step squared; the round-off of a stiff mesh is ~1e-11)."""
+
+
+def flutter_point(
+    system: AeroelasticSystem,
+    speed: float,
+    frequency: float,
+    shape: np.ndarray,
+    *,
+    max_iterations: int = 30,
+) -> tuple[float, float, np.ndarray] | None:
+    r"""The flutter point (U, omega, x) nearest a guess, by Newton's method on
+
+    .. math:: D(U, \omega)\,x = [K + iG + i\omega C - \omega^2 M - q\,Q(k)]\,x = 0,
+              \qquad c^T x = 1
+
+    (k = omega b / U, q = rho U^2 / 2, c = conj(x_0) / |x_0|^2): 2n + 2 real equations in
+    x, U and omega (real), the harmonic root s = i omega of the p-k equation with the
+    structural damping in its equivalent form, the k method's g = 0 (Hassig 1971). The
+    Jacobian takes dQ/dk by central differences (it sets only the rate of convergence).
+    ``system`` may hold sparse matrices and an aerodynamic matrix callable that returns a
+    list of sparse ones: the flutter point of every DOF of a mesh.
+
+    Returns None when Newton's method does not converge (a step below :data:`NEWTON_STEP`
+    of U and omega, the error then of the order of its square, or below 1e-7 when the steps
+    stop shrinking quadratically: the round-off floor of a fine mesh).
+    """
+    sparse = sp.issparse(system.stiffness)
+    n = system.stiffness.shape[0]
+    # Jacobi scaling x = S y, S = diag(K)^(-1/2): a fine mesh's K spans many decades
+    diag = np.abs(system.stiffness.diagonal())
+    scale = 1.0 / np.sqrt(np.where(diag > 0, diag, 1.0))
+    s_mat = sp.diags_array(scale) if sparse else np.diag(scale)
+
+    def scaled(a: Any) -> Any:
+        return None if a is None else s_mat @ a @ s_mat
+
+    m, k_mat = scaled(system.mass), scaled(system.stiffness)
+    rho, b = system.air_density, system.semichord
+    extra = 0 if system.hysteretic is None else 1j * scaled(system.hysteretic)
+    damping = scaled(system.damping)
+    x = np.asarray(shape, dtype=complex) / scale
+    x = x / np.linalg.norm(x)
+    c = np.conj(x)
+    u, w = float(speed), float(frequency)
+    previous = math.inf
+
+    def q_of(kk: float) -> Any:
+        return scaled(system.aerodynamics.matrix(np.array([kk]))[0])
+
+    for _ in range(max_iterations):
+        kk = w * b / u
+        q = 0.5 * rho * u * u
+        qa = q_of(kk)
+        dq = (q_of(kk * (1 + 1e-6)) - q_of(kk * (1 - 1e-6))) / (2e-6 * kk)
+        d = k_mat + extra - w * w * m - q * qa
+        d_w = -2 * w * m - q * dq * (b / u)
+        if damping is not None:
+            d = d + 1j * w * damping
+            d_w = d_w + 1j * damping
+        d_u = -rho * u * qa + q * dq * (kk / u)
+        r = np.concatenate([d @ x, [c @ x - 1]])
+        a_u, a_w = u * (d_u @ x), w * (d_w @ x)  # columns of the relative steps dU/U, dw/w
+        if sparse:
+            dr, di = sp.csr_array(d.real), sp.csr_array(d.imag)
+            jac = sp.block_array(
+                [
+                    [dr, -di, sp.csr_array(a_u.real[:, None]), sp.csr_array(a_w.real[:, None])],
+                    [di, dr, sp.csr_array(a_u.imag[:, None]), sp.csr_array(a_w.imag[:, None])],
+                    [sp.csr_array(c.real[None]), sp.csr_array(-c.imag[None]), None, None],
+                    [sp.csr_array(c.imag[None]), sp.csr_array(c.real[None]), None, None],
+                ],
+                format="csc",
+            )
+        else:
+            d = np.asarray(d)
+            jac = np.zeros((2 * n + 2, 2 * n + 2))
+            jac[:n, :n], jac[:n, n : 2 * n] = d.real, -d.imag
+            jac[n : 2 * n, :n], jac[n : 2 * n, n : 2 * n] = d.imag, d.real
+            jac[:n, 2 * n], jac[n : 2 * n, 2 * n] = a_u.real, a_u.imag
+            jac[:n, 2 * n + 1], jac[n : 2 * n, 2 * n + 1] = a_w.real, a_w.imag
+            jac[2 * n, :n], jac[2 * n, n : 2 * n] = c.real, -c.imag
+            jac[2 * n + 1, :n], jac[2 * n + 1, n : 2 * n] = c.imag, c.real
+        rhs = -np.concatenate([r[:n].real, r[:n].imag, [r[n].real, r[n].imag]])
+        try:
+            if sparse:
+                lu = spla.splu(jac)
+                step = lu.solve(rhs)
+                step = step + lu.solve(rhs - jac @ step)  # one step of iterative refinement
+            else:
+                step = np.linalg.solve(jac, rhs)
+        except (RuntimeError, np.linalg.LinAlgError):
+            return None
+        x = x + step[:n] + 1j * step[n : 2 * n]
+        u, w = u * (1 + step[2 * n]), w * (1 + step[2 * n + 1])
+        if not (u > 0 and w > 0):
+            return None
+        rel = max(abs(step[2 * n]), abs(step[2 * n + 1]))
+        if rel <= NEWTON_STEP or (rel <= 1e-7 and rel > 0.3 * previous):  # round-off floor
+            return u, w, x * scale
+        previous = rel
+    return None
 
 
 # -- divergence ----------------------------------------------------------------------------
@@ -972,6 +1129,7 @@ def solve_flutter(
     tolerance: float = 1e-10,
     max_iterations: int = 100,
     label: str = "",
+    divergence: Any = None,
 ) -> FlutterResult:
     """Flutter and divergence of ``system`` over a speed range.
 
@@ -990,6 +1148,10 @@ def solve_flutter(
         p-k convergence in k, per point.
     label : str
         Name of the aerodynamic model in the result.
+    divergence : array_like [Pa], optional
+        Divergence dynamic pressures found on a finer model than ``system`` (a wing's static
+        model on every DOF of its mesh), reported in place of the roots of
+        det(K - q Q(0)) = 0 on the coordinates of ``system``.
 
     Returns
     -------
@@ -1007,11 +1169,7 @@ def solve_flutter(
         sweep = p_sweep(system, speeds)
     elif method == "k":
         if reduced_frequencies is None:
-            w = system.still_air_modes()[0]
-            u_lo = max(speeds[0], speeds[-1] / 50)
-            reduced_frequencies = np.geomspace(
-                2 * w[-1] * b / u_lo, 0.5 * max(w[0], 1e-3 * w[-1]) * b / speeds[-1], 400
-            )
+            reduced_frequencies = k_grid(system, speeds[0], speeds[-1], 400)
         sweep = k_sweep(system, np.sort(np.asarray(reduced_frequencies, dtype=float))[::-1])
     else:
         raise ValueError(f"unknown method {method!r}")
@@ -1042,8 +1200,11 @@ def solve_flutter(
                 "shape": _normalize(v) * system.coordinate_scales,
             }
         )
-    a0 = system.aerodynamics(np.array([0.0]))[0].real
-    for q in divergence_pressures(system.stiffness, a0):
+    if divergence is None:
+        divergence = divergence_pressures(
+            system.stiffness, system.aerodynamics(np.array([0.0]))[0].real
+        )
+    for q in np.sort(np.asarray(divergence, dtype=float)):
         speed = math.sqrt(2 * q / rho)
         if speeds[0] <= speed <= speeds[-1]:
             crossings.append(
@@ -1099,9 +1260,19 @@ def solve_flutter(
     for c in crossings:
         c.pop("shape", None)
 
-    if method == "k":
+    if method == "k":  # the curves inside the requested speeds only
+        inside = (sweep.speeds >= speeds[0]) & (sweep.speeds <= speeds[-1])
+        sweep = RootSweep(
+            sweep.parameter,
+            sweep.roots,
+            sweep.shapes,
+            np.where(inside, sweep.k, np.nan),
+            np.where(inside, sweep.speeds, np.nan),
+            np.where(inside, sweep.damping, np.nan),
+            sweep.converged,
+        )
         sp = sweep.speeds.T
-        freqs = np.abs(sweep.roots.imag).T
+        freqs = np.where(inside, np.abs(sweep.roots.imag), np.nan).T
         eigen = None
     else:
         sp = sweep.speeds
