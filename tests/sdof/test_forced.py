@@ -139,13 +139,82 @@ def test_resonance_peak_and_half_power(zeta):
         assert w1 / wn == pytest.approx(rao, rel=3 * zeta**2)
 
 
+@pytest.mark.parametrize("zeta", [0.01, 0.1, 0.3, 1 / math.sqrt(8) - 1e-9, 0.5, 2.0])
+def test_damper_and_amplitude_half_power_bands_are_distinct(zeta):
+    # damper power c w^2 X^2 / 2 = F0^2 / 4c at w_n (sqrt(1 + zeta^2) -+ zeta); amplitude
+    # X = X(w_n) / sqrt 2 at w^2 = w_n^2 (1 - 2 zeta^2 -+ 2 zeta sqrt(1 + zeta^2)) (Rao eq. 3.36)
+    m, k, f0 = 4.0, 1600.0, 10.0
+    wn, c = 20.0, 2 * zeta * math.sqrt(1600.0 * 4.0)
+    res = SDOF(mass=m, stiffness=k, damping_ratio=zeta).harmonic(force_amplitude=f0, frequency=7)
+    assert res.damper_half_power_frequency_low_rad_s == res.half_power_frequency_low_rad_s
+    assert res.damper_half_power_frequency_high_rad_s == res.half_power_frequency_high_rad_s
+    for w in (
+        res.damper_half_power_frequency_low_rad_s,
+        res.damper_half_power_frequency_high_rad_s,
+    ):
+        x = f0 / k * closed_m(w / wn, zeta)
+        assert 0.5 * c * w**2 * x**2 == pytest.approx(f0**2 / (4 * c), rel=1e-12)
+    x_wn = f0 / k / (2 * zeta)
+    low, high = (
+        res.amplitude_half_power_frequency_low_rad_s,
+        res.amplitude_half_power_frequency_high_rad_s,
+    )
+    assert f0 / k * closed_m(high / wn, zeta) == pytest.approx(x_wn / math.sqrt(2), rel=1e-12)
+    assert high**2 == pytest.approx(
+        wn**2 * (1 - 2 * zeta**2 + 2 * zeta * math.sqrt(1 + zeta**2)), rel=1e-14
+    )
+    if zeta < 1 / math.sqrt(8):
+        assert f0 / k * closed_m(low / wn, zeta) == pytest.approx(x_wn / math.sqrt(2), rel=1e-9)
+        exact = (
+            Fraction(1)
+            - 2 * Fraction(zeta) ** 2
+            - 2 * Fraction(zeta) * Fraction(math.sqrt(1 + zeta**2))
+        )
+        assert low**2 == pytest.approx(wn**2 * float(exact), rel=1e-9)
+    else:
+        assert low is None  # 1 - 2 zeta^2 - 2 zeta sqrt(1 + zeta^2) <= 0
+    if zeta >= 0.1:  # beyond light damping the two bands differ
+        assert abs((high - (low or 0.0)) - res.bandwidth_rad_s) > 1e-3 * res.bandwidth_rad_s
+
+
 @pytest.mark.parametrize("zeta", [1 / math.sqrt(2) + 1e-12, 0.8, 1.0, 2.5])
 def test_no_resonant_peak_above_one_over_root_two(zeta):
     res = SDOF(mass=1, stiffness=100, damping_ratio=zeta).harmonic(force_amplitude=1, frequency=10)
     assert res.resonance_frequency_rad_s is None and res.peak_magnification is None
-    assert res.peak_amplitude is None
+    # no resonant peak: the largest amplitude is the static F0 / k, at w = 0
+    assert res.peak_amplitude == pytest.approx(1 / 100, rel=1e-14)
+    assert res.peak_amplitude_frequency_rad_s == 0.0
     out = res.to_dict()
     assert out["resonance_frequency_rad_s"] is None and out["peak_magnification"] is None
+
+
+@pytest.mark.parametrize("zeta", [0.7, 1 / math.sqrt(2), 0.8, 2.0])
+def test_peak_amplitude_over_frequency_at_and_above_one_over_root_two(zeta):
+    # Rao eqs. (3.33)-(3.34): below zeta = 1/sqrt 2 the peak of M is 1 / (2 zeta sqrt(1 -
+    # zeta^2)) at r = sqrt(1 - 2 zeta^2); at and above it dM/dr < 0 for r > 0, so the largest
+    # X is F0 / k at w = 0 (both forms meet at zeta = 1/sqrt 2, where the peak is 1 at r = 0).
+    # The unbalance's r^2 M rises to 1 as r -> infinity (Rao sec. 3.7) when zeta^2 >= 1/2.
+    m, k, f0, me = 2.0, 800.0, 5.0, 0.01
+    wn = 20.0
+    system = SDOF(mass=m, stiffness=k, damping_ratio=zeta)
+    res = system.harmonic(force_amplitude=f0, frequency=7)
+    if zeta * zeta < 0.5:
+        expected_r = math.sqrt(1 - 2 * zeta**2)
+        expected = f0 / k / (2 * zeta * math.sqrt(1 - zeta**2))
+    else:
+        expected_r, expected = 0.0, f0 / k
+    assert res.peak_amplitude == pytest.approx(expected, rel=1e-12)
+    assert res.peak_amplitude_frequency_rad_s == pytest.approx(expected_r * wn, abs=1e-12)
+    grid = np.linspace(0, 5, 500_001)
+    assert f0 / k * magnification_factor(grid, zeta).max() <= res.peak_amplitude * (1 + 1e-12)
+    sweep = system.frequency_sweep(force_amplitude=f0, points=11)
+    assert sweep.peak_amplitude == pytest.approx(expected, rel=1e-12)
+    unb = system.harmonic(unbalance=me, frequency=7)
+    if zeta * zeta >= 0.5:
+        assert unb.peak_amplitude == pytest.approx(me / m, rel=1e-14)
+        assert unb.peak_amplitude_frequency_rad_s is None  # approached as w -> infinity
+        curve = me / m * (grid * grid) * magnification_factor(grid, zeta)
+        assert curve.max() <= unb.peak_amplitude
 
 
 def test_undamped_system_has_resonance_at_wn_without_a_finite_peak():

@@ -21,7 +21,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from aerovib import SDOF, ModelError, loads, run
+from aerovib import SDOF, AnalysisError, ModelError, loads, run
 from aerovib.cli import examples_dir
 from aerovib.sdof.free import free_response
 from aerovib.sdof.identify import (
@@ -240,6 +240,11 @@ def test_frf_recovers_the_closed_form(zeta, with_phase):
     assert r.natural_frequency_peak_rad_s == pytest.approx(w_peak, rel=REL)
     assert r.peak_magnitude == pytest.approx(1 / (s * k), rel=REL)
     assert r.damping_ratio_half_power == pytest.approx((w2 - w1) / (2 * w_peak), rel=REL)
+    # the distinct names of this amplitude-based band (|H|max / sqrt 2; not the damper power)
+    np.testing.assert_array_equal(
+        r.peak_half_power_frequencies_rad_s, r.half_power_frequencies_rad_s
+    )
+    assert r.damping_ratio_peak_half_power == r.damping_ratio_half_power
     # ... which is Rao's light-damping estimate of zeta, to O(zeta^2)
     assert r.damping_ratio_half_power == pytest.approx(zeta, rel=2.5 * zeta**2)
 
@@ -285,6 +290,42 @@ def test_frf_with_5_percent_noise_within_1_percent(with_phase, seed):
     assert r.stiffness == pytest.approx(k, rel=0.01)
     assert r.fit_error == pytest.approx(0.05 if with_phase else 0.05 / 2**0.5, rel=0.1)
     assert r.damping_ratio_half_power == pytest.approx(zeta, rel=0.15)
+
+
+@pytest.mark.parametrize("with_phase", [True, False])
+def test_frf_of_two_modes_is_refused_naming_both_peaks(with_phase, tmp_path):
+    # a two-mode driving-point receptance, modes at 4.54 and 9.66 Hz, zeta = 0.02 (modal
+    # superposition, Ewins 2.3): an sdof fit cannot represent it (fit_error 0.93 / 0.75)
+    w1, w2, zeta = 2 * math.pi * 4.54, 2 * math.pi * 9.66, 0.02
+    f = np.linspace(1, 15, 600)
+    w = 2 * math.pi * f
+    h = 0.5 / (w1**2 - w**2 + 2j * zeta * w1 * w) + 0.5 / (w2**2 - w**2 + 2j * zeta * w2 * w)
+    with pytest.raises(AnalysisError, match=r"fit_error 0\.\d+.*2 resonance peaks") as info:
+        frf(f, np.abs(h), np.angle(h) if with_phase else None, frequency_unit="hz")
+    peaks = [float(v) for v in str(info.value).split("(at ")[1].split(" rad/s")[0].split(",")]
+    np.testing.assert_allclose(peaks, [w1, w2], rtol=0.01)
+    # one mode of the same data, in a band around its peak, is identified
+    band = (f > 3.5) & (f < 5.5)
+    one = frf(f[band], np.abs(h[band]), np.angle(h[band]), frequency_unit="hz")
+    assert one.natural_frequency_hz == pytest.approx(4.54, rel=0.02)
+    # through the model file: an AnalysisError, which the CLI maps to exit 3
+    columns = {"frequency_hz": f, "magnitude": np.abs(h), "phase": np.angle(h)}
+    write(tmp_path / "frf.csv", csv_text(columns))
+    text = MODEL.format(data="frf.csv").replace('"decay"', '"frf"')
+    with pytest.raises(AnalysisError, match="more than one mode"):
+        run(loads(text, source=str(tmp_path / "m.toml")))
+
+
+@pytest.mark.parametrize("scale", [1e-300, 1e-310, 1e300])
+def test_decay_of_extreme_amplitudes(scale):
+    # the record of test_decay_recovers_the_closed_form_exactly, scaled to 1e-300, a
+    # subnormal 1e-310 or 1e300 m: the same frequency and damping, the amplitude scaled
+    t, x = decay_record(2.0, 0.02, 5.0, 200.0)
+    r = decay(t, x / 0.01 * scale)
+    assert r.natural_frequency_rad_s == pytest.approx(4 * math.pi, rel=1e-9)
+    assert r.damping_ratio == pytest.approx(0.02, rel=1e-6 if scale > 1e-308 else 1e-4)
+    assert r.amplitude == pytest.approx(scale, rel=1e-3)
+    assert r.fit_error < 1e-6
 
 
 def _bad_frfs():

@@ -222,21 +222,54 @@ def _resonance(wn: float, zeta: float) -> tuple[float | None, float | None]:
     return wn * math.sqrt(1.0 - 2.0 * zeta * zeta), _scalar(peak)
 
 
-def _peak_ratio(excitation: str, zeta: float) -> float | None:
-    """Frequency ratio at which this forcing's amplitude peaks (None: no peak)."""
+def _peak_ratio(excitation: str, zeta: float) -> float:
+    """Frequency ratio at which this forcing's steady amplitude is largest.
+
+    Without a resonant peak (zeta^2 >= 1/2) the force's X falls monotonically from F0 / k
+    at r = 0, and the unbalance's r^2 M rises monotonically to 1 as r -> infinity (Rao
+    section 3.7): the ratio is then 0, or ``inf``.
+    """
     if excitation == "base":
         # d(T^2)/d(r^2) = 0: 4 zeta^2 u^2 + 2 u - 2 = 0, u = 2 / (1 + sqrt(1 + 8 zeta^2))
         return math.sqrt(2.0 / (1.0 + math.sqrt(1.0 + 8.0 * zeta * zeta)))
     if zeta * zeta >= 0.5:
-        return None
+        return 0.0 if excitation == "force" else math.inf
     s = math.sqrt(1.0 - 2.0 * zeta * zeta)
     return s if excitation == "force" else 1.0 / s  # unbalance: the peak of r^2 M
+
+
+def _peak(
+    excitation: str, zeta: float, wn: float, scale: float
+) -> tuple[float | None, float | None]:
+    """(frequency [rad/s], amplitude [m]) of the largest steady amplitude (viscous damping).
+
+    The frequency is null (JSON) where the largest amplitude is approached as w -> infinity
+    (unbalance, zeta^2 >= 1/2): the amplitude is then its limit m0 e / m.
+    """
+    r = _peak_ratio(excitation, zeta)
+    if math.isinf(r):
+        return None, scale
+    return r * wn, _scalar(scale * _steady_state(excitation, r, zeta).normalized)
 
 
 def _half_power(wn: float, zeta: float) -> tuple[float, float]:
     """w_n (sqrt(1 + zeta^2) -+ zeta): where the damper's power c w^2 X^2 / 2 is half its peak."""
     s = math.sqrt(1.0 + zeta * zeta) + zeta
     return wn / s, wn * s
+
+
+def _amplitude_half_power(wn: float, zeta: float) -> tuple[float | None, float | None]:
+    """Where X = X(w_n) / sqrt 2 for a force (Rao eq. 3.36):
+    w^2 = w_n^2 (1 - 2 zeta^2 -+ 2 zeta sqrt(1 + zeta^2)); the low one only for zeta < 1/sqrt 8.
+
+    The low root is written as (1 - 8 zeta^2) / (1 - 2 zeta^2 + 2 zeta sqrt(1 + zeta^2)),
+    without the cancellation. Undamped there is no band (null).
+    """
+    if zeta <= 0:
+        return None, None
+    high = 1.0 - 2.0 * zeta * zeta + 2.0 * zeta * math.sqrt(1.0 + zeta * zeta)
+    low = (1.0 - 8.0 * zeta * zeta) / high
+    return (wn * math.sqrt(low) if low > 0 else None), wn * math.sqrt(high)
 
 
 # -- input checks shared by the analyses (their cross-key rules, see model.schema) ----------
@@ -389,16 +422,37 @@ class HarmonicResponse(Result):
         "", "1 / (2 zeta sqrt(1 - zeta^2)) (null undamped or when zeta >= 1/sqrt 2)"
     )
     peak_amplitude_frequency_rad_s: float | None = value(
-        "rad/s", "where this forcing's amplitude X peaks (viscous damping only)"
+        "rad/s",
+        "where this forcing's amplitude X is largest (viscous damping only): 0 for a force "
+        "when zeta >= 1/sqrt 2, null for an unbalance then (the largest is approached as "
+        "w -> infinity)",
     )
-    peak_amplitude: float | None = value("m", "the largest steady amplitude X over frequency")
+    peak_amplitude: float | None = value(
+        "m", "the largest steady amplitude X over frequency (F0 / k, m0 e / m without a peak)"
+    )
     half_power_frequency_low_rad_s: float | None = value(
-        "rad/s", "w_1 = w_n (sqrt(1 + zeta^2) - zeta): the damper's power is half its peak"
+        "rad/s", "the damper-power half-power point (alias of damper_half_power_frequency_low)"
     )
     half_power_frequency_high_rad_s: float | None = value(
+        "rad/s", "alias of damper_half_power_frequency_high_rad_s"
+    )
+    damper_half_power_frequency_low_rad_s: float | None = value(
+        "rad/s", "w_1 = w_n (sqrt(1 + zeta^2) - zeta): the damper's power is half its peak"
+    )
+    damper_half_power_frequency_high_rad_s: float | None = value(
         "rad/s", "w_2 = w_n (sqrt(1 + zeta^2) + zeta)"
     )
-    bandwidth_rad_s: float = value("rad/s", "half-power bandwidth w_2 - w_1 = 2 zeta w_n")
+    amplitude_half_power_frequency_low_rad_s: float | None = value(
+        "rad/s",
+        "where the force's X = X(w_n) / sqrt 2 (Rao eq. 3.36): w^2 = w_n^2 (1 - 2 zeta^2 - "
+        "2 zeta sqrt(1 + zeta^2)); null for zeta >= 1/sqrt 8",
+    )
+    amplitude_half_power_frequency_high_rad_s: float | None = value(
+        "rad/s", "w^2 = w_n^2 (1 - 2 zeta^2 + 2 zeta sqrt(1 + zeta^2))"
+    )
+    bandwidth_rad_s: float = value(
+        "rad/s", "damper-power half-power bandwidth w_2 - w_1 = 2 zeta w_n (exact)"
+    )
     quality_factor: float | None = value("", "Q = 1 / (2 zeta) = w_n / (w_2 - w_1)")
     resonant: bool = value("", "undamped resonance: the amplitude grows without bound")
     resonant_growth_rate: float | None = value(
@@ -591,11 +645,9 @@ def harmonic_response(
         x, v = xh + steady, vh + steady_v
 
     w_res, peak_m = _resonance(wn, zeta)
-    r_peak = _peak_ratio(excitation, zeta) if friction == 0 else None
-    peak = None
-    if r_peak is not None:
-        peak = _scalar(scale * _steady_state(excitation, r_peak, zeta).normalized)
+    w_peak, peak = _peak(excitation, zeta, wn, scale) if friction == 0 else (None, None)
     low, high = _half_power(wn, zeta)
+    amplitude_low, amplitude_high = _amplitude_half_power(wn, zeta)
     tr = _scalar(s.transmissibility)
     base = excitation == "base"
     return HarmonicResponse(
@@ -620,10 +672,14 @@ def harmonic_response(
         relative_phase=float(s.relative_phase) if base else None,
         resonance_frequency_rad_s=w_res,
         peak_magnification=peak_m,
-        peak_amplitude_frequency_rad_s=r_peak * wn if r_peak is not None else None,
+        peak_amplitude_frequency_rad_s=w_peak,
         peak_amplitude=peak,
         half_power_frequency_low_rad_s=low,
         half_power_frequency_high_rad_s=high,
+        damper_half_power_frequency_low_rad_s=low,
+        damper_half_power_frequency_high_rad_s=high,
+        amplitude_half_power_frequency_low_rad_s=amplitude_low,
+        amplitude_half_power_frequency_high_rad_s=amplitude_high,
         bandwidth_rad_s=2.0 * zeta * wn,  # = high - low exactly, without the cancellation
         quality_factor=_scalar(1.0 / (2.0 * zeta)) if zeta > 0 else None,
         resonant=resonant,
@@ -851,10 +907,9 @@ def frequency_sweep(
         return array if family else values[0]
 
     resonance = [_resonance(wn, z) for z in zetas.tolist()]
-    peaks = [_peak_ratio(excitation, z) if system.friction == 0 else None for z in zetas.tolist()]
-    peak_amplitudes = [
-        _scalar(scale * _steady_state(excitation, p, z).normalized) if p else None
-        for p, z in zip(peaks, zetas.tolist(), strict=True)
+    peaks = [
+        _peak(excitation, z, wn, scale) if system.friction == 0 else (None, None)
+        for z in zetas.tolist()
     ]
 
     def curves(a: np.ndarray | None) -> np.ndarray | None:
@@ -878,8 +933,8 @@ def frequency_sweep(
         relative_amplitude=curves(None if s.relative is None else scale * s.relative),
         resonance_frequency_rad_s=per_curve([res[0] for res in resonance]),
         peak_magnification=per_curve([res[1] for res in resonance]),
-        peak_amplitude_frequency_rad_s=per_curve([p * wn if p else None for p in peaks]),
-        peak_amplitude=per_curve(peak_amplitudes),
+        peak_amplitude_frequency_rad_s=per_curve([p[0] for p in peaks]),
+        peak_amplitude=per_curve([p[1] for p in peaks]),
         isolation_frequency_rad_s=math.sqrt(2.0) * wn,
         reference_amplitude=scale,
     )

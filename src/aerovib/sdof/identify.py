@@ -57,10 +57,11 @@ from typing import Annotated, Any, Literal
 
 import numpy as np
 import scipy.fft
+import scipy.signal
 from pydantic import Field
 from scipy.optimize import least_squares
 
-from ..errors import ModelError, Problem
+from ..errors import AnalysisError, ModelError, Problem
 from ..model.schema import DataFile, analysis
 from ..results import Result, new_axes, value
 from ..units import to_si
@@ -82,6 +83,9 @@ MIN_SAMPLES = 8
 MIN_SAMPLES_PER_CYCLE = 10
 MIN_SNR = 5.0
 """A peak-to-trough height is used while it is at least this many standard errors."""
+
+FRF_FIT_LIMIT = 0.25
+"""An FRF fit whose RMS relative residual exceeds this is refused (AnalysisError)."""
 
 _TOL = {"ftol": 1e-12, "xtol": 1e-12, "gtol": 1e-12}
 
@@ -408,6 +412,10 @@ def decay(
     if mass is not None:
         mass = to_si(mass, "mass", key="mass", rule="positive")
     tau = t - t[0]
+    # fitted in units of a power of two near max |x| (exact): amplitudes from 1e-300 to 1e300
+    # neither underflow nor overflow in the squares of the fit and the noise estimate
+    scale = math.ldexp(1.0, math.frexp(float(np.max(np.abs(x))))[1])
+    data, x = x, x / scale
     p = _fit_decay(tau, x)
     amplitude, sigma, wd, phi, offset = (float(v) for v in p)
     fitted = _damped_cosine(p, tau)
@@ -462,18 +470,18 @@ def decay(
         cycles_used=(values.size - 1) / 2,
         damped_frequency_peaks_rad_s=math.pi / half_period,
         decay_rate=sigma,
-        amplitude=amplitude,
+        amplitude=amplitude * scale,
         phase=phi,
-        offset=offset,
-        noise_rms=noise,
+        offset=offset * scale,
+        noise_rms=noise * scale,
         mass=mass,
         stiffness=mass * wn**2 if mass is not None else None,
         damping=2 * zeta * mass * wn if mass is not None else None,
         time=t,
-        displacement=x,
-        fitted_displacement=fitted,
+        displacement=data,
+        fitted_displacement=fitted * scale,
         peak_times=times + t[0],
-        peak_values=values,
+        peak_values=values * scale,
     )
 
 
@@ -485,10 +493,18 @@ class FrfFit(Identification):
     """Natural frequency, damping, stiffness and mass identified from a receptance FRF."""
 
     damping_ratio_fit: float = value("", "zeta = c / 2 sqrt(k m) of the least-squares fit")
-    damping_ratio_half_power: float = value("", "zeta = (w_2 - w_1) / (2 w_n), half-power points")
+    damping_ratio_half_power: float = value("", "alias of damping_ratio_peak_half_power")
+    damping_ratio_peak_half_power: float = value(
+        "", "zeta = (w_2 - w_1) / (2 w_peak) at the amplitude half-power points |H|max / sqrt 2"
+    )
     natural_frequency_peak_rad_s: float = value("rad/s", "w_n = w_peak, by peak picking")
     half_power_frequencies_rad_s: np.ndarray = value(
-        "rad/s", "w_1, w_2 where |H| = |H|_max / sqrt(2)", table=False
+        "rad/s", "alias of peak_half_power_frequencies_rad_s", table=False
+    )
+    peak_half_power_frequencies_rad_s: np.ndarray = value(
+        "rad/s",
+        "w_1, w_2 where the amplitude |H| = |H|_max / sqrt(2) (not the damper-power points)",
+        table=False,
     )
     peak_magnitude: float = value("m/N", "|H|_max")
     stiffness: float = value("N/m", "k of the fit")
@@ -643,6 +659,23 @@ def _initial_receptance(w: np.ndarray, mag: np.ndarray, h: np.ndarray | None) ->
     return np.log([k, math.sqrt(k / m), c / (2 * math.sqrt(k * m))])
 
 
+def _poor_fit(w: np.ndarray, mag: np.ndarray, fit_error: float) -> str:
+    """Why an sdof fit of a receptance failed: several resonance peaks, or a poor fit."""
+    # a resonance stands at least 3 dB (|H| ratio sqrt 2) above the valleys beside it
+    peaks, _ = scipy.signal.find_peaks(np.log(mag), prominence=0.5 * math.log(2.0))
+    where = ", ".join(f"{w[i]:.6g}" for i in peaks[:6])
+    reason = (
+        f"|H| has {peaks.size} resonance peaks in the band (at {where} rad/s): the data hold "
+        "more than one mode; give a frequency band around one peak"
+        if peaks.size > 1
+        else "the data are not an sdof receptance (or are too noisy) in this band"
+    )
+    return (
+        f"the sdof fit does not represent the data (fit_error {fit_error:.3g}, the RMS of "
+        f"H_fit / H - 1, exceeds {FRF_FIT_LIMIT:g}): {reason}"
+    )
+
+
 def frf(
     frequency: Any,
     magnitude: Any,
@@ -679,6 +712,9 @@ def frf(
         Fewer than 8 points, a value that is not finite, frequencies not increasing or
         negative, a magnitude not positive, a peak at the end of the data, or no half-power
         point on one side of the peak.
+    AnalysisError
+        A fit whose ``fit_error`` exceeds 0.25 (:data:`FRF_FIT_LIMIT`): more than one mode in
+        the band (the message names the peaks), or data that are not an sdof receptance.
 
     Notes
     -----
@@ -749,15 +785,20 @@ def frf(
     k, wn, zeta = np.exp(fit.x)
     h_fit = _receptance(fit.x, w)[0]
     relative = h_fit / h_data - 1 if ph is not None else np.abs(h_fit) / mag - 1
+    fit_error = float(np.sqrt(np.mean(np.abs(relative) ** 2)))
+    if not fit_error <= FRF_FIT_LIMIT:
+        raise AnalysisError(_poor_fit(w, mag, fit_error))
     mass = k / wn**2
     return FrfFit(
         **_frequencies(float(wn), float(zeta)),
         damping_ratio=float(zeta),
-        fit_error=float(np.sqrt(np.mean(np.abs(relative) ** 2))),
+        fit_error=fit_error,
         damping_ratio_fit=float(zeta),
         damping_ratio_half_power=zeta_hp,
+        damping_ratio_peak_half_power=zeta_hp,
         natural_frequency_peak_rad_s=w_peak,
         half_power_frequencies_rad_s=np.array([w1, w2]),
+        peak_half_power_frequencies_rad_s=np.array([w1, w2]),
         peak_magnitude=h_max,
         stiffness=float(k),
         mass=float(mass),
