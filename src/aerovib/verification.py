@@ -225,9 +225,12 @@ def _theodorsen(k: float, part: str) -> Callable[[], float]:
     return compute
 
 
-def _coulomb_forced() -> float:
-    system = _sdof(mass=10, stiffness=1000, friction_force=20)
-    return _aerovib().harmonic_response(system, force_amplitude=100, frequency=5).amplitude
+def _coulomb_forced(key: str = "amplitude") -> Callable[[], float]:
+    def compute() -> float:
+        system = _sdof(mass=10, stiffness=1000, friction_force=20)
+        return getattr(_aerovib().harmonic_response(system, force_amplitude=100, frequency=6), key)
+
+    return compute
 
 
 def _elements() -> Any:
@@ -1029,6 +1032,13 @@ _THEODORSEN = [
 ]
 _B = 4 * 20 / (math.pi * 100)  # Coulomb: 4 F_friction / (pi F0)
 
+
+def _den_hartog(r: float, beta: float) -> float:
+    """Den Hartog (1931): X k / F0 of the continuous motion without viscous damping."""
+    u = math.sin(math.pi / r) / (r * (1 + math.cos(math.pi / r)))
+    return math.sqrt(1 / (1 - r * r) ** 2 - (beta * u) ** 2)
+
+
 CASES: tuple[Case, ...] = (
     # -- harmonic motion -------------------------------------------------------------------
     Case(
@@ -1352,10 +1362,22 @@ CASES: tuple[Case, ...] = (
     Case(
         "forced-coulomb",
         "sdof forced",
-        "10 kg, 1000 N/m, Coulomb 20 N, F0 = 100 N at r = 0.5: X",
-        f"{RAO}, forced vibration with Coulomb damping (closed form)",
-        100 / 1000 * math.sqrt(1 - _B**2) / (1 - 0.25),
-        _coulomb_forced,
+        "10 kg, 1000 N/m, Coulomb 20 N, F0 = 100 N at r = 0.6: X, exact (continuous motion)",
+        "Den Hartog, Trans. ASME APM-53-9 (1931), closed form X k / F0 = sqrt(V0^2 - "
+        "(F/F0)^2 U^2), V0 = 1/(1 - r^2), U = sin(pi/r) / (r (1 + cos(pi/r)))",
+        100 / 1000 * _den_hartog(0.6, 0.2),
+        _coulomb_forced(),
+        CLOSED_FORM,
+        "m",
+    ),
+    Case(
+        "forced-coulomb-equivalent-viscous",
+        "sdof forced",
+        "the same: X of the equivalent viscous approximation (equivalent_viscous_amplitude; "
+        "2.6 % below the exact X)",
+        f"{RAO}, forced vibration with Coulomb damping (closed form of the approximation)",
+        100 / 1000 * math.sqrt(1 - _B**2) / (1 - 0.36),
+        _coulomb_forced("equivalent_viscous_amplitude"),
         CLOSED_FORM,
         "m",
     ),

@@ -15,7 +15,9 @@ from fractions import Fraction
 
 import numpy as np
 import pytest
+import scipy.integrate
 import scipy.linalg
+import scipy.optimize
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -389,42 +391,173 @@ def test_machine_on_isolator_efficiency():
     assert res.transmitted_force == pytest.approx(20.0, rel=1e-12)
 
 
-# -- Coulomb friction (Rao, forced vibration with Coulomb damping; Den Hartog) ---------------
-@pytest.mark.parametrize("r", [0.5, 0.8, 1.5, 3.0])
-def test_coulomb_friction_amplitude_and_phase(r):
+# -- Coulomb friction (Den Hartog 1931, exact; Rao, equivalent viscous damping) -------------
+def stick_slip(m, c, k, friction, f0, w, periods):
+    """An event-driven simulation, independent of aerovib: m x'' + c x' + k x + F sgn x' =
+    f0 sin(w t) from rest, DOP853 between the stops x' = 0; at a stop the mass sticks while
+    |f0 sin(w t) - k x| <= F (static and kinetic friction equal). Returns the last period's
+    samples (t, x, x') and the time it spent stuck during that period."""
+    period = 2 * math.pi / w
+    end, t, x, v, direction, stuck = periods * period, 0.0, 0.0, 0.0, 0, 0.0
+    ts, xs, vs = [], [], []
+    while t < end - 1e-12:
+        if direction == 0:  # stuck: until the applied force overcomes the friction
+            grid = np.linspace(t, min(end, t + period), 4001)
+            g = np.abs(f0 * np.sin(w * grid) - k * x) - friction
+            over = np.flatnonzero(g > 0)
+            if not over.size:
+                stuck += grid[-1] - max(t, end - period) if grid[-1] > end - period else 0.0
+                t = grid[-1]
+                continue
+            i = over[0]
+            before = t
+            if i > 0:
+                t = scipy.optimize.brentq(
+                    lambda s, x=x: abs(f0 * math.sin(w * s) - k * x) - friction,
+                    grid[i - 1],
+                    grid[i],
+                    xtol=1e-15,
+                )
+            if t > end - period:
+                stuck += t - max(before, end - period)
+            direction = 1 if f0 * math.sin(w * t) - k * x > 0 else -1
+            continue
+        s = direction
+
+        def rhs(tt, y, s=s):
+            return [y[1], (f0 * math.sin(w * tt) - k * y[0] - c * y[1] - s * friction) / m]
+
+        def stop(tt, y):
+            return y[1]
+
+        stop.terminal, stop.direction = True, -s
+        sol = scipy.integrate.solve_ivp(
+            rhs, (t, end), [x, v], method="DOP853", events=stop, rtol=1e-13, atol=1e-16,
+            dense_output=True,
+        )  # fmt: skip
+        last = sol.t_events[0][0] if sol.t_events[0].size else sol.t[-1]
+        if last > end - period:
+            sample = np.linspace(max(t, end - period), last, 400)
+            y = sol.sol(sample)
+            ts.append(sample), xs.append(y[0]), vs.append(y[1])
+        x, v = sol.sol(last)
+        t = last
+        if sol.t_events[0].size:
+            v = 0.0
+            f = f0 * math.sin(w * t) - k * x
+            direction = 0 if abs(f) <= friction else (1 if f > 0 else -1)
+    return np.concatenate(ts), np.concatenate(xs), np.concatenate(vs), stuck
+
+
+def den_hartog(r, beta):
+    """Den Hartog (1931), continuous motion without viscous damping: X k / F0 =
+    sqrt(V0^2 - beta^2 U^2), V0 = 1 / (1 - r^2), U = sin(pi/r) / (r (1 + cos(pi/r)))."""
+    u = math.sin(math.pi / r) / (r * (1 + math.cos(math.pi / r)))
+    return math.sqrt(1 / (1 - r * r) ** 2 - beta**2 * u**2)
+
+
+@pytest.mark.parametrize("r", [0.5, 0.6, 0.8, 1.5, 3.0])
+def test_coulomb_friction_exact_and_equivalent_viscous(r):
     m, k, f0, friction = 10.0, 1000.0, 100.0, 20.0
     wn = 10.0
     res = SDOF(mass=m, stiffness=k, friction_force=friction).harmonic(
         force_amplitude=f0, frequency=r * wn
     )
+    assert res.amplitude == pytest.approx(f0 / k * den_hartog(r, friction / f0), rel=1e-12)
+    assert res.magnification_factor == pytest.approx(res.amplitude * k / f0, rel=1e-14)
+    # the equivalent viscous approximation, under its own name (Rao, forced vibration with
+    # Coulomb damping): X = (F0/k) sqrt(1 - b^2) / |1 - r^2|, b = 4F / (pi F0)
     b = 4 * friction / (math.pi * f0)
-    x = f0 / k * math.sqrt(1 - b * b) / abs(1 - r * r)  # Rao eq. for X with Coulomb damping
-    assert res.amplitude == pytest.approx(x, rel=1e-12)
-    # tan phi = +- b / sqrt(1 - b^2), phi in (0, pi/2) below resonance, (pi/2, pi) above
-    phi = math.atan(b / math.sqrt(1 - b * b))
-    assert res.phase == pytest.approx(phi if r < 1 else math.pi - phi, rel=1e-12)
-    ceq = 4 * friction / (math.pi * r * wn * x)
+    x_eq = f0 / k * math.sqrt(1 - b * b) / abs(1 - r * r)
+    assert res.equivalent_viscous_amplitude == pytest.approx(x_eq, rel=1e-12)
+    ceq = 4 * friction / (math.pi * r * wn * x_eq)
     assert res.equivalent_damping == pytest.approx(ceq, rel=1e-12)
-    # the equivalent viscous system gives the same amplitude (the definition of c_eq)
     viscous = SDOF(mass=m, stiffness=k, damping=ceq).harmonic(force_amplitude=f0, frequency=r * wn)
-    assert viscous.amplitude == pytest.approx(x, rel=1e-10)
+    assert viscous.amplitude == pytest.approx(x_eq, rel=1e-10)
     assert res.friction_force_limit == pytest.approx(math.pi * f0 / 4, rel=1e-14)
+    # without viscous damping the force on the base peaks at a turning point: k X + F
+    assert res.transmitted_force == pytest.approx(k * res.amplitude + friction, rel=1e-12)
     assert not res.includes_transient
     np.testing.assert_array_equal(res.displacement, res.steady_state)
+    assert np.max(np.abs(res.displacement)) <= res.amplitude * (1 + 1e-12)
+
+
+def test_coulomb_issue_case_is_den_hartogs_not_the_approximation():
+    # 10 kg, 1 kN/m, 20 N friction, 100 N at 6 rad/s: exact 0.155060 m, approximate 0.151099
+    res = SDOF(mass=10, stiffness=1000, friction_force=20).harmonic(
+        force_amplitude=100, frequency=6
+    )
+    assert res.amplitude == pytest.approx(0.1550602854686835, rel=1e-12)
+    assert res.equivalent_viscous_amplitude == pytest.approx(0.151099037076973, rel=1e-12)
+
+
+@pytest.mark.parametrize(("zeta", "w"), [(0.0, 6.0), (0.1, 6.0), (0.2, 14.0)])
+def test_coulomb_friction_against_an_event_driven_simulation(zeta, w):
+    m, k, f0, friction = 10.0, 1000.0, 100.0, 20.0
+    s = SDOF(mass=m, stiffness=k, damping_ratio=zeta, friction_force=friction)
+    res = s.harmonic(force_amplitude=f0, frequency=w, points=4001)
+    t, x, v, stuck = stick_slip(m, s.c, k, friction, f0, w, 30)
+    assert stuck == 0.0
+    assert np.max(x) == pytest.approx(res.amplitude, rel=1e-9)
+    assert -np.min(x) == pytest.approx(res.amplitude, rel=1e-9)
+    # the phase: the displacement's peak (a stop, x' = 0) lags the force's peak by phi
+    lag = (w * t[np.argmax(x)] - math.pi / 2) % (2 * math.pi)
+    assert lag == pytest.approx(res.phase % (2 * math.pi), abs=1e-7)
+    # the whole steady history, and the force on the base k x + c x' + F sgn x'
+    period = 2 * math.pi / w
+    shifted = s.harmonic(force_amplitude=f0, frequency=w, duration=t[-1], points=2)
+    assert shifted.amplitude == res.amplitude
+    from aerovib.sdof.forced import _coulomb_history
+
+    xs, vs = _coulomb_history(w / 10.0, zeta, friction / f0, 10.0 * t)
+    np.testing.assert_allclose(f0 / k * xs, x, rtol=0, atol=1e-9 * res.amplitude)
+    np.testing.assert_allclose(f0 / k * 10.0 * vs, v, rtol=0, atol=1e-9 * res.amplitude * w)
+    force = k * x + s.c * v + friction * np.sign(v)
+    assert np.max(np.abs(force)) <= res.transmitted_force * (1 + 1e-9)
+    assert np.max(np.abs(force)) == pytest.approx(res.transmitted_force, rel=1e-4)
+    assert t[-1] - t[0] == pytest.approx(period, rel=1e-9)
+
+
+def test_coulomb_stick_slip_region_is_refused_and_the_simulation_sticks():
+    m, k, f0, friction = 10.0, 1000.0, 100.0, 20.0
+    s = SDOF(mass=m, stiffness=k, friction_force=friction)
+    # at 3 rad/s (r = 0.3) the mass sticks during part of each cycle
+    with pytest.raises(AnalysisError, match=r"sticks during part of each cycle.*equivalent"):
+        s.harmonic(force_amplitude=f0, frequency=3)
+    assert stick_slip(m, 0.0, k, friction, f0, 3.0, 20)[3] > 0.1
+    # Den Hartog's boundary lies between r = 0.425 and 0.43 for beta = 0.2: the simulation
+    # sticks just below it and moves without stopping just above
+    sweep = s.frequency_sweep(force_amplitude=f0, frequency_min=4.25, frequency_max=4.3, points=2)
+    assert sweep.stick_slip.tolist() == [True, False]
+    assert math.isnan(sweep.amplitude[0]) and np.isfinite(sweep.amplitude[1])
+    assert stick_slip(m, 0.0, k, friction, f0, 4.25, 30)[3] > 0.01
+    _, x, _, stuck = stick_slip(m, 0.0, k, friction, f0, 4.3, 30)
+    assert stuck == 0.0 and np.max(x) == pytest.approx(sweep.amplitude[1], rel=1e-8)
+    # F >= pi F0 / 4: neither motion exists
+    with pytest.raises(AnalysisError, match=r"needs F < pi F0 / 4 = 7\.85398"):
+        SDOF(mass=1, stiffness=100, friction_force=8).harmonic(force_amplitude=10, frequency=5)
 
 
 def test_coulomb_with_viscous_damping_balances_energy():
-    # X^2 (k - m w^2)^2 + (c w X + 4F/pi)^2 = F0^2 (equivalent damping c + c_eq)
+    # the equivalent viscous approximation: X^2 (k - m w^2)^2 + (c w X + 4F/pi)^2 = F0^2
     m, k, zeta, f0, friction, w = 2.0, 800.0, 0.05, 40.0, 6.0, 20.0
     s = SDOF(mass=m, stiffness=k, damping_ratio=zeta, friction_force=friction)
     res = s.harmonic(force_amplitude=f0, frequency=w)
-    x = res.amplitude
+    x = res.equivalent_viscous_amplitude
     assert (x * (k - m * w * w)) ** 2 + (
         s.c * w * x + 4 * friction / math.pi
     ) ** 2 == pytest.approx(f0**2, rel=1e-12)
-    assert (
-        res.amplitude < s.harmonic(force_amplitude=f0, frequency=w).amplitude * 2
-    )  # finite at r = 1
+    # the exact motion's energy balance over a cycle: the force's work pi F0 X sin(phi_1)
+    # equals friction 4 F X plus the damper's c w^2 int x'^2; checked on the history
+    t = np.linspace(0, 2 * math.pi / w, 20001)
+    from aerovib.sdof.forced import _coulomb_history
+
+    xs, vs = _coulomb_history(w / 20.0, zeta, friction / f0, 20.0 * t)
+    xs, vs = f0 / k * xs, f0 / k * 20.0 * vs
+    work = scipy.integrate.simpson(f0 * np.sin(w * t) * vs, x=t)
+    loss = 4 * friction * res.amplitude + s.c * scipy.integrate.simpson(vs * vs, x=t)
+    assert work == pytest.approx(loss, rel=1e-6)
+    assert np.max(np.abs(xs)) == pytest.approx(res.amplitude, rel=1e-6)
 
 
 def test_coulomb_friction_at_undamped_resonance_is_unbounded():
@@ -434,18 +567,22 @@ def test_coulomb_friction_at_undamped_resonance_is_unbounded():
     assert res.resonant_growth_rate == pytest.approx((1 - b) * 10 * 10 / 200, rel=1e-12)
 
 
-def test_coulomb_friction_too_large_has_no_steady_state():
-    with pytest.raises(AnalysisError, match=r"F < pi F0 / 4 = 7\.85398"):
-        SDOF(mass=1, stiffness=100, friction_force=8).harmonic(force_amplitude=10, frequency=5)
-
-
 def test_coulomb_friction_with_unbalance_depends_on_speed():
     s = SDOF(mass=10, stiffness=1e4, friction_force=1.0)
     sweep = s.frequency_sweep(unbalance=0.01, frequency_min=1, frequency_max=100, points=100)
-    # the force m0 e w^2 exceeds 4F/pi only above w = sqrt(4F / (pi m0 e)) = 11.28 rad/s
+    # the force m0 e w^2 exceeds 4F/pi only above w = sqrt(4F / (pi m0 e)) = 11.28 rad/s:
+    # below it neither motion exists; the exact one sticks a little above it too
     w_min = math.sqrt(4 / (math.pi * 0.01))
-    assert np.all(np.isnan(sweep.amplitude[sweep.frequency_rad_s < w_min]))
-    assert np.all(np.isfinite(sweep.amplitude[sweep.frequency_rad_s > w_min * 1.001]))
+    w = sweep.frequency_rad_s
+    assert np.all(np.isnan(sweep.equivalent_viscous_amplitude[w < w_min]))
+    assert np.all(np.isfinite(sweep.equivalent_viscous_amplitude[w > w_min * 1.001]))
+    assert np.all(sweep.stick_slip[w < w_min])
+    np.testing.assert_array_equal(np.isnan(sweep.amplitude), sweep.stick_slip)
+    assert not np.any(sweep.stick_slip[w > 2 * w_min])
+    # each exact point is the harmonic analysis at that speed (beta = F / (m0 e w^2))
+    j = int(np.flatnonzero(~sweep.stick_slip)[0]) + 3
+    one = s.harmonic(unbalance=0.01, frequency=w[j])
+    assert one.amplitude == pytest.approx(sweep.amplitude[j], rel=1e-12)
 
 
 # -- rotational systems --------------------------------------------------------------------

@@ -41,16 +41,30 @@ response from rest, (F0 / k) (sin wt - r sin w_n t) / (1 - r^2), is written as
 which stays exact through resonance, where it becomes the growing solution
 (F0 / 2k) (sin w_n t - w_n t cos w_n t) (Rao section 3.3): no division by 1 - r^2.
 
-Coulomb friction F (Rao, 6th ed., chapter 3, forced vibration with Coulomb damping; Den
-Hartog, *Mechanical Vibrations*, 4th ed., equivalent viscous damping): the friction is
-replaced by the viscous damper that dissipates the same energy per cycle, c_eq = 4 F /
-(pi w X). With b = 4 F / (pi F0), the balance X^2 (k - m w^2)^2 + (c w X + 4 F / pi)^2 = F0^2
-gives, written without cancellation,
+Coulomb friction F, m x'' + c x' + k x + F sign(x') = F0 sin wt, exactly (Den Hartog,
+"Forced vibrations with combined Coulomb and viscous friction", Trans. ASME APM-53-9, 1931):
+the steady motion without stops is symmetric over the half period, and on each half cycle
+it is the viscous steady state, a constant -+F/k and a free response, fixed by the symmetry
+and the turning point (:func:`_coulomb_steady`). Without viscous damping, with beta = F / F0,
+
+    X k / F0 = sqrt(1 / (1 - r^2)^2 - beta^2 tan^2(pi / 2r) / r^2).
+
+The motion is continuous while the velocity keeps its sign on each half cycle and the mass
+leaves each turning point (F0 sin wt_0 + k X > F, static and kinetic friction equal); outside
+that region (low r, large F, near r = 1/3, 1/5, ...) the mass sticks during part of the
+cycle, and the exact stick-slip steady state is not computed: ``harmonic`` refuses and a
+sweep gives null with ``stick_slip`` true. The approximation of equivalent viscous damping
+(Rao, 6th ed., chapter 3, forced vibration with Coulomb damping; Den Hartog, *Mechanical
+Vibrations*, 4th ed.) is kept as ``equivalent_viscous_amplitude``: the friction is replaced
+by the viscous damper that dissipates the same energy per cycle, c_eq = 4 F / (pi w X). With
+b = 4 F / (pi F0), the balance X^2 (k - m w^2)^2 + (c w X + 4 F / pi)^2 = F0^2 gives,
+written without cancellation,
 
     X k / F0 = (1 - b^2) / (2 zeta r b + sqrt((2 zeta r b)^2 + (1 - b^2) / M^2)),
 
-which for c = 0 is Rao's X = (F0 / k) sqrt(1 - b^2) / |1 - r^2|. It exists only for
-F < pi F0 / 4; at resonance without viscous damping it is unbounded.
+which for c = 0 is Rao's X = (F0 / k) sqrt(1 - b^2) / |1 - r^2| (0.151099 m against the
+exact 0.155060 m for 10 kg, 1 kN/m, F = 20 N, F0 = 100 N at 6 rad/s). Both need
+F < pi F0 / 4; at resonance without viscous damping both are unbounded.
 """
 
 from __future__ import annotations
@@ -159,6 +173,148 @@ def _friction_magnification(r: Any, zeta: Any, b: Any) -> np.ndarray:
         return np.where(_resonant(r, zeta) & (b < 1.0), np.inf, x)
 
 
+_TURN_SAMPLES = 256
+"""Samples per half period on which the continuous (non-stop) motion is checked."""
+
+
+@dataclass(frozen=True)
+class _Coulomb:
+    """The exact steady motion with Coulomb friction, in units of F0 / k (module docstring).
+
+    Arrays over the frequency ratios; NaN (and ``sticks`` true) where the mass sticks.
+    """
+
+    amplitude: np.ndarray  # X k / F0
+    phase: np.ndarray  # lag of the displacement's peak behind the force's peak
+    transmitted: np.ndarray  # max |x + 2 zeta x' + beta sign x'| over the cycle
+    sticks: np.ndarray  # no continuous motion: the mass sticks during part of the cycle
+    turn: np.ndarray  # r tau_0: the force's phase where x = -X, x' = 0
+    start: np.ndarray  # (h, h') at tau_0: the homogeneous part of the half cycle
+
+
+def _rise(
+    r: Any, zeta: float, beta: Any, m: Any, theta: Any, h0: Any, h1: Any, u: Any
+) -> tuple[np.ndarray, np.ndarray]:
+    """x, x' of the rising half cycle at u = tau - tau_0 (:func:`_coulomb_steady`), broadcast."""
+    x_h, v_h = free_response(1.0, 2.0 * zeta, 1.0, h0, h1, u)
+    arg = theta + r * u
+    return m * np.sin(arg) - beta + x_h, m * r * np.cos(arg) + v_h
+
+
+def _coulomb_steady(r: np.ndarray, zeta: float, beta: np.ndarray) -> _Coulomb:
+    r"""Den Hartog's exact continuous steady motion with Coulomb and viscous friction.
+
+    x'' + 2 zeta x' + x = sin(r tau) - beta sign(x'), tau = w_n t, x in units of F0 / k and
+    beta = F / F0. A motion symmetric over the half period, x(tau + pi / r) = -x(tau), rising
+    from x = -X, x' = 0 at tau_0 to x = X, x' = 0 at tau_0 + pi / r, is
+    x = M sin(r tau - phi_v) - beta + h(tau - tau_0) on the rising half, with the viscous
+    steady state M, phi_v and a free response h. Symmetry gives (Phi + I) h(0) = (2 beta, 0),
+    Phi the free response's transition matrix over pi / r; x'(tau_0) = 0 then fixes tau_0
+    (Den Hartog 1931, Trans. ASME APM-53-9; without viscous damping h(0) = (beta,
+    beta tan(pi / 2r)) and X = sqrt(M^2 - beta^2 tan^2(pi / 2r) / r^2)). The motion is
+    continuous when x' > 0 inside the half cycle and the mass leaves the turning point,
+    sin(r tau_0) + X > beta (static and kinetic friction equal); otherwise ``sticks``.
+    """
+    r, beta = np.broadcast_arrays(np.asarray(r, float), np.asarray(beta, float))
+    shape = r.shape
+    r, beta = r.ravel(), beta.ravel()
+    n = r.size
+    out = {key: np.full(n, np.nan) for key in ("amplitude", "phase", "transmitted", "turn")}
+    start = np.full((2, n), np.nan)
+    sticks = np.ones(n, bool)
+    m = magnification_factor(r, zeta)
+    phi_v = phase_lag(r, zeta)
+    with np.errstate(divide="ignore"):
+        half = math.pi / r
+    ok = np.isfinite(half) & np.isfinite(m) & (beta >= 0)
+    for lo in range(0, n, 4096):
+        idx = np.flatnonzero(ok[lo : lo + 4096]) + lo
+        if not idx.size:
+            continue
+        ri, bi, mi, hi = r[idx], beta[idx], m[idx], half[idx]
+        # Phi columns: the free response from (1, 0) and from (0, 1) over half a period
+        a11, a21 = free_response(1.0, 2.0 * zeta, 1.0, 1.0, 0.0, hi)
+        a12, a22 = free_response(1.0, 2.0 * zeta, 1.0, 0.0, 1.0, hi)
+        det = (a11 + 1.0) * (a22 + 1.0) - a12 * a21
+        with np.errstate(divide="ignore", invalid="ignore"):
+            h0 = 2.0 * bi * (a22 + 1.0) / det
+            h1 = -2.0 * bi * a21 / det
+            c = -h1 / (mi * ri)  # cos(theta), theta = r tau_0 - phi_v
+        for sign in (-1.0, 1.0):
+            todo = sticks[idx] & (np.abs(c) <= 1.0)
+            if not todo.any():
+                continue
+            j = idx[todo]
+            cj = c[todo]
+            theta = np.arctan2(sign * np.sqrt((1.0 - cj) * (1.0 + cj)), cj)
+            rj, bj, mj, hj = ri[todo], bi[todo], mi[todo], hi[todo]
+            amplitude = -(mj * np.sin(theta) - bj + h0[todo])
+            turn = theta + phi_v[j]
+            leaves = np.sin(turn) + amplitude - bj > 0.0
+            u = hj[:, None] * np.linspace(0.0, 1.0, _TURN_SAMPLES + 1)[None, 1:-1]
+            col = (rj[:, None], zeta, bj[:, None], mj[:, None], theta[:, None])
+            start_j = (h0[todo][:, None], h1[todo][:, None])
+            x, v = _rise(*col, *start_j, u)
+            rising = np.all(v > 0.0, axis=1)
+            good = leaves & rising & (amplitude > 0)
+            # the force on the base, k x + c x' + F sign x', is largest at a turning point
+            # (X + beta) or where g' = x' + 2 zeta x'' = 0: sampled, then Newton on g'
+            g = x + 2.0 * zeta * v + bj[:, None]
+            best = np.argmax(np.abs(g), axis=1)
+            peak = np.abs(g[np.arange(best.size), best])
+            if zeta > 0:
+                uk = u[np.arange(best.size), best][:, None]
+                step = (hj / _TURN_SAMPLES)[:, None]
+                lo_k, hi_k = uk - step, uk + step
+                for _ in range(4):
+                    xk, vk = _rise(*col, *start_j, uk)
+                    force = np.sin(theta[:, None] + phi_v[j][:, None] + rj[:, None] * uk)
+                    ak = force - xk - 2.0 * zeta * vk - bj[:, None]
+                    jk = rj[:, None] * np.cos(theta[:, None] + phi_v[j][:, None] + rj[:, None] * uk)
+                    jk = jk - vk - 2.0 * zeta * ak
+                    with np.errstate(divide="ignore", invalid="ignore"):
+                        uk = np.clip(
+                            uk - (vk + 2.0 * zeta * ak) / (ak + 2.0 * zeta * jk), lo_k, hi_k
+                        )
+                xk, vk = _rise(*col, *start_j, uk)
+                refined = np.abs(xk + 2.0 * zeta * vk + bj[:, None])[:, 0]
+                peak = np.fmax(peak, refined)
+            peak = np.maximum(amplitude + bj, peak)
+            keep = j[good]
+            sticks[keep] = False
+            out["amplitude"][keep] = amplitude[good]
+            out["phase"][keep] = np.mod(turn[good] + 1.5 * math.pi, 2.0 * math.pi) - math.pi
+            out["transmitted"][keep] = peak[good]
+            out["turn"][keep] = turn[good]
+            start[:, keep] = np.vstack([h0[todo][good], h1[todo][good]])
+    return _Coulomb(
+        *(out[key].reshape(shape) for key in ("amplitude", "phase", "transmitted")),
+        sticks.reshape(shape),
+        out["turn"].reshape(shape),
+        start.reshape(2, *shape),
+    )
+
+
+def _coulomb_history(
+    r: float, zeta: float, beta: float, tau: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """x(tau), x'(tau) of the continuous motion of :func:`_coulomb_steady` (units F0 / k).
+
+    Rising half cycles from tau_0 + 2 n pi / r, falling ones (x -> -x) between them.
+    """
+    exact = _coulomb_steady(np.array([r]), zeta, np.array([beta]))
+    turn = float(exact.turn[0])
+    m, phi_v = float(magnification_factor(r, zeta)), float(phase_lag(r, zeta))
+    h0, h1 = (float(a[0]) for a in exact.start)
+    half = math.pi / r
+    u = np.mod(tau - turn / r, 2.0 * half)
+    falling = u >= half
+    u = np.where(falling, u - half, u)
+    x, v = _rise(r, zeta, beta, m, turn - phi_v, h0, h1, u)
+    sign = np.where(falling, -1.0, 1.0)
+    return sign * x, sign * v
+
+
 @dataclass(frozen=True)
 class _Steady:
     """The dimensionless steady state of one forcing, broadcast over r and zeta.
@@ -175,13 +331,17 @@ class _Steady:
     relative: np.ndarray | None  # Z / Y (base)
     relative_phase: np.ndarray | None  # lag of z behind y (base)
     friction_ratio: np.ndarray | None  # b = 4 F / (pi F_applied)
+    equivalent_viscous: np.ndarray | None = None  # X / L of the equivalent viscous damping
+    sticks: np.ndarray | None = None  # friction: the mass sticks during part of the cycle
 
 
 def _steady_state(excitation: str, r: Any, zeta: Any, friction: float = 0.0) -> _Steady:
     """Closed-form steady state of the module docstring, broadcast over r and zeta.
 
     ``friction`` is 4 F / (pi k L): the friction ratio b at r = 1 (b = friction / r^2 for
-    the unbalance, whose force grows as w^2).
+    the unbalance, whose force grows as w^2). With friction the amplitude, phase and
+    transmitted force are Den Hartog's exact continuous motion (:func:`_coulomb_steady`),
+    NaN where the mass sticks; ``equivalent_viscous`` keeps the approximation.
     """
     r, zeta = np.asarray(r, float), np.asarray(zeta, float)
     q = 2.0 * zeta * r
@@ -192,20 +352,39 @@ def _steady_state(excitation: str, r: Any, zeta: Any, friction: float = 0.0) -> 
         T = np.hypot(1.0, q) * M
         with np.errstate(invalid="ignore"):
             return _Steady(M, T, phi - np.arctan(q), T, r2 * T, r2 * M, phi, None)
-    b = None
+    b = approximate = sticks = None
     if friction > 0:
         with np.errstate(divide="ignore"):
             b = friction * np.ones_like(r) if excitation == "force" else friction / r2
-        x = _friction_magnification(r, zeta, b)
-        with np.errstate(invalid="ignore"):
-            phi = np.where(np.isinf(x), 0.5 * math.pi, np.arctan2(q * x + b, (1 - r) * (1 + r) * x))
-            tr = np.hypot(x, q * x + b)
+        approximate = _friction_magnification(r, zeta, b)
+        r, zeta, b = np.broadcast_arrays(r, zeta, b)
+        x, phi, tr = (np.empty(r.shape) for _ in range(3))
+        sticks = np.empty(r.shape, bool)
+        for z in np.unique(zeta):
+            at = zeta == z
+            exact = _coulomb_steady(r[at], float(z), 0.25 * math.pi * b[at])
+            x[at], phi[at], tr[at], sticks[at] = (
+                exact.amplitude,
+                exact.phase,
+                exact.transmitted,
+                exact.sticks,
+            )
+        # undamped resonance: unbounded below pi F0 / 4, as for the equivalent damping
+        resonant = _resonant(r, zeta) & (b < 1.0)
+        x, phi, tr = (
+            np.where(resonant, np.inf, x),
+            np.where(resonant, 0.5 * math.pi, phi),
+            np.where(resonant, np.inf, tr),
+        )
+        sticks = sticks & ~resonant
+        r2 = r * r
     else:
         x, tr = M, np.hypot(1.0, q) * M
     with np.errstate(invalid="ignore"):
         if excitation == "force":
-            return _Steady(x, x, phi, tr, tr, None, None, b)
-        return _Steady(x, r2 * x, phi, tr, r2 * tr, None, None, b)
+            return _Steady(x, x, phi, tr, tr, None, None, b, approximate, sticks)
+        ev = None if approximate is None else r2 * approximate
+        return _Steady(x, r2 * x, phi, tr, r2 * tr, None, None, b, ev, sticks)
 
 
 def _length_scale(system: SDOF, excitation: str, size: float) -> float:
@@ -395,7 +574,11 @@ class HarmonicResponse(Result):
     amplitude: float | None = value(
         "m", "steady-state amplitude X of x = X sin(wt - phi) (null at undamped resonance)"
     )
-    phase: float = value("rad", "phase lag phi of x behind the forcing (behind y for the base)")
+    phase: float = value(
+        "rad",
+        "phase lag phi of x behind the forcing (behind y for the base); with friction, of the "
+        "displacement's peak behind the force's",
+    )
     magnification_factor: float | None = value(
         "", "M = 1 / sqrt((1 - r^2)^2 + (2 zeta r)^2); X k / F0 with friction"
     )
@@ -459,9 +642,16 @@ class HarmonicResponse(Result):
         "m/s", "at undamped resonance, the growth of x = -(F0 w_n / 2k) t cos w_n t"
     )
     friction_force: float | None = value("N", "Coulomb friction F")
-    equivalent_damping: float | None = value("N s/m", "c_eq = 4 F / (pi w X) (Coulomb friction)")
+    equivalent_viscous_amplitude: float | None = value(
+        "m",
+        "Coulomb friction: the approximate X of equivalent viscous damping (Rao); "
+        "`amplitude` is Den Hartog's exact continuous motion",
+    )
+    equivalent_damping: float | None = value(
+        "N s/m", "c_eq = 4 F / (pi w X_eq), X_eq the equivalent viscous amplitude"
+    )
     friction_force_limit: float | None = value(
-        "N", "pi F0 / 4: the friction must stay below it for a steady motion"
+        "N", "pi F0 / 4: above it neither the exact nor the approximate motion is continuous"
     )
     includes_transient: bool = value(
         "", "x(t) is transient + steady state (false with friction: steady state only)"
@@ -551,7 +741,7 @@ def harmonic_response(
     ----------
     system : SDOF
         Positive stiffness, non-negative damping; Coulomb friction with ``force_amplitude``
-        or ``unbalance`` (equivalent viscous damping, steady state only).
+        or ``unbalance`` (Den Hartog's exact continuous motion, steady state only).
     force_amplitude : float or str [N or N m], optional
         F0 of the force F0 sin wt (a torque for ``coordinate = "rotation"``).
     base_amplitude : float or str [m or rad], optional
@@ -585,7 +775,8 @@ def harmonic_response(
         No forcing or more than one; unbalance on a rotational system; base excitation or
         initial conditions with friction; a stiffness <= 0 or a negative damping.
     AnalysisError
-        Coulomb friction too large for a steady motion (F >= pi F0 / 4).
+        Coulomb friction under which the mass sticks during part of the cycle (outside
+        Den Hartog's continuous motion, always when F >= pi F0 / 4).
 
     Notes
     -----
@@ -616,12 +807,21 @@ def harmonic_response(
     s = _steady_state(excitation, r, zeta, 4 * friction / (math.pi * k * scale))
     f0 = None if excitation == "base" else k * scale * (1.0 if excitation == "force" else r * r)
     b = float(s.friction_ratio) if s.friction_ratio is not None else 0.0
-    if b >= 1.0:
+    if s.sticks is not None and bool(s.sticks):
+        approximate = _scalar(scale * s.equivalent_viscous)
+        hint = (
+            f"; the equivalent viscous approximation gives X = {approximate:.6g}"
+            if approximate is not None
+            else f"; the equivalent viscous approximation needs F < pi F0 / 4 = "
+            f"{math.pi * f0 / 4:.6g} and has no steady motion either"
+        )
         raise AnalysisError(
-            f"Coulomb friction F = {friction:.6g} is too large for a steady motion under "
-            f"F0 = {f0:.6g}: it needs F < pi F0 / 4 = {math.pi * f0 / 4:.6g} (Den Hartog)"
+            f"with Coulomb friction F = {friction:.6g} under F0 = {f0:.6g} at r = {r:.6g} the "
+            "mass sticks during part of each cycle (outside Den Hartog's region of continuous "
+            "motion): the exact stick-slip steady state is not computed" + hint
         )
     amplitude, phi = _scalar(scale * s.normalized), float(s.phase)
+    approximate = None if s.equivalent_viscous is None else _scalar(scale * s.equivalent_viscous)
     resonant = bool(_resonant(r, zeta))
     # the static deflection of the undamped forcing: F0 / k, m0 e w^2 / k, or Y (k Y / k)
     delta = scale * (r * r if excitation == "unbalance" else 1.0)
@@ -635,6 +835,10 @@ def harmonic_response(
         steady = amplitude * np.sin(w * t - phi)
         steady_v = amplitude * w * np.cos(w * t - phi)
     if friction > 0:
+        if not resonant:
+            beta = friction / f0
+            steady, steady_v = _coulomb_history(r, zeta, beta, wn * t)
+            steady, steady_v = (f0 / k) * steady, (f0 / k) * wn * steady_v
         x, v = steady, steady_v
     elif c == 0:
         xh, vh = free_response(m, 0.0, k, x0, v0, t)
@@ -685,8 +889,9 @@ def harmonic_response(
         resonant=resonant,
         resonant_growth_rate=growth,
         friction_force=friction or None,
-        equivalent_damping=4 * friction / (math.pi * w * amplitude)
-        if friction and amplitude
+        equivalent_viscous_amplitude=approximate,
+        equivalent_damping=4 * friction / (math.pi * w * approximate)
+        if friction and approximate
         else None,
         friction_force_limit=math.pi * f0 / 4 if friction else None,
         includes_transient=friction == 0,
@@ -727,6 +932,14 @@ class FrequencySweep(Result):
     )
     transmitted_force: np.ndarray = value("N", "amplitude of the force on the base")
     relative_amplitude: np.ndarray | None = value("m", "amplitude of z = x - y (base)")
+    equivalent_viscous_amplitude: np.ndarray | None = value(
+        "m", "Coulomb friction: X of the equivalent viscous approximation (null: F >= pi F0 / 4)"
+    )
+    stick_slip: np.ndarray | None = value(
+        "",
+        "Coulomb friction: true where the mass sticks during part of the cycle (outside Den "
+        "Hartog's continuous motion; the exact amplitude is null there, not computed)",
+    )
     resonance_frequency_rad_s: Any = value(
         "rad/s", "peak of M, w_n sqrt(1 - 2 zeta^2), per curve (null when zeta >= 1/sqrt 2)"
     )
@@ -876,8 +1089,9 @@ def frequency_sweep(
     Notes
     -----
     Every curve is a closed form of :func:`harmonic_response`, evaluated as one array
-    operation over frequencies and damping ratios. With Coulomb friction a frequency where
-    no steady motion exists (F >= pi F0 / 4) gives null.
+    operation over frequencies and damping ratios. With Coulomb friction the amplitude is
+    Den Hartog's exact continuous motion, null (with ``stick_slip`` true) where the mass
+    sticks during part of the cycle; ``equivalent_viscous_amplitude`` is the approximation.
 
     Examples
     --------
@@ -931,6 +1145,10 @@ def frequency_sweep(
         transmissibility=curves(s.transmissibility),
         transmitted_force=curves(k * scale * s.transmitted),
         relative_amplitude=curves(None if s.relative is None else scale * s.relative),
+        equivalent_viscous_amplitude=curves(
+            None if s.equivalent_viscous is None else scale * s.equivalent_viscous
+        ),
+        stick_slip=curves(s.sticks),
         resonance_frequency_rad_s=per_curve([res[0] for res in resonance]),
         peak_magnification=per_curve([res[1] for res in resonance]),
         peak_amplitude_frequency_rad_s=per_curve([p[0] for p in peaks]),
