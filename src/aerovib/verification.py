@@ -1033,7 +1033,7 @@ _THEODORSEN = [
 _B = 4 * 20 / (math.pi * 100)  # Coulomb: 4 F_friction / (pi F0)
 
 
-def _den_hartog(r: float, beta: float) -> float:
+def _den_hartog_coulomb(r: float, beta: float) -> float:
     """Den Hartog (1931): X k / F0 of the continuous motion without viscous damping."""
     u = math.sin(math.pi / r) / (r * (1 + math.cos(math.pi / r)))
     return math.sqrt(1 / (1 - r * r) ** 2 - (beta * u) ** 2)
@@ -1365,7 +1365,7 @@ CASES: tuple[Case, ...] = (
         "10 kg, 1000 N/m, Coulomb 20 N, F0 = 100 N at r = 0.6: X, exact (continuous motion)",
         "Den Hartog, Trans. ASME APM-53-9 (1931), closed form X k / F0 = sqrt(V0^2 - "
         "(F/F0)^2 U^2), V0 = 1/(1 - r^2), U = sin(pi/r) / (r (1 + cos(pi/r)))",
-        100 / 1000 * _den_hartog(0.6, 0.2),
+        100 / 1000 * _den_hartog_coulomb(0.6, 0.2),
         _coulomb_forced(),
         CLOSED_FORM,
         "m",
