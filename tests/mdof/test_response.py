@@ -307,7 +307,7 @@ def test_frf_auto_truncates_a_big_sparse_model():
     n = 2000
     s = chain(n, damping=0.5)
     r = frequency_response(s, input=n - 1, output=[0, n - 1], points=200)
-    assert r.method == "modal" and r.modes < n
+    assert r.method in ("modal", "modal+direct") and r.modes < n
     w = r.frequency_rad_s
     # fixed-free chain (Rao eq. 6.x, DESIGN): w_j = 2 sqrt(k/m) sin((2j-1) pi / (2(2n+1)))
     w10 = 2 * 100 * math.sin(19 * math.pi / (2 * (2 * n + 1)))
@@ -998,3 +998,58 @@ def test_general_damping_beyond_the_dense_state_space_is_a_clear_error():
         time_response(s, modes=2100, duration=1.0)
     with pytest.raises(ModelError, match=r"modes: general damping couples the modes"):
         free_vibration(s, modes=2100, duration=1.0)
+
+
+# -- the FRF's accuracy by default (truncation bound, direct solves where it is not met) -------
+def _chain_closed_form(n):
+    """Fixed-free chain of unit masses, k = 1e6 N/m: w_j = 2 sqrt(k/m) sin((2j - 1) pi /
+    (2(2n + 1))), phi_j(i) ~ sin((2j - 1) pi (i + 1) / (2n + 1)) (Rao sec. 6.x, the chain's
+    closed form; mass-normalized here): the exact receptance is the sum over all n modes."""
+    j = np.arange(1, n + 1)
+    wr = 2e3 * np.sin((2 * j - 1) * np.pi / (2 * (2 * n + 1)))
+    phi = np.sin(np.outer(np.arange(n) + 1, 2 * j - 1) * np.pi / (2 * n + 1))
+    return wr, phi / np.sqrt((phi**2).sum(axis=0))
+
+
+@pytest.mark.parametrize(
+    ("damping", "dof"),
+    [(None, 399), (None, 0), ("rayleigh", 399), ("modal", 399)],
+)
+def test_default_frf_meets_its_tolerance_and_the_bound_holds(damping, dof):
+    # the issue's case: 400-DOF fixed-free chain, driving point, 0.5 to 150 rad/s, 300 points:
+    # 40 modes with the residual are 10.5 % off near the antiresonances
+    n = 400
+    wr, phi = _chain_closed_form(n)
+    table = {"count": n, "mass": 1.0, "stiffness": 1e6}
+    extra, c = {}, np.zeros(n)
+    if damping == "rayleigh":
+        table["damping"] = 100.0  # C = 1e-4 K: c_r = 1e-4 w_r^2
+        c = 1e-4 * wr**2
+    if damping == "modal":
+        extra = {"damping": {"modal": [0.02] * 5}}  # the lowest five modes, the rest undamped
+        c[:5] = 2 * 0.02 * wr[:5]
+    s = MDOF(chain=table, **extra)
+    band = {"input": dof, "frequency_min": 0.5, "frequency_max": 150, "points": 300}
+    w = np.linspace(0.5, 150, 300)
+    exact = (phi[dof] ** 2 / (wr**2 - w[:, None] ** 2 + 1j * w[:, None] * c)).sum(axis=1)
+    truncated = frequency_response(s, method="modal", modes=40, **band)
+    error = np.abs(truncated.values - exact)
+    if damping is None:
+        assert np.max(error / np.abs(exact)) > 0.1  # the issue's 10.5 %
+    # the bound holds at every point, and is not loose by more than 10x at its worst point
+    assert np.all(error <= truncated.error_estimate)
+    assert truncated.relative_error_estimate < 10 * np.max(error / np.abs(exact))
+    # by default: 1e-6 relative at every point (direct solves or more modes where the bound
+    # is not met); the points left to superposition keep their bound, the direct ones
+    # are exact to round-off (1e-9 relative here, near the undamped resonances)
+    r = frequency_response(s, **band)
+    assert r.tolerance == 1e-6 and r.relative_error_estimate <= 1e-6
+    relative = np.abs(r.values - exact) / np.abs(exact)
+    assert np.max(relative) <= 1e-6
+    assert np.all(np.abs(r.values - exact) <= r.error_estimate + 1e-9 * np.abs(exact))
+    if damping == "modal":  # no damping matrix to solve with: more modes instead
+        assert r.method == "modal" and r.modes > 40 and r.direct_frequencies == 0
+    else:
+        assert r.method in ("modal+direct", "direct") and r.direct_frequencies > 0
+    out = r.to_dict()
+    assert len(out["error_estimate"]) == 300 and out["relative_error_estimate"] <= 1e-6

@@ -60,7 +60,7 @@ import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, Literal, NamedTuple
 
 import numpy as np
 import pydantic
@@ -96,6 +96,7 @@ __all__ = [
     "modal_free_response",
     "receptance",
     "receptance_direct",
+    "receptance_estimated",
     "receptance_modal",
     "residual_flexibility",
     "time_response",
@@ -391,19 +392,36 @@ def residual_flexibility(
     shift s. One sparse (or dense Cholesky) factorization of K - sM (or the given
     ``solve(b) = (K - sM)^{-1} b``) and two solves per input DOF; s must make K - sM positive
     definite (s = 0 needs K positive definite, s < 0 always works).
+
+    The solves are of loads orthogonal to the kept modes, and each solution is M-orthogonalized
+    against them again (Craig & Kurdila, section 14.3): the round-off of the solve in the kept
+    modes' directions, which would swamp a small R_2 once many modes are kept, is removed.
     """
+    x = _projected_solutions(mass, shapes, inputs, shift, stiffness, solve)
     n = mass.shape[0]
-    rhs = np.zeros((n, len(inputs)))
-    rhs[inputs, np.arange(len(inputs))] = 1.0
+    solve = solve or _spd_solver(stiffness - shift * mass if shift else stiffness)
+    y = _m_orthogonal(mass, shapes, np.asarray(solve(mass @ x)).reshape(n, -1))
+    first, second = x[outputs], y[outputs]
+    return first - shift * second, second
+
+
+def _m_orthogonal(mass: Any, shapes: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """x - Phi Phi^T M x: the part of x in the modes left out (Phi mass-normalized)."""
+    return x - shapes @ (shapes.T @ np.asarray(mass @ x))
+
+
+def _projected_solutions(
+    mass: Any, shapes: np.ndarray, dofs: np.ndarray, shift: float, stiffness: Any, solve: Any
+) -> np.ndarray:
+    """Columns (K - sM)^{-1} P e_j of the modes left out, P = I - M Phi Phi^T, M-orthogonal to
+    the kept modes: sum_{r>m} phi_r phi_r[j] / (w_r^2 - s)."""
+    n = mass.shape[0]
     if solve is None:
         solve = _spd_solver(stiffness - shift * mass if shift else stiffness)
-    x = np.asarray(solve(rhs)).reshape(n, -1)
-    y = np.asarray(solve(mass @ x)).reshape(n, -1)
-    a = 1.0 / (np.asarray(natural_frequencies, float) ** 2 - shift)
-    pout, pin = shapes[outputs], shapes[inputs]
-    first = x[outputs] - (pout * a) @ pin.T
-    second = y[outputs] - (pout * a**2) @ pin.T
-    return first - shift * second, second
+    rhs = np.zeros((n, len(dofs)))
+    rhs[dofs, np.arange(len(dofs))] = 1.0
+    rhs = rhs - np.asarray(mass @ shapes) @ shapes[dofs].T
+    return _m_orthogonal(mass, shapes, np.asarray(solve(rhs)).reshape(n, -1))
 
 
 _DIRECT_NEEDS_MATRIX = (
@@ -416,6 +434,25 @@ _MODAL_NEEDS_PROPORTIONAL = (
 )
 
 
+FRF_TOLERANCE = 1e-6
+"""``method = "auto"``: the FRF's bound on its error, relative to |H|, at every frequency."""
+
+
+class Receptance(NamedTuple):
+    """H[f, o, i] with the method used, the modes kept and a bound on its error.
+
+    ``error[f, o, i]`` bounds |H - H_exact| (m/N): 0 where every mode is kept or H was
+    solved directly (round-off only), ``inf`` where no bound is known. ``direct`` counts the
+    frequencies solved directly.
+    """
+
+    values: np.ndarray
+    method: str
+    modes: int | None
+    error: np.ndarray
+    direct: int
+
+
 def receptance(
     system: MDOF,
     frequencies: np.ndarray,
@@ -426,34 +463,88 @@ def receptance(
 ) -> tuple[np.ndarray, str, int | None]:
     """The receptance H[f, o, i] of ``system``, the method used and the number of modes kept.
 
+    See :func:`receptance_estimated`, which also gives the error bound.
+    """
+    found = receptance_estimated(system, frequencies, inputs, outputs, method, modes)
+    return found.values, found.method, found.modes
+
+
+def receptance_estimated(
+    system: MDOF,
+    frequencies: np.ndarray,
+    inputs: np.ndarray,
+    outputs: np.ndarray,
+    method: Literal["auto", "direct", "modal"] = "auto",
+    modes: int | None = None,
+    tolerance: float = FRF_TOLERANCE,
+) -> Receptance:
+    """The receptance of ``system`` with a bound on its error (:class:`Receptance`).
+
     ``auto`` solves directly a system with general damping or a damped dense one of at most
     :data:`DIRECT_LIMIT` DOFs, and superposes modes otherwise: all of them for a dense
     system of at most :data:`DENSE_MODES` DOFs, else the lowest ones up to :data:`COVER`
-    times the highest frequency, with the residual (R_0 + w^2 R_2) of the rest.
+    times the highest frequency, with the residual (R_0 + w^2 R_2) of the rest. Where the
+    truncation bound (:func:`truncation_bound`) exceeds ``tolerance`` |H|, ``auto`` solves
+    those frequencies directly (a damping matrix, or none), or doubles the modes (modal
+    damping of a sparse model, up to :data:`MODAL_MAX`) and reports what remains.
     """
     kind = system.damping_kind
-    if method == "auto":
+    auto = method == "auto"
+    if auto:
         small = not system.is_sparse and system.dof <= DIRECT_LIMIT
         damped = system.damping_matrix is not None
         method = "direct" if kind == "general" or (small and damped) else "modal"
+    w = np.asarray(frequencies, dtype=float)
+    shape = (w.size, len(outputs), len(inputs))
     if method == "direct":
         if _operator(system.damping_matrix):
             raise ModelError(Problem("method", _DIRECT_NEEDS_MATRIX))
-        h = receptance_direct(
-            system.mass_matrix,
-            system.damping_matrix,
-            system.stiffness_matrix,
-            frequencies,
-            inputs,
-            outputs,
+        return Receptance(
+            _direct(system, w, inputs, outputs), "direct", None, np.zeros(shape), w.size
         )
-        return h, "direct", None
     if kind == "general":
         raise ModelError(Problem("method", _MODAL_NEEDS_PROPORTIONAL + "'direct'"))
-    w = np.asarray(frequencies, dtype=float)
-    basis = modal_basis(system, modes, float(w.max()) if w.size else 0.0)
+    count = modes
+    while True:
+        basis = modal_basis(system, count, float(w.max()) if w.size else 0.0)
+        h, error = _modal_receptance(system, basis, w, inputs, outputs)
+        bad = np.any(error > tolerance * np.abs(h), axis=(1, 2))
+        kept = basis.frequencies.size
+        more = _operator(system.damping_matrix) and kept < min(system.dof, MODAL_MAX)
+        if not (auto and bad.any() and more):
+            break
+        count = min(system.dof, 2 * kept, MODAL_MAX)
+    used, direct = "modal", 0
+    if auto and bad.any() and not _operator(system.damping_matrix):
+        h[bad] = _direct(system, w[bad], inputs, outputs)
+        error[bad] = 0.0
+        direct = int(bad.sum())
+        used = "direct" if direct == w.size else "modal+direct"
+    return Receptance(h, used, kept, error, direct)
+
+
+def _direct(system: MDOF, w: np.ndarray, inputs: np.ndarray, outputs: np.ndarray) -> np.ndarray:
+    return receptance_direct(
+        system.mass_matrix,
+        system.damping_matrix,
+        system.stiffness_matrix,
+        w,
+        inputs,
+        outputs,
+    )
+
+
+def _modal_receptance(
+    system: MDOF, basis: ModalBasis, w: np.ndarray, inputs: np.ndarray, outputs: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Modal superposition (with the residual of the modes left out) and its error bound."""
     residual = None
+    shape = (w.size, len(outputs), len(inputs))
     if not basis.complete:
+        solve = _solver(system, basis.shift)
+        if solve is None:
+            k = system.stiffness_matrix
+            solve = _spd_solver(k - basis.shift * system.mass_matrix if basis.shift else k)
         residual = residual_flexibility(
             system.mass_matrix,
             system.stiffness_matrix,
@@ -462,12 +553,101 @@ def receptance(
             inputs,
             outputs,
             basis.shift,
-            _solver(system, basis.shift),
+            solve,
         )
     h = receptance_modal(
         w, basis.frequencies, basis.shapes, basis.damping, inputs, outputs, residual
     )
-    return h, "modal", basis.frequencies.size
+    if basis.complete:
+        return h, np.zeros(shape)
+    return h, truncation_bound(system, basis, w, inputs, outputs, solve)
+
+
+def _damping_slope(system: MDOF, basis: ModalBasis) -> float | None:
+    """sup c_r / w_r^2 over the modes left out (above w_top), or None when unknown."""
+    top = float(basis.frequencies.max())
+    if system.damping_matrix is None:
+        return 0.0
+    rayleigh = system.rayleigh
+    if rayleigh is not None:
+        return max(rayleigh.alpha, 0.0) / top**2 + max(rayleigh.beta, 0.0)
+    ratios = system.modal_damping
+    if ratios is not None:
+        rest = ratios[basis.frequencies.size :]
+        return 2.0 * max(rest) / top if rest else 0.0
+    return None
+
+
+def truncation_bound(
+    system: MDOF,
+    basis: ModalBasis,
+    frequencies: np.ndarray,
+    inputs: np.ndarray,
+    outputs: np.ndarray,
+    solve: Any,
+) -> np.ndarray:
+    r"""A bound on |H - H_exact|[f, o, i] of modal superposition with the residual R_0 + w^2 R_2.
+
+    Per mode left out (d_r = w_r^2 - s, W = w^2 - s, s the shift), the residual's two terms
+    are 1/d_r + W/d_r^2, short of 1/(w_r^2 - w^2) by W^2 / (d_r^2 (w_r^2 - w^2)); its damping,
+    left out, changes the term by at most w c_r / (w_r^2 - w^2)^2. With every w_r >= w_top
+    (the highest mode kept), c_r <= kappa w_r^2 and Cauchy-Schwarz over the modes,
+
+    .. math::
+
+        |E| \le \frac{W^2}{w_{top}^2 - w^2}\sqrt{F_{2,oo} F_{2,ii}}
+            + \frac{w\,\kappa\,(1 - s / w_{top}^2)}{(1 - w^2 / w_{top}^2)^2}
+              \sqrt{F_{1,oo} F_{1,ii}},
+
+    F_1 = sum phi_r^2 / d_r and F_2 = sum phi_r^2 / d_r^2 over the modes left out, at each
+    DOF (found by two solves per DOF, without those modes). ``inf`` at and above w_top, and
+    where the damping of the modes left out is unknown (a damping matrix of a sparse model:
+    ``auto`` then solves directly).
+    """
+    w = np.asarray(frequencies, dtype=float)
+    top = float(basis.frequencies.max())
+    s = basis.shift
+    dofs, where = np.unique(np.concatenate([outputs, inputs]), return_inverse=True)
+    f1, f2 = _residual_diagonals(system, basis, dofs, solve)
+    f1o, f1i = f1[where[: len(outputs)]], f1[where[len(outputs) :]]
+    f2o, f2i = f2[where[: len(outputs)]], f2[where[len(outputs) :]]
+    kappa = _damping_slope(system, basis)
+    big = w[:, None, None]
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        gap = top**2 - big**2
+        bound = (big**2 - s) ** 2 / gap * np.sqrt(np.outer(f2o, f2i))[None]
+        if kappa is None:
+            bound = np.full_like(bound, np.inf)
+        elif kappa > 0:
+            rho = gap / top**2
+            bound = (
+                bound + big * kappa * (1 - s / top**2) / rho**2 * np.sqrt(np.outer(f1o, f1i))[None]
+            )
+        return np.where(gap > 0, bound, np.inf)
+
+
+def _residual_diagonals(
+    system: MDOF, basis: ModalBasis, dofs: np.ndarray, solve: Any
+) -> tuple[np.ndarray, np.ndarray]:
+    """F_1 and F_2 of :func:`truncation_bound` at ``dofs``, in batches of 256 solves.
+
+    With x_j = sum_{r>m} phi_r phi_r[j] / d_r (:func:`_projected_solutions`), F_1 = x_j[j] and
+    F_2 = x_j^T M x_j >= 0; 16 eps of the full flexibility is added for their round-off.
+    """
+    eps = np.finfo(float).eps
+    m = system.mass_matrix
+    a = 1.0 / (basis.frequencies**2 - basis.shift)
+    f1, f2 = np.empty(dofs.size), np.empty(dofs.size)
+    for lo in range(0, dofs.size, 256):
+        part = dofs[lo : lo + 256]
+        x = _projected_solutions(m, basis.shapes, part, basis.shift, None, solve)
+        phi2 = basis.shapes[part] ** 2
+        rows = np.arange(part.size)
+        f1[lo : lo + part.size] = np.abs(x[part, rows]) + 16 * eps * (phi2 @ a)
+        f2[lo : lo + part.size] = np.einsum("ij,ij->j", x, np.asarray(m @ x)) + 16 * eps * (
+            phi2 @ a**2
+        )
+    return f1, f2
 
 
 def _solver(system: MDOF, shift: float) -> Any:
@@ -865,8 +1045,22 @@ class FrequencyResponse(Result):
     """
 
     type: str = value("", "receptance (x/F), mobility (v/F) or accelerance (a/F)")
-    method: str = value("", "direct solve or modal superposition")
+    method: str = value(
+        "",
+        "direct, modal (superposition) or modal+direct (direct where modal missed the tolerance)",
+    )
     modes: int | None = value("", "modes superposed (modal method)")
+    tolerance: float = value("", "the error bound asked for, relative to |H| (method = 'auto')")
+    error_estimate: np.ndarray = value(
+        "",
+        "a bound on |H - H_exact| at each point, H's unit (0: every mode kept or solved "
+        "directly, round-off only; null: no bound known)",
+        table=False,
+    )
+    relative_error_estimate: float | None = value(
+        "", "the largest error_estimate / |H| over the points (null: no bound known)"
+    )
+    direct_frequencies: int = value("", "frequencies solved directly")
     input: Any = value("", "input DOF(s)", table=False)
     output: Any = value("", "output DOF(s)", table=False)
     frequency_rad_s: np.ndarray = value("rad/s", "frequencies")
@@ -992,6 +1186,7 @@ def frequency_response(
     spacing: Literal["linear", "log"] = "linear",
     method: Literal["auto", "direct", "modal"] = "auto",
     modes: Count | None = None,
+    tolerance: Annotated[float, Field(gt=0, lt=0.1)] = FRF_TOLERANCE,
 ) -> FrequencyResponse:
     """The frequency response function between input and output DOFs.
 
@@ -1014,10 +1209,13 @@ def frequency_response(
     method : {"auto", "direct", "modal"}
         ``direct`` solves (K - w^2 M + i w C) x = f at each frequency; ``modal`` superposes
         modes, with the residual of those left out (static correction and its first inertia
-        term); ``auto`` chooses (direct for
-        general damping and small damped systems).
+        term); ``auto`` chooses (direct for general damping and small damped systems), and
+        solves directly (or adds modes) where the modal error bound exceeds ``tolerance``.
     modes : int, optional
         Modes superposed (default: all for a dense system, else up to twice frequency_max).
+    tolerance : float
+        ``method = "auto"``: the bound on the error relative to |H| that every point meets
+        (default 1e-6). ``error_estimate`` reports the bound at each point, for every method.
 
     Returns
     -------
@@ -1056,18 +1254,26 @@ def frequency_response(
         w = np.geomspace(frequency_min, frequency_max, points)
     else:
         w = np.linspace(frequency_min, frequency_max, points)
-    h, used, count = receptance(system, w, ins, outs, method, modes)
-    h = h * (1j * w[:, None, None]) ** _FACTOR[type]
+    found = receptance_estimated(system, w, ins, outs, method, modes, tolerance)
+    factor = (1j * w[:, None, None]) ** _FACTOR[type]
+    h, error = found.values * factor, found.error * np.abs(factor)
     output_given = output if output is not None else input
     keep = [outs.size] if _many(output_given) else []
     keep += [ins.size] if _many(input) else []
     h = np.moveaxis(h, 0, -1).reshape(*keep, w.size)  # (o, i, f), scalar axes dropped
-    with np.errstate(invalid="ignore"):
+    error = np.moveaxis(error, 0, -1).reshape(*keep, w.size)
+    with np.errstate(invalid="ignore", divide="ignore"):
         phase = np.angle(h)
+        ratio = np.where(error == 0, 0.0, error / np.abs(h))
+    worst = float(np.max(ratio)) if ratio.size else 0.0
     return FrequencyResponse(
         type=type,
-        method=used,
-        modes=count,
+        method=found.method,
+        modes=found.modes,
+        tolerance=tolerance,
+        error_estimate=error,
+        relative_error_estimate=worst if math.isfinite(worst) else None,
+        direct_frequencies=found.direct,
         input=ins.tolist() if _many(input) else int(ins[0]),
         output=outs.tolist() if _many(output_given) else int(outs[0]),
         frequency_rad_s=w,
