@@ -209,6 +209,110 @@ def test_harmonic_sparse_modal_damping_uses_the_modes():
     np.testing.assert_allclose(r.complex_amplitudes, h, rtol=1e-9)
 
 
+def _two_mass_base(m1, m2, k1, k2, c1, c2):
+    """Mass 1 on the support (k1, c1), mass 2 on mass 1 (k2, c2)."""
+    return MDOF(
+        masses=[m1, m2],
+        springs=[{"between": [0, "ground"], "stiffness": k1}, {"between": [0, 1], "stiffness": k2}],
+        dampers=[{"between": [0, "ground"], "damping": c1}, {"between": [0, 1], "damping": c2}],
+    )
+
+
+@pytest.mark.parametrize("w", [3.0, 11.0, 40.0])
+def test_harmonic_force_phases_closed_form(w):
+    # F = (F1, F2 e^{i psi}) on the damped two-mass system; Cramer's rule on the 2 x 2 dynamic
+    # stiffness Z = K - w^2 M + i w C (Rao section 5.6, with complex amplitudes)
+    m1, m2, k1, k2, c1, c2 = 2.0, 1.0, 800.0, 400.0, 4.0, 1.0
+    s = _two_mass_base(m1, m2, k1, k2, c1, c2)
+    f1, f2, psi = 10.0, 6.0, math.pi / 3
+    z11, z22 = k1 + k2 - w * w * m1 + 1j * w * (c1 + c2), k2 - w * w * m2 + 1j * w * c2
+    z12 = -k2 - 1j * w * c2
+    det = z11 * z22 - z12 * z12
+    g1, g2 = f1, f2 * complex(math.cos(psi), math.sin(psi))
+    x1, x2 = (z22 * g1 - z12 * g2) / det, (z11 * g2 - z12 * g1) / det
+    r = harmonic_response(s, force=[f1, f2], force_phase=[0, "60 deg"], frequency=w)
+    np.testing.assert_allclose(r.complex_amplitudes, [x1, x2], rtol=1e-12)
+    np.testing.assert_allclose(r.phases, [-np.angle(x1), -np.angle(x2)], rtol=1e-12)
+    np.testing.assert_allclose(r.force_phase, [0, psi], rtol=1e-15)
+    # in the model file
+    text = (
+        '[system]\nkind = "mdof"\nmass_matrix = [[2.0, 0], [0, 1.0]]\n'
+        "stiffness_matrix = [[1200.0, -400], [-400, 400]]\n"
+        "damping_matrix = [[5.0, -1], [-1, 1]]\n"
+        f'[[analysis]]\nkind = "harmonic"\nforce = [10, 6]\nforce_phase = [0, "60 deg"]\n'
+        f"frequency = {w}\n"
+    )
+    out = run(loads(text)).analyses[0].result
+    np.testing.assert_allclose(out.complex_amplitudes, [x1, x2], rtol=1e-12)
+    with pytest.raises(ModelError, match=r"force_phase: must have one value per DOF \(2\)"):
+        run(loads(text.replace('[0, "60 deg"]', "[0]")))
+    with pytest.raises(ModelError, match=r"force_phase: item \[1\]"):
+        loads(text.replace('"60 deg"', '"60 m"'))
+
+
+@pytest.mark.parametrize("w", [5.0, 17.0, 30.0])
+def test_harmonic_support_motion_two_mass_closed_form(w):
+    # y = Y cos wt through k1, c1: Z X = ((k1 + i w c1) Y, 0) (Rao section 3.6 extended to
+    # two masses; Chopra 9.4); Cramer's rule as above; z = x - y the relative motion
+    m1, m2, k1, k2, c1, c2 = 2.0, 1.0, 800.0, 400.0, 4.0, 1.0
+    y = 0.01
+    s = _two_mass_base(m1, m2, k1, k2, c1, c2)
+    z11, z22 = k1 + k2 - w * w * m1 + 1j * w * (c1 + c2), k2 - w * w * m2 + 1j * w * c2
+    z12 = -k2 - 1j * w * c2
+    det = z11 * z22 - z12 * z12
+    g1 = (k1 + 1j * w * c1) * y
+    x1, x2 = z22 * g1 / det, -z12 * g1 / det
+    r = harmonic_response(s, base_amplitude="10 mm", frequency=w)
+    np.testing.assert_allclose(r.complex_amplitudes, [x1, x2], rtol=1e-12)
+    np.testing.assert_allclose(r.relative_amplitudes, np.abs([x1 - y, x2 - y]), rtol=1e-12)
+    np.testing.assert_allclose(r.relative_phases, -np.angle([x1 - y, x2 - y]), rtol=1e-12)
+    np.testing.assert_allclose(r.transmissibility, np.abs([x1, x2]) / y, rtol=1e-12)
+    np.testing.assert_allclose(r.support_force, [g1, 0], rtol=1e-12, atol=1e-15)
+    # a force and the support motion together superpose
+    both = harmonic_response(s, force=[0, 3.0], base_amplitude=y, frequency=w)
+    x1f, x2f = -z12 * 3.0 / det, z11 * 3.0 / det
+    np.testing.assert_allclose(both.complex_amplitudes, [x1 + x1f, x2 + x2f], rtol=1e-12)
+
+
+@pytest.mark.parametrize(("zeta", "r"), [(0.05, 0.5), (0.2, 1.0), (0.5, 2.0), (0.0, 3.0)])
+def test_harmonic_support_motion_one_dof_is_sdof_transmissibility(zeta, r):
+    # the SDOF limit: X / Y = sqrt(1 + (2 zeta r)^2) M and Z / Y = r^2 M (Rao eqs. 3.68, 3.75)
+    from aerovib import SDOF
+
+    m, k = 3.0, 1200.0
+    c = 2 * zeta * math.sqrt(k * m)
+    w = r * math.sqrt(k / m)
+    one = MDOF(
+        masses=[m],
+        springs=[{"between": [0, "ground"], "stiffness": k}],
+        **({"dampers": [{"between": [0, "ground"], "damping": c}]} if c else {}),
+    )
+    mdof = harmonic_response(one, base_amplitude=0.02, frequency=w)
+    sdof = SDOF(mass=m, stiffness=k, damping_ratio=zeta).harmonic(base_amplitude=0.02, frequency=w)
+    assert mdof.transmissibility[0] == pytest.approx(sdof.displacement_transmissibility, rel=1e-12)
+    assert mdof.amplitudes[0] == pytest.approx(sdof.amplitude, rel=1e-12)
+    assert mdof.relative_amplitudes[0] == pytest.approx(sdof.relative_amplitude, rel=1e-12)
+    # phases: the same lags (the sdof writes sin wt, the mdof cos wt: a common shift)
+    assert math.cos(mdof.phases[0] - sdof.phase) == pytest.approx(1.0, abs=1e-12)
+    assert math.cos(mdof.relative_phases[0] - sdof.relative_phase) == pytest.approx(1.0, abs=1e-12)
+
+
+def test_harmonic_support_motion_rules_and_influence():
+    s = three_springs()
+    with pytest.raises(ModelError, match="force: is required: give force, base_amplitude"):
+        harmonic_response(s, frequency=3.0)
+    with pytest.raises(ModelError, match="base_influence: needs base_amplitude"):
+        harmonic_response(s, force=[1, 0], frequency=3.0, base_influence=[1, 0])
+    # walls on both sides moving together: K r = (k, k) for r = (1, 1)
+    r = harmonic_response(s, base_amplitude=1.0, frequency=0.0)
+    np.testing.assert_allclose(r.amplitudes, [1.0, 1.0], rtol=1e-12)  # static: rigid motion
+    np.testing.assert_allclose(r.relative_amplitudes, [0.0, 0.0], atol=1e-12)
+    # only the left wall moves (r = (1, 0) is not a rigid motion): the load is K r = (2k, -k)
+    # on this matrix-defined model, the influence vector's definition
+    r = harmonic_response(s, base_amplitude=1.0, frequency=0.0, base_influence=[1, 0])
+    np.testing.assert_allclose(r.amplitudes, [1.0, 0.0], atol=1e-12)
+
+
 # -- frequency response ------------------------------------------------------------------------
 
 

@@ -129,6 +129,8 @@ _DIMENSIONS = {
     "displacement": ("length", "angle"),
     "velocity": ("velocity", "frequency"),
     "force": ("force", "torque"),
+    "angle": ("angle",),
+    "number": ("dimensionless",),
 }
 
 
@@ -149,11 +151,12 @@ def _read_values(values: Any, dimensions: tuple[str, ...]) -> np.ndarray:
     return np.array(numbers, dtype=float)
 
 
-def dof_values(kind: Literal["displacement", "velocity", "force"]) -> Any:
+def dof_values(kind: Literal["displacement", "velocity", "force", "angle", "number"]) -> Any:
     """A settings type: a list with one value per DOF, translational or rotational.
 
     ``"displacement"`` takes lengths or angles, ``"velocity"`` velocities or angular
-    velocities, ``"force"`` forces or torques (a plain number is SI). None stays None.
+    velocities, ``"force"`` forces or torques, ``"angle"`` angles (``"90 deg"``),
+    ``"number"`` plain numbers (a plain number is SI). None stays None.
     """
     dimensions = _DIMENSIONS[kind]
 
@@ -940,17 +943,36 @@ def harmonic_solve(
 
 @dataclass(frozen=True)
 class HarmonicResponse(Result):
-    """Steady-state response to F cos(w t) (DESIGN.md section 5, mdof ``harmonic``).
+    """Steady-state response to harmonic forces and support motion (DESIGN.md section 5, mdof
+    ``harmonic``).
 
-    x_j(t) = amplitudes_j cos(w t - phases_j); the phases are lags behind the force.
+    x_j(t) = amplitudes_j cos(w t - phases_j); the phases are lags behind cos(w t), the
+    reference of a force with zero ``force_phase`` and of the support motion y = Y cos(w t).
     """
 
     frequency_rad_s: float = value("rad/s", "forcing frequency w")
     frequency_hz: float = value("Hz", "w / 2 pi")
-    amplitudes: np.ndarray = value("m", "|X_j|, one per DOF (rad for rotations)")
+    amplitudes: np.ndarray = value("m", "|X_j|, one per DOF (rad for rotations; absolute motion)")
     phases: np.ndarray = value("rad", "phase lag phi_j of x_j = |X_j| cos(w t - phi_j)")
     complex_amplitudes: np.ndarray = value("m", "X_j = |X_j| e^{-i phi_j}", table=False)
-    force: np.ndarray = value("N", "force amplitudes F_j", table=False)
+    force: np.ndarray = value("N", "applied force amplitudes F_j", table=False)
+    force_phase: np.ndarray = value(
+        "rad", "phase psi_j of each applied force F_j cos(w t + psi_j)", table=False
+    )
+    base_amplitude: float | None = value("m", "Y of the support motion y = Y cos(w t)")
+    relative_amplitudes: np.ndarray | None = value(
+        "m", "|Z_j| of the motion relative to the support, z_j = x_j - r_j y", table=False
+    )
+    relative_phases: np.ndarray | None = value("rad", "phase lag of z_j behind y", table=False)
+    transmissibility: np.ndarray | None = value(
+        "", "|X_j| / Y, the absolute motion per unit support motion", table=False
+    )
+    support_force: np.ndarray | None = value(
+        "N",
+        "K_g Y + i w C_g Y: the complex force the support motion applies through the "
+        "ground springs and dampers",
+        table=False,
+    )
 
     def summary(self) -> list[tuple[str, str, str]]:
         rows = super().summary()
@@ -958,6 +980,9 @@ class HarmonicResponse(Result):
             rows.append((f"amplitudes[{j}]", format_value(x), f"|X_{j}| [m or rad]"))
         for j, phi in enumerate(self.phases[:SUMMARY_DOFS]):
             rows.append((f"phases[{j}]", format_value(phi, "rad"), f"phase lag of x_{j}"))
+        if self.relative_amplitudes is not None:
+            for j, z in enumerate(self.relative_amplitudes[:SUMMARY_DOFS]):
+                rows.append((f"relative_amplitudes[{j}]", format_value(z), f"|x_{j} - r_{j} y|"))
         return rows
 
     def plot(self, ax: Any = None) -> Any:
@@ -974,32 +999,65 @@ class HarmonicResponse(Result):
 
 
 def _harmonic_problems(system: MDOF, settings: Mapping[str, Any]) -> list[Problem]:
-    """One force per DOF."""
-    return _per_dof_problems(settings, system.dof, "force")
+    """One force, phase and influence value per DOF; a force or a support motion."""
+    problems = _per_dof_problems(settings, system.dof, "force", "force_phase", "base_influence")
+    if settings["force"] is None and settings["base_amplitude"] is None:
+        problems.append(Problem("force", "is required: give force, base_amplitude or both"))
+    if settings["force_phase"] is not None and settings["force"] is None:
+        problems.append(Problem("force_phase", "needs force"))
+    if settings["base_influence"] is not None and settings["base_amplitude"] is None:
+        problems.append(Problem("base_influence", "needs base_amplitude"))
+    return problems
+
+
+def support_load(system: MDOF, influence: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
+    """(K r, C r): the loads per unit support displacement and velocity.
+
+    With every DOF moving r_j y with the support, the springs and dampers to ground carry the
+    support motion: M x'' + C x' + K x = K r y + C r y' (Chopra, *Dynamics of Structures*, 4th
+    ed., section 9.4, support excitation; for a spring network K r is each mass's ground
+    stiffness, the springs between masses cancelling). C r is None without damping.
+    """
+    k_r = np.asarray(system.stiffness_matrix @ influence, dtype=float)
+    c = system.damping_matrix
+    return k_r, None if c is None else np.asarray(c @ influence, dtype=float)
 
 
 @analysis(check=_harmonic_problems)
 def harmonic_response(
     system: MDOF,
     *,
-    force: dof_values("force"),
+    force: dof_values("force") = None,
     frequency: quantity("frequency", "nonnegative"),
+    force_phase: dof_values("angle") = None,
+    base_amplitude: quantity("length", "positive", rotational="angle") | None = None,
+    base_influence: dof_values("number") = None,
 ) -> HarmonicResponse:
-    """Steady-state response to harmonic forces F_j cos(w t) at every DOF.
+    """Steady-state response to harmonic forces F_j cos(w t + psi_j) and support motion.
 
     Parameters
     ----------
     system : MDOF
-    force : list [N or N m]
-        Force (torque) amplitudes, one per DOF, all in phase (a negative value is in
-        antiphase).
+    force : list [N or N m], optional
+        Force (torque) amplitudes, one per DOF (a negative value is in antiphase).
     frequency : float or str [rad/s]
         The forcing frequency w (``"10 Hz"`` is 2 pi 10 rad/s).
+    force_phase : list [rad], optional
+        The phase psi_j of each force, one per DOF (``"90 deg"``; default all 0): the complex
+        amplitude F_j e^{i psi_j}. A positive phase leads.
+    base_amplitude : float or str [m or rad], optional
+        Y of the support motion y = Y cos(w t), carried by the springs and dampers to ground:
+        the load K r Y + i w C r Y (:func:`support_load`).
+    base_influence : list, optional
+        r_j, how far each DOF moves with a unit support motion when the springs are
+        unstretched (default 1 for every DOF: a rigid translation; 0 for a rotation).
 
     Returns
     -------
     HarmonicResponse
-        ``amplitudes`` and ``phases`` (lags) of every DOF: X = (K - w^2 M + i w C)^{-1} F.
+        ``amplitudes`` and ``phases`` (lags) of every DOF: X = (K - w^2 M + i w C)^{-1} F,
+        the absolute motion; with a support motion ``relative_amplitudes`` and
+        ``relative_phases`` of z = x - r y and ``transmissibility`` |X_j| / Y.
 
     Examples
     --------
@@ -1010,7 +1068,15 @@ def harmonic_response(
     [0.666666666667, 0.333333333333]
     """
     n = system.dof
-    f = force
+    f_real = _per_dof(force, n)
+    psi = _per_dof(force_phase, n)
+    f = f_real * np.exp(1j * psi)
+    ground = None
+    if base_amplitude is not None:
+        influence = np.ones(n) if base_influence is None else base_influence
+        k_r, c_r = support_load(system, influence)
+        ground = base_amplitude * (k_r + (0.0 if c_r is None else 1j * frequency * c_r))
+        f = f + ground
     if _operator(system.damping_matrix):  # modal damping of a sparse model: by its modes
         forced = np.flatnonzero(f)
         h, _, _ = receptance(system, np.array([frequency]), forced, np.arange(n), "modal")
@@ -1019,13 +1085,22 @@ def harmonic_response(
         x = harmonic_solve(
             system.mass_matrix, system.damping_matrix, system.stiffness_matrix, f, frequency
         )
+    relative = None
+    if base_amplitude is not None:
+        relative = x - influence * base_amplitude
     return HarmonicResponse(
         frequency_rad_s=frequency,
         frequency_hz=frequency / (2 * math.pi),
         amplitudes=np.abs(x),
         phases=-np.angle(x),
         complex_amplitudes=x,
-        force=f,
+        force=f_real,
+        force_phase=psi,
+        base_amplitude=base_amplitude,
+        relative_amplitudes=None if relative is None else np.abs(relative),
+        relative_phases=None if relative is None else -np.angle(relative),
+        transmissibility=None if relative is None else np.abs(x) / base_amplitude,
+        support_force=ground,
     )
 
 
