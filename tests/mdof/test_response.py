@@ -1157,3 +1157,100 @@ def test_default_frf_meets_its_tolerance_and_the_bound_holds(damping, dof):
         assert r.method in ("modal+direct", "direct") and r.direct_frequencies > 0
     out = r.to_dict()
     assert len(out["error_estimate"]) == 300 and out["relative_error_estimate"] <= 1e-6
+
+
+# -- support (base) motion in time_response ------------------------------------------------------
+@pytest.mark.parametrize("zeta", [0.0, 0.1, 1.0])
+def test_time_response_base_acceleration_step_one_dof_closed_form(zeta):
+    # a constant support acceleration a0 from rest: m z'' + c z' + k z = -m a0, the step
+    # response z = -(a0 / wn^2) (1 - e^{-zeta wn t} (cos wd t + zeta wn / wd sin wd t)) (Rao
+    # eq. 4.x, the response to a step force), y = a0 t^2 / 2, x = z + y
+    m, k, a0 = 2.0, 800.0, 3.0
+    wn = 20.0
+    c = 2 * zeta * math.sqrt(k * m)
+    one = MDOF(
+        masses=[m],
+        springs=[{"between": [0, "ground"], "stiffness": k}],
+        **({"dampers": [{"between": [0, "ground"], "damping": c}]} if c else {}),
+    )
+    r = time_response(one, base_acceleration={"time": [0, 2], "value": [a0, a0]}, points=2001)
+    t = r.time
+    if zeta < 1:
+        wd = wn * math.sqrt(1 - zeta**2)
+        shape = np.exp(-zeta * wn * t) * (np.cos(wd * t) + zeta * wn / wd * np.sin(wd * t))
+    else:
+        shape = np.exp(-wn * t) * (1 + wn * t)
+    z = -(a0 / wn**2) * (1 - shape)
+    y = 0.5 * a0 * t**2
+    np.testing.assert_allclose(r.relative_displacement[0], z, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(r.base_displacement, y, rtol=1e-13)
+    np.testing.assert_allclose(r.base_velocity, a0 * t, rtol=1e-13)
+    np.testing.assert_allclose(r.displacement[0], z + y, rtol=0, atol=1e-12)
+    # the same as sdof's own response to the force -m a0 (the relative motion)
+    from aerovib import SDOF
+
+    sdof = SDOF(mass=m, stiffness=k, damping_ratio=zeta).forcing(
+        force={"table": {"time": [0, 2], "value": [-m * a0, -m * a0]}},
+        duration=2.0,
+        time_step=0.001,
+    )
+    np.testing.assert_allclose(sdof.time, t, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(r.relative_displacement[0], sdof.displacement, rtol=0, atol=1e-12)
+
+
+def test_time_response_base_acceleration_three_dof_against_a_state_space_reference():
+    # a three-mass chain on a moving support, a ramp-and-hold support acceleration; the
+    # reference integrates the absolute form M x'' + C x' + K x = K r y + C r y' (solve_ivp,
+    # DOP853, rtol 1e-12) with y, y' the exact integrals of the ramp
+    masses, k, c = [1.0, 2.0, 1.5], [900.0, 500.0, 300.0], [1.2, 0.6, 0.4]
+    springs = [{"between": [0, "ground"], "stiffness": k[0]}]
+    springs += [{"between": [i - 1, i], "stiffness": k[i]} for i in (1, 2)]
+    dampers = [
+        {"between": [0, "ground"], "damping": c[0]},
+        {"between": [2, "ground"], "damping": 0.8},
+    ]
+    dampers += [{"between": [i - 1, i], "damping": c[i]} for i in (1, 2)]
+    s = MDOF(masses=masses, springs=springs, dampers=dampers)  # general damping
+    table = {"time": [0.0, 0.5, 1.0, 3.0], "value": [0.0, 4.0, -2.0, -2.0]}
+    r = time_response(s, base_acceleration=table, duration=3.0, points=3001)
+    M, K = s.mass_matrix, s.stiffness_matrix
+    C = s.damping_matrix
+    ones = np.ones(3)
+
+    def ground(t):
+        tt, aa = np.array(table["time"]), np.array(table["value"])
+        y = yd = 0.0
+        for j in range(len(tt) - 1):
+            h = min(max(t - tt[j], 0.0), tt[j + 1] - tt[j])
+            slope = (aa[j + 1] - aa[j]) / (tt[j + 1] - tt[j])
+            y += yd * h + aa[j] * h * h / 2 + slope * h**3 / 6
+            yd += aa[j] * h + slope * h * h / 2
+        return y, yd
+
+    def rhs(t, u):
+        y, yd = ground(t)
+        x, v = u[:3], u[3:]
+        return np.r_[v, np.linalg.solve(M, K @ ones * y + C @ ones * yd - C @ v - K @ x)]
+
+    breaks = table["time"]
+    sol = scipy.integrate.solve_ivp(
+        rhs, (0, 3), np.zeros(6), method="DOP853", rtol=1e-12, atol=1e-15, t_eval=r.time,
+        first_step=1e-4, max_step=0.01,
+    )  # fmt: skip
+    assert breaks[-1] == 3.0
+    scale = np.abs(sol.y[:3]).max()
+    np.testing.assert_allclose(r.displacement, sol.y[:3], rtol=0, atol=1e-8 * scale)
+    np.testing.assert_allclose(r.velocity, sol.y[3:], rtol=0, atol=1e-7 * np.abs(sol.y[3:]).max())
+    y = np.array([ground(t)[0] for t in r.time])
+    np.testing.assert_allclose(r.relative_displacement, sol.y[:3] - y, rtol=0, atol=1e-8 * scale)
+    # the model file: the same grammar
+    text = (
+        '[system]\nkind = "mdof"\nmasses = [1.0]\n'
+        'springs = [{ between = [0, "ground"], stiffness = 100.0 }]\n'
+        '[[analysis]]\nkind = "time_response"\n'
+        'base_acceleration = { time = [0, 1], value = ["9.81 m/s^2", "9.81 m/s^2"] }\n'
+    )
+    out = run(loads(text)).analyses[0].result
+    assert out.base_acceleration[0] == pytest.approx(9.81)
+    with pytest.raises(ModelError, match=r"base_influence: needs base_acceleration"):
+        run(loads(text.split("base_acceleration")[0] + "base_influence = [1]\nduration = 1\n"))

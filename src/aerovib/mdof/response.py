@@ -81,6 +81,7 @@ from .statespace import DENSE_LIMIT as STATE_SPACE_LIMIT
 from .system import MDOF
 
 __all__ = [
+    "BaseAcceleration",
     "DofSelection",
     "ForceHistory",
     "FrequencyResponse",
@@ -99,6 +100,8 @@ __all__ = [
     "receptance_estimated",
     "receptance_modal",
     "residual_flexibility",
+    "support_load",
+    "support_motion",
     "time_response",
 ]
 
@@ -1393,6 +1396,49 @@ class ForceHistory(pydantic.BaseModel):
         return self
 
 
+class BaseAcceleration(pydantic.BaseModel):
+    """The support's acceleration history y''(t): a table (``time``, ``value``) or a CSV file.
+
+    Linear between the points, the end values outside them; the support starts at rest at
+    y = 0.
+    """
+
+    model_config = ConfigDict(extra="forbid")
+
+    time: list[quantity("time")] | None = None
+    value: list[quantity("acceleration", rotational="angular_acceleration")] | None = None
+    csv: DataFile | None = None
+    column: str = "value"
+
+    @pydantic.model_validator(mode="after")
+    def _check(self) -> BaseAcceleration:
+        if self.csv is not None:
+            if self.time is not None or self.value is not None:
+                raise fail("give csv or time and value, not both", key="csv")
+            return self
+        if self.time is None or self.value is None:
+            raise fail("needs time and value (lists of equal length) or csv", key="time")
+        _check_table(np.asarray(self.time), np.asarray(self.value), "time")
+        return self
+
+
+def _as_table(entry: BaseAcceleration | None) -> dict[str, Any] | None:
+    return None if entry is None else entry.model_dump()
+
+
+BaseTable = Annotated[BaseAcceleration | None, AfterValidator(_as_table)]
+
+
+def support_motion(a: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """y, y' from y'' linear between samples, from rest at y = 0 (exact: the cubic and its slope).
+
+    v_{k+1} = v_k + dt (a_k + a_{k+1}) / 2,  y_{k+1} = y_k + dt v_k + dt^2 (2 a_k + a_{k+1}) / 6.
+    """
+    v = np.concatenate([[0.0], np.cumsum(0.5 * dt * (a[:-1] + a[1:]))])
+    y = np.concatenate([[0.0], np.cumsum(dt * v[:-1] + dt * dt * (2 * a[:-1] + a[1:]) / 6)])
+    return y, v
+
+
 def _as_tables(entries: list[ForceHistory] | None) -> list[dict[str, Any]] | None:
     """Validated force histories as plain tables (JSON-ready settings)."""
     return None if entries is None else [e.model_dump() for e in entries]
@@ -1462,6 +1508,13 @@ class TimeResponse(Result):
     forced: np.ndarray = value("", "the DOFs with a force, one row each", table=False)
     force: np.ndarray = value("N", "f_j(t) at the forced DOFs, one list each", table=False)
     peak_displacement: np.ndarray = value("m", "max |x_j(t)| over the samples, per output DOF")
+    relative_displacement: np.ndarray | None = value(
+        "m", "support motion: z_j = x_j - r_j y, one list per output DOF", table=False
+    )
+    relative_velocity: np.ndarray | None = value("m/s", "z_j'(t)", table=False)
+    base_displacement: np.ndarray | None = value("m", "the support's y(t)", table=False)
+    base_velocity: np.ndarray | None = value("m/s", "y'(t)", table=False)
+    base_acceleration: np.ndarray | None = value("m/s^2", "y''(t) at the samples", table=False)
     poles: np.ndarray = value(
         "1/s",
         "eigenvalues lambda of the modes superposed (two per mode, conjugates adjacent, upper "
@@ -1498,7 +1551,11 @@ def _time_problems(system: MDOF, settings: Mapping[str, Any]) -> list[Problem]:
     ]
     if method == "modal" and system.damping_kind == "general":
         problems.append(Problem("method", _MODAL_NEEDS_PROPORTIONAL + "'state_space' (or 'auto')"))
-    problems += _per_dof_problems(settings, n, "initial_displacement", "initial_velocity")
+    problems += _per_dof_problems(
+        settings, n, "initial_displacement", "initial_velocity", "base_influence"
+    )
+    if settings["base_influence"] is not None and settings["base_acceleration"] is None:
+        problems.append(Problem("base_influence", "needs base_acceleration"))
     rows = _selected(settings["output"], n, "output", problems)
     problems += _size_problems(rows, settings["points"])
     if _time_coupled(system, method):
@@ -1518,6 +1575,8 @@ def time_response(
     output: DofSelection = "all",
     modes: Count | None = None,
     method: Literal["auto", "modal", "state_space"] = "auto",
+    base_acceleration: BaseTable = None,
+    base_influence: dof_values("number") = None,
 ) -> TimeResponse:
     """Response to arbitrary force histories by exact discretization in modal coordinates.
 
@@ -1550,6 +1609,18 @@ def time_response(
         are exact for a force linear between samples; for a truncated basis (a sparse
         model) the damping coupling to the modes left out is neglected and their static
         response added.
+    base_acceleration : table, optional
+        The support's acceleration y''(t) [m/s^2]: ``{ time = [...], value = [...] }`` or
+        ``{ csv = "ground.csv", column = "value" }``, linear between its points; the
+        support starts at rest at y = 0. The springs and dampers to ground carry it, M x'' +
+        C x' + K x = K r y + C r y' (Chopra, *Dynamics of Structures*, 4th ed., section 9.4),
+        solved in the motion relative to the support, M z'' + C z' + K z = -M r y'', z = x - r
+        y (exact for y'' linear between samples; y and y' are its exact integrals).
+        ``displacement`` and ``velocity`` are then absolute, ``relative_displacement`` and
+        ``relative_velocity`` relative; ``initial_displacement`` and ``initial_velocity``
+        are x(0) and x'(0).
+    base_influence : list, optional
+        r_j, each DOF's motion per unit support motion (default 1 for every DOF).
 
     Returns
     -------
@@ -1576,16 +1647,35 @@ def time_response(
     x0 = _per_dof(initial_displacement, n)
     v0 = _per_dof(initial_velocity, n)
     outputs = dof_indices(output, n, "output")
+    base_history = None
+    if base_acceleration is not None:
+        try:
+            base_history = _history(base_acceleration)
+        except ModelError as error:
+            raise error.within("base_acceleration") from None
     if duration is None:
-        end = max((float(h[0][-1]) for h in histories), default=0.0)
+        tables = histories + ([base_history] if base_history is not None else [])
+        end = max((float(h[0][-1]) for h in tables), default=0.0)
         duration = end if end > 0 else _default_duration(system)
     t = np.linspace(0.0, duration, points)
     dt = float(t[1] - t[0])
 
-    forced = np.array(sorted({e["dof"] for e in forces}), dtype=int)
+    ground = None
+    if base_history is not None:
+        times, values = base_history
+        influence = np.ones(n) if base_influence is None else base_influence
+        ground_a = np.interp(t, times, values)
+        inertia = np.asarray(system.mass_matrix @ influence, dtype=float)
+        ground = (influence, ground_a, *support_motion(ground_a, dt))
+    forced_dofs = {e["dof"] for e in forces}
+    if ground is not None:
+        forced_dofs |= set(np.flatnonzero(inertia).tolist())
+    forced = np.array(sorted(forced_dofs), dtype=int)
     load = np.zeros((forced.size, t.size))
     for entry, (times, values) in zip(forces, histories, strict=True):
         load[np.searchsorted(forced, entry["dof"])] += np.interp(t, times, values)
+    if ground is not None:  # the effective load -M r y'' of the relative motion
+        load -= inertia[forced, None] * ground_a[None, :]
 
     count = _time_modes(system, modes)
     coupled = _time_coupled(system, method)
@@ -1623,7 +1713,20 @@ def time_response(
         )
         x += r[0] @ load
         v += r[0] @ np.gradient(load, dt, axis=1)
+    relative = {}
+    if ground is not None:
+        influence, ground_a, y, yd = ground
+        relative = {
+            "relative_displacement": x,
+            "relative_velocity": v,
+            "base_displacement": y,
+            "base_velocity": yd,
+            "base_acceleration": ground_a,
+        }
+        x = x + influence[outputs, None] * y[None, :]
+        v = v + influence[outputs, None] * yd[None, :]
     return TimeResponse(
+        **relative,
         method="state_space" if coupled else "modal",
         modes=wr.size,
         residual=correct,
