@@ -28,6 +28,7 @@ from aerovib import AnalysisError, ModelError, loads, run
 from aerovib.cli import examples_dir
 from aerovib.mdof import MDOF
 from aerovib.mdof.response import (
+    forced_response,
     free_vibration,
     frequency_response,
     harmonic_response,
@@ -1254,3 +1255,140 @@ def test_time_response_base_acceleration_three_dof_against_a_state_space_referen
     assert out.base_acceleration[0] == pytest.approx(9.81)
     with pytest.raises(ModelError, match=r"base_influence: needs base_acceleration"):
         run(loads(text.split("base_acceleration")[0] + "base_influence = [1]\nduration = 1\n"))
+
+
+# -- pulses, records and periodic forces (mdof forcing) ------------------------------------------
+_SIGNALS = [
+    {"pulse": "half_sine", "amplitude": 10.0, "duration": 0.05},
+    {"pulse": "rectangular", "amplitude": 10.0, "duration": 0.2},
+    {"pulse": "triangular", "amplitude": 4.0, "duration": 0.12},
+    {"table": {"time": [0, 0.1, 0.3], "value": [0, 5, 2]}},
+    {"periodic": {"wave": "square", "amplitude": 10, "period": 0.5}},
+    {"periodic": {"table": {"time": [0, 0.2, 0.4], "value": [0, 3, 0]}}},
+]
+
+
+@pytest.mark.parametrize("force", _SIGNALS)
+def test_forcing_one_dof_is_the_sdof_forcing(force):
+    # the sdof forcing analysis (its own closed forms and exact discretization) on the same
+    # system as a 1-DOF mdof model: the same samples
+    from aerovib import SDOF
+
+    m, k, zeta = 2.0, 800.0, 0.05
+    c = 2 * zeta * math.sqrt(k * m)
+    one = MDOF(
+        masses=[m],
+        springs=[{"between": [0, "ground"], "stiffness": k}],
+        dampers=[{"between": [0, "ground"], "damping": c}],
+    )
+    a = forced_response(one, force=force, duration=1.0)
+    b = SDOF(mass=m, stiffness=k, damping_ratio=zeta).forcing(force=force, duration=1.0)
+    np.testing.assert_array_equal(a.time, b.time)
+    scale = np.abs(b.displacement).max()
+    np.testing.assert_allclose(a.displacement[0], b.displacement, rtol=0, atol=1e-10 * scale)
+    assert a.peak_displacement[0] == pytest.approx(b.peak_displacement, rel=1e-9)
+
+
+def _three_mass(general=False, strong=False):
+    """Three masses in a chain on the ground: Rayleigh damping, or general (dampers)."""
+    springs = [{"between": [0, "ground"], "stiffness": 900.0}]
+    springs += [{"between": [0, 1], "stiffness": 500.0}, {"between": [1, 2], "stiffness": 300.0}]
+    gain = 8.0 if strong else 1.0
+    if not general:
+        return MDOF(
+            masses=[1.0, 2.0, 1.5],
+            springs=springs,
+            damping={"rayleigh": {"alpha": 0.5 * gain, "beta": 1e-3 * gain}},
+        )
+    dampers = [
+        {"between": [0, "ground"], "damping": 1.2 * gain},
+        {"between": [0, 1], "damping": 0.6 * gain},
+    ]
+    dampers.append({"between": [2, "ground"], "damping": 2.0 * gain})
+    return MDOF(masses=[1.0, 2.0, 1.5], springs=springs, dampers=dampers)
+
+
+@pytest.mark.parametrize("general", [False, True])
+def test_forcing_pulse_three_dof_against_the_matrix_exponential(general):
+    # a rectangular pulse F0 on DOF 2 for t_d, then nothing: the state-space solution
+    # z(t) = e^{A t} z0 + A^{-1} (e^{A t} - I) B F0 during the pulse, free after (exact)
+    s = _three_mass(general)
+    f0, td = 5.0, 0.3
+    r = forced_response(s, force={"pulse": "rectangular", "amplitude": f0, "duration": td},
+                        dof=2, duration=2.0)  # fmt: skip
+    M, K = s.mass_matrix, s.stiffness_matrix
+    C = s.damping_matrix
+    a = state_matrices(M, C, K).A
+    b = np.r_[np.zeros(3), np.linalg.solve(M, np.array([0, 0, f0]))]
+
+    def state(t):
+        if t <= td:
+            return np.linalg.solve(a, (scipy.linalg.expm(a * t) - np.eye(6)) @ b)
+        return scipy.linalg.expm(a * (t - td)) @ state(td)
+
+    samples = r.time[:: max(1, r.time.size // 40)]
+    z = np.array([state(t) for t in samples]).T
+    x = r.displacement[:, :: max(1, r.time.size // 40)]
+    np.testing.assert_allclose(x, z[:3], rtol=0, atol=1e-10 * np.abs(z[:3]).max())
+    assert r.method == ("state_space" if general else "modal")
+
+
+@pytest.mark.parametrize("general", [False, True])
+def test_forcing_periodic_three_dof_is_the_long_time_response(general):
+    # the steady state to a triangle wave on DOF 1 against a direct reference: M x'' + C x' +
+    # K x = b F(t) integrated from rest for 40 periods (solve_ivp, DOP853, the wave's corners
+    # at tau/4 and 3 tau/4 as breakpoints), its transient decayed below 1e-9 (zeta_1 ~ 0.2)
+    s = _three_mass(general, strong=True)
+    tau, amp = 0.5, 10.0
+    force = {"periodic": {"wave": "triangle", "amplitude": amp, "period": tau}}
+    r = forced_response(s, force=force, dof=1, duration=tau)
+    assert r.response_synthesis_error <= 1e-6 and r.period == tau
+    M, K, C = s.mass_matrix, s.stiffness_matrix, s.damping_matrix
+    b = np.array([0.0, 1.0, 0.0])
+
+    def rhs(t, u):
+        f = 2 * amp / math.pi * math.asin(max(-1.0, min(1.0, math.sin(2 * math.pi * t / tau))))
+        return np.r_[u[3:], np.linalg.solve(M, f * b - C @ u[3:] - K @ u[:3])]
+
+    y, reference = np.zeros(6), []
+    for p in range(40):
+        for lo, hi in ((0.0, 0.25), (0.25, 0.75), (0.75, 1.0)):
+            last = p == 39
+            span = (p * tau + lo * tau, p * tau + hi * tau)
+            inside = (r.time >= lo * tau) & (r.time <= hi * tau)
+            sol = scipy.integrate.solve_ivp(
+                rhs, span, y, method="DOP853", rtol=1e-12, atol=1e-16,
+                t_eval=p * tau + r.time[inside] if last else None,
+            )  # fmt: skip
+            y = sol.y[:, -1]
+            if last:
+                reference.append(sol.y[:3][:, : -1 if hi < 1.0 else None])
+    reference = np.concatenate(reference, axis=1)[:, :-1]  # one period, without its end
+    x = r.displacement[:, :-1]
+    # pointwise to 2e-5 (at the wave's corners the truncated series is least accurate)...
+    np.testing.assert_allclose(x, reference, rtol=0, atol=2e-5 * np.abs(x).max())
+    # ...and in RMS over the period the truncation error reported (Parseval: the dropped tail)
+    rms = np.sqrt(np.mean((x - reference) ** 2, axis=1) / np.mean(x**2, axis=1))
+    assert np.all(rms <= 1.5 * r.response_synthesis_error + 1e-9)
+
+
+def test_forcing_distribution_and_rules():
+    s = _three_mass()
+    pulse = {"pulse": "triangular", "amplitude": 2.0, "duration": 0.1}
+    both = forced_response(s, force=pulse, distribution=[1.0, 0.0, -0.5], duration=0.5)
+    a = forced_response(s, force=pulse, dof=0, duration=0.5)
+    c = forced_response(s, force=pulse, dof=2, duration=0.5)
+    np.testing.assert_allclose(both.displacement, a.displacement - 0.5 * c.displacement,
+                               rtol=0, atol=1e-14)  # fmt: skip
+    with pytest.raises(ModelError, match="dof: DOF 3 is out of range"):
+        forced_response(s, force=pulse, dof=3)
+    periodic = {"periodic": {"wave": "square", "amplitude": 1, "period": 0.5}}
+    with pytest.raises(ModelError, match="initial_velocity: is not used with a periodic force"):
+        forced_response(s, force=periodic, initial_velocity=[0, 0, 1])
+    text = (
+        '[system]\nkind = "mdof"\nmasses = [1.0]\n'
+        'springs = [{ between = [0, "ground"], stiffness = 100.0 }]\n'
+        '[[analysis]]\nkind = "forcing"\n'
+        'force = { pulse = "half_sine", amplitude = "1 kN", duration = "10 ms" }\n'
+    )
+    assert run(loads(text)).analyses[0].result.peak_displacement.size == 1

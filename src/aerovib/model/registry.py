@@ -59,6 +59,7 @@ ANALYSES: dict[str, dict[str, object]] = {
         "harmonic": response.harmonic_response,
         "frf": response.frequency_response,
         "time_response": response.time_response,
+        "forcing": response.forced_response,
         "absorber": absorber.vibration_absorber,
     },
     "lagrange": {

@@ -38,7 +38,9 @@ series follows from Parseval's theorem without sampling anything.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -50,7 +52,9 @@ __all__ = [
     "FourierSeries",
     "SteadyState",
     "fourier_series",
+    "periodic_force",
     "periodic_steady_state",
+    "periodic_steady_state_of",
     "table_fourier_series",
     "wave",
 ]
@@ -395,6 +399,22 @@ def periodic_steady_state(
         )
     with np.errstate(divide="ignore", invalid="ignore"):
         response = np.where(forced, series.coefficients / dynamic, 0.0)
+    return periodic_steady_state_of(series, response, harmonics, tolerance)
+
+
+def periodic_steady_state_of(
+    series: FourierSeries,
+    response: np.ndarray,
+    harmonics: int | None = None,
+    tolerance: float = 1e-6,
+) -> SteadyState:
+    """The steady state of given harmonic responses X_n to the force ``series``, truncated.
+
+    ``response`` holds X_n = H(n omega) C_n for every harmonic of ``series`` (an sdof
+    system's, or one DOF of an mdof system's through its FRF). Keeps ``harmonics``, or the
+    fewest whose dropped tail has a relative RMS at most ``tolerance`` (Parseval).
+    """
+    response = np.asarray(response, dtype=complex)
     power = np.abs(response) ** 2
     power[1:] *= 0.5
     tail = np.concatenate([np.cumsum(power[::-1])[::-1][1:], [0.0]])  # sum over n > N
@@ -408,3 +428,45 @@ def periodic_steady_state(
     return SteadyState(
         series.truncated(harmonics), response[: harmonics + 1], float(error[harmonics])
     )
+
+
+def periodic_force(
+    spec: dict, unit: str = "N"
+) -> tuple[FourierSeries, str, Callable[[np.ndarray], np.ndarray]]:
+    """The series (with enough harmonics to judge the truncation), a label and F(t) of a
+    validated periodic force table (``wave``, or a ``table`` or ``file`` giving one period)."""
+    if "wave" in spec:
+        name, amplitude, period, mean = (
+            spec["wave"],
+            spec["amplitude"],
+            spec["period"],
+            spec["mean"],
+        )
+        full = fourier_series(
+            name, amplitude, period, max(spec["harmonics"] or 0, MAX_HARMONICS), mean
+        )
+        label = f"a {name} wave of amplitude {amplitude:.6g} {unit}, period {period:.6g} s"
+
+        def force_of(t: np.ndarray) -> np.ndarray:
+            return wave(name, amplitude, period, t, mean)
+
+        return full, label, force_of
+    if "table" in spec:
+        time, values = spec["table"]["time"], spec["table"]["value"]
+        label = f"a periodic table of {time.size} samples"
+    else:
+        from .transient import read_table_file
+
+        time, values = read_table_file(Path(spec["file"]))
+        label = f"the period in {Path(spec['file']).name}"
+    period = float(time[-1] - time[0])
+    h = (time[-1] - time[0]) / (time.size - 1)
+    even = np.max(np.abs(time - (time[0] + h * np.arange(time.size)))) <= 1e-6 * h
+    cap = MAX_HARMONICS if even else max(64, min(MAX_HARMONICS, 4_000_000 // time.size))
+    full = table_fourier_series(time, values, max(spec["harmonics"] or 0, cap))
+
+    def force_of(t: np.ndarray) -> np.ndarray:
+        phase = time[0] + np.mod(t - time[0], period)
+        return np.interp(phase, time, values)
+
+    return full, label, force_of

@@ -65,10 +65,8 @@ from .periodic import (
     MAX_HARMONICS,
     WAVES,
     SteadyState,
-    fourier_series,
+    periodic_force,
     periodic_steady_state,
-    table_fourier_series,
-    wave,
 )
 from .system import SDOF, rotational_rows
 
@@ -862,40 +860,8 @@ def _periodic_response(
     time_step: float | None,
 ) -> TimeResponse:
     m, c, k = system.m, system.c, system.k
-    if "wave" in spec:
-        name, amplitude, period, mean = (
-            spec["wave"],
-            spec["amplitude"],
-            spec["period"],
-            spec["mean"],
-        )
-        full = fourier_series(
-            name, amplitude, period, max(spec["harmonics"] or 0, MAX_HARMONICS), mean
-        )
-        unit = "N m" if system.coordinate == "rotation" else "N"
-        label = f"a {name} wave of amplitude {amplitude:.6g} {unit}, period {period:.6g} s"
-
-        def force_of(t: np.ndarray) -> np.ndarray:
-            return wave(name, amplitude, period, t, mean)
-    else:
-        if "table" in spec:
-            time, values = spec["table"]["time"], spec["table"]["value"]
-            label = f"a periodic table of {time.size} samples"
-        else:
-            time, values = read_table_file(Path(spec["file"]))
-            label = f"the period in {Path(spec['file']).name}"
-        period = float(time[-1] - time[0])
-        cap = (
-            MAX_HARMONICS
-            if _even_spacing(time)
-            else max(64, min(MAX_HARMONICS, 4_000_000 // time.size))
-        )
-        full = table_fourier_series(time, values, max(spec["harmonics"] or 0, cap))
-
-        def force_of(t: np.ndarray) -> np.ndarray:
-            phase = time[0] + np.mod(t - time[0], period)
-            return np.interp(phase, time, values)
-
+    full, label, force_of = periodic_force(spec, "N m" if system.coordinate == "rotation" else "N")
+    period = full.period
     steady: SteadyState = periodic_steady_state(
         m, c, k, full, harmonics=spec["harmonics"], tolerance=spec["tolerance"]
     )
