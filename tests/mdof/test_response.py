@@ -1392,3 +1392,79 @@ def test_forcing_distribution_and_rules():
         'force = { pulse = "half_sine", amplitude = "1 kN", duration = "10 ms" }\n'
     )
     assert run(loads(text)).analyses[0].result.peak_displacement.size == 1
+
+
+# -- shock spectra of an mdof system -------------------------------------------------------------
+@pytest.mark.parametrize("kind", ["base_acceleration", "force"])
+def test_shock_spectrum_one_dof_is_the_sdof_spectrum(kind):
+    # the sdof shock spectrum (its own tests: Rao 4.6) on the same system as a 1-DOF model
+    from aerovib import SDOF
+    from aerovib.mdof.shock import shock_spectrum
+    from aerovib.sdof.shock import shock_spectrum as sdof_spectrum
+
+    m, k, zeta = 2.0, 800.0, 0.05
+    c = 2 * zeta * math.sqrt(k * m)
+    one = MDOF(
+        masses=[m],
+        springs=[{"between": [0, "ground"], "stiffness": k}],
+        dampers=[{"between": [0, "ground"], "damping": c}],
+    )
+    pulse = {"pulse": "half_sine", "amplitude": 50.0, "duration": 0.011}
+    a = shock_spectrum(one, **{kind: pulse})
+    b = sdof_spectrum(SDOF(mass=m, stiffness=k, damping_ratio=zeta), **{kind: pulse})
+    per_mass = 1.0 if kind == "base_acceleration" else m  # sdof: the spectrum of F / m
+    np.testing.assert_allclose(
+        a.max_relative_displacement / per_mass, b.max_relative_displacement, rtol=1e-12
+    )
+    for peak in (a.peak_abssum, a.peak_srss, a.peak_time_history):
+        assert peak[0] == pytest.approx(b.system_max_relative_displacement, rel=1e-6)
+    assert a.modal_damping_ratios[0] == pytest.approx(zeta, rel=1e-12)
+
+
+def test_shock_spectrum_two_dof_undamped_rectangular_pulse_closed_form():
+    # undamped, a rectangular base pulse a0 for t_d: each mode's maximum is (a0 / w^2) x
+    # 2 sin(pi t_d / T) below t_d = T/2 and 2 above (Rao sec. 4.6), times |Gamma_r|;
+    # the time history against the matrix exponential; ABSSUM bounds it, SRSS estimates it
+    from aerovib.mdof.shock import shock_spectrum
+
+    s = MDOF(
+        masses=[1.0, 0.5],
+        springs=[
+            {"between": [0, "ground"], "stiffness": 400.0},
+            {"between": [0, 1], "stiffness": 150.0},
+        ],
+    )
+    a0, td = 9.81, 0.12
+    r = shock_spectrum(
+        s, base_acceleration={"pulse": "rectangular", "amplitude": a0, "duration": td},
+        duration=3.0,
+    )  # fmt: skip
+    M, K = s.mass_matrix, s.stiffness_matrix
+    lam, phi = scipy.linalg.eigh(K, M)
+    w = np.sqrt(lam)
+    gamma = phi.T @ M @ np.ones(2)
+    period = 2 * math.pi / w
+    dlf = np.where(td >= period / 2, 2.0, 2 * np.sin(math.pi * td / period))
+    np.testing.assert_allclose(r.natural_frequencies_rad_s, w, rtol=1e-12)
+    np.testing.assert_allclose(r.modal_maxima, np.abs(gamma) * a0 / w**2 * dlf, rtol=1e-9)
+    np.testing.assert_allclose(np.abs(r.participation_factors), np.abs(gamma), rtol=1e-12)
+    # z(t): constant load -M 1 a0 during the pulse, free after: the matrix exponential
+    a = state_matrices(M, None, K).A
+    load = np.r_[0.0, 0.0, -a0, -a0]
+
+    h = td / 1000  # 1000 steps in the pulse, 25000 after: e^{A h} powers, exact at each step
+    step = scipy.linalg.expm(a * h)
+    y = np.zeros(4)
+    offset = np.linalg.solve(a, load)  # z = e^{A t} (z0 + A^-1 b) - A^-1 b under the load
+    peaks = np.zeros(2)
+    for i in range(26000):
+        y = step @ (y + offset) - offset if i < 1000 else step @ y
+        peaks = np.maximum(peaks, np.abs(y[:2]))
+    exact = peaks
+    np.testing.assert_allclose(r.peak_time_history, exact, rtol=1e-6)
+    assert np.all(r.peak_abssum >= r.peak_time_history * (1 - 1e-12))
+    srss = np.sqrt(((phi * (np.abs(gamma) * a0 / w**2 * dlf)) ** 2).sum(axis=1))
+    np.testing.assert_allclose(r.peak_srss, srss, rtol=1e-9)
+    assert r.srss_error == pytest.approx(
+        np.max(np.abs(r.peak_srss - r.peak_time_history)) / r.peak_time_history.max(), rel=1e-12
+    )

@@ -15,6 +15,7 @@ from ..continuous import Beam, Rod, Shaft, String, modes
 from ..continuous import response as member_response
 from ..harmonic import HarmonicMotion, beats, harmonic_sum
 from ..mdof import MDOF, absorber, modal_analysis, response
+from ..mdof import shock as mdof_shock
 from ..sdof import SDOF, free_vibration
 from ..sdof.forced import frequency_sweep, harmonic_response
 from ..sdof.identify import identification
@@ -60,6 +61,7 @@ ANALYSES: dict[str, dict[str, object]] = {
         "frf": response.frequency_response,
         "time_response": response.time_response,
         "forcing": response.forced_response,
+        "shock_spectrum": mdof_shock.shock_spectrum,
         "absorber": absorber.vibration_absorber,
     },
     "lagrange": {

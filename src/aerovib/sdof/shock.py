@@ -38,7 +38,7 @@ from ..units import quantity
 from .system import SDOF, rotational_rows
 from .transient import Excitation, aligned_time_step, excitation, signal
 
-__all__ = ["ShockSpectrum", "residual_peak", "shock_spectrum"]
+__all__ = ["ShockSpectrum", "oscillator_maxima", "residual_peak", "shock_spectrum"]
 
 SAMPLES_PER_PERIOD = 64
 """Steps per period of the highest frequency: the peak between samples is then read to
@@ -166,10 +166,14 @@ class ShockSpectrum(Result):
         return ax
 
 
-def _spectrum(
+def oscillator_maxima(
     exc: Excitation, per_mass: float, w: np.ndarray, zeta: float, base: bool, hold: str
 ) -> dict[str, np.ndarray]:
-    """Primary and residual maxima for every frequency in ``w`` (rad/s)."""
+    """Primary and residual maxima for every frequency in ``w`` (rad/s), one damping ratio.
+
+    ``z1``, ``z2``: max |z| during and after the shock; ``a1``, ``a2``: max |x''| (base).
+    Also the modal maxima of an mdof shock spectrum (:mod:`aerovib.mdof.shock`).
+    """
     dt = aligned_time_step(exc, 2 * math.pi / (w.max() * SAMPLES_PER_PERIOD))
     n = round((exc.end - exc.start) / dt)
     t = exc.start + dt * np.arange(n + 1)
@@ -282,7 +286,7 @@ def shock_spectrum(
     wn = system.natural_frequency_rad_s
     modes = np.append(w, wn) if wn else w
     per_mass = system.m
-    found = _spectrum(exc, per_mass, modes, damping_ratio, base, hold)
+    found = oscillator_maxima(exc, per_mass, modes, damping_ratio, base, hold)
     input_peak = exc.peak if base else exc.peak / per_mass
     z = np.maximum(found["z1"], found["z2"])
     gain = modes**2 / input_peak
