@@ -1468,3 +1468,16 @@ def test_shock_spectrum_two_dof_undamped_rectangular_pulse_closed_form():
     assert r.srss_error == pytest.approx(
         np.max(np.abs(r.peak_srss - r.peak_time_history)) / r.peak_time_history.max(), rel=1e-12
     )
+
+
+def test_ground_motion_example_states_its_closed_form():
+    # examples/two_storey_ground_motion.toml: Cramer's rule on Z X = ((k1 + i w c1) Y, 0)
+    r = run(examples_dir() / "two_storey_ground_motion.toml")
+    w, y = 10.0, 5e-3
+    z = np.array([[8e6 - 1e6 + 4e5j, -4e6 - 2e5j], [-4e6 - 2e5j, 4e6 - 1e6 + 2e5j]])
+    x = np.linalg.solve(z, [(4e6 + 2e5j) * y, 0.0])
+    np.testing.assert_allclose(r.analyses[0].result.amplitudes, np.abs(x), rtol=1e-12)
+    assert np.round(np.abs(x) * 1e3, 4).tolist() == [11.8993, 15.8504]
+    shock = r.analyses[2].result
+    assert np.all(shock.peak_abssum >= shock.peak_time_history)
+    assert w == r.analyses[0].result.frequency_rad_s
