@@ -448,6 +448,10 @@ FRF_TOLERANCE = 1e-6
 """``method = "auto"``: the FRF's bound on its error, relative to |H|, at every frequency."""
 
 
+BOUND_DOFS = 4096
+"""The truncation bound needs two solves per input and output DOF: at most this many."""
+
+
 class Receptance(NamedTuple):
     """H[f, o, i] with the method used, the modes kept and a bound on its error.
 
@@ -618,6 +622,8 @@ def truncation_bound(
     top = float(basis.frequencies.max())
     s = basis.shift
     dofs, where = np.unique(np.concatenate([outputs, inputs]), return_inverse=True)
+    if dofs.size > BOUND_DOFS:  # two solves per DOF: not worth it; no bound
+        return np.full((w.size, len(outputs), len(inputs)), np.inf)
     f1, f2 = _residual_diagonals(system, basis, dofs, solve)
     f1o, f1i = f1[where[: len(outputs)]], f1[where[len(outputs) :]]
     f2o, f2i = f2[where[: len(outputs)]], f2[where[len(outputs) :]]
@@ -648,8 +654,9 @@ def _residual_diagonals(
     m = system.mass_matrix
     a = 1.0 / (basis.frequencies**2 - basis.shift)
     f1, f2 = np.empty(dofs.size), np.empty(dofs.size)
-    for lo in range(0, dofs.size, 256):
-        part = dofs[lo : lo + 256]
+    batch = max(1, min(256, _CHUNK // system.dof))
+    for lo in range(0, dofs.size, batch):
+        part = dofs[lo : lo + batch]
         x = _projected_solutions(m, basis.shapes, part, basis.shift, None, solve)
         phi2 = basis.shapes[part] ** 2
         rows = np.arange(part.size)
