@@ -2081,23 +2081,33 @@ def _periodic_forcing(
     """The periodic steady state by harmonics through the FRF (see :func:`forced_response`)."""
     full, label, force_of = periodic_force(spec)
     period = full.period
-    w = full.frequencies_rad_s
     forced = np.flatnonzero(b)
-    found = receptance_estimated(system, w, forced, outputs)
-    with np.errstate(invalid="ignore"):
-        h = found.values @ b[forced]  # (harmonic, output): H b
-    if not np.all(np.isfinite(h[np.abs(full.coefficients) > 0])):
-        raise AnalysisError(
-            "a harmonic of the force is at an undamped natural frequency: the response "
-            "grows without bound and there is no steady state"
-        )
-    response = h.T * full.coefficients[None, :]  # (output, harmonic)
+    method = "auto"  # to the FRF's tolerance: direct solves above the modes kept
+    top = full.coefficients.size - 1
+    count = spec["harmonics"] or min(256, top)
+    while True:  # harmonics doubled until those above half of them are below the tolerance
+        series = full.truncated(count)
+        found = receptance_estimated(system, series.frequencies_rad_s, forced, outputs, method)
+        with np.errstate(invalid="ignore"):
+            h = found.values @ b[forced]  # (harmonic, output): H b
+        if not np.all(np.isfinite(h[np.abs(series.coefficients) > 0])):
+            raise AnalysisError(
+                "a harmonic of the force is at an undamped natural frequency: the response "
+                "grows without bound and there is no steady state"
+            )
+        response = h.T * series.coefficients[None, :]  # (output, harmonic)
+        if spec["harmonics"] or count >= top:
+            break
+        half = [periodic_steady_state_of(series, row, count // 2) for row in response]
+        if max(x.response_error for x in half) <= spec["tolerance"]:
+            break
+        count = min(4 * count, top)
     steady = [
-        periodic_steady_state_of(full, row, spec["harmonics"], spec["tolerance"])
+        periodic_steady_state_of(series, row, spec["harmonics"], spec["tolerance"])
         for row in response
     ]
-    keep = max(s.series.harmonics.size for s in steady) - 1
-    steady = [periodic_steady_state_of(full, row, keep, spec["tolerance"]) for row in response]
+    keep = max(x.series.harmonics.size for x in steady) - 1
+    steady = [periodic_steady_state_of(series, row, keep) for row in response]
     wanted = time_step or min(period / 200, _time_scale(system))
     per_period = math.ceil(period / wanted - 1e-9)
     dt = period / per_period
