@@ -90,6 +90,7 @@ __all__ = [
     "FrequencyResponse",
     "HarmonicResponse",
     "MDOFFreeResponse",
+    "Receptance",
     "TimeResponse",
     "dof_indices",
     "dof_values",
@@ -107,6 +108,7 @@ __all__ = [
     "support_load",
     "support_motion",
     "time_response",
+    "truncation_bound",
 ]
 
 DIRECT_LIMIT = 50
@@ -957,8 +959,7 @@ def harmonic_solve(
 
 @dataclass(frozen=True)
 class HarmonicResponse(Result):
-    """Steady-state response to harmonic forces and support motion (DESIGN.md section 5, mdof
-    ``harmonic``).
+    """Steady-state response to harmonic forces and support motion (mdof ``harmonic``).
 
     x_j(t) = amplitudes_j cos(w t - phases_j); the phases are lags behind cos(w t), the
     reference of a force with zero ``force_phase`` and of the support motion y = Y cos(w t).
