@@ -382,6 +382,29 @@ def _characteristic_pole() -> complex:
     return complex(min(upper, key=abs))
 
 
+def _ground_motion(dof: int) -> Callable[[], float]:
+    """Two-storey frame on moving ground (example two_storey_ground_motion): |X_dof|."""
+
+    def compute() -> float:
+        from .cli import examples_dir
+
+        path = examples_dir() / "two_storey_ground_motion.toml"
+        return float(_aerovib().run(path).analyses[0].result.amplitudes[dof])
+
+    return compute
+
+
+def _ground_motion_closed_form(dof: int) -> float:
+    """Cramer's rule on Z X = ((k1 + i w c1) Y, 0), Z = K - w^2 M + i w C (Chopra 9.4)."""
+    w, y, m, k, c = 10.0, 5e-3, 1e4, 4e6, 2e4
+    z11 = 2 * k - w * w * m + 2j * w * c
+    z22 = k - w * w * m + 1j * w * c
+    z12 = -k - 1j * w * c
+    det = z11 * z22 - z12 * z12
+    g = (k + 1j * w * c) * y
+    return abs((z22 * g if dof == 0 else -z12 * g) / det)
+
+
 # -- absorbers ------------------------------------------------------------------------------
 def _absorber(system: Any, **settings: Any) -> Any:
     return _aerovib().vibration_absorber(system, **settings)
@@ -1851,6 +1874,17 @@ CASES: tuple[Case, ...] = (
         f"{RAO}, sections 6.12-6.14 (modal superposition; exact for a constant force)",
         _two_mass_step_closed_form(),
         _two_mass_step,
+        CLOSED_FORM,
+        "m",
+    ),
+    Case(
+        "mdof-support-motion",
+        "mdof response",
+        "two-storey frame (10 t, 4 MN/m, 20 kN s/m per storey), ground motion 5 mm at "
+        "10 rad/s: |X2| of the top floor, exact (Cramer's rule on the 2 x 2 dynamic stiffness)",
+        "Chopra, Dynamics of Structures, 4th ed., section 9.4 (support excitation, closed form)",
+        _ground_motion_closed_form(1),
+        _ground_motion(1),
         CLOSED_FORM,
         "m",
     ),
