@@ -225,9 +225,12 @@ def _theodorsen(k: float, part: str) -> Callable[[], float]:
     return compute
 
 
-def _coulomb_forced() -> float:
-    system = _sdof(mass=10, stiffness=1000, friction_force=20)
-    return _aerovib().harmonic_response(system, force_amplitude=100, frequency=5).amplitude
+def _coulomb_forced(key: str = "amplitude") -> Callable[[], float]:
+    def compute() -> float:
+        system = _sdof(mass=10, stiffness=1000, friction_force=20)
+        return getattr(_aerovib().harmonic_response(system, force_amplitude=100, frequency=6), key)
+
+    return compute
 
 
 def _elements() -> Any:
@@ -392,6 +395,29 @@ def _two_mass_w1(m1: float, m2: float, k_ground: float, k_joint: float) -> float
 def _stiff_pair_w1(m1: float, m2: float, k_ground: float, k_joint: float) -> float:
     springs = [_spring(0, "ground", k_ground), _spring(0, 1, k_joint)]
     return _modes(_mdof(masses=[m1, m2], springs=springs)).natural_frequencies_rad_s[0]
+
+
+def _ground_motion(dof: int) -> Callable[[], float]:
+    """Two-storey frame on moving ground (example two_storey_ground_motion): |X_dof|."""
+
+    def compute() -> float:
+        from .cli import examples_dir
+
+        path = examples_dir() / "two_storey_ground_motion.toml"
+        return float(_aerovib().run(path).analyses[0].result.amplitudes[dof])
+
+    return compute
+
+
+def _ground_motion_closed_form(dof: int) -> float:
+    """Cramer's rule on Z X = ((k1 + i w c1) Y, 0), Z = K - w^2 M + i w C (Chopra 9.4)."""
+    w, y, m, k, c = 10.0, 5e-3, 1e4, 4e6, 2e4
+    z11 = 2 * k - w * w * m + 2j * w * c
+    z22 = k - w * w * m + 1j * w * c
+    z12 = -k - 1j * w * c
+    det = z11 * z22 - z12 * z12
+    g = (k + 1j * w * c) * y
+    return abs((z22 * g if dof == 0 else -z12 * g) / det)
 
 
 # -- absorbers ------------------------------------------------------------------------------
@@ -1091,6 +1117,13 @@ _THEODORSEN = [
 ]
 _B = 4 * 20 / (math.pi * 100)  # Coulomb: 4 F_friction / (pi F0)
 
+
+def _den_hartog_coulomb(r: float, beta: float) -> float:
+    """Den Hartog (1931): X k / F0 of the continuous motion without viscous damping."""
+    u = math.sin(math.pi / r) / (r * (1 + math.cos(math.pi / r)))
+    return math.sqrt(1 / (1 - r * r) ** 2 - (beta * u) ** 2)
+
+
 CASES: tuple[Case, ...] = (
     # -- harmonic motion -------------------------------------------------------------------
     Case(
@@ -1431,10 +1464,22 @@ CASES: tuple[Case, ...] = (
     Case(
         "forced-coulomb",
         "sdof forced",
-        "10 kg, 1000 N/m, Coulomb 20 N, F0 = 100 N at r = 0.5: X",
-        f"{RAO}, forced vibration with Coulomb damping (closed form)",
-        100 / 1000 * math.sqrt(1 - _B**2) / (1 - 0.25),
-        _coulomb_forced,
+        "10 kg, 1000 N/m, Coulomb 20 N, F0 = 100 N at r = 0.6: X, exact (continuous motion)",
+        "Den Hartog, Trans. ASME APM-53-9 (1931), closed form X k / F0 = sqrt(V0^2 - "
+        "(F/F0)^2 U^2), V0 = 1/(1 - r^2), U = sin(pi/r) / (r (1 + cos(pi/r)))",
+        100 / 1000 * _den_hartog_coulomb(0.6, 0.2),
+        _coulomb_forced(),
+        CLOSED_FORM,
+        "m",
+    ),
+    Case(
+        "forced-coulomb-equivalent-viscous",
+        "sdof forced",
+        "the same: X of the equivalent viscous approximation (equivalent_viscous_amplitude; "
+        "2.6 % below the exact X)",
+        f"{RAO}, forced vibration with Coulomb damping (closed form of the approximation)",
+        100 / 1000 * math.sqrt(1 - _B**2) / (1 - 0.36),
+        _coulomb_forced("equivalent_viscous_amplitude"),
         CLOSED_FORM,
         "m",
     ),
@@ -1931,6 +1976,17 @@ CASES: tuple[Case, ...] = (
         f"{RAO}, sections 6.12-6.14 (modal superposition; exact for a constant force)",
         _two_mass_step_closed_form(),
         _two_mass_step,
+        CLOSED_FORM,
+        "m",
+    ),
+    Case(
+        "mdof-support-motion",
+        "mdof response",
+        "two-storey frame (10 t, 4 MN/m, 20 kN s/m per storey), ground motion 5 mm at "
+        "10 rad/s: |X2| of the top floor, exact (Cramer's rule on the 2 x 2 dynamic stiffness)",
+        "Chopra, Dynamics of Structures, 4th ed., section 9.4 (support excitation, closed form)",
+        _ground_motion_closed_form(1),
+        _ground_motion(1),
         CLOSED_FORM,
         "m",
     ),

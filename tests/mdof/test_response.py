@@ -28,6 +28,7 @@ from aerovib import AnalysisError, ModelError, loads, run
 from aerovib.cli import examples_dir
 from aerovib.mdof import MDOF
 from aerovib.mdof.response import (
+    forced_response,
     free_vibration,
     frequency_response,
     harmonic_response,
@@ -209,6 +210,110 @@ def test_harmonic_sparse_modal_damping_uses_the_modes():
     np.testing.assert_allclose(r.complex_amplitudes, h, rtol=1e-9)
 
 
+def _two_mass_base(m1, m2, k1, k2, c1, c2):
+    """Mass 1 on the support (k1, c1), mass 2 on mass 1 (k2, c2)."""
+    return MDOF(
+        masses=[m1, m2],
+        springs=[{"between": [0, "ground"], "stiffness": k1}, {"between": [0, 1], "stiffness": k2}],
+        dampers=[{"between": [0, "ground"], "damping": c1}, {"between": [0, 1], "damping": c2}],
+    )
+
+
+@pytest.mark.parametrize("w", [3.0, 11.0, 40.0])
+def test_harmonic_force_phases_closed_form(w):
+    # F = (F1, F2 e^{i psi}) on the damped two-mass system; Cramer's rule on the 2 x 2 dynamic
+    # stiffness Z = K - w^2 M + i w C (Rao section 5.6, with complex amplitudes)
+    m1, m2, k1, k2, c1, c2 = 2.0, 1.0, 800.0, 400.0, 4.0, 1.0
+    s = _two_mass_base(m1, m2, k1, k2, c1, c2)
+    f1, f2, psi = 10.0, 6.0, math.pi / 3
+    z11, z22 = k1 + k2 - w * w * m1 + 1j * w * (c1 + c2), k2 - w * w * m2 + 1j * w * c2
+    z12 = -k2 - 1j * w * c2
+    det = z11 * z22 - z12 * z12
+    g1, g2 = f1, f2 * complex(math.cos(psi), math.sin(psi))
+    x1, x2 = (z22 * g1 - z12 * g2) / det, (z11 * g2 - z12 * g1) / det
+    r = harmonic_response(s, force=[f1, f2], force_phase=[0, "60 deg"], frequency=w)
+    np.testing.assert_allclose(r.complex_amplitudes, [x1, x2], rtol=1e-12)
+    np.testing.assert_allclose(r.phases, [-np.angle(x1), -np.angle(x2)], rtol=1e-12)
+    np.testing.assert_allclose(r.force_phase, [0, psi], rtol=1e-15)
+    # in the model file
+    text = (
+        '[system]\nkind = "mdof"\nmass_matrix = [[2.0, 0], [0, 1.0]]\n'
+        "stiffness_matrix = [[1200.0, -400], [-400, 400]]\n"
+        "damping_matrix = [[5.0, -1], [-1, 1]]\n"
+        f'[[analysis]]\nkind = "harmonic"\nforce = [10, 6]\nforce_phase = [0, "60 deg"]\n'
+        f"frequency = {w}\n"
+    )
+    out = run(loads(text)).analyses[0].result
+    np.testing.assert_allclose(out.complex_amplitudes, [x1, x2], rtol=1e-12)
+    with pytest.raises(ModelError, match=r"force_phase: must have one value per DOF \(2\)"):
+        run(loads(text.replace('[0, "60 deg"]', "[0]")))
+    with pytest.raises(ModelError, match=r"force_phase: item \[1\]"):
+        loads(text.replace('"60 deg"', '"60 m"'))
+
+
+@pytest.mark.parametrize("w", [5.0, 17.0, 30.0])
+def test_harmonic_support_motion_two_mass_closed_form(w):
+    # y = Y cos wt through k1, c1: Z X = ((k1 + i w c1) Y, 0) (Rao section 3.6 extended to
+    # two masses; Chopra 9.4); Cramer's rule as above; z = x - y the relative motion
+    m1, m2, k1, k2, c1, c2 = 2.0, 1.0, 800.0, 400.0, 4.0, 1.0
+    y = 0.01
+    s = _two_mass_base(m1, m2, k1, k2, c1, c2)
+    z11, z22 = k1 + k2 - w * w * m1 + 1j * w * (c1 + c2), k2 - w * w * m2 + 1j * w * c2
+    z12 = -k2 - 1j * w * c2
+    det = z11 * z22 - z12 * z12
+    g1 = (k1 + 1j * w * c1) * y
+    x1, x2 = z22 * g1 / det, -z12 * g1 / det
+    r = harmonic_response(s, base_amplitude="10 mm", frequency=w)
+    np.testing.assert_allclose(r.complex_amplitudes, [x1, x2], rtol=1e-12)
+    np.testing.assert_allclose(r.relative_amplitudes, np.abs([x1 - y, x2 - y]), rtol=1e-12)
+    np.testing.assert_allclose(r.relative_phases, -np.angle([x1 - y, x2 - y]), rtol=1e-12)
+    np.testing.assert_allclose(r.transmissibility, np.abs([x1, x2]) / y, rtol=1e-12)
+    np.testing.assert_allclose(r.support_force, [g1, 0], rtol=1e-12, atol=1e-15)
+    # a force and the support motion together superpose
+    both = harmonic_response(s, force=[0, 3.0], base_amplitude=y, frequency=w)
+    x1f, x2f = -z12 * 3.0 / det, z11 * 3.0 / det
+    np.testing.assert_allclose(both.complex_amplitudes, [x1 + x1f, x2 + x2f], rtol=1e-12)
+
+
+@pytest.mark.parametrize(("zeta", "r"), [(0.05, 0.5), (0.2, 1.0), (0.5, 2.0), (0.0, 3.0)])
+def test_harmonic_support_motion_one_dof_is_sdof_transmissibility(zeta, r):
+    # the SDOF limit: X / Y = sqrt(1 + (2 zeta r)^2) M and Z / Y = r^2 M (Rao eqs. 3.68, 3.75)
+    from aerovib import SDOF
+
+    m, k = 3.0, 1200.0
+    c = 2 * zeta * math.sqrt(k * m)
+    w = r * math.sqrt(k / m)
+    one = MDOF(
+        masses=[m],
+        springs=[{"between": [0, "ground"], "stiffness": k}],
+        **({"dampers": [{"between": [0, "ground"], "damping": c}]} if c else {}),
+    )
+    mdof = harmonic_response(one, base_amplitude=0.02, frequency=w)
+    sdof = SDOF(mass=m, stiffness=k, damping_ratio=zeta).harmonic(base_amplitude=0.02, frequency=w)
+    assert mdof.transmissibility[0] == pytest.approx(sdof.displacement_transmissibility, rel=1e-12)
+    assert mdof.amplitudes[0] == pytest.approx(sdof.amplitude, rel=1e-12)
+    assert mdof.relative_amplitudes[0] == pytest.approx(sdof.relative_amplitude, rel=1e-12)
+    # phases: the same lags (the sdof writes sin wt, the mdof cos wt: a common shift)
+    assert math.cos(mdof.phases[0] - sdof.phase) == pytest.approx(1.0, abs=1e-12)
+    assert math.cos(mdof.relative_phases[0] - sdof.relative_phase) == pytest.approx(1.0, abs=1e-12)
+
+
+def test_harmonic_support_motion_rules_and_influence():
+    s = three_springs()
+    with pytest.raises(ModelError, match="force: is required: give force, base_amplitude"):
+        harmonic_response(s, frequency=3.0)
+    with pytest.raises(ModelError, match="base_influence: needs base_amplitude"):
+        harmonic_response(s, force=[1, 0], frequency=3.0, base_influence=[1, 0])
+    # walls on both sides moving together: K r = (k, k) for r = (1, 1)
+    r = harmonic_response(s, base_amplitude=1.0, frequency=0.0)
+    np.testing.assert_allclose(r.amplitudes, [1.0, 1.0], rtol=1e-12)  # static: rigid motion
+    np.testing.assert_allclose(r.relative_amplitudes, [0.0, 0.0], atol=1e-12)
+    # only the left wall moves (r = (1, 0) is not a rigid motion): the load is K r = (2k, -k)
+    # on this matrix-defined model, the influence vector's definition
+    r = harmonic_response(s, base_amplitude=1.0, frequency=0.0, base_influence=[1, 0])
+    np.testing.assert_allclose(r.amplitudes, [1.0, 0.0], atol=1e-12)
+
+
 # -- frequency response ------------------------------------------------------------------------
 
 
@@ -307,7 +412,7 @@ def test_frf_auto_truncates_a_big_sparse_model():
     n = 2000
     s = chain(n, damping=0.5)
     r = frequency_response(s, input=n - 1, output=[0, n - 1], points=200)
-    assert r.method == "modal" and r.modes < n
+    assert r.method in ("modal", "modal+direct") and r.modes < n
     w = r.frequency_rad_s
     # fixed-free chain (Rao eq. 6.x, DESIGN): w_j = 2 sqrt(k/m) sin((2j-1) pi / (2(2n+1)))
     w10 = 2 * 100 * math.sin(19 * math.pi / (2 * (2 * n + 1)))
@@ -1000,3 +1105,381 @@ def test_general_damping_beyond_the_dense_state_space_is_a_clear_error():
         time_response(s, modes=2100, duration=1.0)
     with pytest.raises(ModelError, match=r"modes: general damping couples the modes"):
         free_vibration(s, modes=2100, duration=1.0)
+
+
+# -- the FRF's accuracy by default (truncation bound, direct solves where it is not met) -------
+def _chain_closed_form(n):
+    """Fixed-free chain of unit masses, k = 1e6 N/m: w_j = 2 sqrt(k/m) sin((2j - 1) pi /
+    (2(2n + 1))), phi_j(i) ~ sin((2j - 1) pi (i + 1) / (2n + 1)) (Rao sec. 6.x, the chain's
+    closed form; mass-normalized here): the exact receptance is the sum over all n modes."""
+    j = np.arange(1, n + 1)
+    wr = 2e3 * np.sin((2 * j - 1) * np.pi / (2 * (2 * n + 1)))
+    phi = np.sin(np.outer(np.arange(n) + 1, 2 * j - 1) * np.pi / (2 * n + 1))
+    return wr, phi / np.sqrt((phi**2).sum(axis=0))
+
+
+@pytest.mark.parametrize(
+    ("damping", "dof"),
+    [(None, 399), (None, 0), ("rayleigh", 399), ("modal", 399)],
+)
+def test_default_frf_meets_its_tolerance_and_the_bound_holds(damping, dof):
+    # the issue's case: 400-DOF fixed-free chain, driving point, 0.5 to 150 rad/s, 300 points:
+    # 40 modes with the residual are 10.5 % off near the antiresonances
+    n = 400
+    wr, phi = _chain_closed_form(n)
+    table = {"count": n, "mass": 1.0, "stiffness": 1e6}
+    extra, c = {}, np.zeros(n)
+    if damping == "rayleigh":
+        table["damping"] = 100.0  # C = 1e-4 K: c_r = 1e-4 w_r^2
+        c = 1e-4 * wr**2
+    if damping == "modal":
+        extra = {"damping": {"modal": [0.02] * 5}}  # the lowest five modes, the rest undamped
+        c[:5] = 2 * 0.02 * wr[:5]
+    s = MDOF(chain=table, **extra)
+    band = {"input": dof, "frequency_min": 0.5, "frequency_max": 150, "points": 300}
+    w = np.linspace(0.5, 150, 300)
+    exact = (phi[dof] ** 2 / (wr**2 - w[:, None] ** 2 + 1j * w[:, None] * c)).sum(axis=1)
+    truncated = frequency_response(s, method="modal", modes=40, **band)
+    error = np.abs(truncated.values - exact)
+    if damping is None:
+        assert np.max(error / np.abs(exact)) > 0.1  # the issue's 10.5 %
+    # the bound holds at every point, and is not loose by more than 10x at its worst point
+    assert np.all(error <= truncated.error_estimate)
+    assert truncated.relative_error_estimate < 10 * np.max(error / np.abs(exact))
+    # by default: 1e-6 relative at every point (direct solves or more modes where the bound
+    # is not met); the points left to superposition keep their bound, the direct ones
+    # are exact to round-off (1e-9 relative here, near the undamped resonances)
+    r = frequency_response(s, **band)
+    assert r.tolerance == 1e-6 and r.relative_error_estimate <= 1e-6
+    relative = np.abs(r.values - exact) / np.abs(exact)
+    assert np.max(relative) <= 1e-6
+    assert np.all(np.abs(r.values - exact) <= r.error_estimate + 1e-9 * np.abs(exact))
+    if damping == "modal":  # no damping matrix to solve with: more modes instead
+        assert r.method == "modal" and r.modes > 40 and r.direct_frequencies == 0
+    else:
+        assert r.method in ("modal+direct", "direct") and r.direct_frequencies > 0
+    out = r.to_dict()
+    assert len(out["error_estimate"]) == 300 and out["relative_error_estimate"] <= 1e-6
+
+
+# -- support (base) motion in time_response ------------------------------------------------------
+@pytest.mark.parametrize("zeta", [0.0, 0.1, 1.0])
+def test_time_response_base_acceleration_step_one_dof_closed_form(zeta):
+    # a constant support acceleration a0 from rest: m z'' + c z' + k z = -m a0, the step
+    # response z = -(a0 / wn^2) (1 - e^{-zeta wn t} (cos wd t + zeta wn / wd sin wd t)) (Rao
+    # eq. 4.x, the response to a step force), y = a0 t^2 / 2, x = z + y
+    m, k, a0 = 2.0, 800.0, 3.0
+    wn = 20.0
+    c = 2 * zeta * math.sqrt(k * m)
+    one = MDOF(
+        masses=[m],
+        springs=[{"between": [0, "ground"], "stiffness": k}],
+        **({"dampers": [{"between": [0, "ground"], "damping": c}]} if c else {}),
+    )
+    r = time_response(one, base_acceleration={"time": [0, 2], "value": [a0, a0]}, points=2001)
+    t = r.time
+    if zeta < 1:
+        wd = wn * math.sqrt(1 - zeta**2)
+        shape = np.exp(-zeta * wn * t) * (np.cos(wd * t) + zeta * wn / wd * np.sin(wd * t))
+    else:
+        shape = np.exp(-wn * t) * (1 + wn * t)
+    z = -(a0 / wn**2) * (1 - shape)
+    y = 0.5 * a0 * t**2
+    np.testing.assert_allclose(r.relative_displacement[0], z, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(r.base_displacement, y, rtol=1e-13)
+    np.testing.assert_allclose(r.base_velocity, a0 * t, rtol=1e-13)
+    np.testing.assert_allclose(r.displacement[0], z + y, rtol=0, atol=1e-12)
+    # the same as sdof's own response to the force -m a0 (the relative motion)
+    from aerovib import SDOF
+
+    sdof = SDOF(mass=m, stiffness=k, damping_ratio=zeta).forcing(
+        force={"table": {"time": [0, 2], "value": [-m * a0, -m * a0]}},
+        duration=2.0,
+        time_step=0.001,
+    )
+    np.testing.assert_allclose(sdof.time, t, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(r.relative_displacement[0], sdof.displacement, rtol=0, atol=1e-12)
+
+
+def test_time_response_base_acceleration_three_dof_against_a_state_space_reference():
+    # a three-mass chain on a moving support, a ramp-and-hold support acceleration; the
+    # reference integrates the absolute form M x'' + C x' + K x = K r y + C r y' (solve_ivp,
+    # DOP853, rtol 1e-12) with y, y' the exact integrals of the ramp
+    masses, k, c = [1.0, 2.0, 1.5], [900.0, 500.0, 300.0], [1.2, 0.6, 0.4]
+    springs = [{"between": [0, "ground"], "stiffness": k[0]}]
+    springs += [{"between": [i - 1, i], "stiffness": k[i]} for i in (1, 2)]
+    dampers = [
+        {"between": [0, "ground"], "damping": c[0]},
+        {"between": [2, "ground"], "damping": 0.8},
+    ]
+    dampers += [{"between": [i - 1, i], "damping": c[i]} for i in (1, 2)]
+    s = MDOF(masses=masses, springs=springs, dampers=dampers)  # general damping
+    table = {"time": [0.0, 0.5, 1.0, 3.0], "value": [0.0, 4.0, -2.0, -2.0]}
+    r = time_response(s, base_acceleration=table, duration=3.0, points=3001)
+    M, K = s.mass_matrix, s.stiffness_matrix
+    C = s.damping_matrix
+    ones = np.ones(3)
+
+    def ground(t):
+        tt, aa = np.array(table["time"]), np.array(table["value"])
+        y = yd = 0.0
+        for j in range(len(tt) - 1):
+            h = min(max(t - tt[j], 0.0), tt[j + 1] - tt[j])
+            slope = (aa[j + 1] - aa[j]) / (tt[j + 1] - tt[j])
+            y += yd * h + aa[j] * h * h / 2 + slope * h**3 / 6
+            yd += aa[j] * h + slope * h * h / 2
+        return y, yd
+
+    def rhs(t, u):
+        y, yd = ground(t)
+        x, v = u[:3], u[3:]
+        return np.r_[v, np.linalg.solve(M, K @ ones * y + C @ ones * yd - C @ v - K @ x)]
+
+    breaks = table["time"]
+    sol = scipy.integrate.solve_ivp(
+        rhs, (0, 3), np.zeros(6), method="DOP853", rtol=1e-12, atol=1e-15, t_eval=r.time,
+        first_step=1e-4, max_step=0.01,
+    )  # fmt: skip
+    assert breaks[-1] == 3.0
+    scale = np.abs(sol.y[:3]).max()
+    np.testing.assert_allclose(r.displacement, sol.y[:3], rtol=0, atol=1e-8 * scale)
+    np.testing.assert_allclose(r.velocity, sol.y[3:], rtol=0, atol=1e-7 * np.abs(sol.y[3:]).max())
+    y = np.array([ground(t)[0] for t in r.time])
+    np.testing.assert_allclose(r.relative_displacement, sol.y[:3] - y, rtol=0, atol=1e-8 * scale)
+    # the model file: the same grammar
+    text = (
+        '[system]\nkind = "mdof"\nmasses = [1.0]\n'
+        'springs = [{ between = [0, "ground"], stiffness = 100.0 }]\n'
+        '[[analysis]]\nkind = "time_response"\n'
+        'base_acceleration = { time = [0, 1], value = ["9.81 m/s^2", "9.81 m/s^2"] }\n'
+    )
+    out = run(loads(text)).analyses[0].result
+    assert out.base_acceleration[0] == pytest.approx(9.81)
+    with pytest.raises(ModelError, match=r"base_influence: needs base_acceleration"):
+        run(loads(text.split("base_acceleration")[0] + "base_influence = [1]\nduration = 1\n"))
+
+
+# -- pulses, records and periodic forces (mdof forcing) ------------------------------------------
+_SIGNALS = [
+    {"pulse": "half_sine", "amplitude": 10.0, "duration": 0.05},
+    {"pulse": "rectangular", "amplitude": 10.0, "duration": 0.2},
+    {"pulse": "triangular", "amplitude": 4.0, "duration": 0.12},
+    {"table": {"time": [0, 0.1, 0.3], "value": [0, 5, 2]}},
+    {"periodic": {"wave": "square", "amplitude": 10, "period": 0.5}},
+    {"periodic": {"table": {"time": [0, 0.2, 0.4], "value": [0, 3, 0]}}},
+]
+
+
+@pytest.mark.parametrize("force", _SIGNALS)
+def test_forcing_one_dof_is_the_sdof_forcing(force):
+    # the sdof forcing analysis (its own closed forms and exact discretization) on the same
+    # system as a 1-DOF mdof model: the same samples
+    from aerovib import SDOF
+
+    m, k, zeta = 2.0, 800.0, 0.05
+    c = 2 * zeta * math.sqrt(k * m)
+    one = MDOF(
+        masses=[m],
+        springs=[{"between": [0, "ground"], "stiffness": k}],
+        dampers=[{"between": [0, "ground"], "damping": c}],
+    )
+    a = forced_response(one, force=force, duration=1.0)
+    b = SDOF(mass=m, stiffness=k, damping_ratio=zeta).forcing(force=force, duration=1.0)
+    np.testing.assert_array_equal(a.time, b.time)
+    scale = np.abs(b.displacement).max()
+    np.testing.assert_allclose(a.displacement[0], b.displacement, rtol=0, atol=1e-10 * scale)
+    assert a.peak_displacement[0] == pytest.approx(b.peak_displacement, rel=1e-9)
+
+
+def _three_mass(general=False, strong=False):
+    """Three masses in a chain on the ground: Rayleigh damping, or general (dampers)."""
+    springs = [{"between": [0, "ground"], "stiffness": 900.0}]
+    springs += [{"between": [0, 1], "stiffness": 500.0}, {"between": [1, 2], "stiffness": 300.0}]
+    gain = 8.0 if strong else 1.0
+    if not general:
+        return MDOF(
+            masses=[1.0, 2.0, 1.5],
+            springs=springs,
+            damping={"rayleigh": {"alpha": 0.5 * gain, "beta": 1e-3 * gain}},
+        )
+    dampers = [
+        {"between": [0, "ground"], "damping": 1.2 * gain},
+        {"between": [0, 1], "damping": 0.6 * gain},
+    ]
+    dampers.append({"between": [2, "ground"], "damping": 2.0 * gain})
+    return MDOF(masses=[1.0, 2.0, 1.5], springs=springs, dampers=dampers)
+
+
+@pytest.mark.parametrize("general", [False, True])
+def test_forcing_pulse_three_dof_against_the_matrix_exponential(general):
+    # a rectangular pulse F0 on DOF 2 for t_d, then nothing: the state-space solution
+    # z(t) = e^{A t} z0 + A^{-1} (e^{A t} - I) B F0 during the pulse, free after (exact)
+    s = _three_mass(general)
+    f0, td = 5.0, 0.3
+    r = forced_response(s, force={"pulse": "rectangular", "amplitude": f0, "duration": td},
+                        dof=2, duration=2.0)  # fmt: skip
+    M, K = s.mass_matrix, s.stiffness_matrix
+    C = s.damping_matrix
+    a = state_matrices(M, C, K).A
+    b = np.r_[np.zeros(3), np.linalg.solve(M, np.array([0, 0, f0]))]
+
+    def state(t):
+        if t <= td:
+            return np.linalg.solve(a, (scipy.linalg.expm(a * t) - np.eye(6)) @ b)
+        return scipy.linalg.expm(a * (t - td)) @ state(td)
+
+    samples = r.time[:: max(1, r.time.size // 40)]
+    z = np.array([state(t) for t in samples]).T
+    x = r.displacement[:, :: max(1, r.time.size // 40)]
+    np.testing.assert_allclose(x, z[:3], rtol=0, atol=1e-10 * np.abs(z[:3]).max())
+    assert r.method == ("state_space" if general else "modal")
+
+
+@pytest.mark.parametrize("general", [False, True])
+def test_forcing_periodic_three_dof_is_the_long_time_response(general):
+    # the steady state to a triangle wave on DOF 1 against a direct reference: M x'' + C x' +
+    # K x = b F(t) integrated from rest for 40 periods (solve_ivp, DOP853, the wave's corners
+    # at tau/4 and 3 tau/4 as breakpoints), its transient decayed below 1e-9 (zeta_1 ~ 0.2)
+    s = _three_mass(general, strong=True)
+    tau, amp = 0.5, 10.0
+    force = {"periodic": {"wave": "triangle", "amplitude": amp, "period": tau}}
+    r = forced_response(s, force=force, dof=1, duration=tau)
+    assert r.response_synthesis_error <= 1e-6 and r.period == tau
+    M, K, C = s.mass_matrix, s.stiffness_matrix, s.damping_matrix
+    b = np.array([0.0, 1.0, 0.0])
+
+    def rhs(t, u):
+        f = 2 * amp / math.pi * math.asin(max(-1.0, min(1.0, math.sin(2 * math.pi * t / tau))))
+        return np.r_[u[3:], np.linalg.solve(M, f * b - C @ u[3:] - K @ u[:3])]
+
+    y, reference = np.zeros(6), []
+    for p in range(40):
+        for lo, hi in ((0.0, 0.25), (0.25, 0.75), (0.75, 1.0)):
+            last = p == 39
+            span = (p * tau + lo * tau, p * tau + hi * tau)
+            inside = (r.time >= lo * tau) & (r.time <= hi * tau)
+            sol = scipy.integrate.solve_ivp(
+                rhs, span, y, method="DOP853", rtol=1e-12, atol=1e-16,
+                t_eval=p * tau + r.time[inside] if last else None,
+            )  # fmt: skip
+            y = sol.y[:, -1]
+            if last:
+                reference.append(sol.y[:3][:, : -1 if hi < 1.0 else None])
+    reference = np.concatenate(reference, axis=1)[:, :-1]  # one period, without its end
+    x = r.displacement[:, :-1]
+    # pointwise to 2e-5 (at the wave's corners the truncated series is least accurate)...
+    np.testing.assert_allclose(x, reference, rtol=0, atol=2e-5 * np.abs(x).max())
+    # ...and in RMS over the period the truncation error reported (Parseval: the dropped tail)
+    rms = np.sqrt(np.mean((x - reference) ** 2, axis=1) / np.mean(x**2, axis=1))
+    assert np.all(rms <= 1.5 * r.response_synthesis_error + 1e-9)
+
+
+def test_forcing_distribution_and_rules():
+    s = _three_mass()
+    pulse = {"pulse": "triangular", "amplitude": 2.0, "duration": 0.1}
+    both = forced_response(s, force=pulse, distribution=[1.0, 0.0, -0.5], duration=0.5)
+    a = forced_response(s, force=pulse, dof=0, duration=0.5)
+    c = forced_response(s, force=pulse, dof=2, duration=0.5)
+    np.testing.assert_allclose(both.displacement, a.displacement - 0.5 * c.displacement,
+                               rtol=0, atol=1e-14)  # fmt: skip
+    with pytest.raises(ModelError, match="dof: DOF 3 is out of range"):
+        forced_response(s, force=pulse, dof=3)
+    periodic = {"periodic": {"wave": "square", "amplitude": 1, "period": 0.5}}
+    with pytest.raises(ModelError, match="initial_velocity: is not used with a periodic force"):
+        forced_response(s, force=periodic, initial_velocity=[0, 0, 1])
+    text = (
+        '[system]\nkind = "mdof"\nmasses = [1.0]\n'
+        'springs = [{ between = [0, "ground"], stiffness = 100.0 }]\n'
+        '[[analysis]]\nkind = "forcing"\n'
+        'force = { pulse = "half_sine", amplitude = "1 kN", duration = "10 ms" }\n'
+    )
+    assert run(loads(text)).analyses[0].result.peak_displacement.size == 1
+
+
+# -- shock spectra of an mdof system -------------------------------------------------------------
+@pytest.mark.parametrize("kind", ["base_acceleration", "force"])
+def test_shock_spectrum_one_dof_is_the_sdof_spectrum(kind):
+    # the sdof shock spectrum (its own tests: Rao 4.6) on the same system as a 1-DOF model
+    from aerovib import SDOF
+    from aerovib.mdof.shock import shock_spectrum
+    from aerovib.sdof.shock import shock_spectrum as sdof_spectrum
+
+    m, k, zeta = 2.0, 800.0, 0.05
+    c = 2 * zeta * math.sqrt(k * m)
+    one = MDOF(
+        masses=[m],
+        springs=[{"between": [0, "ground"], "stiffness": k}],
+        dampers=[{"between": [0, "ground"], "damping": c}],
+    )
+    pulse = {"pulse": "half_sine", "amplitude": 50.0, "duration": 0.011}
+    a = shock_spectrum(one, **{kind: pulse})
+    b = sdof_spectrum(SDOF(mass=m, stiffness=k, damping_ratio=zeta), **{kind: pulse})
+    per_mass = 1.0 if kind == "base_acceleration" else m  # sdof: the spectrum of F / m
+    np.testing.assert_allclose(
+        a.max_relative_displacement / per_mass, b.max_relative_displacement, rtol=1e-12
+    )
+    for peak in (a.peak_abssum, a.peak_srss, a.peak_time_history):
+        assert peak[0] == pytest.approx(b.system_max_relative_displacement, rel=1e-6)
+    assert a.modal_damping_ratios[0] == pytest.approx(zeta, rel=1e-12)
+
+
+def test_shock_spectrum_two_dof_undamped_rectangular_pulse_closed_form():
+    # undamped, a rectangular base pulse a0 for t_d: each mode's maximum is (a0 / w^2) x
+    # 2 sin(pi t_d / T) below t_d = T/2 and 2 above (Rao sec. 4.6), times |Gamma_r|;
+    # the time history against the matrix exponential; ABSSUM bounds it, SRSS estimates it
+    from aerovib.mdof.shock import shock_spectrum
+
+    s = MDOF(
+        masses=[1.0, 0.5],
+        springs=[
+            {"between": [0, "ground"], "stiffness": 400.0},
+            {"between": [0, 1], "stiffness": 150.0},
+        ],
+    )
+    a0, td = 9.81, 0.12
+    r = shock_spectrum(
+        s, base_acceleration={"pulse": "rectangular", "amplitude": a0, "duration": td},
+        duration=3.0,
+    )  # fmt: skip
+    M, K = s.mass_matrix, s.stiffness_matrix
+    lam, phi = scipy.linalg.eigh(K, M)
+    w = np.sqrt(lam)
+    gamma = phi.T @ M @ np.ones(2)
+    period = 2 * math.pi / w
+    dlf = np.where(td >= period / 2, 2.0, 2 * np.sin(math.pi * td / period))
+    np.testing.assert_allclose(r.natural_frequencies_rad_s, w, rtol=1e-12)
+    np.testing.assert_allclose(r.modal_maxima, np.abs(gamma) * a0 / w**2 * dlf, rtol=1e-9)
+    np.testing.assert_allclose(np.abs(r.participation_factors), np.abs(gamma), rtol=1e-12)
+    # z(t): constant load -M 1 a0 during the pulse, free after: the matrix exponential
+    a = state_matrices(M, None, K).A
+    load = np.r_[0.0, 0.0, -a0, -a0]
+
+    h = td / 1000  # 1000 steps in the pulse, 25000 after: e^{A h} powers, exact at each step
+    step = scipy.linalg.expm(a * h)
+    y = np.zeros(4)
+    offset = np.linalg.solve(a, load)  # z = e^{A t} (z0 + A^-1 b) - A^-1 b under the load
+    peaks = np.zeros(2)
+    for i in range(26000):
+        y = step @ (y + offset) - offset if i < 1000 else step @ y
+        peaks = np.maximum(peaks, np.abs(y[:2]))
+    exact = peaks
+    np.testing.assert_allclose(r.peak_time_history, exact, rtol=1e-6)
+    assert np.all(r.peak_abssum >= r.peak_time_history * (1 - 1e-12))
+    srss = np.sqrt(((phi * (np.abs(gamma) * a0 / w**2 * dlf)) ** 2).sum(axis=1))
+    np.testing.assert_allclose(r.peak_srss, srss, rtol=1e-9)
+    assert r.srss_error == pytest.approx(
+        np.max(np.abs(r.peak_srss - r.peak_time_history)) / r.peak_time_history.max(), rel=1e-12
+    )
+
+
+def test_ground_motion_example_states_its_closed_form():
+    # examples/two_storey_ground_motion.toml: Cramer's rule on Z X = ((k1 + i w c1) Y, 0)
+    r = run(examples_dir() / "two_storey_ground_motion.toml")
+    w, y = 10.0, 5e-3
+    z = np.array([[8e6 - 1e6 + 4e5j, -4e6 - 2e5j], [-4e6 - 2e5j, 4e6 - 1e6 + 2e5j]])
+    x = np.linalg.solve(z, [(4e6 + 2e5j) * y, 0.0])
+    np.testing.assert_allclose(r.analyses[0].result.amplitudes, np.abs(x), rtol=1e-12)
+    assert np.round(np.abs(x) * 1e3, 4).tolist() == [11.8993, 15.8504]
+    shock = r.analyses[2].result
+    assert np.all(shock.peak_abssum >= shock.peak_time_history)
+    assert w == r.analyses[0].result.frequency_rad_s

@@ -59,7 +59,7 @@ import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, Literal, NamedTuple
 
 import numpy as np
 import pydantic
@@ -68,7 +68,7 @@ import scipy.sparse
 import scipy.sparse.linalg
 from pydantic import AfterValidator, BeforeValidator, ConfigDict, Field, WithJsonSchema
 
-from ..discretize import block_diagonalize, second_order_response, state_space_response
+from ..discretize import block_diagonalize, peak, second_order_response, state_space_response
 from ..eigen import DENSE_SIZE, factorize
 from ..elements import _Problems, _value_in
 from ..errors import AnalysisError, ModelError, Problem
@@ -76,19 +76,25 @@ from ..io.tables import describe_header, read_columns
 from ..model.schema import DataFile, analysis, fail
 from ..results import Result, new_axes, value
 from ..sdof.free import free_response
+from ..sdof.periodic import periodic_force, periodic_steady_state_of
+from ..sdof.transient import aligned_time_step, excitation, signal
 from ..units import QuantitySpec, format_value, quantity
 from .statespace import DENSE_LIMIT as STATE_SPACE_LIMIT
 from .system import MDOF
 
 __all__ = [
+    "BaseAcceleration",
     "DofSelection",
     "ForceHistory",
+    "ForcedResponse",
     "FrequencyResponse",
     "HarmonicResponse",
     "MDOFFreeResponse",
+    "Receptance",
     "TimeResponse",
     "dof_indices",
     "dof_values",
+    "forced_response",
     "free_vibration",
     "frequency_response",
     "harmonic_response",
@@ -96,9 +102,13 @@ __all__ = [
     "modal_free_response",
     "receptance",
     "receptance_direct",
+    "receptance_estimated",
     "receptance_modal",
     "residual_flexibility",
+    "support_load",
+    "support_motion",
     "time_response",
+    "truncation_bound",
 ]
 
 DIRECT_LIMIT = 50
@@ -128,6 +138,8 @@ _DIMENSIONS = {
     "displacement": ("length", "angle"),
     "velocity": ("velocity", "frequency"),
     "force": ("force", "torque"),
+    "angle": ("angle",),
+    "number": ("dimensionless",),
 }
 
 
@@ -148,11 +160,12 @@ def _read_values(values: Any, dimensions: tuple[str, ...]) -> np.ndarray:
     return np.array(numbers, dtype=float)
 
 
-def dof_values(kind: Literal["displacement", "velocity", "force"]) -> Any:
+def dof_values(kind: Literal["displacement", "velocity", "force", "angle", "number"]) -> Any:
     """A settings type: a list with one value per DOF, translational or rotational.
 
     ``"displacement"`` takes lengths or angles, ``"velocity"`` velocities or angular
-    velocities, ``"force"`` forces or torques (a plain number is SI). None stays None.
+    velocities, ``"force"`` forces or torques, ``"angle"`` angles (``"90 deg"``),
+    ``"number"`` plain numbers (a plain number is SI). None stays None.
     """
     dimensions = _DIMENSIONS[kind]
 
@@ -391,19 +404,36 @@ def residual_flexibility(
     shift s. One sparse (or dense Cholesky) factorization of K - sM (or the given
     ``solve(b) = (K - sM)^{-1} b``) and two solves per input DOF; s must make K - sM positive
     definite (s = 0 needs K positive definite, s < 0 always works).
+
+    The solves are of loads orthogonal to the kept modes, and each solution is M-orthogonalized
+    against them again (Craig & Kurdila, section 14.3): the round-off of the solve in the kept
+    modes' directions, which would swamp a small R_2 once many modes are kept, is removed.
     """
+    x = _projected_solutions(mass, shapes, inputs, shift, stiffness, solve)
     n = mass.shape[0]
-    rhs = np.zeros((n, len(inputs)))
-    rhs[inputs, np.arange(len(inputs))] = 1.0
+    solve = solve or _spd_solver(stiffness - shift * mass if shift else stiffness)
+    y = _m_orthogonal(mass, shapes, np.asarray(solve(mass @ x)).reshape(n, -1))
+    first, second = x[outputs], y[outputs]
+    return first - shift * second, second
+
+
+def _m_orthogonal(mass: Any, shapes: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """x - Phi Phi^T M x: the part of x in the modes left out (Phi mass-normalized)."""
+    return x - shapes @ (shapes.T @ np.asarray(mass @ x))
+
+
+def _projected_solutions(
+    mass: Any, shapes: np.ndarray, dofs: np.ndarray, shift: float, stiffness: Any, solve: Any
+) -> np.ndarray:
+    """Columns (K - sM)^{-1} P e_j of the modes left out, P = I - M Phi Phi^T, M-orthogonal to
+    the kept modes: sum_{r>m} phi_r phi_r[j] / (w_r^2 - s)."""
+    n = mass.shape[0]
     if solve is None:
         solve = _spd_solver(stiffness - shift * mass if shift else stiffness)
-    x = np.asarray(solve(rhs)).reshape(n, -1)
-    y = np.asarray(solve(mass @ x)).reshape(n, -1)
-    a = 1.0 / (np.asarray(natural_frequencies, float) ** 2 - shift)
-    pout, pin = shapes[outputs], shapes[inputs]
-    first = x[outputs] - (pout * a) @ pin.T
-    second = y[outputs] - (pout * a**2) @ pin.T
-    return first - shift * second, second
+    rhs = np.zeros((n, len(dofs)))
+    rhs[dofs, np.arange(len(dofs))] = 1.0
+    rhs = rhs - np.asarray(mass @ shapes) @ shapes[dofs].T
+    return _m_orthogonal(mass, shapes, np.asarray(solve(rhs)).reshape(n, -1))
 
 
 _DIRECT_NEEDS_MATRIX = (
@@ -416,6 +446,29 @@ _MODAL_NEEDS_PROPORTIONAL = (
 )
 
 
+FRF_TOLERANCE = 1e-6
+"""``method = "auto"``: the FRF's bound on its error, relative to |H|, at every frequency."""
+
+
+BOUND_DOFS = 4096
+"""The truncation bound needs two solves per input and output DOF: at most this many."""
+
+
+class Receptance(NamedTuple):
+    """H[f, o, i] with the method used, the modes kept and a bound on its error.
+
+    ``error[f, o, i]`` bounds |H - H_exact| (m/N): 0 where every mode is kept or H was
+    solved directly (round-off only), ``inf`` where no bound is known. ``direct`` counts the
+    frequencies solved directly.
+    """
+
+    values: np.ndarray
+    method: str
+    modes: int | None
+    error: np.ndarray
+    direct: int
+
+
 def receptance(
     system: MDOF,
     frequencies: np.ndarray,
@@ -426,34 +479,88 @@ def receptance(
 ) -> tuple[np.ndarray, str, int | None]:
     """The receptance H[f, o, i] of ``system``, the method used and the number of modes kept.
 
+    See :func:`receptance_estimated`, which also gives the error bound.
+    """
+    found = receptance_estimated(system, frequencies, inputs, outputs, method, modes)
+    return found.values, found.method, found.modes
+
+
+def receptance_estimated(
+    system: MDOF,
+    frequencies: np.ndarray,
+    inputs: np.ndarray,
+    outputs: np.ndarray,
+    method: Literal["auto", "direct", "modal"] = "auto",
+    modes: int | None = None,
+    tolerance: float = FRF_TOLERANCE,
+) -> Receptance:
+    """The receptance of ``system`` with a bound on its error (:class:`Receptance`).
+
     ``auto`` solves directly a system with general damping or a damped dense one of at most
     :data:`DIRECT_LIMIT` DOFs, and superposes modes otherwise: all of them for a dense
     system of at most :data:`DENSE_MODES` DOFs, else the lowest ones up to :data:`COVER`
-    times the highest frequency, with the residual (R_0 + w^2 R_2) of the rest.
+    times the highest frequency, with the residual (R_0 + w^2 R_2) of the rest. Where the
+    truncation bound (:func:`truncation_bound`) exceeds ``tolerance`` |H|, ``auto`` solves
+    those frequencies directly (a damping matrix, or none), or doubles the modes (modal
+    damping of a sparse model, up to :data:`MODAL_MAX`) and reports what remains.
     """
     kind = system.damping_kind
-    if method == "auto":
+    auto = method == "auto"
+    if auto:
         small = not system.is_sparse and system.dof <= DIRECT_LIMIT
         damped = system.damping_matrix is not None
         method = "direct" if kind == "general" or (small and damped) else "modal"
+    w = np.asarray(frequencies, dtype=float)
+    shape = (w.size, len(outputs), len(inputs))
     if method == "direct":
         if _operator(system.damping_matrix):
             raise ModelError(Problem("method", _DIRECT_NEEDS_MATRIX))
-        h = receptance_direct(
-            system.mass_matrix,
-            system.damping_matrix,
-            system.stiffness_matrix,
-            frequencies,
-            inputs,
-            outputs,
+        return Receptance(
+            _direct(system, w, inputs, outputs), "direct", None, np.zeros(shape), w.size
         )
-        return h, "direct", None
     if kind == "general":
         raise ModelError(Problem("method", _MODAL_NEEDS_PROPORTIONAL + "'direct'"))
-    w = np.asarray(frequencies, dtype=float)
-    basis = modal_basis(system, modes, float(w.max()) if w.size else 0.0)
+    count = modes
+    while True:
+        basis = modal_basis(system, count, float(w.max()) if w.size else 0.0)
+        h, error = _modal_receptance(system, basis, w, inputs, outputs)
+        bad = np.any(error > tolerance * np.abs(h), axis=(1, 2))
+        kept = basis.frequencies.size
+        more = _operator(system.damping_matrix) and kept < min(system.dof, MODAL_MAX)
+        if not (auto and bad.any() and more):
+            break
+        count = min(system.dof, 2 * kept, MODAL_MAX)
+    used, direct = "modal", 0
+    if auto and bad.any() and not _operator(system.damping_matrix):
+        h[bad] = _direct(system, w[bad], inputs, outputs)
+        error[bad] = 0.0
+        direct = int(bad.sum())
+        used = "direct" if direct == w.size else "modal+direct"
+    return Receptance(h, used, kept, error, direct)
+
+
+def _direct(system: MDOF, w: np.ndarray, inputs: np.ndarray, outputs: np.ndarray) -> np.ndarray:
+    return receptance_direct(
+        system.mass_matrix,
+        system.damping_matrix,
+        system.stiffness_matrix,
+        w,
+        inputs,
+        outputs,
+    )
+
+
+def _modal_receptance(
+    system: MDOF, basis: ModalBasis, w: np.ndarray, inputs: np.ndarray, outputs: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Modal superposition (with the residual of the modes left out) and its error bound."""
     residual = None
+    shape = (w.size, len(outputs), len(inputs))
     if not basis.complete:
+        solve = _solver(system, basis.shift)
+        if solve is None:
+            k = system.stiffness_matrix
+            solve = _spd_solver(k - basis.shift * system.mass_matrix if basis.shift else k)
         residual = residual_flexibility(
             system.mass_matrix,
             system.stiffness_matrix,
@@ -462,12 +569,104 @@ def receptance(
             inputs,
             outputs,
             basis.shift,
-            _solver(system, basis.shift),
+            solve,
         )
     h = receptance_modal(
         w, basis.frequencies, basis.shapes, basis.damping, inputs, outputs, residual
     )
-    return h, "modal", basis.frequencies.size
+    if basis.complete:
+        return h, np.zeros(shape)
+    return h, truncation_bound(system, basis, w, inputs, outputs, solve)
+
+
+def _damping_slope(system: MDOF, basis: ModalBasis) -> float | None:
+    """sup c_r / w_r^2 over the modes left out (above w_top), or None when unknown."""
+    top = float(basis.frequencies.max())
+    if system.damping_matrix is None:
+        return 0.0
+    rayleigh = system.rayleigh
+    if rayleigh is not None:
+        return max(rayleigh.alpha, 0.0) / top**2 + max(rayleigh.beta, 0.0)
+    ratios = system.modal_damping
+    if ratios is not None:
+        rest = ratios[basis.frequencies.size :]
+        return 2.0 * max(rest) / top if rest else 0.0
+    return None
+
+
+def truncation_bound(
+    system: MDOF,
+    basis: ModalBasis,
+    frequencies: np.ndarray,
+    inputs: np.ndarray,
+    outputs: np.ndarray,
+    solve: Any,
+) -> np.ndarray:
+    r"""A bound on |H - H_exact|[f, o, i] of modal superposition with the residual R_0 + w^2 R_2.
+
+    Per mode left out (d_r = w_r^2 - s, W = w^2 - s, s the shift), the residual's two terms
+    are 1/d_r + W/d_r^2, short of 1/(w_r^2 - w^2) by W^2 / (d_r^2 (w_r^2 - w^2)); its damping,
+    left out, changes the term by at most w c_r / (w_r^2 - w^2)^2. With every w_r >= w_top
+    (the highest mode kept), c_r <= kappa w_r^2 and Cauchy-Schwarz over the modes,
+
+    .. math::
+
+        |E| \le \frac{W^2}{w_{top}^2 - w^2}\sqrt{F_{2,oo} F_{2,ii}}
+            + \frac{w\,\kappa\,(1 - s / w_{top}^2)}{(1 - w^2 / w_{top}^2)^2}
+              \sqrt{F_{1,oo} F_{1,ii}},
+
+    F_1 = sum phi_r^2 / d_r and F_2 = sum phi_r^2 / d_r^2 over the modes left out, at each
+    DOF (found by two solves per DOF, without those modes). ``inf`` at and above w_top, and
+    where the damping of the modes left out is unknown (a damping matrix of a sparse model:
+    ``auto`` then solves directly).
+    """
+    w = np.asarray(frequencies, dtype=float)
+    top = float(basis.frequencies.max())
+    s = basis.shift
+    dofs, where = np.unique(np.concatenate([outputs, inputs]), return_inverse=True)
+    if dofs.size > BOUND_DOFS:  # two solves per DOF: not worth it; no bound
+        return np.full((w.size, len(outputs), len(inputs)), np.inf)
+    f1, f2 = _residual_diagonals(system, basis, dofs, solve)
+    f1o, f1i = f1[where[: len(outputs)]], f1[where[len(outputs) :]]
+    f2o, f2i = f2[where[: len(outputs)]], f2[where[len(outputs) :]]
+    kappa = _damping_slope(system, basis)
+    big = w[:, None, None]
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        gap = top**2 - big**2
+        bound = (big**2 - s) ** 2 / gap * np.sqrt(np.outer(f2o, f2i))[None]
+        if kappa is None:
+            bound = np.full_like(bound, np.inf)
+        elif kappa > 0:
+            rho = gap / top**2
+            bound = (
+                bound + big * kappa * (1 - s / top**2) / rho**2 * np.sqrt(np.outer(f1o, f1i))[None]
+            )
+        return np.where(gap > 0, bound, np.inf)
+
+
+def _residual_diagonals(
+    system: MDOF, basis: ModalBasis, dofs: np.ndarray, solve: Any
+) -> tuple[np.ndarray, np.ndarray]:
+    """F_1 and F_2 of :func:`truncation_bound` at ``dofs``, in batches of 256 solves.
+
+    With x_j = sum_{r>m} phi_r phi_r[j] / d_r (:func:`_projected_solutions`), F_1 = x_j[j] and
+    F_2 = x_j^T M x_j >= 0; 16 eps of the full flexibility is added for their round-off.
+    """
+    eps = np.finfo(float).eps
+    m = system.mass_matrix
+    a = 1.0 / (basis.frequencies**2 - basis.shift)
+    f1, f2 = np.empty(dofs.size), np.empty(dofs.size)
+    batch = max(1, min(256, _CHUNK // system.dof))
+    for lo in range(0, dofs.size, batch):
+        part = dofs[lo : lo + batch]
+        x = _projected_solutions(m, basis.shapes, part, basis.shift, None, solve)
+        phi2 = basis.shapes[part] ** 2
+        rows = np.arange(part.size)
+        f1[lo : lo + part.size] = np.abs(x[part, rows]) + 16 * eps * (phi2 @ a)
+        f2[lo : lo + part.size] = np.einsum("ij,ij->j", x, np.asarray(m @ x)) + 16 * eps * (
+            phi2 @ a**2
+        )
+    return f1, f2
 
 
 def _solver(system: MDOF, shift: float) -> Any:
@@ -760,17 +959,35 @@ def harmonic_solve(
 
 @dataclass(frozen=True)
 class HarmonicResponse(Result):
-    """Steady-state response to F cos(w t) (DESIGN.md section 5, mdof ``harmonic``).
+    """Steady-state response to harmonic forces and support motion (mdof ``harmonic``).
 
-    x_j(t) = amplitudes_j cos(w t - phases_j); the phases are lags behind the force.
+    x_j(t) = amplitudes_j cos(w t - phases_j); the phases are lags behind cos(w t), the
+    reference of a force with zero ``force_phase`` and of the support motion y = Y cos(w t).
     """
 
     frequency_rad_s: float = value("rad/s", "forcing frequency w")
     frequency_hz: float = value("Hz", "w / 2 pi")
-    amplitudes: np.ndarray = value("m", "|X_j|, one per DOF (rad for rotations)")
+    amplitudes: np.ndarray = value("m", "|X_j|, one per DOF (rad for rotations; absolute motion)")
     phases: np.ndarray = value("rad", "phase lag phi_j of x_j = |X_j| cos(w t - phi_j)")
     complex_amplitudes: np.ndarray = value("m", "X_j = |X_j| e^{-i phi_j}", table=False)
-    force: np.ndarray = value("N", "force amplitudes F_j", table=False)
+    force: np.ndarray = value("N", "applied force amplitudes F_j", table=False)
+    force_phase: np.ndarray = value(
+        "rad", "phase psi_j of each applied force F_j cos(w t + psi_j)", table=False
+    )
+    base_amplitude: float | None = value("m", "Y of the support motion y = Y cos(w t)")
+    relative_amplitudes: np.ndarray | None = value(
+        "m", "|Z_j| of the motion relative to the support, z_j = x_j - r_j y", table=False
+    )
+    relative_phases: np.ndarray | None = value("rad", "phase lag of z_j behind y", table=False)
+    transmissibility: np.ndarray | None = value(
+        "", "|X_j| / Y, the absolute motion per unit support motion", table=False
+    )
+    support_force: np.ndarray | None = value(
+        "N",
+        "K_g Y + i w C_g Y: the complex force the support motion applies through the "
+        "ground springs and dampers",
+        table=False,
+    )
 
     def summary(self) -> list[tuple[str, str, str]]:
         rows = super().summary()
@@ -778,6 +995,9 @@ class HarmonicResponse(Result):
             rows.append((f"amplitudes[{j}]", format_value(x), f"|X_{j}| [m or rad]"))
         for j, phi in enumerate(self.phases[:SUMMARY_DOFS]):
             rows.append((f"phases[{j}]", format_value(phi, "rad"), f"phase lag of x_{j}"))
+        if self.relative_amplitudes is not None:
+            for j, z in enumerate(self.relative_amplitudes[:SUMMARY_DOFS]):
+                rows.append((f"relative_amplitudes[{j}]", format_value(z), f"|x_{j} - r_{j} y|"))
         return rows
 
     def plot(self, ax: Any = None) -> Any:
@@ -794,32 +1014,65 @@ class HarmonicResponse(Result):
 
 
 def _harmonic_problems(system: MDOF, settings: Mapping[str, Any]) -> list[Problem]:
-    """One force per DOF."""
-    return _per_dof_problems(settings, system.dof, "force")
+    """One force, phase and influence value per DOF; a force or a support motion."""
+    problems = _per_dof_problems(settings, system.dof, "force", "force_phase", "base_influence")
+    if settings["force"] is None and settings["base_amplitude"] is None:
+        problems.append(Problem("force", "is required: give force, base_amplitude or both"))
+    if settings["force_phase"] is not None and settings["force"] is None:
+        problems.append(Problem("force_phase", "needs force"))
+    if settings["base_influence"] is not None and settings["base_amplitude"] is None:
+        problems.append(Problem("base_influence", "needs base_amplitude"))
+    return problems
+
+
+def support_load(system: MDOF, influence: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
+    """(K r, C r): the loads per unit support displacement and velocity.
+
+    With every DOF moving r_j y with the support, the springs and dampers to ground carry the
+    support motion: M x'' + C x' + K x = K r y + C r y' (Chopra, *Dynamics of Structures*, 4th
+    ed., section 9.4, support excitation; for a spring network K r is each mass's ground
+    stiffness, the springs between masses cancelling). C r is None without damping.
+    """
+    k_r = np.asarray(system.stiffness_matrix @ influence, dtype=float)
+    c = system.damping_matrix
+    return k_r, None if c is None else np.asarray(c @ influence, dtype=float)
 
 
 @analysis(check=_harmonic_problems)
 def harmonic_response(
     system: MDOF,
     *,
-    force: dof_values("force"),
+    force: dof_values("force") = None,
     frequency: quantity("frequency", "nonnegative"),
+    force_phase: dof_values("angle") = None,
+    base_amplitude: quantity("length", "positive", rotational="angle") | None = None,
+    base_influence: dof_values("number") = None,
 ) -> HarmonicResponse:
-    """Steady-state response to harmonic forces F_j cos(w t) at every DOF.
+    """Steady-state response to harmonic forces F_j cos(w t + psi_j) and support motion.
 
     Parameters
     ----------
     system : MDOF
-    force : list [N or N m]
-        Force (torque) amplitudes, one per DOF, all in phase (a negative value is in
-        antiphase).
+    force : list [N or N m], optional
+        Force (torque) amplitudes, one per DOF (a negative value is in antiphase).
     frequency : float or str [rad/s]
         The forcing frequency w (``"10 Hz"`` is 2 pi 10 rad/s).
+    force_phase : list [rad], optional
+        The phase psi_j of each force, one per DOF (``"90 deg"``; default all 0): the complex
+        amplitude F_j e^{i psi_j}. A positive phase leads.
+    base_amplitude : float or str [m or rad], optional
+        Y of the support motion y = Y cos(w t), carried by the springs and dampers to ground:
+        the load K r Y + i w C r Y (:func:`support_load`).
+    base_influence : list, optional
+        r_j, how far each DOF moves with a unit support motion when the springs are
+        unstretched (default 1 for every DOF: a rigid translation; 0 for a rotation).
 
     Returns
     -------
     HarmonicResponse
-        ``amplitudes`` and ``phases`` (lags) of every DOF: X = (K - w^2 M + i w C)^{-1} F.
+        ``amplitudes`` and ``phases`` (lags) of every DOF: X = (K - w^2 M + i w C)^{-1} F,
+        the absolute motion; with a support motion ``relative_amplitudes`` and
+        ``relative_phases`` of z = x - r y and ``transmissibility`` |X_j| / Y.
 
     Examples
     --------
@@ -830,7 +1083,15 @@ def harmonic_response(
     [0.666666666667, 0.333333333333]
     """
     n = system.dof
-    f = force
+    f_real = _per_dof(force, n)
+    psi = _per_dof(force_phase, n)
+    f = f_real * np.exp(1j * psi)
+    ground = None
+    if base_amplitude is not None:
+        influence = np.ones(n) if base_influence is None else base_influence
+        k_r, c_r = support_load(system, influence)
+        ground = base_amplitude * (k_r + (0.0 if c_r is None else 1j * frequency * c_r))
+        f = f + ground
     if _operator(system.damping_matrix):  # modal damping of a sparse model: by its modes
         forced = np.flatnonzero(f)
         h, _, _ = receptance(system, np.array([frequency]), forced, np.arange(n), "modal")
@@ -839,13 +1100,22 @@ def harmonic_response(
         x = harmonic_solve(
             system.mass_matrix, system.damping_matrix, system.stiffness_matrix, f, frequency
         )
+    relative = None
+    if base_amplitude is not None:
+        relative = x - influence * base_amplitude
     return HarmonicResponse(
         frequency_rad_s=frequency,
         frequency_hz=frequency / (2 * math.pi),
         amplitudes=np.abs(x),
         phases=-np.angle(x),
         complex_amplitudes=x,
-        force=f,
+        force=f_real,
+        force_phase=psi,
+        base_amplitude=base_amplitude,
+        relative_amplitudes=None if relative is None else np.abs(relative),
+        relative_phases=None if relative is None else -np.angle(relative),
+        transmissibility=None if relative is None else np.abs(x) / base_amplitude,
+        support_force=ground,
     )
 
 
@@ -865,8 +1135,22 @@ class FrequencyResponse(Result):
     """
 
     type: str = value("", "receptance (x/F), mobility (v/F) or accelerance (a/F)")
-    method: str = value("", "direct solve or modal superposition")
+    method: str = value(
+        "",
+        "direct, modal (superposition) or modal+direct (direct where modal missed the tolerance)",
+    )
     modes: int | None = value("", "modes superposed (modal method)")
+    tolerance: float = value("", "the error bound asked for, relative to |H| (method = 'auto')")
+    error_estimate: np.ndarray = value(
+        "",
+        "a bound on |H - H_exact| at each point, H's unit (0: every mode kept or solved "
+        "directly, round-off only; null: no bound known)",
+        table=False,
+    )
+    relative_error_estimate: float | None = value(
+        "", "the largest error_estimate / |H| over the points (null: no bound known)"
+    )
+    direct_frequencies: int = value("", "frequencies solved directly")
     input: Any = value("", "input DOF(s)", table=False)
     output: Any = value("", "output DOF(s)", table=False)
     frequency_rad_s: np.ndarray = value("rad/s", "frequencies")
@@ -992,6 +1276,7 @@ def frequency_response(
     spacing: Literal["linear", "log"] = "linear",
     method: Literal["auto", "direct", "modal"] = "auto",
     modes: Count | None = None,
+    tolerance: Annotated[float, Field(gt=0, lt=0.1)] = FRF_TOLERANCE,
 ) -> FrequencyResponse:
     """The frequency response function between input and output DOFs.
 
@@ -1014,10 +1299,13 @@ def frequency_response(
     method : {"auto", "direct", "modal"}
         ``direct`` solves (K - w^2 M + i w C) x = f at each frequency; ``modal`` superposes
         modes, with the residual of those left out (static correction and its first inertia
-        term); ``auto`` chooses (direct for
-        general damping and small damped systems).
+        term); ``auto`` chooses (direct for general damping and small damped systems), and
+        solves directly (or adds modes) where the modal error bound exceeds ``tolerance``.
     modes : int, optional
         Modes superposed (default: all for a dense system, else up to twice frequency_max).
+    tolerance : float
+        ``method = "auto"``: the bound on the error relative to |H| that every point meets
+        (default 1e-6). ``error_estimate`` reports the bound at each point, for every method.
 
     Returns
     -------
@@ -1056,18 +1344,26 @@ def frequency_response(
         w = np.geomspace(frequency_min, frequency_max, points)
     else:
         w = np.linspace(frequency_min, frequency_max, points)
-    h, used, count = receptance(system, w, ins, outs, method, modes)
-    h = h * (1j * w[:, None, None]) ** _FACTOR[type]
+    found = receptance_estimated(system, w, ins, outs, method, modes, tolerance)
+    factor = (1j * w[:, None, None]) ** _FACTOR[type]
+    h, error = found.values * factor, found.error * np.abs(factor)
     output_given = output if output is not None else input
     keep = [outs.size] if _many(output_given) else []
     keep += [ins.size] if _many(input) else []
     h = np.moveaxis(h, 0, -1).reshape(*keep, w.size)  # (o, i, f), scalar axes dropped
-    with np.errstate(invalid="ignore"):
+    error = np.moveaxis(error, 0, -1).reshape(*keep, w.size)
+    with np.errstate(invalid="ignore", divide="ignore"):
         phase = np.angle(h)
+        ratio = np.where(error == 0, 0.0, error / np.abs(h))
+    worst = float(np.max(ratio)) if ratio.size else 0.0
     return FrequencyResponse(
         type=type,
-        method=used,
-        modes=count,
+        method=found.method,
+        modes=found.modes,
+        tolerance=tolerance,
+        error_estimate=error,
+        relative_error_estimate=worst if math.isfinite(worst) else None,
+        direct_frequencies=found.direct,
         input=ins.tolist() if _many(input) else int(ins[0]),
         output=outs.tolist() if _many(output_given) else int(outs[0]),
         frequency_rad_s=w,
@@ -1110,6 +1406,49 @@ class ForceHistory(pydantic.BaseModel):
             raise fail("needs time and value (lists of equal length) or csv", key="time")
         _check_table(np.asarray(self.time), self.value, "time")
         return self
+
+
+class BaseAcceleration(pydantic.BaseModel):
+    """The support's acceleration history y''(t): a table (``time``, ``value``) or a CSV file.
+
+    Linear between the points, the end values outside them; the support starts at rest at
+    y = 0.
+    """
+
+    model_config = ConfigDict(extra="forbid")
+
+    time: list[quantity("time")] | None = None
+    value: list[quantity("acceleration", rotational="angular_acceleration")] | None = None
+    csv: DataFile | None = None
+    column: str = "value"
+
+    @pydantic.model_validator(mode="after")
+    def _check(self) -> BaseAcceleration:
+        if self.csv is not None:
+            if self.time is not None or self.value is not None:
+                raise fail("give csv or time and value, not both", key="csv")
+            return self
+        if self.time is None or self.value is None:
+            raise fail("needs time and value (lists of equal length) or csv", key="time")
+        _check_table(np.asarray(self.time), np.asarray(self.value), "time")
+        return self
+
+
+def _as_table(entry: BaseAcceleration | None) -> dict[str, Any] | None:
+    return None if entry is None else entry.model_dump()
+
+
+BaseTable = Annotated[BaseAcceleration | None, AfterValidator(_as_table)]
+
+
+def support_motion(a: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """y, y' from y'' linear between samples, from rest at y = 0 (exact: the cubic and its slope).
+
+    v_{k+1} = v_k + dt (a_k + a_{k+1}) / 2,  y_{k+1} = y_k + dt v_k + dt^2 (2 a_k + a_{k+1}) / 6.
+    """
+    v = np.concatenate([[0.0], np.cumsum(0.5 * dt * (a[:-1] + a[1:]))])
+    y = np.concatenate([[0.0], np.cumsum(dt * v[:-1] + dt * dt * (2 * a[:-1] + a[1:]) / 6)])
+    return y, v
 
 
 def _as_tables(entries: list[ForceHistory] | None) -> list[dict[str, Any]] | None:
@@ -1184,6 +1523,13 @@ class TimeResponse(Result):
     forced: np.ndarray = value("", "the DOFs with a force, one row each", table=False)
     force: np.ndarray = value("N", "f_j(t) at the forced DOFs, one list each", table=False)
     peak_displacement: np.ndarray = value("m", "max |x_j(t)| over the samples, per output DOF")
+    relative_displacement: np.ndarray | None = value(
+        "m", "support motion: z_j = x_j - r_j y, one list per output DOF", table=False
+    )
+    relative_velocity: np.ndarray | None = value("m/s", "z_j'(t)", table=False)
+    base_displacement: np.ndarray | None = value("m", "the support's y(t)", table=False)
+    base_velocity: np.ndarray | None = value("m/s", "y'(t)", table=False)
+    base_acceleration: np.ndarray | None = value("m/s^2", "y''(t) at the samples", table=False)
     poles: np.ndarray = value(
         "1/s",
         "eigenvalues lambda of the modes superposed (two per mode, conjugates adjacent, upper "
@@ -1220,7 +1566,11 @@ def _time_problems(system: MDOF, settings: Mapping[str, Any]) -> list[Problem]:
     ]
     if method == "modal" and system.damping_kind == "general":
         problems.append(Problem("method", _MODAL_NEEDS_PROPORTIONAL + "'state_space' (or 'auto')"))
-    problems += _per_dof_problems(settings, n, "initial_displacement", "initial_velocity")
+    problems += _per_dof_problems(
+        settings, n, "initial_displacement", "initial_velocity", "base_influence"
+    )
+    if settings["base_influence"] is not None and settings["base_acceleration"] is None:
+        problems.append(Problem("base_influence", "needs base_acceleration"))
     rows = _selected(settings["output"], n, "output", problems)
     problems += _size_problems(rows, settings["points"])
     if _time_coupled(system, method):
@@ -1240,6 +1590,8 @@ def time_response(
     output: DofSelection = "all",
     modes: Count | None = None,
     method: Literal["auto", "modal", "state_space"] = "auto",
+    base_acceleration: BaseTable = None,
+    base_influence: dof_values("number") = None,
 ) -> TimeResponse:
     """Response to arbitrary force histories by exact discretization in modal coordinates.
 
@@ -1272,6 +1624,18 @@ def time_response(
         are exact for a force linear between samples; for a truncated basis (a sparse
         model) the damping coupling to the modes left out is neglected and their static
         response added.
+    base_acceleration : table, optional
+        The support's acceleration y''(t) [m/s^2]: ``{ time = [...], value = [...] }`` or
+        ``{ csv = "ground.csv", column = "value" }``, linear between its points; the
+        support starts at rest at y = 0. The springs and dampers to ground carry it, M x'' +
+        C x' + K x = K r y + C r y' (Chopra, *Dynamics of Structures*, 4th ed., section 9.4),
+        solved in the motion relative to the support, M z'' + C z' + K z = -M r y'', z = x - r
+        y (exact for y'' linear between samples; y and y' are its exact integrals).
+        ``displacement`` and ``velocity`` are then absolute, ``relative_displacement`` and
+        ``relative_velocity`` relative; ``initial_displacement`` and ``initial_velocity``
+        are x(0) and x'(0).
+    base_influence : list, optional
+        r_j, each DOF's motion per unit support motion (default 1 for every DOF).
 
     Returns
     -------
@@ -1298,23 +1662,88 @@ def time_response(
     x0 = _per_dof(initial_displacement, n)
     v0 = _per_dof(initial_velocity, n)
     outputs = dof_indices(output, n, "output")
+    base_history = None
+    if base_acceleration is not None:
+        try:
+            base_history = _history(base_acceleration)
+        except ModelError as error:
+            raise error.within("base_acceleration") from None
     if duration is None:
-        end = max((float(h[0][-1]) for h in histories), default=0.0)
+        tables = histories + ([base_history] if base_history is not None else [])
+        end = max((float(h[0][-1]) for h in tables), default=0.0)
         duration = end if end > 0 else _default_duration(system)
     t = np.linspace(0.0, duration, points)
     dt = float(t[1] - t[0])
 
-    forced = np.array(sorted({e["dof"] for e in forces}), dtype=int)
+    ground = None
+    if base_history is not None:
+        times, values = base_history
+        influence = np.ones(n) if base_influence is None else base_influence
+        ground_a = np.interp(t, times, values)
+        inertia = np.asarray(system.mass_matrix @ influence, dtype=float)
+        ground = (influence, ground_a, *support_motion(ground_a, dt))
+    forced_dofs = {e["dof"] for e in forces}
+    if ground is not None:
+        forced_dofs |= set(np.flatnonzero(inertia).tolist())
+    forced = np.array(sorted(forced_dofs), dtype=int)
     load = np.zeros((forced.size, t.size))
     for entry, (times, values) in zip(forces, histories, strict=True):
         load[np.searchsorted(forced, entry["dof"])] += np.interp(t, times, values)
+    if ground is not None:  # the effective load -M r y'' of the relative motion
+        load -= inertia[forced, None] * ground_a[None, :]
 
-    count = _time_modes(system, modes)
+    x, v, poles, count, correct, coupled = _superpose(
+        system, forced, load, dt, x0, v0, outputs, _time_modes(system, modes), method
+    )
+    relative = {}
+    if ground is not None:
+        influence, ground_a, y, yd = ground
+        relative = {
+            "relative_displacement": x,
+            "relative_velocity": v,
+            "base_displacement": y,
+            "base_velocity": yd,
+            "base_acceleration": ground_a,
+        }
+        x = x + influence[outputs, None] * y[None, :]
+        v = v + influence[outputs, None] * yd[None, :]
+    return TimeResponse(
+        **relative,
+        method="state_space" if coupled else "modal",
+        modes=count,
+        residual=correct,
+        output=outputs,
+        time=t,
+        displacement=x,
+        velocity=v,
+        forced=forced,
+        force=load,
+        peak_displacement=_peaks(x),
+        poles=poles,
+    )
+
+
+def _superpose(
+    system: MDOF,
+    forced: np.ndarray,
+    load: np.ndarray,
+    dt: float,
+    x0: np.ndarray,
+    v0: np.ndarray,
+    outputs: np.ndarray,
+    count: int | None,
+    method: str,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, int, bool, bool]:
+    """x, x' at ``outputs`` from forces ``load`` (rows: the DOFs ``forced``) linear between
+    samples dt apart, by the modal equations discretized exactly (coupled by their damping
+    for general damping), plus the static correction of the modes left out. Also the poles,
+    the modes kept, whether the correction was added and whether the modes were coupled."""
+    steps = load.shape[1]
     coupled = _time_coupled(system, method)
     if coupled:
         wr, shapes, complete, shift = _undamped_basis(system, count)
         x, v, poles = coupled_modal_response(
-            system, wr, shapes, forced, load, dt, x0, v0, outputs, t.size
+            system, wr, shapes, forced, load, dt, x0, v0, outputs, steps
         )
     else:
         basis = modal_basis(system, count)
@@ -1345,19 +1774,7 @@ def time_response(
         )
         x += r[0] @ load
         v += r[0] @ np.gradient(load, dt, axis=1)
-    return TimeResponse(
-        method="state_space" if coupled else "modal",
-        modes=wr.size,
-        residual=correct,
-        output=outputs,
-        time=t,
-        displacement=x,
-        velocity=v,
-        forced=forced,
-        force=load,
-        peak_displacement=_peaks(x),
-        poles=poles,
-    )
+    return x, v, poles, wr.size, correct, coupled
 
 
 def coupled_modal_response(
@@ -1465,3 +1882,266 @@ def _mode_poles(frequencies: np.ndarray, damping: np.ndarray) -> np.ndarray:
 
 def _peaks(x: np.ndarray) -> np.ndarray:
     return np.max(np.abs(x), axis=1) if x.shape[1] else np.zeros(x.shape[0])
+
+
+# -- pulses, records and periodic forces (as the sdof ``forcing`` analysis) ---------------------
+
+
+@dataclass(frozen=True)
+class ForcedResponse(Result):
+    """Response to a pulse, a record or a periodic force (mdof ``forcing``).
+
+    The force is f(t) = b F(t): the signal F(t) times the distribution b over the DOFs.
+    """
+
+    excitation: str = value("", "the force signal")
+    method: str = value("", "modal or state_space (as time_response); periodic: the FRF's")
+    modes: int | None = value("", "modes superposed")
+    output: np.ndarray = value("", "the DOFs reported, one row each", table=False)
+    distribution: np.ndarray = value("", "b: the force at each DOF per unit signal", table=False)
+    time: np.ndarray = value("s", "sample times")
+    force: np.ndarray = value("N", "the signal F(t) at the samples")
+    displacement: np.ndarray = value("m", "x_j(t), one list per output DOF")
+    velocity: np.ndarray = value("m/s", "x_j'(t), one list per output DOF")
+    peak_displacement: np.ndarray = value(
+        "m", "the largest |x_j| (signed), read between samples, per output DOF"
+    )
+    peak_time: np.ndarray = value("s", "when each peak occurs", table=False)
+    period: float | None = value("s", "periodic force: its period (the response is steady)")
+    harmonics: np.ndarray | None = value("", "periodic: the harmonics kept", table=False)
+    response_amplitudes: np.ndarray | None = value(
+        "m", "periodic: |X_jn| per output DOF and harmonic", table=False
+    )
+    response_synthesis_error: float | None = value(
+        "", "periodic: RMS error of the truncated response series / its RMS (Parseval), worst DOF"
+    )
+    frf_error_estimate: float | None = value(
+        "", "periodic: the FRF's bound on its error relative to |H| at the harmonics"
+    )
+
+    def summary(self) -> list[tuple[str, str, str]]:
+        return super().summary() + _peak_rows(self.output, np.abs(self.peak_displacement))
+
+    def plot(self, ax: Any = None) -> Any:
+        """x_j(t) of the output DOFs (the first ten)."""
+        return _plot_histories(ax, self.time, self.displacement, self.output, self.excitation)
+
+
+def _forcing_problems(system: MDOF, settings: Mapping[str, Any]) -> list[Problem]:
+    """A DOF in range or a distribution with one value per DOF; initial values one per DOF;
+    outputs in range; a method the damping allows."""
+    n, problems = system.dof, []
+    if settings["dof"] >= n:
+        problems.append(Problem("dof", _out_of_range(settings["dof"], n)))
+    problems += _per_dof_problems(
+        settings, n, "distribution", "initial_displacement", "initial_velocity"
+    )
+    periodic = "periodic" in settings["force"]
+    for key in ("initial_displacement", "initial_velocity"):
+        if periodic and settings[key] is not None:
+            problems.append(Problem(key, "is not used with a periodic force (steady state)"))
+    _selected(settings["output"], n, "output", problems)
+    if settings["method"] == "modal" and system.damping_kind == "general":
+        problems.append(Problem("method", _MODAL_NEEDS_PROPORTIONAL + "'state_space' (or 'auto')"))
+    return problems
+
+
+def _time_scale(system: MDOF) -> float:
+    """A fiftieth of the period of the tenth mode (the highest, for fewer): the default step."""
+    wr, _, _, _ = _undamped_basis(system, min(system.dof, 10))
+    elastic = wr[~_rigid(wr)]
+    return 2 * math.pi / float(elastic.max()) / 50 if elastic.size else 1.0
+
+
+@analysis(check=_forcing_problems)
+def forced_response(
+    system: MDOF,
+    *,
+    force: signal("force", rotational="torque"),
+    dof: Annotated[int, Field(ge=0)] = 0,
+    distribution: dof_values("number") = None,
+    duration: quantity("time", "positive") | None = None,
+    time_step: quantity("time", "positive") | None = None,
+    initial_displacement: dof_values("displacement") = None,
+    initial_velocity: dof_values("velocity") = None,
+    output: DofSelection = "all",
+    modes: Count | None = None,
+    method: Literal["auto", "modal", "state_space"] = "auto",
+) -> ForcedResponse:
+    """Response to a pulse, a table, a CSV record or a periodic force, by modal superposition.
+
+    Parameters
+    ----------
+    system : MDOF
+    force : table
+        As the sdof ``forcing`` analysis: ``{ pulse = "half_sine", amplitude = F0,
+        duration = t_d }`` (rectangular, half_sine, triangular, sawtooth, ramp), ``{ table =
+        { time = [...], value = [...] } }``, ``{ file = "force.csv" }`` or ``{ periodic =
+        { wave = "square", amplitude = F0, period = tau } }`` (or a tabulated period).
+    dof : int
+        The DOF the force acts on (default 0), unless ``distribution`` is given.
+    distribution : list, optional
+        b_j, the force on each DOF per unit signal: f(t) = b F(t).
+    duration : float or str [s], optional
+        Default: the force's span plus ten periods of the lowest mode (two periods of a
+        periodic force).
+    time_step : float or str [s], optional
+        Default: a fiftieth of the tenth mode's period, made to divide the pulse (its
+        corners are samples; at least 2000 steps across a half-sine), or the period.
+    initial_displacement, initial_velocity : list, optional
+        x(0), x'(0) at the start of the force, one per DOF (not with a periodic force).
+    output : int, list of int or "all"
+    modes : int, optional
+        As ``time_response``.
+    method : {"auto", "modal", "state_space"}
+        As ``time_response``.
+
+    Returns
+    -------
+    ForcedResponse
+        ``time``, ``force``, ``displacement``, ``velocity``, ``peak_displacement``; periodic:
+        ``period``, ``harmonics``, ``response_amplitudes``, ``response_synthesis_error``.
+
+    Notes
+    -----
+    Transient: the modal equations discretized exactly for the force linear between
+    samples (:func:`time_response`); the pulse's corners are samples, so a polyline pulse is
+    exact, and a jump at its end is the response to a constant force from that sample on,
+    added (linearity). Periodic: x(t) = Re sum_n H(n w) b C_n e^{i n w t} with the force's
+    Fourier coefficients C_n (:mod:`aerovib.sdof.periodic`), H from :func:`frequency_response`
+    (so to its error bound), harmonics kept until the response's tail is below the force's
+    ``tolerance`` (Parseval, at every output DOF).
+    """
+    n = system.dof
+    outputs = dof_indices(output, n, "output")
+    b = distribution
+    if b is None:
+        b = np.zeros(n)
+        b[dof] = 1.0
+    unit = "N"
+    if "periodic" in force:
+        return _periodic_forcing(system, force["periodic"], b, outputs, duration, time_step)
+    exc = excitation(force, unit)
+    wanted = time_step or _time_scale(system)
+    dt = aligned_time_step(exc, wanted, smooth_floor=time_step is None)
+    end = duration if duration is not None else exc.end + _default_duration(system)
+    n_force = math.ceil((exc.end - exc.start) / dt - 1e-9)
+    n_total = max(math.ceil((end - exc.start) / dt - 1e-9), n_force)
+    _size_problems_raise(outputs.size, n_total + 1)
+    t = exc.start + dt * np.arange(n_total + 1)
+    t[n_force] = exc.end
+    signal_values = np.empty(t.size)
+    signal_values[: n_force + 1] = exc.function(t[: n_force + 1])
+    jump = exc.after - signal_values[n_force]
+    signal_values[n_force + 1 :] = exc.after
+    forced = np.flatnonzero(b)
+    count = _time_modes(system, modes)
+    x0, v0 = _per_dof(initial_displacement, n), _per_dof(initial_velocity, n)
+    # the polyline through the samples, holding the end value; then the jump to `after`
+    held = signal_values.copy()
+    held[n_force + 1 :] = signal_values[n_force]
+    x, v, _, kept, _, coupled = _superpose(
+        system, forced, b[forced, None] * held[None, :], dt, x0, v0, outputs, count, method
+    )
+    if jump != 0 and n_total > n_force:
+        steps = n_total - n_force + 1
+        step_load = np.full((forced.size, steps), jump) * b[forced, None]
+        xs, vs, *_ = _superpose(
+            system, forced, step_load, dt, np.zeros(n), np.zeros(n), outputs, count, method
+        )
+        # the jump at t_e: the response from rest to a constant load from that sample on
+        x[:, n_force:] += xs
+        v[:, n_force:] += vs
+    tp, xp = peak(x, v, dt, t0=t[0]) if t.size > 1 else (t[:1], x[:, 0])
+    return ForcedResponse(
+        excitation=exc.label,
+        method="state_space" if coupled else "modal",
+        modes=kept,
+        output=outputs,
+        distribution=b,
+        time=t,
+        force=signal_values,
+        displacement=x,
+        velocity=v,
+        peak_displacement=np.atleast_1d(xp),
+        peak_time=np.atleast_1d(tp),
+    )
+
+
+def _size_problems_raise(rows: int, points: int) -> None:
+    problems = _size_problems(rows, points)
+    if problems:
+        raise ModelError(problems[0])
+
+
+def _periodic_forcing(
+    system: MDOF,
+    spec: Mapping[str, Any],
+    b: np.ndarray,
+    outputs: np.ndarray,
+    duration: float | None,
+    time_step: float | None,
+) -> ForcedResponse:
+    """The periodic steady state by harmonics through the FRF (see :func:`forced_response`)."""
+    full, label, force_of = periodic_force(spec)
+    period = full.period
+    forced = np.flatnonzero(b)
+    method = "auto"  # to the FRF's tolerance: direct solves above the modes kept
+    top = full.coefficients.size - 1
+    count = spec["harmonics"] or min(256, top)
+    while True:  # harmonics doubled until those above half of them are below the tolerance
+        series = full.truncated(count)
+        found = receptance_estimated(system, series.frequencies_rad_s, forced, outputs, method)
+        with np.errstate(invalid="ignore"):
+            h = found.values @ b[forced]  # (harmonic, output): H b
+        if not np.all(np.isfinite(h[np.abs(series.coefficients) > 0])):
+            raise AnalysisError(
+                "a harmonic of the force is at an undamped natural frequency: the response "
+                "grows without bound and there is no steady state"
+            )
+        response = h.T * series.coefficients[None, :]  # (output, harmonic)
+        if spec["harmonics"] or count >= top:
+            break
+        half = [periodic_steady_state_of(series, row, count // 2) for row in response]
+        if max(x.response_error for x in half) <= spec["tolerance"]:
+            break
+        count = min(4 * count, top)
+    steady = [
+        periodic_steady_state_of(series, row, spec["harmonics"], spec["tolerance"])
+        for row in response
+    ]
+    keep = max(x.series.harmonics.size for x in steady) - 1
+    steady = [periodic_steady_state_of(series, row, keep) for row in response]
+    wanted = time_step or min(period / 200, _time_scale(system))
+    per_period = math.ceil(period / wanted - 1e-9)
+    dt = period / per_period
+    end = duration or 2 * period
+    steps = math.ceil(end / dt - 1e-9) + 1
+    _size_problems_raise(outputs.size, steps)
+    t = np.arange(steps) * dt
+    sampled = [s.sampled(per_period, t.size) for s in steady]
+    x = np.array([a for a, _ in sampled]).reshape(outputs.size, t.size)
+    v = np.array([c for _, c in sampled]).reshape(outputs.size, t.size)
+    tp, xp = peak(x, v, dt)
+    error = found.error[: keep + 1] @ np.abs(b[forced])
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ratio = np.where(error == 0, 0.0, error / np.abs(h[: keep + 1]))
+    worst = float(np.nanmax(ratio)) if ratio.size else 0.0
+    return ForcedResponse(
+        excitation=label,
+        method=found.method,
+        modes=found.modes,
+        output=outputs,
+        distribution=b,
+        time=t,
+        force=force_of(t),
+        displacement=x,
+        velocity=v,
+        peak_displacement=np.atleast_1d(xp),
+        peak_time=np.atleast_1d(tp),
+        period=period,
+        harmonics=steady[0].series.harmonics,
+        response_amplitudes=np.array([s.amplitudes for s in steady]),
+        response_synthesis_error=max(s.response_error for s in steady),
+        frf_error_estimate=worst if math.isfinite(worst) else None,
+    )

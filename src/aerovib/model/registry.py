@@ -109,6 +109,8 @@ ANALYSES: dict[str, LazyTable] = {
             "frf": "aerovib.mdof.response:frequency_response",
             "time_response": "aerovib.mdof.response:time_response",
             "absorber": "aerovib.mdof.absorber:vibration_absorber",
+            "forcing": "aerovib.mdof.response:forced_response",
+            "shock_spectrum": "aerovib.mdof.shock:shock_spectrum",
             **_APPROXIMATE,
         }
     ),
