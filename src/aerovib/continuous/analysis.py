@@ -34,7 +34,7 @@ import pydantic
 import scipy.sparse.linalg as spla
 from pydantic import Field
 
-from ..errors import ModelError, Problem
+from ..errors import AnalysisError, ModelError, Problem
 from ..model.schema import CONFIG, analysis
 from ..results import Result, new_axes, value
 from ..units import quantity
@@ -203,6 +203,14 @@ class Member:
     def fe_rate(self, lumped: bool) -> int:
         return self.rate
 
+    def oscillatory(self) -> bool:
+        """Whether mode n has exactly n - 1 interior nodes (rigid-body modes counted).
+
+        Sturm's oscillation theorem for the second-order members, with any segments, point
+        masses and springs; for beams see :meth:`Beam.oscillatory`.
+        """
+        return True
+
     def fe_start(self) -> int:
         return max(8, 2 * len(self.segments or []))
 
@@ -298,7 +306,7 @@ def _basis(
             "analytic",
             system.analytic_beta(m),
             rigid=int(np.count_nonzero(w == 0)),
-            nodes=getattr(m, "nodes", None),
+            nodes=getattr(m, "closed_form_nodes", None),
             pairs=getattr(m, "pairs", None),
         )
 
@@ -312,6 +320,8 @@ def _basis(
         start = elements or system.fe_start()
         found = converged_modes(build, count, tolerance or 1e-6, rate, start, 0.5)
     model, vectors = found.model, found.vectors
+    if found.rigid_body_modes == 2:
+        vectors = _canonical_rigid(model, vectors)
     lam = np.maximum(found.eigenvalues, 0.0)
     return _Basis(
         np.sqrt(lam),
@@ -325,28 +335,82 @@ def _basis(
     )
 
 
-def _nodal_points(basis: _Basis, length: float, count: int) -> list[np.ndarray]:
-    """Interior zeros of each mode shape: closed form, or sign changes refined by bisection."""
+def _canonical_rigid(model: Any, vectors: np.ndarray) -> np.ndarray:
+    """A free-free beam's two rigid-body modes as the closed form has them: a translation and
+    a rotation about the centre of mass (M-orthonormal), not the solver's arbitrary pair."""
+    translation = np.zeros(vectors.shape[0])
+    translation[0::2] = 1.0
+    rotation = np.zeros(vectors.shape[0])
+    rotation[0::2], rotation[1::2] = model.nodes[-1] - model.nodes, -1.0  # w(0) > 0
+    mass = model.mass
+    out = vectors.copy()
+    t, r = translation[model.free], rotation[model.free]
+    t = t / math.sqrt(t @ (mass @ t))
+    r = r - (t @ (mass @ r)) * t
+    out[:, 0], out[:, 1] = 0.0, 0.0
+    out[model.free, 0], out[model.free, 1] = t, r / math.sqrt(r @ (mass @ r))
+    return out
+
+
+def _nodal_points(
+    basis: _Basis, length: float, count: int, sturm: bool = False
+) -> list[np.ndarray]:
+    """Interior zeros (0 < x < L) of each mode shape (a rigid-body rotation's pivot too).
+
+    A closed form where the member has one (``basis.nodes``); otherwise the roots of the
+    shape function itself (the closed form's, or the finite-element interpolant, Hermite for
+    beams), bracketed on a grid and refined by bisection. A zero that falls on a grid point
+    is caught: the brackets join successive samples that are clearly nonzero, so a run of
+    samples at round-off level between two of opposite sign is one root. With ``sturm`` (a
+    member whose mode n has n - 1 interior nodes, counting its rigid-body modes: strings,
+    rods, shafts, Euler-Bernoulli beams without springs) the count is checked, and the grid
+    refined until it holds.
+    """
     if basis.nodes is not None:
-        return [basis.nodes(i) for i in range(count)]
-    grid = np.linspace(0.0, length, max(2001, 40 * count + 1))
-    values = basis.shape(grid)
+        return [np.asarray(basis.nodes(i), float) for i in range(count)]
+    elastic = np.arange(count)
+    points = max(2001, 40 * count + 1)
+    for _ in range(3):
+        roots = _shape_roots(basis, length, elastic, points)
+        if not sturm or all(roots[i].size == i for i in elastic):
+            break
+        points = 8 * points + 1
+    else:
+        bad = next(i for i in elastic if roots[i].size != i)
+        raise AnalysisError(
+            f"nodal points: mode {bad + 1} shows {roots[bad].size} interior nodes, where "
+            f"Sturm's oscillation theorem requires {bad}"
+        )
+    return [roots.get(i, np.empty(0)) for i in range(count)]
+
+
+def _shape_roots(
+    basis: _Basis, length: float, elastic: np.ndarray, points: int
+) -> dict[int, np.ndarray]:
+    """Sign changes of each shape between clearly nonzero samples, refined by bisection."""
+    grid = np.linspace(0.0, length, points)
+    values = basis.shape(grid)[elastic]
     peak = np.max(np.abs(values), axis=1, keepdims=True)
-    sign = np.where(np.abs(values) <= 1e-9 * peak, 0, np.sign(values))
-    mode, idx = np.nonzero(sign[:, :-1] * sign[:, 1:] < 0)
-    mode[:] = np.where(basis.omega[mode] == 0, -1, mode)
-    keep = mode >= 0
-    mode, idx = mode[keep], idx[keep]
-    lo, hi = grid[idx], grid[idx + 1]
+    clear = np.abs(values) > 1e-9 * peak
+    mode, lo, hi = [], [], []
+    for row, (v, keep) in enumerate(zip(values, clear, strict=True)):
+        where = np.flatnonzero(keep)
+        change = np.flatnonzero(np.sign(v[where[:-1]]) != np.sign(v[where[1:]]))
+        mode.append(np.full(change.size, elastic[row]))
+        lo.append(grid[where[change]])
+        hi.append(grid[where[change + 1]])
+    mode, lo, hi = np.concatenate(mode), np.concatenate(lo), np.concatenate(hi)
     f_lo = basis.pairs(mode, lo)
-    for _ in range(45):  # bisection, every bracket of every mode at once
+    for _ in range(60):  # bisection, every bracket of every mode at once
         mid = 0.5 * (lo + hi)
+        if np.all((mid == lo) | (mid == hi)):
+            break
         f_mid = basis.pairs(mode, mid)
         same = np.sign(f_mid) == np.sign(f_lo)
         lo, f_lo = np.where(same, mid, lo), np.where(same, f_mid, f_lo)
         hi = np.where(same, hi, mid)
     roots = 0.5 * (lo + hi)
-    return [roots[mode == i] for i in range(count)]
+    return {int(i): np.sort(roots[mode == i]) for i in elastic}
 
 
 # -- results ------------------------------------------------------------------------------
@@ -375,7 +439,11 @@ class MemberModes(Result):
     rigid_body_modes: int = value("", "modes of zero frequency")
     positions: np.ndarray = value("m", "where the mode shapes are sampled")
     mode_shapes: np.ndarray = value("1/sqrt(kg)", "unit modal mass, one list per mode")
-    nodal_points: list = value("m", "interior zeros of each mode shape, one list per mode")
+    nodal_points: list = value(
+        "m",
+        "interior zeros (0 < x < L) of each mode shape, one list per mode (ends are not "
+        "listed; a free-free rigid-body rotation turns about the centre of mass)",
+    )
     beta_l: np.ndarray | None = value("", "beta_n L (beam) or omega_n L / c (closed form)")
     error_estimates: np.ndarray | None = value(
         "", "bound on the relative error of each frequency (fem)"
@@ -487,7 +555,7 @@ def modes(
         rigid_body_modes=basis.rigid,
         positions=x,
         mode_shapes=basis.shape(x),
-        nodal_points=_nodal_points(basis, system.total_length, n),
+        nodal_points=_nodal_points(basis, system.total_length, n, system.oscillatory()),
         beta_l=basis.beta,
         error_estimates=basis.errors,
         elements=basis.meshes[-1] if basis.meshes else None,

@@ -291,6 +291,18 @@ class BeamModes:
             out[rigid] = [a + b * xi[rigid], b / self.length, 0.0 * a][min(order, 2)]
         return out
 
+    @property
+    def closed_form_nodes(self) -> Any:
+        """``nodes(i)`` for ends pinned or sliding without a tip body (modes sin or cos of
+        beta x / L), else None: the nodes are then found as roots of the shape."""
+        ends = (self.left, self.right)
+        if self.tip_mass or self.tip_inertia or any(e not in ("pinned", "sliding") for e in ends):
+            return None
+        from .rod import sine_nodes
+
+        phase = 0.0 if self.left == "pinned" else math.pi / 2  # sin, or cos
+        return lambda i: sine_nodes(float(self.beta_l[i]), phase, self.length)
+
     def _values(self, x: np.ndarray, order: int) -> np.ndarray:
         x = np.asarray(x, dtype=float)
         index = np.repeat(np.arange(self.beta_l.size), x.size)
@@ -661,6 +673,14 @@ class Beam(Member):
                 )
             )
         return out
+
+    def oscillatory(self) -> bool:
+        """Mode n has n - 1 interior nodes: the Euler-Bernoulli beam without springs,
+        uniform or stepped, with point masses (Gantmacher & Krein, *Oscillation Matrices and
+        Kernels and Small Vibrations of Mechanical Systems*, 2002, chapter V: the beam's
+        Green function is an oscillation kernel). The Timoshenko beam's second spectrum, and
+        intermediate supports, break the count."""
+        return self.theory == "euler_bernoulli" and not self.springs
 
     def analytic_reason(self) -> str | None:
         if self.segments or self.point_masses or self.springs:

@@ -105,12 +105,24 @@ class WaveModes:
 
     def nodes(self, index: int) -> np.ndarray:
         """Interior zeros of mode ``index``: x = (j pi - phi_0) L / beta."""
-        b = self.beta[index]
-        if b == 0:
-            return np.empty(0)
-        j = np.arange(1, math.floor(b / math.pi + 1) + 1)
-        x = (j * math.pi - self.phase) / b
-        return x[(x > 1e-12) & (x < 1 - 1e-12)] * self.length
+        return sine_nodes(self.beta[index], self.phase, self.length)
+
+    @property
+    def closed_form_nodes(self) -> Any:
+        """``nodes``: every mode is a sine."""
+        return self.nodes
+
+
+def sine_nodes(beta: float, phase: float, length: float) -> np.ndarray:
+    """The zeros of sin(beta x / L + phase) in 0 < x < L: x = (j pi - phase) L / beta.
+
+    Those within a few ulps of an end are the end's own zero (a support), not listed.
+    """
+    if beta == 0:
+        return np.empty(0)
+    j = np.arange(1, math.floor((beta + phase) / math.pi) + 1)
+    x = (j * math.pi - phase) / beta
+    return x[(x > 1e-12) & (x < 1 - 1e-12)] * length
 
 
 def wave_modes(
