@@ -335,6 +335,32 @@ def _basis(
     )
 
 
+def _check_resolved(
+    system: Member, basis: _Basis, count: int, elements: int | None, lumped: bool
+) -> None:
+    """Refuse a single mesh that cannot estimate the error of every mode asked for.
+
+    The estimate compares the mesh with one of half as many elements; a mode that mesh
+    does not have has no estimate, and a frequency from the mesh alone is no answer."""
+    if basis.errors is None or np.all(np.isfinite(basis.errors)) and basis.omega.size >= count:
+        return
+    bad = ~np.isfinite(basis.errors)
+    good = int(np.argmax(bad)) if np.any(bad) else basis.omega.size
+    need = elements
+    while need < 4 * count + 8:  # the fewest elements whose companion mesh has them all
+        need += 1
+        if system.fe_model(max(1, need // 2), lumped).free.size >= count:
+            break
+    raise ModelError(
+        Problem(
+            "elements",
+            f"{elements} element{'s' if elements > 1 else ''} resolve{'s' if elements == 1 else ''}"
+            f" {good} of the {count} modes asked for with an error estimate; give elements "
+            f">= {need}, or leave elements out to refine the mesh to a tolerance",
+        )
+    )
+
+
 def _canonical_rigid(model: Any, vectors: np.ndarray) -> np.ndarray:
     """A free-free beam's two rigid-body modes as the closed form has them: a translation and
     a rotation about the centre of mass (M-orthonormal), not the solver's arbitrary pair."""
@@ -444,7 +470,9 @@ class MemberModes(Result):
         "interior zeros (0 < x < L) of each mode shape, one list per mode (ends are not "
         "listed; a free-free rigid-body rotation turns about the centre of mass)",
     )
-    beta_l: np.ndarray | None = value("", "beta_n L (beam) or omega_n L / c (closed form)")
+    beta_l: np.ndarray | None = value(
+        "", "beta_n L = (m omega_n^2 L^4 / EI)^(1/4) (beam) or omega_n L / c (closed form)"
+    )
     error_estimates: np.ndarray | None = value(
         "", "bound on the relative error of each frequency (fem)"
     )
@@ -544,6 +572,7 @@ def modes(
     """
     lumped = mass_matrix == "lumped"
     basis = _basis(system, count, method, elements, tolerance, lumped)
+    _check_resolved(system, basis, count, elements, lumped)
     n = basis.omega.size
     x = np.linspace(0.0, system.total_length, points)
     elastic = basis.omega[basis.omega > 0]

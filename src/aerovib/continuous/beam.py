@@ -675,49 +675,42 @@ class Beam(Member):
         return out
 
     def oscillatory(self) -> bool:
-        """Mode n has n - 1 interior nodes: the Euler-Bernoulli beam without springs,
-        uniform or stepped, with point masses (Gantmacher & Krein, *Oscillation Matrices and
-        Kernels and Small Vibrations of Mechanical Systems*, 2002, chapter V: the beam's
-        Green function is an oscillation kernel). The Timoshenko beam's second spectrum, and
-        intermediate supports, break the count."""
-        return self.theory == "euler_bernoulli" and not self.springs
+        """Mode n has n - 1 interior nodes: the Euler-Bernoulli beam without springs or
+        rotary inertias, uniform or stepped, with point masses (Gantmacher & Krein,
+        *Oscillation Matrices and Kernels and Small Vibrations of Mechanical Systems*, 2002,
+        chapter V: the beam's Green function is an oscillation kernel and the masses a
+        measure). The Timoshenko beam's second spectrum, a tip or point inertia (a node
+        can move past the end) and intermediate supports break the count."""
+        inertia = self.tip_inertia or any(p.inertia for p in self.point_masses or [])
+        return self.theory == "euler_bernoulli" and not self.springs and not inertia
 
     def analytic_reason(self) -> str | None:
         if self.segments or self.point_masses or self.springs:
             return "a stepped beam or point masses or springs have no closed form"
-        if self.theory == "timoshenko" and (
-            self.ends() != ("pinned", "pinned") or self.tip_mass or self.tip_inertia
-        ):
-            return "the Timoshenko beam is in closed form only pinned-pinned"
+        if self.theory == "timoshenko" and (self.tip_mass or self.tip_inertia):
+            return "the Timoshenko beam with a tip body has no closed form here"
         return None
 
     def analytic_modes(self, count: int) -> Any:
         length, m = self.total_length, self._m(None)
-        if self.theory == "timoshenko":
-            (piece,) = self.intervals()
-            omega = timoshenko_pinned_frequencies(
-                count, length, piece.stiffness, piece.shear, m, piece.rotary
-            )
-            # W = sin(k x), Psi = psi cos(k x): from kGA (w'' - psi') = -rho A omega^2 w
-            k = np.arange(1, count + 1) * math.pi / length
-            psi = (piece.shear * k**2 - m * omega**2) / (piece.shear * k)
-            modal = (m + piece.rotary * psi**2) * length / 2
-            from .rod import WaveModes
-
-            return WaveModes(k * length, length, m, 0.0, 1.0 / np.sqrt(modal), psi / k)
         left, right = self.ends()
+        if self.theory == "timoshenko":
+            from .timoshenko import timoshenko_modes
+
+            (piece,) = self.intervals()
+            return timoshenko_modes(
+                count, length, piece.stiffness, piece.shear, m, piece.rotary, left, right
+            )
         return beam_modes(count, length, m, left, right, self.tip_mass, self.tip_inertia)
 
     def analytic_beta(self, modes: Any) -> np.ndarray:
-        return modes.beta if self.theory == "timoshenko" else modes.beta_l
+        if self.theory == "timoshenko":  # the frequency parameter (rho A w^2 L^4 / EI)^(1/4)
+            return np.sqrt(np.sqrt(modes.omega2))
+        return modes.beta_l
 
     def frequencies(self, modes: Any) -> np.ndarray:
         if self.theory == "timoshenko":
-            return timoshenko_pinned_frequencies(
-                modes.beta.size,
-                self.total_length,
-                *(lambda p: (p.stiffness, p.shear, p.mass, p.rotary))(self.intervals()[0]),
-            )
+            return modes.omega
         scale = math.sqrt(self._ei(None) / (self._m(None) * self.total_length**4))
         return modes.beta_l**2 * scale
 
