@@ -342,7 +342,7 @@ def _check_resolved(
 
     The estimate compares the mesh with one of half as many elements; a mode that mesh
     does not have has no estimate, and a frequency from the mesh alone is no answer."""
-    if basis.errors is None or np.all(np.isfinite(basis.errors)) and basis.omega.size >= count:
+    if basis.errors is None or (np.all(np.isfinite(basis.errors)) and basis.omega.size >= count):
         return
     bad = ~np.isfinite(basis.errors)
     good = int(np.argmax(bad)) if np.any(bad) else basis.omega.size

@@ -306,7 +306,9 @@ class BeamModes:
     def _values(self, x: np.ndarray, order: int) -> np.ndarray:
         x = np.asarray(x, dtype=float)
         index = np.repeat(np.arange(self.beta_l.size), x.size)
-        return self.pairs(index, np.tile(x, self.beta_l.size), order).reshape(-1, x.size)
+        return self.pairs(index, np.tile(x, self.beta_l.size), order).reshape(
+            self.beta_l.size, x.size
+        )
 
     def select(self, index: int) -> BeamModes:
         """Mode ``index`` alone."""

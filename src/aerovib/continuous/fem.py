@@ -544,23 +544,42 @@ class ConvergedModes:
 def single_mesh(
     build: Callable[[int, int], FEModel], elements: int, count: int, rate: int
 ) -> ConvergedModes:
-    """Modes of one mesh, with error estimates from a companion mesh of half the elements.
+    """Modes of one mesh, with error estimates from companion meshes of 1/2 and 1/4 the elements.
 
-    ``build(elements, base)`` is as for :func:`converged_modes`.
+    ``build(elements, base)`` is as for :func:`converged_modes`. The estimate is the change
+    from the half mesh, |lambda_(2h) - lambda_h| / (2^p - 1), at the rate p observed
+    from the three meshes (clipped to 1 ... r: never faster than the theoretical rate r, as
+    :func:`converged_modes` does): on a coarse mesh, short of the asymptotic range, the
+    theoretical rate alone would understate the error. Where the quarter mesh does not
+    resolve a mode (half a mode per element), or there is none (fewer than 4 elements, or a
+    number not divisible by 4), p = 1: the change itself.
     """
     half = max(1, elements // 2)
-    model = build(2 * half, half)
+    quarter = half // 2 if half % 2 == 0 else 0
+    base = quarter or half
+    model = build(2 * half, base)
     lam, vectors, roundoff, rigid = model.solve(count)
     count = lam.size
-    coarse = build(half, half)
-    lam_c, _, _, _ = coarse.solve(count)
+    coarse = build(half, base)
+    lam_c = coarse.solve(count)[0]
     n = min(lam.size, lam_c.size)
     disc = np.full(count, np.inf)
     ratio = model.elements / coarse.elements
+    step = np.abs(lam_c[:n] - lam[:n])
+    slow = np.ones(n)
+    meshes = [coarse.elements, model.elements]
+    if quarter:
+        rough = build(quarter, base)
+        lam_q = rough.solve(n)[0]
+        k = min(n, lam_q.size, int(0.5 * rough.elements))  # modes the rough mesh resolves
+        with np.errstate(divide="ignore", invalid="ignore"):
+            observed = np.log(np.abs(lam_q[:k] - lam_c[:k]) / step[:k]) / math.log(
+                coarse.elements / rough.elements
+            )
+        slow[:k] = np.clip(np.nan_to_num(observed, nan=1.0), 1.0, rate)
+        meshes.insert(0, rough.elements)
     with np.errstate(divide="ignore", invalid="ignore"):
-        disc[:n] = (
-            np.abs(lam_c[:n] - lam[:n]) / (ratio**rate - 1) / np.where(lam[:n] > 0, lam[:n], 1.0)
-        )
+        disc[:n] = step / (ratio**slow - 1) / np.where(lam[:n] > 0, lam[:n], 1.0)
     errors = np.maximum((disc + roundoff) / 2, FLOOR)
     errors[lam == 0] = 0.0
     return ConvergedModes(
@@ -569,8 +588,8 @@ def single_mesh(
         roundoff / 2,
         model,
         vectors,
-        [coarse.elements, model.elements],
-        np.ones(count, int),
+        meshes,
+        np.full(count, len(meshes) - 1),
         np.zeros(count, bool),
         rigid,
     )

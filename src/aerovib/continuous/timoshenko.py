@@ -102,9 +102,7 @@ def _pair(sigma: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return c, s
 
 
-def _fields(
-    p: _Parameters, omega2: np.ndarray, u: np.ndarray
-) -> np.ndarray:
+def _fields(p: _Parameters, omega2: np.ndarray, u: np.ndarray) -> np.ndarray:
     """(W, W', Psi, Psi') of the four basis solutions: shape (..., 4 fields, 4 solutions)."""
     s1, s2, r = p.roots(omega2)
     columns = []
@@ -117,15 +115,32 @@ def _fields(
     return np.stack(columns, -1)
 
 
-def _matrix(p: _Parameters, omega2: np.ndarray, left: str, right: str) -> np.ndarray:
-    omega2 = np.asarray(omega2, float)
+def _raw_matrix(p: _Parameters, omega2: np.ndarray, left: str, right: str) -> np.ndarray:
     f0 = _fields(p, omega2, np.full(omega2.shape, -0.5))
     f1 = _fields(p, omega2, np.full(omega2.shape, 0.5))
-    m = np.concatenate(
+    return np.concatenate(
         [np.array(_ROWS[left], float) @ f0, np.array(_ROWS[right], float) @ f1], axis=-2
     )
-    size = np.max(np.abs(m), axis=-2, keepdims=True)
-    return m / np.where(size > 0, size, 1.0)
+
+
+def _column_scale(p: _Parameters, omega2: np.ndarray) -> np.ndarray:
+    """A size of each basis solution over the span (|W| + |W'| + |Psi| + |Psi'| at most),
+    independent of its end values: the end values vanish at the roots where that solution
+    is the mode, so they cannot scale it."""
+    s1, s2, r = p.roots(omega2)
+    out = []
+    for sigma in (s1, s2):
+        big_q = np.abs(p.r2 + p.s2 * sigma / r)
+        q = np.abs(sigma) * big_q
+        smax = np.minimum(0.5, 1 / np.sqrt(np.maximum(np.abs(sigma), 1e-300)))
+        out += [1 + q * (1 + smax) + np.abs(sigma) * smax, big_q + q * smax + smax + 1]
+    return np.stack(out, -1)
+
+
+def _matrix(p: _Parameters, omega2: np.ndarray, left: str, right: str) -> np.ndarray:
+    """The 4 x 4 end-condition matrix, each column divided by its solution's size."""
+    omega2 = np.asarray(omega2, float)
+    return _raw_matrix(p, omega2, left, right) / _column_scale(p, omega2)[..., None, :]
 
 
 def _characteristic(p: _Parameters, omega2: np.ndarray, left: str, right: str) -> np.ndarray:
@@ -142,18 +157,19 @@ def _grid(p: _Parameters, beta_max: float) -> tuple[np.ndarray, float]:
     return np.unique(np.concatenate(points)), top
 
 
-def _close_pairs(
-    f, grid: np.ndarray, values: np.ndarray
-) -> list[tuple[float, float]]:
+def _close_pairs(f, grid: np.ndarray, values: np.ndarray) -> list[tuple[float, float]]:
     """Brackets of two roots within one grid step: local minima of |f| (no sign change)
     where a golden-section search of f * sign finds the other sign."""
     v = values * np.sign(values)
-    inner = np.flatnonzero(
-        (v[1:-1] < v[:-2])
-        & (v[1:-1] < v[2:])
-        & (np.sign(values[:-2]) == np.sign(values[1:-1]))
-        & (np.sign(values[2:]) == np.sign(values[1:-1]))
-    ) + 1
+    inner = (
+        np.flatnonzero(
+            (v[1:-1] < v[:-2])
+            & (v[1:-1] < v[2:])
+            & (np.sign(values[:-2]) == np.sign(values[1:-1]))
+            & (np.sign(values[2:]) == np.sign(values[1:-1]))
+        )
+        + 1
+    )
     if inner.size == 0:
         return []
     sign = np.sign(values[inner])
@@ -166,7 +182,9 @@ def _close_pairs(
     mid = 0.5 * (a + b)
     crossed = sign * f(mid) < 0
     out = []
-    for lo, m, hi in zip(grid[inner - 1][crossed], mid[crossed], grid[inner + 1][crossed], strict=True):
+    for lo, m, hi in zip(
+        grid[inner - 1][crossed], mid[crossed], grid[inner + 1][crossed], strict=True
+    ):
         out += [(lo, m), (m, hi)]
     return out
 
@@ -193,9 +211,7 @@ def _frequency_roots(p: _Parameters, left: str, right: str, count: int) -> np.nd
     return bisect(f, lo, hi)
 
 
-def timoshenko_pinned_spectrum(
-    count: int, r2: float, s2: float
-) -> tuple[np.ndarray, np.ndarray]:
+def timoshenko_pinned_spectrum(count: int, r2: float, s2: float) -> tuple[np.ndarray, np.ndarray]:
     r"""Omega^2 of the pinned-pinned beam, both spectra sorted, and each mode's n.
 
     For beta = n pi both roots of r^2 s^2 Omega^4 - (1 + (r^2 + s^2) beta^2) Omega^2 +
@@ -315,15 +331,7 @@ def timoshenko_modes(
     coefficients = np.zeros((elastic, 4))
     if elastic:
         m = _matrix(p, omega2, left, right)
-        # the column scaling of _matrix, undone: the coefficients act on _fields
-        f0 = _fields(p, omega2, np.full(omega2.shape, -0.5))
-        f1 = _fields(p, omega2, np.full(omega2.shape, 0.5))
-        raw = np.concatenate(
-            [np.array(_ROWS[left], float) @ f0, np.array(_ROWS[right], float) @ f1], axis=-2
-        )
-        size = np.max(np.abs(raw), axis=-2)
-        size = np.where(size > 0, size, 1.0)
-        coefficients = np.linalg.svd(m)[2][:, -1, :] / size
+        coefficients = np.linalg.svd(m)[2][:, -1, :] / _column_scale(p, omega2)
     rigid_shapes = np.zeros((count, 2))
     if rigid == 1:  # translation, or rotation about the one pin
         pin = 0.0 if left in ("pinned", "clamped") else 1.0
