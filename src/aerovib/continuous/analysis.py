@@ -478,6 +478,12 @@ class MemberModes(Result):
     )
     elements: int | None = value("", "elements of the finest mesh (fem)")
     meshes: list | None = value("", "elements of each mesh solved (fem)", table=False)
+    buckling_load: float | None = value(
+        "N", "critical axial compression P_cr of the beam (given with axial_force)"
+    )
+    buckling_load_error: float | None = value(
+        "", "bound on the relative error of buckling_load (0: closed form)"
+    )
 
     def plot(self, ax: Any = None) -> Any:
         """The first six mode shapes, each scaled to a peak of 1."""
@@ -589,7 +595,16 @@ def modes(
         error_estimates=basis.errors,
         elements=basis.meshes[-1] if basis.meshes else None,
         meshes=basis.meshes,
+        **_buckling(system),
     )
+
+
+def _buckling(system: Member) -> dict[str, float | None]:
+    """buckling_load and its error, for a beam given an axial force."""
+    if not getattr(system, "axial_force", 0.0):
+        return {"buckling_load": None, "buckling_load_error": None}
+    load, error, _ = system.buckling()
+    return {"buckling_load": load, "buckling_load_error": error}
 
 
 # -- forced response -----------------------------------------------------------------------

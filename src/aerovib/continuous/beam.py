@@ -553,6 +553,13 @@ class Beam(Member):
         kappa (Timoshenko): 5/6 for a rectangle, about 0.9 for a solid circle.
     rotary_inertia : bool
         Include rho I (Timoshenko; the Euler-Bernoulli beam has none).
+    foundation_stiffness : float or str [N/m^2], optional
+        Winkler foundation modulus k_f: force per unit length per unit deflection (N/m per
+        m), along the whole beam.
+    axial_force : float or str [N], optional
+        Axial force P, positive in tension, negative in compression; constant along the
+        beam, its direction fixed (a dead load). A compression at or beyond the buckling
+        load is refused.
     segments : list of tables, optional
         Stepped beam: each ``{ length, second_moment, mass_per_length, ... }``; keys left out
         take the beam's values. Solved by finite elements.
@@ -584,6 +591,8 @@ class Beam(Member):
     shear_modulus: quantity("modulus", "positive") | None = None
     shear_coefficient: quantity("dimensionless", "positive") | None = None
     rotary_inertia: bool = True
+    foundation_stiffness: quantity("modulus", "nonnegative") = 0.0
+    axial_force: quantity("force") = 0.0
     segments: list[Segment] | None = None
     point_masses: list[PointMass] | None = None
     springs: list[Spring] | None = None
@@ -630,8 +639,59 @@ class Beam(Member):
                     problems.append(Problem(key, "is used only with theory = 'timoshenko'"))
         if problems:
             raise ModelError(problems)
+        if self.axial_force < 0:
+            load, error, how = self.buckling()
+            if -self.axial_force >= load * (1 - error):
+                raise ModelError(
+                    Problem(
+                        "axial_force",
+                        f"a compression of {-self.axial_force:.6g} N reaches the buckling "
+                        f"load of this beam, {load:.6g} N ({how}): it has no vibration about "
+                        "its straight shape; give less compression",
+                    )
+                )
 
     rate = 4
+
+    def buckling(self) -> tuple[float, float, str]:
+        """The buckling load P_cr [N] (the critical axial compression), a bound on its
+        relative error, and how it was found.
+
+        Closed form for an Euler-Bernoulli beam with pinned and sliding ends (uniform, no
+        tip body, point masses or springs): the modes W = sin k x or cos k x with k = n pi / L
+        (pinned-pinned, sliding-sliding) or (n - 1/2) pi / L give
+        P_cr = min_n (EI k^2 + k_f / k^2) (Timoshenko & Gere, *Theory of Elastic Stability*,
+        2nd ed., 1961, sections 2.2 and 2.10: pi^2 EI / L^2 without a foundation).
+        Otherwise finite elements with the geometric stiffness (see :func:`fem.buckling_load`):
+        pi^2 EI / (K L)^2, K = 2 clamped-free, 0.5 clamped-clamped, 0.699 clamped-pinned.
+        """
+        from .fem import buckling_load
+
+        if self._sine_family() is not None:
+            ei, kf, length = self._ei(None), self.foundation_stiffness, self.total_length
+            shift = self._sine_family()
+            top = math.ceil(length * (kf / ei) ** 0.25 / math.pi) + 3
+            k = (np.arange(1, top + 1) - shift) * math.pi / length
+            return float(np.min(ei * k**2 + kf / k**2)), 0.0, "closed form"
+
+        def build(n: int, base: int) -> Any:
+            return self.fe_model(n, base=base)
+
+        load, error = buckling_load(build, self.axial_force, self.fe_rate(False), 32)
+        return load, error, "finite elements"
+
+    def _sine_family(self) -> float | None:
+        """0 (k = n pi / L) or 1/2 (k = (n - 1/2) pi / L) when every mode is a sine or cosine
+        of k x: Euler-Bernoulli, uniform, no attachments, ends pinned or sliding."""
+        ends = self.ends()
+        if (
+            self.theory != "euler_bernoulli"
+            or self.segments
+            or self.attachments()
+            or any(e not in ("pinned", "sliding") for e in ends)
+        ):
+            return None
+        return 0.0 if ends[0] == ends[1] else 0.5
 
     def ends(self) -> tuple[str, str]:
         return parse_boundary(self.boundary)
@@ -659,7 +719,9 @@ class Beam(Member):
                 area = self.section_area(p)
                 shear = self.shear_coefficient * self.value(p, "shear_modulus") * area
                 rotary = m * self.value(p, "second_moment") / area if self.rotary_inertia else 0.0
-            out.append(Interval(length, ei, m, shear, rotary))
+            out.append(
+                Interval(length, ei, m, shear, rotary, self.foundation_stiffness, self.axial_force)
+            )
         return out
 
     def attachments(self) -> list[Attachment]:
@@ -684,13 +746,20 @@ class Beam(Member):
         measure). The Timoshenko beam's second spectrum, a tip or point inertia (a node
         can move past the end) and intermediate supports break the count."""
         inertia = self.tip_inertia or any(p.inertia for p in self.point_masses or [])
-        return self.theory == "euler_bernoulli" and not self.springs and not inertia
+        loaded = self.foundation_stiffness or self.axial_force  # may reorder the modes
+        return self.theory == "euler_bernoulli" and not (self.springs or inertia or loaded)
 
     def analytic_reason(self) -> str | None:
         if self.segments or self.point_masses or self.springs:
             return "a stepped beam or point masses or springs have no closed form"
         if self.theory == "timoshenko" and (self.tip_mass or self.tip_inertia):
             return "the Timoshenko beam with a tip body has no closed form here"
+        if self.theory == "timoshenko" and (self.foundation_stiffness or self.axial_force):
+            return "the Timoshenko beam on a foundation or under an axial force has none here"
+        if self.foundation_stiffness and (self.tip_mass or self.tip_inertia):
+            return "a beam on a foundation with a tip body has no closed form"
+        if self.axial_force and self._sine_family() is None:
+            return "an axial force has a closed form only with pinned and sliding ends"
         return None
 
     def analytic_modes(self, count: int) -> Any:
@@ -703,7 +772,27 @@ class Beam(Member):
             return timoshenko_modes(
                 count, length, piece.stiffness, piece.shear, m, piece.rotary, left, right
             )
-        return beam_modes(count, length, m, left, right, self.tip_mass, self.tip_inertia)
+        if not (self.foundation_stiffness or self.axial_force):
+            return beam_modes(count, length, m, left, right, self.tip_mass, self.tip_inertia)
+        # the shapes of the bare beam, with omega^2 = (EI k^4 + P k^2 + k_f) / m (module
+        # docstring); compression can reorder them, so enough are found to sort
+        extra = math.ceil(
+            length * math.sqrt(max(-self.axial_force, 0.0) / self._ei(None)) / math.pi
+        )
+        modes = beam_modes(count + extra, length, m, left, right)
+        order = np.argsort(self._loaded(modes.beta_l), kind="stable")[:count]
+        return replace(
+            modes,
+            beta_l=modes.beta_l[order],
+            coefficients=modes.coefficients[order],
+            rigid=modes.rigid[order],
+        )
+
+    def _loaded(self, beta_l: np.ndarray) -> np.ndarray:
+        """omega^2 of the bare beam's mode beta_l on the foundation, under the axial force."""
+        k = beta_l / self.total_length
+        ei, m = self._ei(None), self._m(None)
+        return (ei * k**4 + self.axial_force * k**2 + self.foundation_stiffness) / m
 
     def analytic_beta(self, modes: Any) -> np.ndarray:
         if self.theory == "timoshenko":  # the frequency parameter (rho A w^2 L^4 / EI)^(1/4)
@@ -713,8 +802,7 @@ class Beam(Member):
     def frequencies(self, modes: Any) -> np.ndarray:
         if self.theory == "timoshenko":
             return modes.omega
-        scale = math.sqrt(self._ei(None) / (self._m(None) * self.total_length**4))
-        return modes.beta_l**2 * scale
+        return np.sqrt(self._loaded(modes.beta_l))
 
     def fe_rate(self, lumped: bool) -> int:
         # Hermite elements: h^4 consistent, h^2 HRZ-lumped. Timoshenko elements: h^2, since

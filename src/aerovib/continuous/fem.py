@@ -55,6 +55,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+import scipy.linalg
 import scipy.sparse as sp
 
 from ..eigen import eigensolve
@@ -66,6 +67,7 @@ __all__ = [
     "FEModel",
     "Interval",
     "beam_model",
+    "buckling_load",
     "converged_modes",
     "wave_model",
 ]
@@ -103,7 +105,8 @@ class Interval:
     """A stretch of uniform member between two breakpoints, with its section properties.
 
     ``stiffness`` is T, EA or GJ (wave) or EI (beam); ``mass`` the mass (or polar mass
-    inertia) per unit length; ``shear`` kappa G A and ``rotary`` rho I for Timoshenko beams.
+    inertia) per unit length; ``shear`` kappa G A and ``rotary`` rho I for Timoshenko beams;
+    ``foundation`` the Winkler modulus and ``axial`` the axial force of a beam.
     """
 
     length: float
@@ -111,6 +114,8 @@ class Interval:
     mass: float
     shear: float | None = None
     rotary: float = 0.0
+    foundation: float = 0.0  # Winkler modulus k_f [N/m^2] (beam)
+    axial: float = 0.0  # axial force P [N], positive in tension (beam)
 
 
 @dataclass(frozen=True)
@@ -152,6 +157,8 @@ class FEModel:
     strain: sp.csr_array | None = (
         None  # G with K = G^T G (free DOFs): energies without cancellation
     )
+    softening: sp.csr_array | None = None  # H with K = G^T G - H^T H (axial compression)
+    geometric: sp.csr_array | None = None  # int N'^T N' dx (free DOFs): K = K_0 + P K_g
 
     @property
     def elements(self) -> int:
@@ -175,7 +182,10 @@ class FEModel:
         v = v * np.where(v[first, np.arange(v.shape[1])] < 0, -1.0, 1.0)
         vectors = np.zeros((self.nodes.size * self.dofs_per_node, v.shape[1]))
         vectors[self.free] = v
-        lam = np.sum((self.strain @ v) ** 2, axis=0) / np.sum(v * (self.mass @ v), axis=0)
+        energy = np.sum((self.strain @ v) ** 2, axis=0)
+        if self.softening is not None:
+            energy = energy - np.sum((self.softening @ v) ** 2, axis=0)
+        lam = energy / np.sum(v * (self.mass @ v), axis=0)
         rigid = min(self.rigid_body_modes, lam.size)
         lam[:rigid] = 0.0
         norm_k = float(abs(self.stiffness).sum(axis=1).max())
@@ -308,7 +318,13 @@ def _finish(
     constrained: list[int],
     phi: np.ndarray,
     strain: sp.csr_array,
+    softening: sp.csr_array | None = None,
+    geometric: sp.csr_array | None = None,
+    restrained: tuple[bool, bool] = (False, False),
 ) -> FEModel:
+    """Attachments, supports and the rigid-body count; ``restrained`` says whether a
+    foundation (translation and rotation) or an axial force (rotation) gives the rigid-body
+    motions energy."""
     n = K.shape[0]
     extra_k, extra_m = np.zeros(n), np.zeros(n)
     for a in attachments:
@@ -325,20 +341,31 @@ def _finish(
     keep = np.ones(n, bool)
     keep[constrained] = False
     free = np.flatnonzero(keep)
-    rigid = _rigid_count(nodes, per_node, constrained, attachments)
+    rigid = _rigid_count(nodes, per_node, constrained, attachments, restrained)
     springs = np.flatnonzero(extra_k)
     grounded = sp.coo_array(
         (np.sqrt(extra_k[springs]), (np.arange(springs.size), springs)), shape=(springs.size, n)
     )
     G = sp.vstack([strain, grounded]).tocsc()[:, free].tocsr()
-    return FEModel(nodes, per_node, K[free][:, free], M[free][:, free], free, phi, rigid, G)
+    H = None if softening is None else softening.tocsc()[:, free].tocsr()
+    Kg = None if geometric is None else geometric.tocsc()[free][:, free].tocsr()
+    return FEModel(nodes, per_node, K[free][:, free], M[free][:, free], free, phi, rigid, G, H, Kg)
 
 
 def _rigid_count(
-    nodes: np.ndarray, per_node: int, constrained: list[int], attachments: Sequence[Attachment]
+    nodes: np.ndarray,
+    per_node: int,
+    constrained: list[int],
+    attachments: Sequence[Attachment],
+    restrained: tuple[bool, bool] = (False, False),
 ) -> int:
-    """Rigid-body modes left by the supports and springs: u = a (wave), w = a + b x (beam)."""
-    rows = []
+    """Rigid-body modes left by the supports and springs: u = a (wave), w = a + b x (beam).
+
+    ``restrained``: a foundation gives both motions energy, an axial force the rotation."""
+    foundation, axial = restrained
+    if foundation:
+        return 0
+    rows = [(0.0, 1.0)] if axial else []
     for dof in constrained:
         node, kind = divmod(dof, per_node)
         rows.append((1.0, nodes[node]) if kind == 0 else (0.0, 1.0))
@@ -401,15 +428,53 @@ def beam_model(
     shear = np.array([i.shear if i.shear is not None else np.inf for i in intervals])[owner]
     rotary = np.array([i.rotary for i in intervals])[owner]
     phi = 12 * ei / (shear * h**2)  # 0 for Euler-Bernoulli (infinite shear stiffness)
+    foundation = np.array([i.foundation for i in intervals])[owner]
+    axial = np.array([i.axial for i in intervals])[owner]
     ke = _beam_stiffness(ei, h, phi)
     me = _beam_lumped(m, h) if lumped else _beam_mass(m, rotary, h, phi)
     e = np.arange(h.size)
     dofs = np.stack([2 * e, 2 * e + 1, 2 * e + 2, 2 * e + 3], axis=1)
-    K, M = _assemble(ke, me, dofs, 2 * nodes.size)
+    size = 2 * nodes.size
+    rows = _beam_strain(ei, shear, h, phi)
+    soft, geometric = None, None
+    if np.any(foundation) or np.any(axial):
+        spring_rows, slope_rows = _winkler_and_slope_rows(h, phi)  # (E, r, 4), unit weight
+        if np.any(foundation):  # int k_f N^T N dx, the foundation's stiffness
+            rows = np.concatenate([rows, np.sqrt(foundation)[:, None, None] * spring_rows], 1)
+        if np.any(axial):  # int P N'^T N' dx, the geometric stiffness (Petyt section 3.9)
+            unit = np.einsum("erk,erl->ekl", slope_rows, slope_rows)
+            ke = ke + axial[:, None, None] * unit
+            geometric, _ = _assemble(unit, unit, dofs, size)
+            weight = np.sqrt(np.abs(axial))[:, None, None] * slope_rows
+            if np.any(axial > 0):
+                rows = np.concatenate([rows, np.where(axial > 0, 1, 0)[:, None, None] * weight], 1)
+            if np.any(axial < 0):
+                soft = _strain_rows(np.where(axial < 0, 1, 0)[:, None, None] * weight, dofs, size)
+        if np.any(foundation):
+            ke = ke + foundation[:, None, None] * np.einsum(
+                "erk,erl->ekl", spring_rows, spring_rows
+            )
+    K, M = _assemble(ke, me, dofs, size)
     last = 2 * (nodes.size - 1)
     constrained = list(_BEAM_CONSTRAINTS[left]) + [last + d for d in _BEAM_CONSTRAINTS[right]]
-    G = _strain_rows(_beam_strain(ei, shear, h, phi), dofs, 2 * nodes.size)
-    return _finish(nodes, 2, K, M, attachments, constrained, phi, G)
+    G = _strain_rows(rows, dofs, size)
+    restrained = (bool(np.any(foundation)), bool(np.any(axial)))
+    return _finish(nodes, 2, K, M, attachments, constrained, phi, G, soft, geometric, restrained)
+
+
+def _winkler_and_slope_rows(h: np.ndarray, phi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Rows sqrt(g h) N(g) at 4 Gauss points and sqrt(g h) N'(g) at 3, per element: their
+    products sum to int N^T N dx and int N'^T N' dx exactly (degrees 6 and 4)."""
+    out = []
+    for points, derivative in ((4, 0), (3, 1)):
+        x, w = np.polynomial.legendre.leggauss(points)
+        s, g = (x + 1) / 2, w / 2
+        rows = [
+            np.sqrt(gi * h)[:, None] * _beam_shapes(np.full_like(h, si), h, phi, derivative)
+            for si, gi in zip(s, g, strict=True)
+        ]
+        out.append(np.stack(rows, axis=1))
+    return out[0], out[1]
 
 
 def _beam_strain(ei: np.ndarray, shear: np.ndarray, h: np.ndarray, phi: np.ndarray) -> np.ndarray:
@@ -502,6 +567,60 @@ def _beam_lumped(m: np.ndarray, h: np.ndarray) -> np.ndarray:
     """HRZ lumped mass: m h/2 on each w, m h^3/78 on each theta."""
     d = np.stack([m * h / 2, m * h**3 / 78, m * h / 2, m * h**3 / 78], axis=-1)
     return d[:, :, None] * np.eye(4)
+
+
+def buckling_load(
+    build: Callable[[int, int], FEModel], axial: float, rate: int, start: int
+) -> tuple[float, float]:
+    """The critical compression P_cr [N] of a beam model, and a bound on its relative error.
+
+    K_0 v = P_cr K_g v, K_0 = K - P K_g the stiffness without the axial force ``axial``
+    (bending, foundation, springs), solved densely on meshes of ``start``, 2 and 4 times as
+    many elements, and extrapolated (Richardson) at the observed rate, clipped to
+    1 ... ``rate`` as in :func:`single_mesh`; the error bound is the extrapolation's own
+    correction, which exceeds what is left of the error once the meshes are asymptotic. A translation that neither matrix
+    resists (w = const: sliding or free ends, no foundation) is removed first; a rigid
+    rotation that the stiffness does not resist gives P_cr = 0 (any compression topples it).
+    """
+    values = []
+    for factor in (1, 2, 4):
+        model = build(start * factor, start)
+        k0 = (model.stiffness - axial * model.geometric).toarray()
+        kg = model.geometric.toarray()
+        n = model.nodes.size
+        translation = np.zeros(2 * n)
+        translation[0::2] = 1.0
+        rotation = np.zeros(2 * n)
+        rotation[0::2], rotation[1::2] = model.nodes, 1.0
+        rigid = np.stack([translation[model.free], rotation[model.free]], 1)
+        rigid /= np.linalg.norm(rigid, axis=0)
+        _, sv, vt = np.linalg.svd(k0 @ rigid)
+        null = vt[sv <= 1e-10 * np.abs(k0).max()]  # rigid motions K_0 does not resist
+        keep = np.ones(k0.shape[0], bool)
+        if null.shape[0]:
+            z = rigid @ null[0]
+            if null.shape[0] > 1 or z @ kg @ z > 1e-12 * np.abs(kg).max():
+                return 0.0, 0.0  # a rigid rotation: any compression topples it
+            keep[int(np.argmax(np.abs(z)))] = False  # a translation, neutral in both
+        last = int(keep.sum()) - 1
+        _, vector = scipy.linalg.eigh(
+            kg[np.ix_(keep, keep)], k0[np.ix_(keep, keep)], subset_by_index=[last, last]
+        )
+        v = np.zeros(keep.size)
+        v[keep] = vector[:, 0]
+        # its Rayleigh quotient from the element strains (a sum of squares: no cancellation
+        # in v^T K_0 v, which a stiff mesh's round-off would spoil; module docstring)
+        geometric = v @ (model.geometric @ v)
+        strain = np.sum((model.strain @ v) ** 2) - max(axial, 0.0) * geometric
+        values.append(strain / geometric)
+    p0, p1, p2 = values
+    step = abs(p1 - p2)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        observed = math.log(abs(p0 - p1) / step) / math.log(2.0) if step > 0 else rate
+    slow = min(max(observed, 1.0), rate) if math.isfinite(observed) else 1.0
+    correction = (p2 - p1) / (2.0**slow - 1)
+    best = p2 + correction  # Richardson: the error left is of the next order
+    return float(best), max(abs(correction) / best, FLOOR)
 
 
 # -- accuracy control -------------------------------------------------------------------------
