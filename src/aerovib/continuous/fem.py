@@ -578,9 +578,10 @@ def buckling_load(
     (bending, foundation, springs), solved densely on meshes of ``start``, 2 and 4 times as
     many elements, and extrapolated (Richardson) at the observed rate, clipped to
     1 ... ``rate`` as in :func:`single_mesh`; the error bound is the extrapolation's own
-    correction, which exceeds what is left of the error once the meshes are asymptotic. A translation that neither matrix
-    resists (w = const: sliding or free ends, no foundation) is removed first; a rigid
-    rotation that the stiffness does not resist gives P_cr = 0 (any compression topples it).
+    correction, which exceeds what is left of the error once the meshes are asymptotic. A
+    translation that neither matrix resists (w = const: sliding or free ends, no foundation)
+    is removed first; a rigid rotation that the stiffness does not resist gives P_cr = 0 (any
+    compression topples it).
     """
     values = []
     for factor in (1, 2, 4):
