@@ -595,8 +595,12 @@ def buckling_load(
         rotation[0::2], rotation[1::2] = model.nodes, 1.0
         rigid = np.stack([translation[model.free], rotation[model.free]], 1)
         rigid /= np.linalg.norm(rigid, axis=0)
-        _, sv, vt = np.linalg.svd(k0 @ rigid)
-        null = vt[sv <= 1e-10 * np.abs(k0).max()]  # rigid motions K_0 does not resist
+        # the rigid motions K_0 does not resist: their energy, from the element strains (a
+        # sum of squares), at round-off level
+        strained = model.strain @ rigid
+        energy = strained.T @ strained - max(axial, 0.0) * (rigid.T @ (model.geometric @ rigid))
+        level, directions = np.linalg.eigh(energy)
+        null = directions[:, level <= (1e-9 * abs(model.strain).max()) ** 2].T
         keep = np.ones(k0.shape[0], bool)
         if null.shape[0]:
             z = rigid @ null[0]
