@@ -125,7 +125,7 @@ def _cantilever_frequency(axial: float, foundation: float, guess: float) -> floa
             ],
         ]
         shear = [ei * d[3][j] - p * d[1][j] for j in range(4)]
-        return mp.det(mp.matrix(f + [d[2], shear]))
+        return mp.det(mp.matrix([*f, d[2], shear]))
 
     return float(mp.findroot(det, mp.mpf(guess)))
 
