@@ -78,3 +78,38 @@ def test_bridge_girder():
     assert sweep.response_amplitude.max() == pytest.approx(
         static * 96 / math.pi**4 / 0.04, rel=0.03
     )
+
+
+def test_rail_on_elastic_foundation():
+    # omega_n^2 = EI (n pi / L)^4 / m + k_f / m (Timoshenko, Young & Weaver section 5.13)
+    modes = result("rail_on_elastic_foundation").analyses[0].result
+    ei, m, kf, length = 210e9 * 30.55e-6, 60.2, 40e6, 10.0
+    k = np.arange(1, 11) * math.pi / length
+    exact = np.sqrt((ei * k**4 + kf) / m) / (2 * math.pi)
+    np.testing.assert_allclose(modes.natural_frequencies_hz, exact, rtol=1e-12)
+    assert modes.natural_frequencies_hz[0] == pytest.approx(129.83, abs=0.005)
+    assert modes.natural_frequencies_hz[9] == pytest.approx(528.94, abs=0.005)
+
+
+def test_pretensioned_beam():
+    # omega_n = (n pi / L)^2 sqrt(EI / m) sqrt(1 + P L^2 / (n^2 pi^2 EI)) (Rao section 8.5)
+    modes = result("pretensioned_beam").analyses[0].result
+    ei, m, p, length = 210e9 * 7.853982e-9, 7850 * 3.141593e-4, 5e4, 2.0
+    n = np.arange(1, 5)
+    k = n * math.pi / length
+    exact = k**2 * math.sqrt(ei / m) * np.sqrt(1 + p / (ei * k**2)) / (2 * math.pi)
+    np.testing.assert_allclose(modes.natural_frequencies_hz, exact, rtol=1e-12)
+    assert modes.natural_frequencies_hz[0] == pytest.approx(37.017, abs=5e-4)
+    assert modes.buckling_load == pytest.approx((math.pi / length) ** 2 * ei, rel=1e-12)
+
+
+def test_column_near_buckling():
+    # P_cr = pi^2 EI / (2 L)^2; omega_1 near Galef's omega_0 sqrt(1 - P / P_cr)
+    modes = result("column_near_buckling").analyses[0].result
+    ei = 210e9 * 2.1333333e-7
+    p_cr = math.pi**2 * ei / (2 * 3.0) ** 2
+    assert abs(modes.buckling_load / p_cr - 1) <= modes.buckling_load_error < 1e-8
+    assert modes.natural_frequencies_hz[0] == pytest.approx(1.2442, abs=5e-5)
+    assert modes.error_estimates[0] < 1e-8
+    galef = 3.7134 * math.sqrt(1 - 11e3 / p_cr)
+    assert modes.natural_frequencies_hz[0] == pytest.approx(galef, rel=0.05)
