@@ -572,6 +572,55 @@ def _timoshenko_closed_form() -> float:
     return math.sqrt(2 * c / (b + math.sqrt(b * b - 4 * a * c)))
 
 
+_ISSUE_BEAM = {**_STOCKY, "theory": "timoshenko", "shear_coefficient": 5 / 6}
+
+
+def _timoshenko_mode(boundary: str, mode: int, **changes: Any) -> float:
+    beam = _aerovib().Beam(
+        **(_ISSUE_BEAM | {"boundary": boundary, "shear_modulus": 210e9 / 2.6} | changes)
+    )
+    return beam.modes(count=mode).natural_frequencies_rad_s[mode - 1]
+
+
+def _timoshenko_upper_root() -> float:
+    """The upper root of Han, Benaroya & Wei's eq. 53 for n = 1, G = E / 2.6."""
+    e, g, rho, kappa = 210e9, 210e9 / 2.6, 7850.0, 5 / 6
+    area, inertia, k = 0.01, 0.1**4 / 12, math.pi / 0.5
+    kga = kappa * g * area
+    a = rho * area * rho * inertia
+    b = rho * area * (e * inertia * k**2 + kga) + rho * inertia * kga * k**2
+    c = kga * e * inertia * k**4
+    return math.sqrt((b + math.sqrt(b * b - 4 * a * c)) / (2 * a))
+
+
+def _cutoff() -> float:
+    """omega_c = sqrt(kappa G A / rho I) of the stocky beam, G = E / 2.6."""
+    return math.sqrt(5 / 6 * 210e9 / 2.6 * 0.01 / (7850.0 * 0.1**4 / 12))
+
+
+_RAIL = {  # UIC 60 rail, 10 m pinned-pinned, on k_f = 40 MN/m^2
+    "length": "10 m",
+    "boundary": "pinned-pinned",
+    "youngs_modulus": "210 GPa",
+    "second_moment": "30.55e-6 m^4",
+    "mass_per_length": "60.2 kg/m",
+}
+
+
+def _loaded_beam(mode: int, settings: dict | None = None, **changes: Any) -> Any:
+    return _aerovib().Beam(**(_RAIL | changes)).modes(count=mode, **(settings or {}))
+
+
+def _loaded_closed_form(n: int, foundation: float, axial: float) -> float:
+    """omega_n^2 = (EI k^4 + P k^2 + k_f) / m, k = n pi / L."""
+    k = n * math.pi / 10.0
+    return math.sqrt((210e9 * 30.55e-6 * k**4 + axial * k**2 + foundation) / 60.2)
+
+
+def _buckling(boundary: str) -> float:
+    return _beam(boundary=boundary, axial_force=-1e-3).modes(count=1).buckling_load
+
+
 # -- Lagrange's equations --------------------------------------------------------------------
 _G = 9.81
 """The gravity of the Lagrange cases [m/s^2]."""
@@ -2227,6 +2276,138 @@ CASES: tuple[Case, ...] = (
         lambda: _timoshenko("fem"),
         1e-8,
         "rad/s",
+    ),
+    Case(
+        "beam-timoshenko-cutoff",
+        "beams",
+        "the stocky beam with G = E / 2.6, pinned-pinned, Timoshenko: w_7 is the second "
+        "spectrum's n = 0 mode at the cutoff sqrt(kappa G A / rho I) (w = 0, uniform rotation)",
+        "Han, Benaroya & Wei, J. Sound Vib. 225 (1999) 935, eq. 53; Traill-Nash & Collar, "
+        "Q. J. Mech. Appl. Math. 6 (1953) 186 (exact: closed form)",
+        _cutoff(),
+        lambda: _timoshenko_mode("pinned-pinned", 7),
+        CLOSED_FORM,
+        "rad/s",
+    ),
+    Case(
+        "beam-timoshenko-pinned-upper",
+        "beams",
+        "the same beam: w_8, the upper root of the n = 1 quadratic (second spectrum)",
+        "Han, Benaroya & Wei, J. Sound Vib. 225 (1999) 935, eq. 53, upper root (exact: "
+        "closed form)",
+        _timoshenko_upper_root(),
+        lambda: _timoshenko_mode("pinned-pinned", 8),
+        CLOSED_FORM,
+        "rad/s",
+    ),
+    Case(
+        "beam-timoshenko-cantilever-1",
+        "beams",
+        "the same beam clamped-free, Timoshenko: w_1 (closed form, the frequency determinant)",
+        "Huang, J. Appl. Mech. 28 (1961) 579, frequency equation solved in 40-digit "
+        "arithmetic (mpmath, tests/continuous/test_timoshenko.py): 2036.43685364; tolerance: "
+        "the printed digits",
+        2036.43685364,
+        lambda: _timoshenko_mode("clamped-free", 1),
+        1e-11,
+        "rad/s",
+    ),
+    Case(
+        "beam-timoshenko-cantilever-8",
+        "beams",
+        "the same cantilever: w_8, its first mode above the cutoff (second spectrum)",
+        "Huang, J. Appl. Mech. 28 (1961) 579, solved in 40-digit arithmetic (mpmath): "
+        "106433.089051; tolerance: the printed digits",
+        106433.089051,
+        lambda: _timoshenko_mode("clamped-free", 8),
+        1e-11,
+        "rad/s",
+    ),
+    Case(
+        "beam-winkler-rail",
+        "beams",
+        "UIC 60 rail, 10 m pinned-pinned, EI = 210 GPa x 30.55e-6 m^4, 60.2 kg/m, on a "
+        "Winkler foundation k_f = 40 MN/m^2: w_1 = sqrt((EI (pi / L)^4 + k_f) / m)",
+        "Timoshenko, Young & Weaver, Vibration Problems in Engineering, 4th ed., section 5.13 "
+        "(exact: closed form)",
+        _loaded_closed_form(1, 40e6, 0.0),
+        lambda: _loaded_beam(1, foundation_stiffness="40 MN/m^2").natural_frequencies_rad_s[0],
+        CLOSED_FORM,
+        "rad/s",
+    ),
+    Case(
+        "beam-winkler-cantilever-fem",
+        "beams",
+        "the rail clamped-free on the same foundation by finite elements (tolerance 1e-9): "
+        "w_2^2 = w_2,bare^2 + k_f / m",
+        "Blevins, Formulas for Natural Frequency and Mode Shape (1979), chapter 8 (a uniform "
+        "foundation shifts omega^2 by k_f / m); tolerance: the finite-element accuracy asked",
+        math.sqrt((4.69409113 / 10.0) ** 4 * 210e9 * 30.55e-6 / 60.2 + 40e6 / 60.2),
+        lambda: _loaded_beam(
+            2,
+            boundary="clamped-free",
+            foundation_stiffness="40 MN/m^2",
+            settings={"method": "fem", "tolerance": 1e-9},
+        ).natural_frequencies_rad_s[1],
+        1e-8,
+        "rad/s",
+    ),
+    Case(
+        "beam-axial-tension",
+        "beams",
+        "the rail pinned-pinned under 300 kN of tension: w_1^2 = (EI k^4 + P k^2) / m",
+        f"{RAO}, section 8.5 (effect of axial force; exact: closed form)",
+        _loaded_closed_form(1, 0.0, 3e5),
+        lambda: _loaded_beam(1, axial_force="300 kN").natural_frequencies_rad_s[0],
+        CLOSED_FORM,
+        "rad/s",
+    ),
+    Case(
+        "beam-axial-compression-fem",
+        "beams",
+        "the rail pinned-pinned under 30 kN of compression, by finite elements (tolerance "
+        "1e-8): w_2^2 = (EI k^4 - P k^2) / m",
+        f"{RAO}, section 8.5 (effect of axial force); tolerance: the finite-element accuracy asked",
+        _loaded_closed_form(2, 0.0, -3e4),
+        lambda: (
+            _aerovib()
+            .Beam(**(_RAIL | {"axial_force": "-30 kN"}))
+            .modes(count=2, method="fem", tolerance=1e-8)
+            .natural_frequencies_rad_s[1]
+        ),
+        1e-8,
+        "rad/s",
+    ),
+    *(
+        Case(
+            f"beam-euler-{boundary}",
+            "beams",
+            f"unit beam (EI = 1, L = 1), {boundary}: buckling load P_cr"
+            + (" by finite elements (extrapolated)" if fem else ""),
+            "Timoshenko & Gere, Theory of Elastic Stability, 2nd ed. (1961), sections 2.1-2.3: "
+            f"{text}" + ("; tolerance: the finite-element error estimate (1e-8)" if fem else ""),
+            load,
+            (lambda boundary=boundary: _buckling(boundary)),
+            1e-8 if fem else CLOSED_FORM,
+            "N",
+        )
+        for boundary, load, text, fem in (
+            ("pinned-pinned", math.pi**2, "pi^2 EI / L^2", False),
+            ("clamped-free", math.pi**2 / 4, "pi^2 EI / (2 L)^2", True),
+            ("clamped-clamped", 4 * math.pi**2, "pi^2 EI / (L / 2)^2", True),
+            ("clamped-pinned", 4.493409457909064**2, "(4.4934095 / L)^2 EI, tan kL = kL", True),
+        )
+    ),
+    Case(
+        "beam-nodes-pinned-10",
+        "beams",
+        "pinned-pinned beam, mode 10: its fifth nodal point, at mid-span x / L = 1/2",
+        "Blevins, Formulas for Natural Frequency and Mode Shape (1979), Table 8-1 "
+        "(sin(n pi x / L); exact)",
+        0.5,
+        lambda: _beam(boundary="pinned-pinned").modes(count=10).nodal_points[9][4],
+        CLOSED_FORM,
+        "m",
     ),
     # -- Lagrange's equations --------------------------------------------------------------
     Case(
