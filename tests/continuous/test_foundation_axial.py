@@ -15,6 +15,10 @@ EI w''' - P w' = 0. Galef, J. Acoust. Soc. Am. 44 (1968) 643 and Bokaian, J. Sou
 
 import json
 import math
+import os
+import subprocess
+import sys
+from pathlib import Path
 
 import mpmath as mp
 import numpy as np
@@ -270,3 +274,35 @@ def test_model_file_keys():
         loads(MODEL.replace('"-5 kN"', '"-2 MN"'))
     with pytest.raises(ModelError, match=r"\[system\].foundation_stiffness: must not be negative"):
         loads(MODEL.replace('"400 kN/m^2"', '"-1 kN/m^2"'))
+
+
+def _cli(*args: str, cwd) -> subprocess.CompletedProcess:
+    exe = Path(sys.executable).with_name("aerovib")
+    env = {**os.environ, "MPLBACKEND": "Agg"}
+    return subprocess.run(
+        [str(exe), *args], cwd=cwd, capture_output=True, text=True, env=env, timeout=300
+    )
+
+
+def test_the_new_keys_from_the_command_line(tmp_path):
+    model = tmp_path / "column.toml"
+    model.write_text(MODEL)
+    r = _cli("run", str(model), "--out", str(tmp_path / "out"), cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    saved = json.loads((tmp_path / "out" / "results.json").read_text())
+    assert saved["analyses"][0]["results"]["buckling_load"] == pytest.approx(
+        EULER + 4e5 / (math.pi / L) ** 2, rel=1e-12
+    )
+    bad = tmp_path / "bad.toml"
+    bad.write_text(MODEL.replace('"-5 kN"', '"-2 MN"'))
+    coarse = tmp_path / "coarse.toml"
+    coarse.write_text(MODEL.replace("count = 3", "count = 3\nelements = 1"))
+    for path, line in (
+        (bad, "[system].axial_force: a compression of 2e+06 N reaches the buckling load"),
+        (coarse, "[analysis.0].elements: 1 element resolves 2 of the 3 modes asked for"),
+    ):
+        for command in ("check", "run"):
+            r = _cli(command, str(path), cwd=tmp_path)
+            assert r.returncode == 2 and "Traceback" not in r.stderr
+            assert r.stderr.strip().startswith(f"{path}: {line}")
+            assert len(r.stderr.strip().splitlines()) == 1

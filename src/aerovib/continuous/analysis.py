@@ -335,29 +335,27 @@ def _basis(
     )
 
 
-def _check_resolved(
-    system: Member, basis: _Basis, count: int, elements: int | None, lumped: bool
-) -> None:
-    """Refuse a single mesh that cannot estimate the error of every mode asked for.
+def _unresolved(system: Member, count: int, elements: int, lumped: bool) -> Problem | None:
+    """A single mesh that cannot estimate the error of every mode asked for.
 
     The estimate compares the mesh with one of half as many elements; a mode that mesh
     does not have has no estimate, and a frequency from the mesh alone is no answer."""
-    if basis.errors is None or (np.all(np.isfinite(basis.errors)) and basis.omega.size >= count):
-        return
-    bad = ~np.isfinite(basis.errors)
-    good = int(np.argmax(bad)) if np.any(bad) else basis.omega.size
+    if elements > 4 * count + 8:  # half of it has more than 2 count + 4 elements: enough
+        return None
+    available = system.fe_model(max(1, elements // 2), lumped).free.size
+    if available >= count:
+        return None
     need = elements
     while need < 4 * count + 8:  # the fewest elements whose companion mesh has them all
         need += 1
         if system.fe_model(max(1, need // 2), lumped).free.size >= count:
             break
-    raise ModelError(
-        Problem(
-            "elements",
-            f"{elements} element{'s' if elements > 1 else ''} resolve{'s' if elements == 1 else ''}"
-            f" {good} of the {count} modes asked for with an error estimate; give elements "
-            f">= {need}, or leave elements out to refine the mesh to a tolerance",
-        )
+    plural = "s resolve" if elements > 1 else " resolves"
+    return Problem(
+        "elements",
+        f"{elements} element{plural} {available} of the {count} modes asked for with an error "
+        f"estimate; give elements >= {need}, or leave elements out to refine the mesh to a "
+        "tolerance",
     )
 
 
@@ -525,14 +523,14 @@ Count = Annotated[int, Field(ge=1, le=100_000)]
 
 
 def _modes_problems(system: Member, settings: Mapping[str, Any]) -> list[Problem]:
-    """The method's settings (see _method_problems)."""
-    return _method_problems(
-        system,
-        settings["method"],
-        settings["elements"],
-        settings["tolerance"],
-        settings["mass_matrix"] == "lumped",
-    )
+    """The method's settings (see _method_problems), and a mesh fine enough for count."""
+    lumped = settings["mass_matrix"] == "lumped"
+    elements = settings["elements"]
+    problems = _method_problems(system, settings["method"], elements, settings["tolerance"], lumped)
+    if not problems and elements is not None:
+        unresolved = _unresolved(system, settings["count"], elements, lumped)
+        problems += [unresolved] if unresolved else []
+    return problems
 
 
 @analysis(check=_modes_problems)
@@ -578,7 +576,6 @@ def modes(
     """
     lumped = mass_matrix == "lumped"
     basis = _basis(system, count, method, elements, tolerance, lumped)
-    _check_resolved(system, basis, count, elements, lumped)
     n = basis.omega.size
     x = np.linspace(0.0, system.total_length, points)
     elastic = basis.omega[basis.omega > 0]
