@@ -306,3 +306,16 @@ def test_the_new_keys_from_the_command_line(tmp_path):
             assert r.returncode == 2 and "Traceback" not in r.stderr
             assert r.stderr.strip().startswith(f"{path}: {line}")
             assert len(r.stderr.strip().splitlines()) == 1
+
+
+def test_response_on_a_foundation_under_tension_against_the_sine_series():
+    # w(x) = sum_n phi_n(a) phi_n(x) F / (omega_n^2 - Omega^2), phi_n = sqrt(2 / mL) sin(k x):
+    # the series converges like n^-4; 20,000 terms leave ~1e-13
+    kf, axial, force, a, x = 4e5, 5e3, 10.0, 0.4, 1.1
+    beam = Beam(**BASE, boundary="pinned-pinned", foundation_stiffness=kf, axial_force=axial)
+    for omega in (0.0, 150.0, 900.0):
+        r = beam.response(frequency=omega, force=force, position=a, response_position=x)
+        k = np.arange(1, 20001) * math.pi / L
+        w2 = (EI * k**4 + axial * k**2 + kf) / M
+        exact = np.sum(2 / (M * L) * np.sin(k * a) * np.sin(k * x) * force / (w2 - omega**2))
+        assert r.response_amplitude[0] == pytest.approx(abs(exact), rel=1e-9)

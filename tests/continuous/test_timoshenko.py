@@ -163,3 +163,18 @@ def test_timoshenko_cantilever_moment_response_closed_form_against_fem():
         frequency=20000.0, moment=100.0, position=0.3, method="fem", elements=400, modes=200
     )
     assert fem.response_amplitude[0] == pytest.approx(exact.response_amplitude[0], rel=1e-4)
+
+
+def test_two_roots_within_one_grid_step_are_found():
+    # the frequency determinant bracketed on a grid: a pair of roots closer than its step
+    # shows no sign change, only a dip of |det|, which is searched
+    from aerovib.continuous.timoshenko import _close_pairs
+
+    def f(x):
+        return (x - 1.0) * (x - 1.002)
+
+    grid = np.array([0.0, 0.5, 0.999, 1.5, 2.0])
+    pairs = _close_pairs(f, grid, f(grid))
+    assert len(pairs) == 2
+    (lo1, hi1), (lo2, hi2) = pairs
+    assert lo1 < 1.0 < hi1 <= lo2 < 1.002 < hi2

@@ -19,6 +19,7 @@ from .beam import Beam, beam_modes, beta_roots, timoshenko_pinned_frequencies
 from .fem import AccuracyWarning, beam_model, converged_modes, wave_model
 from .rod import Rod, Shaft, wave_modes, wave_roots
 from .string import String
+from .timoshenko import TimoshenkoModes, timoshenko_modes
 
 __all__ = [
     "AccuracyWarning",
@@ -30,6 +31,7 @@ __all__ = [
     "Rod",
     "Shaft",
     "String",
+    "TimoshenkoModes",
     "beam_model",
     "beam_modes",
     "beta_roots",
@@ -37,6 +39,7 @@ __all__ = [
     "convergence",
     "modes",
     "response",
+    "timoshenko_modes",
     "timoshenko_pinned_frequencies",
     "wave_model",
     "wave_modes",
