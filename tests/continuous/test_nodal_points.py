@@ -158,3 +158,24 @@ def test_a_mesh_too_coarse_for_the_modes_asked_for_is_refused():
     exact = beam.modes(count=3).natural_frequencies_rad_s
     err = np.abs(r.natural_frequencies_rad_s / exact - 1)
     assert np.all(np.isfinite(r.error_estimates)) and np.all(err <= r.error_estimates)
+
+
+def test_timoshenko_shear_mode_by_finite_elements_has_no_nodes():
+    # the pinned-pinned n = 0 mode at the cutoff has w = 0: the mesh's w is round-off, which
+    # has no nodes to report
+    beam = Beam(
+        length=0.5,
+        second_moment=0.1**4 / 12,
+        boundary="pinned-pinned",
+        theory="timoshenko",
+        shear_coefficient=5 / 6,
+        youngs_modulus=210e9,
+        shear_modulus=80e9,
+        density=7850.0,
+        area=0.01,
+    )
+    fem = beam.modes(count=8, method="fem", elements=200)
+    exact = beam.modes(count=8)
+    for a, b in zip(exact.nodal_points, fem.nodal_points, strict=True):
+        assert a.size == b.size
+        np.testing.assert_allclose(a, b, atol=1e-6)

@@ -386,21 +386,20 @@ def _nodal_points(
     beams), bracketed on a grid and refined by bisection. A zero that falls on a grid point
     is caught: the brackets join successive samples that are clearly nonzero, so a run of
     samples at round-off level between two of opposite sign is one root. With ``sturm`` (a
-    member whose mode n has n - 1 interior nodes, counting its rigid-body modes: strings,
-    rods, shafts, Euler-Bernoulli beams without springs) the count is checked, and the grid
-    refined until it holds.
+    member whose mode n has n - 1 interior nodes, counting its rigid-body modes: see
+    :meth:`Member.oscillatory`) the count is checked, and the grid refined until it holds.
     """
     if basis.nodes is not None:
         return [np.asarray(basis.nodes(i), float) for i in range(count)]
-    elastic = np.arange(count)
+    index = np.arange(count)
     points = max(2001, 40 * count + 1)
     for _ in range(3):
-        roots = _shape_roots(basis, length, elastic, points)
-        if not sturm or all(roots[i].size == i for i in elastic):
+        roots = _shape_roots(basis, length, index, points)
+        if not sturm or all(roots[i].size == i for i in index):
             break
         points = 8 * points + 1
     else:
-        bad = next(i for i in elastic if roots[i].size != i)
+        bad = next(i for i in index if roots[i].size != i)
         raise AnalysisError(
             f"nodal points: mode {bad + 1} shows {roots[bad].size} interior nodes, where "
             f"Sturm's oscillation theorem requires {bad}"
@@ -409,18 +408,23 @@ def _nodal_points(
 
 
 def _shape_roots(
-    basis: _Basis, length: float, elastic: np.ndarray, points: int
+    basis: _Basis, length: float, index: np.ndarray, points: int
 ) -> dict[int, np.ndarray]:
-    """Sign changes of each shape between clearly nonzero samples, refined by bisection."""
+    """Sign changes of each shape between clearly nonzero samples, refined by bisection.
+
+    A mode without transverse motion (a Timoshenko beam's pure shear mode, w = 0, psi
+    uniform, whose finite-element w is a discretization residue) has none: its w is tiny
+    beside L times its section rotation."""
     grid = np.linspace(0.0, length, points)
-    values = basis.shape(grid)[elastic]
+    values = basis.shape(grid)[index]
     peak = np.max(np.abs(values), axis=1, keepdims=True)
-    clear = np.abs(values) > 1e-9 * peak
+    rotation = np.max(np.abs(basis.slope(grid)[index]), axis=1, keepdims=True)
+    clear = (np.abs(values) > 1e-9 * peak) & (peak > 1e-3 * length * rotation)
     mode, lo, hi = [], [], []
     for row, (v, keep) in enumerate(zip(values, clear, strict=True)):
         where = np.flatnonzero(keep)
         change = np.flatnonzero(np.sign(v[where[:-1]]) != np.sign(v[where[1:]]))
-        mode.append(np.full(change.size, elastic[row]))
+        mode.append(np.full(change.size, index[row]))
         lo.append(grid[where[change]])
         hi.append(grid[where[change + 1]])
     mode, lo, hi = np.concatenate(mode), np.concatenate(lo), np.concatenate(hi)
@@ -434,7 +438,7 @@ def _shape_roots(
         lo, f_lo = np.where(same, mid, lo), np.where(same, f_mid, f_lo)
         hi = np.where(same, hi, mid)
     roots = 0.5 * (lo + hi)
-    return {int(i): np.sort(roots[mode == i]) for i in elastic}
+    return {int(i): np.sort(roots[mode == i]) for i in index}
 
 
 # -- results ------------------------------------------------------------------------------
