@@ -2328,7 +2328,7 @@ CASES: tuple[Case, ...] = (
         "beams",
         "UIC 60 rail, 10 m pinned-pinned, EI = 210 GPa x 30.55e-6 m^4, 60.2 kg/m, on a "
         "Winkler foundation k_f = 40 MN/m^2: w_1 = sqrt((EI (pi / L)^4 + k_f) / m)",
-        "Timoshenko, Young & Weaver, Vibration Problems in Engineering, 4th ed., section 5.13 "
+        "Timoshenko, Young & Weaver, Vibration Problems in Engineering, 4th ed., chapter 5 "
         "(exact: closed form)",
         _loaded_closed_form(1, 40e6, 0.0),
         lambda: _loaded_beam(1, foundation_stiffness="40 MN/m^2").natural_frequencies_rad_s[0],
@@ -2384,7 +2384,7 @@ CASES: tuple[Case, ...] = (
             "beams",
             f"unit beam (EI = 1, L = 1), {boundary}: buckling load P_cr"
             + (" by finite elements (extrapolated)" if fem else ""),
-            "Timoshenko & Gere, Theory of Elastic Stability, 2nd ed. (1961), sections 2.1-2.3: "
+            "Timoshenko & Gere, Theory of Elastic Stability, 2nd ed. (1961), chapter 2: "
             f"{text}" + ("; tolerance: the finite-element error estimate (1e-8)" if fem else ""),
             load,
             (lambda boundary=boundary: _buckling(boundary)),

@@ -81,7 +81,7 @@ def test_bridge_girder():
 
 
 def test_rail_on_elastic_foundation():
-    # omega_n^2 = EI (n pi / L)^4 / m + k_f / m (Timoshenko, Young & Weaver section 5.13)
+    # omega_n^2 = EI (n pi / L)^4 / m + k_f / m (Timoshenko, Young & Weaver, chapter 5)
     modes = result("rail_on_elastic_foundation").analyses[0].result
     ei, m, kf, length = 210e9 * 30.55e-6, 60.2, 40e6, 10.0
     k = np.arange(1, 11) * math.pi / length

@@ -1,12 +1,12 @@
 """Beams on a Winkler foundation and under an axial force; buckling as the limit.
 
 References: EI w'''' - P w'' + k_f w + m w_tt = 0 (Timoshenko, Young & Weaver, Vibration
-Problems in Engineering, 4th ed., 1974, sections 5.12-5.13; Rao, Mechanical Vibrations, 6th
+Problems in Engineering, 4th ed., 1974, chapter 5; Rao, Mechanical Vibrations, 6th
 ed., section 8.5, the effect of axial force): pinned-pinned omega_n^2 = (EI k^4 + P k^2 + k_f)
 / m, k = n pi / L; a uniform foundation alone shifts every omega^2 by k_f / m (Blevins,
 Formulas for Natural Frequency and Mode Shape, 1979, section 8.3). Euler loads pi^2 EI /
 (K L)^2 with K = 2, 1, 0.5 and the clamped-pinned tan(kL) = kL, kL = 4.493409457909064
-(Timoshenko & Gere, Theory of Elastic Stability, 2nd ed., 1961, sections 2.1-2.3). The
+(Timoshenko & Gere, Theory of Elastic Stability, 2nd ed., 1961, chapter 2). The
 cantilever under axial load from its own frequency equation in 40-digit arithmetic (mpmath):
 w = A cosh(a x) + B sinh(a x) + C cos(b x) + D sin(b x), with the free-end shear
 EI w''' - P w' = 0. Galef, J. Acoust. Soc. Am. 44 (1968) 643 and Bokaian, J. Sound Vib.
@@ -69,7 +69,7 @@ def test_pinned_pinned_closed_form_and_finite_elements(axial, foundation):
 
 def test_a_strong_foundation_buckles_in_a_higher_mode_and_reorders_the_frequencies():
     # k_f L^4 / (pi^4 EI) = 16: P_n = EI k^2 + k_f / k^2 is least at n = 2 (Timoshenko & Gere
-    # section 2.10), and near it mode n = 2 vibrates slowest
+    # chapter 2), and near it mode n = 2 vibrates slowest
     kf = 16 * math.pi**4 * EI / L**4
     beam = Beam(**BASE, boundary="pinned-pinned", foundation_stiffness=kf, axial_force=-1.0)
     p_cr = beam.buckling()[0]

@@ -23,7 +23,7 @@ textbook equation 1 + cos b cosh b + mu b (cos b sinh b - sin b cosh b) = 0 (Ble
 
 A Winkler foundation k_f [N/m^2] and an axial force P [N] (tension positive, a dead load)
 make it EI w'''' - P w'' + k_f w + m w_tt = 0 (Timoshenko, Young & Weaver, *Vibration
-Problems in Engineering*, 4th ed., sections 5.12-5.13). With pinned and sliding ends the
+Problems in Engineering*, 4th ed., chapter 5: axial force, elastic foundation). With pinned and sliding ends the
 modes stay sin k x or cos k x and omega^2 = (EI k^4 + P k^2 + k_f) / m; a foundation alone
 leaves every shape of the bare beam and adds k_f / m to every omega^2 (its stiffness is
 proportional to the mass). Other cases go to finite elements. The buckling load is the
@@ -669,7 +669,7 @@ class Beam(Member):
         tip body, point masses or springs): the modes W = sin k x or cos k x with k = n pi / L
         (pinned-pinned, sliding-sliding) or (n - 1/2) pi / L give
         P_cr = min_n (EI k^2 + k_f / k^2) (Timoshenko & Gere, *Theory of Elastic Stability*,
-        2nd ed., 1961, sections 2.2 and 2.10: pi^2 EI / L^2 without a foundation).
+        2nd ed., 1961, chapter 2: pi^2 EI / L^2 without a foundation).
         Otherwise finite elements with the geometric stiffness (see :func:`fem.buckling_load`):
         pi^2 EI / (K L)^2, K = 2 clamped-free, 0.5 clamped-clamped, 0.699 clamped-pinned.
         """

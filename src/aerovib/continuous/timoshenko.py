@@ -33,7 +33,7 @@ Psi = 1, W = 0 and Psi = u, W = r^2). Centred on the mid-span and divided by cos
 
 and the determinant of the 4 x 4 matrix they make (columns scaled to unit size, a positive
 factor that moves no root) is the frequency equation of Huang (1961) and Han, Benaroya & Wei
-(1999, eqs. 63-80) in a form free of overflow. Its roots are bracketed on a grid in omega
+(1999, section 6) in a form free of overflow. Its roots are bracketed on a grid in omega
 that steps each travelling wavenumber by at most pi / 64 (both branches of the dispersion
 relation r^2 s^2 Omega^4 - (1 + (r^2 + s^2) beta^2) Omega^2 + beta^4 = 0, Han et al. eq. 53),
 and each local minimum of |det| between brackets is searched for a close pair of roots;
@@ -50,7 +50,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .beam import _GAUSS, bisect, rigid_body_count
+from .beam import _quadrature, bisect, rigid_body_count
 
 __all__ = ["TimoshenkoModes", "timoshenko_modes", "timoshenko_pinned_spectrum"]
 
@@ -350,11 +350,8 @@ def timoshenko_modes(
     )
     # unit modal mass, and the sign: w just right of x = 0 positive (psi where w is nil)
     waves = math.sqrt(np.max(-p.roots(np.array([omega2.max(initial=1.0)]))[0]))
-    panels = max(4, math.ceil(2 * waves / math.pi))
-    edges = np.linspace(0.0, 1.0, panels + 1)
-    half = np.diff(edges)[:, None] / 2
-    nodes = ((edges[:-1, None] + half * (_GAUSS[0][None, :] + 1)).ravel()) * length
-    weights = (half * _GAUSS[1][None, :]).ravel() * length
+    nodes, weights = _quadrature(waves)  # panels shorter than the shortest half wave
+    nodes, weights = nodes * length, weights * length
     w, psi = modes.shape(nodes), modes.slope(nodes)
     mass = (mass_per_length * w**2 + rotary_inertia * psi**2) @ weights
     near = np.array([1e-3 * length])
