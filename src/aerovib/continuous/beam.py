@@ -23,10 +23,10 @@ textbook equation 1 + cos b cosh b + mu b (cos b sinh b - sin b cosh b) = 0 (Ble
 
 A Winkler foundation k_f [N/m^2] and an axial force P [N] (tension positive, a dead load)
 make it EI w'''' - P w'' + k_f w + m w_tt = 0 (Timoshenko, Young & Weaver, *Vibration
-Problems in Engineering*, 4th ed., chapter 5: axial force, elastic foundation). With pinned and sliding ends the
-modes stay sin k x or cos k x and omega^2 = (EI k^4 + P k^2 + k_f) / m; a foundation alone
-leaves every shape of the bare beam and adds k_f / m to every omega^2 (its stiffness is
-proportional to the mass). Other cases go to finite elements. The buckling load is the
+Problems in Engineering*, 4th ed., chapter 5). With pinned and sliding ends the modes stay
+sin k x or cos k x and omega^2 = (EI k^4 + P k^2 + k_f) / m; a foundation alone leaves every
+shape of the bare beam and adds k_f / m to every omega^2 (its stiffness is proportional to
+the mass). Other cases go to finite elements. The buckling load is the
 least compression with a nonzero static solution (:meth:`Beam.buckling`).
 
 Numerics that stay bounded at any mode number. With t = beta xi the general solution is
