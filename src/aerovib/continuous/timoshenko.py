@@ -89,16 +89,19 @@ class _Parameters:
 def _pair(sigma: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """C(u) and S(u) of one root, divided by cosh(sqrt(sigma) / 2) when sigma > 0."""
     sigma, u = np.broadcast_arrays(np.asarray(sigma, float), np.asarray(u, float))
-    au = np.abs(u)
-    alpha = np.sqrt(np.maximum(sigma, 0.0))
+    c, s = np.empty(sigma.shape), np.empty(sigma.shape)
+    grows = sigma > 0
+    alpha, v = np.sqrt(sigma[grows]), u[grows]
+    au = np.abs(v)
     grow = np.exp(alpha * (au - 0.5))  # <= 1
     den = 1 + np.exp(-alpha)
-    ch = grow * (1 + np.exp(-2 * alpha * au)) / den
-    safe = np.where(alpha > 0, alpha, 1.0)
-    sh = np.where(alpha > 0, np.sign(u) * grow * -np.expm1(-2 * alpha * au) / (safe * den), u)
-    beta = np.sqrt(np.maximum(-sigma, 0.0))
-    c = np.where(sigma > 0, ch, np.cos(beta * u))
-    s = np.where(sigma > 0, sh, u * np.sinc(beta * u / math.pi))
+    c[grows] = grow * (1 + np.exp(-2 * alpha * au)) / den
+    s[grows] = np.sign(v) * grow * -np.expm1(-2 * alpha * au) / (alpha * den)
+    waves = ~grows
+    beta, v = np.sqrt(-sigma[waves]), u[waves]
+    c[waves] = np.cos(beta * v)
+    small = beta * np.abs(v) < 1e-8  # sin(beta u) / beta -> u (sigma = 0 at the cutoff)
+    s[waves] = np.where(small, v, np.sin(beta * v) / np.where(small, 1.0, beta))
     return c, s
 
 
@@ -252,8 +255,17 @@ class TimoshenkoModes:
         elastic = om2 > 0
         out = np.zeros(xi.shape)
         if np.any(elastic):
-            f = _fields(self.parameters, om2[elastic], xi[elastic] - 0.5)[..., field, :]
-            out[elastic] = np.sum(f * self.coefficients[index[elastic]], axis=-1)
+            # W (field 0) or Psi (field 2) alone, the roots once per mode (not per point)
+            p = self.parameters
+            s1, s2, r = p.roots(np.where(self.omega2 > 0, self.omega2, 1.0))
+            pick, u = index[elastic], xi[elastic] - 0.5
+            columns = []
+            for sigma in (s1[pick], s2[pick]):
+                big_q = p.r2 + p.s2 * sigma / r[pick]
+                c, sh = _pair(sigma, u)
+                columns += [sigma * big_q * sh, big_q * c] if field == 0 else [c, sh]
+            f = np.stack(columns, -1)
+            out[elastic] = np.sum(f * self.coefficients[pick], axis=-1)
             if field == 0:
                 out[elastic] *= self.length
         a, b = self.rigid[index, 0], self.rigid[index, 1]
