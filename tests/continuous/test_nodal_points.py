@@ -179,3 +179,9 @@ def test_timoshenko_shear_mode_by_finite_elements_has_no_nodes():
     for a, b in zip(exact.nodal_points, fem.nodal_points, strict=True):
         assert a.size == b.size
         np.testing.assert_allclose(a, b, atol=1e-6)
+
+
+def test_high_modes_keep_the_count():
+    # mode 400 of a cantilever: 399 nodes (the shape is bounded at any mode number)
+    r = Beam(**UNIT).modes(count=400, points=11)
+    assert [n.size for n in r.nodal_points] == list(range(400))

@@ -203,6 +203,10 @@ class Member:
     def fe_rate(self, lumped: bool) -> int:
         return self.rate
 
+    def gyration(self) -> float | None:
+        """rho I / rho A [m^2] where a mode can move without w (a Timoshenko beam), else None."""
+        return None
+
     def oscillatory(self) -> bool:
         """Whether mode n has exactly n - 1 interior nodes (rigid-body modes counted).
 
@@ -377,7 +381,7 @@ def _canonical_rigid(model: Any, vectors: np.ndarray) -> np.ndarray:
 
 
 def _nodal_points(
-    basis: _Basis, length: float, count: int, sturm: bool = False
+    basis: _Basis, length: float, count: int, sturm: bool = False, gyration: float | None = None
 ) -> list[np.ndarray]:
     """Interior zeros (0 < x < L) of each mode shape (a rigid-body rotation's pivot too).
 
@@ -394,7 +398,7 @@ def _nodal_points(
     index = np.arange(count)
     points = max(2001, 40 * count + 1)
     for _ in range(3):
-        roots = _shape_roots(basis, length, index, points)
+        roots = _shape_roots(basis, length, index, points, gyration)
         if not sturm or all(roots[i].size == i for i in index):
             break
         points = 8 * points + 1
@@ -408,25 +412,34 @@ def _nodal_points(
 
 
 def _shape_roots(
-    basis: _Basis, length: float, index: np.ndarray, points: int
+    basis: _Basis, length: float, index: np.ndarray, points: int, gyration: float | None
 ) -> dict[int, np.ndarray]:
     """Sign changes of each shape between clearly nonzero samples, refined by bisection.
 
     A mode without transverse motion (a Timoshenko beam's pure shear mode, w = 0, psi
-    uniform, whose finite-element w is a discretization residue) has none: its w is tiny
-    beside L times its section rotation."""
+    uniform, whose finite-element w is a discretization residue) has none: its kinetic
+    energy in w is below 1e-9 of that in psi, rho A w^2 < 1e-9 rho I psi^2 (``gyration`` is
+    rho I / rho A; None where there is no such mode). Modes are sampled a block at a time
+    (memory stays bounded for thousands of modes)."""
     grid = np.linspace(0.0, length, points)
-    values = basis.shape(grid)[index]
-    peak = np.max(np.abs(values), axis=1, keepdims=True)
-    rotation = np.max(np.abs(basis.slope(grid)[index]), axis=1, keepdims=True)
-    clear = (np.abs(values) > 1e-9 * peak) & (peak > 1e-3 * length * rotation)
+    moving = np.ones(index.size, bool)
+    if gyration:
+        coarse = np.linspace(0.0, length, max(201, 4 * index.size + 1))
+        w2 = np.mean(basis.shape(coarse)[index] ** 2, axis=1)
+        moving = w2 >= 1e-9 * gyration * np.mean(basis.slope(coarse)[index] ** 2, axis=1)
     mode, lo, hi = [], [], []
-    for row, (v, keep) in enumerate(zip(values, clear, strict=True)):
-        where = np.flatnonzero(keep)
-        change = np.flatnonzero(np.sign(v[where[:-1]]) != np.sign(v[where[1:]]))
-        mode.append(np.full(change.size, index[row]))
-        lo.append(grid[where[change]])
-        hi.append(grid[where[change + 1]])
+    for start in range(0, index.size, 32):
+        block = index[start : start + 32]
+        values = basis.pairs(np.repeat(block, points), np.tile(grid, block.size))
+        values = values.reshape(block.size, points)
+        peak = np.max(np.abs(values), axis=1, keepdims=True)
+        clear = (np.abs(values) > 1e-9 * peak) & moving[start : start + 32, None]
+        for row, (v, keep) in enumerate(zip(values, clear, strict=True)):
+            where = np.flatnonzero(keep)
+            change = np.flatnonzero(np.sign(v[where[:-1]]) != np.sign(v[where[1:]]))
+            mode.append(np.full(change.size, block[row]))
+            lo.append(grid[where[change]])
+            hi.append(grid[where[change + 1]])
     mode, lo, hi = np.concatenate(mode), np.concatenate(lo), np.concatenate(hi)
     f_lo = basis.pairs(mode, lo)
     for _ in range(60):  # bisection, every bracket of every mode at once
@@ -591,7 +604,9 @@ def modes(
         rigid_body_modes=basis.rigid,
         positions=x,
         mode_shapes=basis.shape(x),
-        nodal_points=_nodal_points(basis, system.total_length, n, system.oscillatory()),
+        nodal_points=_nodal_points(
+            basis, system.total_length, n, system.oscillatory(), system.gyration()
+        ),
         beta_l=basis.beta,
         error_estimates=basis.errors,
         elements=basis.meshes[-1] if basis.meshes else None,

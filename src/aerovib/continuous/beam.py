@@ -746,6 +746,12 @@ class Beam(Member):
             )
         return out
 
+    def gyration(self) -> float | None:
+        """rho I / rho A of the first stretch, for a Timoshenko beam with rotary inertia (its
+        shear mode has w = 0: no nodes to list)."""
+        piece = self.intervals()[0]
+        return piece.rotary / piece.mass if self.theory == "timoshenko" and piece.rotary else None
+
     def oscillatory(self) -> bool:
         """Mode n has n - 1 interior nodes: the Euler-Bernoulli beam without springs or
         rotary inertias, uniform or stepped, with point masses (Gantmacher & Krein,
