@@ -31,13 +31,14 @@ Psi = 1, W = 0 and Psi = u, W = r^2). Centred on the mid-span and divided by cos
     clamped  W = 0, Psi = 0        pinned   W = 0, Psi' = 0 (no moment)
     free     Psi' = 0, W' = Psi    sliding  Psi = 0, W' = Psi (no shear force)
 
-and the determinant of the 4 x 4 matrix they make (columns scaled to unit size, a positive
-factor that moves no root) is the frequency equation of Huang (1961) and Han, Benaroya & Wei
-(1999, section 6) in a form free of overflow. Its roots are bracketed on a grid in omega
-that steps each travelling wavenumber by at most pi / 64 (both branches of the dispersion
-relation r^2 s^2 Omega^4 - (1 + (r^2 + s^2) beta^2) Omega^2 + beta^4 = 0, Han et al. eq. 53),
-and each local minimum of |det| between brackets is searched for a close pair of roots;
-then refined by bisection. The pinned-pinned beam has W = sin(n pi xi) and the dispersion
+and the determinant of the 4 x 4 matrix they make (each column divided by its solution's
+size along the span, a positive factor that moves no root) is the frequency equation of
+Huang (1961) and Han, Benaroya & Wei (1999, section 6) in a form free of overflow. Its
+roots are bracketed on a grid in omega that steps each travelling wavenumber by at most
+pi / 64 (both branches of the dispersion relation
+r^2 s^2 Omega^4 - (1 + (r^2 + s^2) beta^2) Omega^2 + beta^4 = 0, Han et al. eq. 53), and
+each local minimum of |det| between brackets is searched for a close pair of roots; then
+refined by bisection. The pinned-pinned beam has W = sin(n pi xi) and the dispersion
 relation at beta = n pi gives both spectra in closed form, including the n = 0 mode at the
 cutoff (W = 0, Psi uniform: the section rocks in pure shear, which the pinned ends allow).
 Shapes are normalized to int (rho A w^2 + rho I psi^2) dx = 1.
