@@ -35,7 +35,7 @@ import scipy.sparse.linalg as spla
 from pydantic import Field
 
 from ..budget import require_memory
-from ..errors import ModelError, Problem
+from ..errors import AnalysisError, ModelError, Problem
 from ..model.schema import CONFIG, analysis
 from ..results import Result, new_axes, value
 from ..units import quantity
@@ -204,6 +204,18 @@ class Member:
     def fe_rate(self, lumped: bool) -> int:
         return self.rate
 
+    def gyration(self) -> float | None:
+        """rho I / rho A [m^2] where a mode can move without w (a Timoshenko beam), else None."""
+        return None
+
+    def oscillatory(self) -> bool:
+        """Whether mode n has exactly n - 1 interior nodes (rigid-body modes counted).
+
+        Sturm's oscillation theorem for the second-order members, with any segments, point
+        masses and springs; for beams see :meth:`Beam.oscillatory`.
+        """
+        return True
+
     def fe_start(self) -> int:
         return max(8, 2 * len(self.segments or []))
 
@@ -299,7 +311,7 @@ def _basis(
             "analytic",
             system.analytic_beta(m),
             rigid=int(np.count_nonzero(w == 0)),
-            nodes=getattr(m, "nodes", None),
+            nodes=getattr(m, "closed_form_nodes", None),
             pairs=getattr(m, "pairs", None),
         )
 
@@ -313,6 +325,8 @@ def _basis(
         start = elements or system.fe_start()
         found = converged_modes(build, count, tolerance or 1e-6, rate, start, 0.5)
     model, vectors = found.model, found.vectors
+    if found.rigid_body_modes == 2:
+        vectors = _canonical_rigid(model, vectors)
     lam = np.maximum(found.eigenvalues, 0.0)
     return _Basis(
         np.sqrt(lam),
@@ -326,28 +340,119 @@ def _basis(
     )
 
 
-def _nodal_points(basis: _Basis, length: float, count: int) -> list[np.ndarray]:
-    """Interior zeros of each mode shape: closed form, or sign changes refined by bisection."""
+def _unresolved(system: Member, count: int, elements: int, lumped: bool) -> Problem | None:
+    """A single mesh that cannot estimate the error of every mode asked for.
+
+    The estimate compares the mesh with one of half as many elements; a mode that mesh
+    does not have has no estimate, and a frequency from the mesh alone is no answer."""
+    if elements > 4 * count + 8:  # half of it has more than 2 count + 4 elements: enough
+        return None
+    available = system.fe_model(max(1, elements // 2), lumped).free.size
+    if available >= count:
+        return None
+    need = elements
+    while need < 4 * count + 8:  # the fewest elements whose companion mesh has them all
+        need += 1
+        if system.fe_model(max(1, need // 2), lumped).free.size >= count:
+            break
+    plural = "s resolve" if elements > 1 else " resolves"
+    return Problem(
+        "elements",
+        f"{elements} element{plural} {available} of the {count} modes asked for with an error "
+        f"estimate; give elements >= {need}, or leave elements out to refine the mesh to a "
+        "tolerance",
+    )
+
+
+def _canonical_rigid(model: Any, vectors: np.ndarray) -> np.ndarray:
+    """A free-free beam's two rigid-body modes as the closed form has them: a translation and
+    a rotation about the centre of mass (M-orthonormal), not the solver's arbitrary pair."""
+    translation = np.zeros(vectors.shape[0])
+    translation[0::2] = 1.0
+    rotation = np.zeros(vectors.shape[0])
+    rotation[0::2], rotation[1::2] = model.nodes[-1] - model.nodes, -1.0  # w(0) > 0
+    mass = model.mass
+    out = vectors.copy()
+    t, r = translation[model.free], rotation[model.free]
+    t = t / math.sqrt(t @ (mass @ t))
+    r = r - (t @ (mass @ r)) * t
+    out[:, 0], out[:, 1] = 0.0, 0.0
+    out[model.free, 0], out[model.free, 1] = t, r / math.sqrt(r @ (mass @ r))
+    return out
+
+
+def _nodal_points(
+    basis: _Basis, length: float, count: int, sturm: bool = False, gyration: float | None = None
+) -> list[np.ndarray]:
+    """Interior zeros (0 < x < L) of each mode shape (a rigid-body rotation's pivot too).
+
+    A closed form where the member has one (``basis.nodes``); otherwise the roots of the
+    shape function itself (the closed form's, or the finite-element interpolant, Hermite for
+    beams), bracketed on a grid and refined by bisection. A zero that falls on a grid point
+    is caught: the brackets join successive samples that are clearly nonzero, so a run of
+    samples at round-off level between two of opposite sign is one root. With ``sturm`` (a
+    member whose mode n has n - 1 interior nodes, counting its rigid-body modes: see
+    :meth:`Member.oscillatory`) the count is checked, and the grid refined until it holds.
+    """
     if basis.nodes is not None:
-        return [basis.nodes(i) for i in range(count)]
-    grid = np.linspace(0.0, length, max(2001, 40 * count + 1))
-    values = basis.shape(grid)
-    peak = np.max(np.abs(values), axis=1, keepdims=True)
-    sign = np.where(np.abs(values) <= 1e-9 * peak, 0, np.sign(values))
-    mode, idx = np.nonzero(sign[:, :-1] * sign[:, 1:] < 0)
-    mode[:] = np.where(basis.omega[mode] == 0, -1, mode)
-    keep = mode >= 0
-    mode, idx = mode[keep], idx[keep]
-    lo, hi = grid[idx], grid[idx + 1]
+        return [np.asarray(basis.nodes(i), float) for i in range(count)]
+    index = np.arange(count)
+    points = max(2001, 40 * count + 1)
+    for _ in range(3):
+        roots = _shape_roots(basis, length, index, points, gyration)
+        if not sturm or all(roots[i].size == i for i in index):
+            break
+        points = 8 * points + 1
+    else:
+        bad = next(i for i in index if roots[i].size != i)
+        raise AnalysisError(
+            f"nodal points: mode {bad + 1} shows {roots[bad].size} interior nodes, where "
+            f"Sturm's oscillation theorem requires {bad}"
+        )
+    return [roots.get(i, np.empty(0)) for i in range(count)]
+
+
+def _shape_roots(
+    basis: _Basis, length: float, index: np.ndarray, points: int, gyration: float | None
+) -> dict[int, np.ndarray]:
+    """Sign changes of each shape between clearly nonzero samples, refined by bisection.
+
+    A mode without transverse motion (a Timoshenko beam's pure shear mode, w = 0, psi
+    uniform, whose finite-element w is a discretization residue) has none: its kinetic
+    energy in w is below 1e-9 of that in psi, rho A w^2 < 1e-9 rho I psi^2 (``gyration`` is
+    rho I / rho A; None where there is no such mode). Modes are sampled a block at a time
+    (memory stays bounded for thousands of modes)."""
+    grid = np.linspace(0.0, length, points)
+    moving = np.ones(index.size, bool)
+    if gyration:
+        coarse = np.linspace(0.0, length, max(201, 4 * index.size + 1))
+        w2 = np.mean(basis.shape(coarse)[index] ** 2, axis=1)
+        moving = w2 >= 1e-9 * gyration * np.mean(basis.slope(coarse)[index] ** 2, axis=1)
+    mode, lo, hi = [], [], []
+    for start in range(0, index.size, 32):
+        block = index[start : start + 32]
+        values = basis.pairs(np.repeat(block, points), np.tile(grid, block.size))
+        values = values.reshape(block.size, points)
+        peak = np.max(np.abs(values), axis=1, keepdims=True)
+        clear = (np.abs(values) > 1e-9 * peak) & moving[start : start + 32, None]
+        for row, (v, keep) in enumerate(zip(values, clear, strict=True)):
+            where = np.flatnonzero(keep)
+            change = np.flatnonzero(np.sign(v[where[:-1]]) != np.sign(v[where[1:]]))
+            mode.append(np.full(change.size, block[row]))
+            lo.append(grid[where[change]])
+            hi.append(grid[where[change + 1]])
+    mode, lo, hi = np.concatenate(mode), np.concatenate(lo), np.concatenate(hi)
     f_lo = basis.pairs(mode, lo)
-    for _ in range(45):  # bisection, every bracket of every mode at once
+    for _ in range(60):  # bisection, every bracket of every mode at once
         mid = 0.5 * (lo + hi)
+        if np.all((mid == lo) | (mid == hi)):
+            break
         f_mid = basis.pairs(mode, mid)
         same = np.sign(f_mid) == np.sign(f_lo)
         lo, f_lo = np.where(same, mid, lo), np.where(same, f_mid, f_lo)
         hi = np.where(same, hi, mid)
     roots = 0.5 * (lo + hi)
-    return [roots[mode == i] for i in range(count)]
+    return {int(i): np.sort(roots[mode == i]) for i in index}
 
 
 # -- results ------------------------------------------------------------------------------
@@ -376,13 +481,25 @@ class MemberModes(Result):
     rigid_body_modes: int = value("", "modes of zero frequency")
     positions: np.ndarray = value("m", "where the mode shapes are sampled")
     mode_shapes: np.ndarray = value("1/sqrt(kg)", "unit modal mass, one list per mode")
-    nodal_points: list = value("m", "interior zeros of each mode shape, one list per mode")
-    beta_l: np.ndarray | None = value("", "beta_n L (beam) or omega_n L / c (closed form)")
+    nodal_points: list = value(
+        "m",
+        "interior zeros (0 < x < L) of each mode shape, one list per mode (ends are not "
+        "listed; a free-free rigid-body rotation turns about the centre of mass)",
+    )
+    beta_l: np.ndarray | None = value(
+        "", "beta_n L = (m omega_n^2 L^4 / EI)^(1/4) (beam) or omega_n L / c (closed form)"
+    )
     error_estimates: np.ndarray | None = value(
         "", "bound on the relative error of each frequency (fem)"
     )
     elements: int | None = value("", "elements of the finest mesh (fem)")
     meshes: list | None = value("", "elements of each mesh solved (fem)", table=False)
+    buckling_load: float | None = value(
+        "N", "critical axial compression P_cr of the beam (given with axial_force)"
+    )
+    buckling_load_error: float | None = value(
+        "", "bound on the relative error of buckling_load (0: closed form)"
+    )
 
     def plot(self, ax: Any = None) -> Any:
         """The first six mode shapes, each scaled to a peak of 1."""
@@ -445,19 +562,20 @@ def _memory_problems(
 
 
 def _modes_problems(system: Member, settings: Mapping[str, Any]) -> list[Problem]:
-    """The method's settings (see _method_problems), and the memory of the modes."""
-    return _method_problems(
-        system,
-        settings["method"],
-        settings["elements"],
-        settings["tolerance"],
-        settings["mass_matrix"] == "lumped",
-    ) or _memory_problems(
+    """The method's settings (see _method_problems), a mesh fine enough for count, and the
+    memory of the modes."""
+    lumped = settings["mass_matrix"] == "lumped"
+    elements = settings["elements"]
+    problems = _method_problems(system, settings["method"], elements, settings["tolerance"], lumped)
+    if not problems and elements is not None:
+        unresolved = _unresolved(system, settings["count"], elements, lumped)
+        problems += [unresolved] if unresolved else []
+    return problems or _memory_problems(
         system,
         settings["count"],
         settings["points"],
         "count",
-        settings["method"] == "fem" or bool(settings["elements"] or settings["tolerance"]),
+        settings["method"] == "fem" or bool(elements or settings["tolerance"]),
     )
 
 
@@ -515,12 +633,23 @@ def modes(
         rigid_body_modes=basis.rigid,
         positions=x,
         mode_shapes=basis.shape(x),
-        nodal_points=_nodal_points(basis, system.total_length, n),
+        nodal_points=_nodal_points(
+            basis, system.total_length, n, system.oscillatory(), system.gyration()
+        ),
         beta_l=basis.beta,
         error_estimates=basis.errors,
         elements=basis.meshes[-1] if basis.meshes else None,
         meshes=basis.meshes,
+        **_buckling(system),
     )
+
+
+def _buckling(system: Member) -> dict[str, float | None]:
+    """buckling_load and its error, for a beam given an axial force."""
+    if not getattr(system, "axial_force", 0.0):
+        return {"buckling_load": None, "buckling_load_error": None}
+    load, error, _ = system.buckling()
+    return {"buckling_load": load, "buckling_load_error": error}
 
 
 # -- forced response -----------------------------------------------------------------------
