@@ -335,3 +335,18 @@ def test_spring_network_form_is_exact_and_only_for_spring_networks():
     T = chain(50, "fixed-fixed")
     beam = sp.csr_matrix(T @ T)  # positive off-diagonal entries: no spring network
     assert Pencil(beam, sp.identity(50, format="csr"))._spring_network is None
+
+
+@pytest.mark.parametrize(("n", "scale", "seed"), [(7, 1e-3, 45), (8, 1.0, 174), (5, 1.0, 64)])
+def test_rank_deficient_k_that_factors_keeps_its_rigid_body_mode(n, scale, seed):
+    # K = B B^T of rank n - 1 (one rigid-body mode, exactly), whose floating-point Cholesky
+    # succeeds with a smallest pivot ratio of 1.4e-12 to 1.0e-9 (found by Hypothesis in
+    # test_modes_of_random_pairs_are_orthogonal): the null vector's strain energy is at K's
+    # round-off, so it is rigid however the factorization went
+    rng = np.random.default_rng(seed)
+    A = rng.standard_normal((n, n))
+    M = A @ A.T + n * np.eye(n)
+    B = rng.standard_normal((n, n - 1)) * scale
+    pairs = eigensolve(B @ B.T, M)
+    assert pairs.rigid_body_modes == 1 and pairs.eigenvalues[0] == 0.0
+    assert pairs.eigenvalues[1] > 1e-6 * pairs.eigenvalues[-1]

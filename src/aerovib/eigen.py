@@ -394,13 +394,21 @@ class Pencil:
             raise NotSemidefiniteError(_NOT_PSD) from None
         return sigma
 
-    @cached_property
-    def _definite(self) -> bool:
-        """K positive definite to its pivots (the default shift is 0)."""
-        try:
-            return self.shift() == 0.0
-        except NotSemidefiniteError:
-            return False
+    def _rigid(self, values: np.ndarray, vectors: np.ndarray, kv: np.ndarray) -> np.ndarray:
+        """Which modes are rigid: lambda negligible on the stiffness scale, and a strain energy
+        at K's own round-off, phi^T K phi <= PIVOT_TOLERANCE max|K_ii| phi^T phi.
+
+        The second test keeps the slow mode of a heavy mass elastic (lambda is tiny because M
+        is huge, not because K is singular), whether or not K's factorization showed a zero
+        pivot: a rank-deficient K assembled in floating point can factor with a small pivot.
+        """
+        small = np.abs(values) <= RIGID_TOLERANCE * self.scale
+        if np.any(small):
+            k_max = float(np.max(np.abs(self.K.diagonal()), initial=0.0))
+            phi, k_phi = vectors[:, small], np.asarray(kv)[:, small]
+            energy = np.abs(np.einsum("ij,ij->j", phi, k_phi))
+            small[small] = energy <= PIVOT_TOLERANCE * k_max * np.einsum("ij,ij->j", phi, phi)
+        return small
 
     def shift(self) -> float:
         """The default shift: 0 for positive definite K, else -1e-10 s (module docstring).
@@ -448,12 +456,10 @@ class Pencil:
             method = "shift-invert"
         order = np.argsort(values, kind="stable")
         values, vectors = values[order], vectors[:, order]
-        rigid = np.abs(values) <= RIGID_TOLERANCE * self.scale
-        if np.any(rigid) and self._definite:
-            rigid[:] = False  # K is positive definite: a tiny lambda is elastic (a heavy mass)
-        values = np.where(rigid, 0.0, values)
         vectors = np.ascontiguousarray(vectors)
         vectors, kv, mv = _m_normalize(vectors, self.M, self.K @ vectors)
+        rigid = self._rigid(values, vectors, kv)
+        values = np.where(rigid, 0.0, values)
         return Eigenpairs(
             eigenvalues=values,
             vectors=vectors,

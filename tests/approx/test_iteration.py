@@ -81,8 +81,16 @@ def test_converges_to_the_modal_result_on_random_chains(system):
     np.testing.assert_allclose(
         r.natural_frequencies_rad_s, modes.frequencies_rad_s[:count], rtol=1e-8
     )
-    shapes = modes.shapes[:, :count].T
-    np.testing.assert_allclose(r.mode_shapes, aligned(r.mode_shapes, shapes), atol=1e-8)
+    shapes = aligned(r.mode_shapes, modes.shapes[:, :count].T)
+    # the module's stated accuracy: the shape's M-norm error is about tolerance rho / (1 - rho)
+    # at the rate rho = (w_i / w_i+1)^2 (a component: over sqrt(m_min)); 10x that, and 1e-8.
+    # Hypothesis found w3 = 10.98, w4 = 11.02 rad/s (rho = 0.993): 4.3e-8, within 1.4e-8 x 3.2
+    w = modes.frequencies_rad_s
+    m_min = float(np.min(np.diag(system.mass_matrix)))
+    for i in range(count):
+        rho = (w[i] / w[i + 1]) ** 2 if i + 1 < system.dof else 0.0
+        bound = 10 * 1e-10 * rho / (1 - rho) / math.sqrt(m_min) + 1e-8
+        np.testing.assert_allclose(r.mode_shapes[i], shapes[i], atol=bound)
 
 
 def test_a_big_sparse_chain():
@@ -170,3 +178,24 @@ def test_from_a_model_file_and_the_plot():
     assert len(r.change_history) == 3  # two modes and the highest
     r.plot()
     assert r.summary()[0][0] == "mode 1"
+
+
+def test_close_frequencies_converge_to_the_stated_shape_accuracy():
+    # found by Hypothesis: w3 = 10.9846, w4 = 11.0241 rad/s, rate rho = (w3/w4)^2 = 0.99285;
+    # mode 3's component error 4.3e-8 against the stated tolerance rho / (1 - rho) = 1.4e-8
+    # (M-norm), i.e. 4.4e-8 on the 0.1 kg mass: what the module docstring promises
+    system = MDOF(
+        masses=[0.1, 2.0, 0.1015625, 0.1015625],
+        springs=[
+            {"between": [0, "ground"], "stiffness": 6.0},
+            {"between": [0, 1], "stiffness": 6.0},
+            {"between": [1, 2], "stiffness": 0.5},
+            {"between": [2, 3], "stiffness": 6.0},
+        ],
+    )
+    r = matrix_iteration(system, modes=3, max_iterations=100_000)
+    exact = undamped_modes(system)
+    shape = aligned(r.mode_shapes[2], exact.shapes[:, 2])
+    rho = (exact.frequencies_rad_s[2] / exact.frequencies_rad_s[3]) ** 2
+    error = np.sqrt((r.mode_shapes[2] - shape) @ system.mass_matrix @ (r.mode_shapes[2] - shape))
+    assert error <= 10 * 1e-10 * rho / (1 - rho)

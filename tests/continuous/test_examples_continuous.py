@@ -79,7 +79,7 @@ def test_bridge_girder(result):
     )
 
 
-def test_rail_on_elastic_foundation():
+def test_rail_on_elastic_foundation(result):
     # omega_n^2 = EI (n pi / L)^4 / m + k_f / m (Timoshenko, Young & Weaver, chapter 5)
     modes = result("rail_on_elastic_foundation").analyses[0].result
     ei, m, kf, length = 210e9 * 30.55e-6, 60.2, 40e6, 10.0
@@ -90,7 +90,7 @@ def test_rail_on_elastic_foundation():
     assert modes.natural_frequencies_hz[9] == pytest.approx(528.94, abs=0.005)
 
 
-def test_pretensioned_beam():
+def test_pretensioned_beam(result):
     # omega_n = (n pi / L)^2 sqrt(EI / m) sqrt(1 + P L^2 / (n^2 pi^2 EI)) (Rao section 8.5)
     modes = result("pretensioned_beam").analyses[0].result
     ei, m, p, length = 210e9 * 7.853982e-9, 7850 * 3.141593e-4, 5e4, 2.0
@@ -102,7 +102,7 @@ def test_pretensioned_beam():
     assert modes.buckling_load == pytest.approx((math.pi / length) ** 2 * ei, rel=1e-12)
 
 
-def test_column_near_buckling():
+def test_column_near_buckling(result):
     # P_cr = pi^2 EI / (2 L)^2; omega_1 near Galef's omega_0 sqrt(1 - P / P_cr)
     modes = result("column_near_buckling").analyses[0].result
     ei = 210e9 * 2.1333333e-7

@@ -55,10 +55,7 @@ from pathlib import Path
 from typing import Annotated, Any, Literal
 
 import numpy as np
-import scipy.fft
-import scipy.signal
 from pydantic import Field
-from scipy.optimize import least_squares
 
 from ..errors import AnalysisError, ModelError, Problem
 from ..io.tables import describe_header, read_columns, read_csv
@@ -227,6 +224,8 @@ def _dominant_frequency(tau: np.ndarray, x: np.ndarray) -> float:
     n = tau.size
     grid = np.linspace(0.0, tau[-1], n)
     y = np.interp(grid, tau, x) - np.mean(x)
+    import scipy.fft  # imported here: checking a model needs no FFT
+
     n_fft = scipy.fft.next_fast_len(4 * n, real=True)
     spectrum = np.abs(scipy.fft.rfft(y, n_fft))
     df = (n - 1) / (tau[-1] * n_fft)  # cycles/s per bin
@@ -267,6 +266,8 @@ def _fit_decay(tau: np.ndarray, x: np.ndarray) -> np.ndarray:
         return np.column_stack(
             [c, -tau * amplitude * c, -tau * amplitude * s, amplitude * s, np.ones_like(tau)]
         )
+
+    from scipy.optimize import least_squares  # imported where it is used: start-up
 
     fit = least_squares(
         lambda p: _damped_cosine(p, tau) - x, p0, jac=jacobian, method="lm", x_scale="jac", **_TOL
@@ -662,6 +663,8 @@ def _initial_receptance(w: np.ndarray, mag: np.ndarray, h: np.ndarray | None) ->
 def _poor_fit(w: np.ndarray, mag: np.ndarray, fit_error: float) -> str:
     """Why an sdof fit of a receptance failed: several resonance peaks, or a poor fit."""
     # a resonance stands at least 3 dB (|H| ratio sqrt 2) above the valleys beside it
+    import scipy.signal
+
     peaks, _ = scipy.signal.find_peaks(np.log(mag), prominence=0.5 * math.log(2.0))
     where = ", ".join(f"{w[i]:.6g}" for i in peaks[:6])
     reason = (
@@ -780,6 +783,8 @@ def frf(
         def jacobian(p: np.ndarray) -> np.ndarray:
             h, dlog = _receptance(p, w)
             return (np.abs(h) / mag)[:, None] * dlog.real
+
+    from scipy.optimize import least_squares
 
     fit = least_squares(residual, p0, jac=jacobian, method="lm", x_scale="jac", **_TOL)
     k, wn, zeta = np.exp(fit.x)
