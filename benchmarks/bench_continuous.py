@@ -4,8 +4,7 @@ The baseline is what a user writes with scipy: assemble one fine mesh, factor it
 symmetric mode) and call ``eigsh`` in shift-invert mode. aerovib refines and extrapolates
 per range of modes until every frequency has an error bound within the tolerance. The
 accuracy column compares both with the closed forms (the cantilever's beta_n L, the rod's
-(n - 1/2) pi c / L): a fine mesh loses the lowest beam modes to round-off (DESIGN.md
-section 6).
+(n - 1/2) pi c / L): a fine mesh loses the lowest beam modes to round-off.
 """
 
 import math

@@ -6,7 +6,7 @@ Two tasks, each timed against what a user would otherwise write, in the same run
   natural frequency, tip force, tip and mid-chain responses: ``scipy.sparse.linalg.spsolve``
   of (K - w^2 M + i w C) x = f at each frequency;
 * a 100-DOF dense model at 10,000 frequencies, the response of every DOF to a force at one,
-  against a ``numpy.linalg.solve`` per frequency (DESIGN.md section 6).
+  against a ``numpy.linalg.solve`` per frequency.
 
 The accuracy is the largest difference from the baseline over each curve's peak.
 """

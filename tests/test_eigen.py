@@ -8,7 +8,7 @@ References:
   fixed-fixed, (j - 1) pi / n free-free;
 - K = T^2 (T the fixed-fixed chain matrix): the finite-difference simply supported beam, with
   eigenvalues (4 sin^2(j pi / (2 (n + 1))))^2, exactly representable integer entries and a
-  condition number ~ n^4 (DESIGN.md section 6, stiff models);
+  condition number ~ n^4 (stiff models: benchmarks/bench_continuous.py);
 - residual definition ||K phi - lambda M phi|| / ||K phi|| (issue 4).
 """
 
@@ -108,7 +108,7 @@ def test_sparse_and_dense_agree_on_a_graph():
 
 def test_inverted_pair_keeps_the_lowest_modes_of_a_stiff_model():
     # K = T^2 at n = 600: cond ~ 8e10. eigh(K, M) loses ~2e-6 on mode 1 (measured), the
-    # inverted pair keeps ~1e-8 (DESIGN.md section 6).
+    # inverted pair keeps ~1e-8 (benchmarks/bench_continuous.py).
     n = 600
     T = chain(n, "fixed-fixed", sparse=False)
     K = T @ T

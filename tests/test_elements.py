@@ -247,7 +247,7 @@ def test_equivalent_mass_errors():
     assert [p.key for p in info.value.problems] == ["inertia", "radius"]
 
 
-# -- evaluate: model-file forms (DESIGN.md section 3) ----------------------------------------
+# -- evaluate: model-file forms (docs/user-guide.md, element forms) ----------------------------------------
 
 
 def test_plain_values_and_their_dimension():
@@ -262,7 +262,7 @@ def test_plain_values_and_their_dimension():
 
 
 def test_design_example_series():
-    # DESIGN.md section 3: { series = ["8 kN/m", "8 kN/m"] } -> 4 kN/m
+    # docs/user-guide.md, element forms: { series = ["8 kN/m", "8 kN/m"] } -> 4 kN/m
     assert evaluate({"series": ["8 kN/m", "8 kN/m"]}, "stiffness") == (4000.0, "stiffness")
 
 

@@ -8,9 +8,10 @@ structures) goes through :func:`eigensolve` or :class:`Pencil`, which choose the
   modes come from the *inverted* pair, M v = mu (K - sigma M) v with lambda = sigma + 1/mu:
   its absolute error is eps/(lambda_1 - sigma) in mu, so the lowest modes keep full relative
   accuracy on stiff models where ``eigh(K, M)`` loses them (on a 1,000-element beam, 8e-7
-  against 7e-4: DESIGN.md section 6). The highest modes are more accurate from the direct pair
-  ``eigh(K, M)`` (error eps lambda_max / lambda_j); when the modes asked for span more than
-  a factor 1e4, those above sqrt(lambda_max (lambda_1 - sigma)) are taken from it.
+  against 7e-4, as benchmarks/bench_continuous.py shows). The highest modes are more
+  accurate from the direct pair ``eigh(K, M)`` (error eps lambda_max / lambda_j); when the
+  modes asked for span more than a factor 1e4, those above sqrt(lambda_max (lambda_1 - sigma))
+  are taken from it.
 * **shift-invert Lanczos** (:func:`scipy.sparse.linalg.eigsh` with ``sigma``) for the lowest
   ``count`` modes of big sparse models (Ericsson & Ruhe, *Math. Comp.* 35 (1980) 1251; the
   ARPACK users' guide, Lehoucq, Sorensen & Yang, 1998, section 4.3). The factorization of

@@ -4,7 +4,7 @@ Two ways in, one set of formulas:
 
 * plain functions (:func:`series`, :func:`cantilever`, :func:`helical`, ...) that take SI
   floats or ``"value unit"`` strings and return an SI float;
-* :func:`evaluate`, which reads the *element forms* of a model file (DESIGN.md section 3),
+* :func:`evaluate`, which reads the *element forms* of a model file (docs/user-guide.md),
   e.g. ``{"series": ["8 kN/m", {"cantilever": {...}}]}``, and :func:`element_quantity`, the
   pydantic field type that system dataclasses use for ``stiffness``, ``damping`` and ``mass``.
 
@@ -503,7 +503,7 @@ def _evaluate(
 
 
 def evaluate(form: Any, quantity: str, *, allow_negative: bool = False) -> tuple[float, str | None]:
-    """Evaluate a model-file element form (DESIGN.md section 3) to an SI float.
+    """Evaluate a model-file element form (docs/user-guide.md, element forms) to an SI float.
 
     Parameters
     ----------

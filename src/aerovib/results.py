@@ -1,6 +1,6 @@
 """The base class of every result: ``to_dict()``, ``plot()``, ``summary()``.
 
-A result is a frozen dataclass whose fields are the result keys of DESIGN.md section 5.
+A result is a frozen dataclass whose fields are the result keys of docs/model-reference.md.
 Declare each field with :func:`value` to give its unit (shown by ``summary()`` and the
 report) and a one-line description::
 

@@ -14,7 +14,7 @@ References (each test names its own):
   k1 = 2k, k2 = k: w1 = sqrt(k/2m), w2 = sqrt(2k/m), phi1 = (1/2, 1), phi2 = (-1, 1);
 - two free masses joined by a spring: w = sqrt(k (m1 + m2) / (m1 m2)) and a rigid-body mode;
 - complex modes: the roots of det(M s^2 + C s + K) = 0 (the characteristic polynomial), pole
-  lambda giving |lambda| and -Re(lambda)/|lambda| (DESIGN.md section 5);
+  lambda giving |lambda| and -Re(lambda)/|lambda| (docs/model-reference.md);
 - ill-conditioned two-mass models: the exact roots of their characteristic quadratic in
   60-digit arithmetic (mpmath), derived in ``two_mass_exact``.
 """

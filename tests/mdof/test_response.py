@@ -414,7 +414,7 @@ def test_frf_auto_truncates_a_big_sparse_model():
     r = frequency_response(s, input=n - 1, output=[0, n - 1], points=200)
     assert r.method in ("modal", "modal+direct") and r.modes < n
     w = r.frequency_rad_s
-    # fixed-free chain (Rao eq. 6.x, DESIGN): w_j = 2 sqrt(k/m) sin((2j-1) pi / (2(2n+1)))
+    # fixed-free chain (Rao eq. 6.x): w_j = 2 sqrt(k/m) sin((2j-1) pi / (2(2n+1)))
     w10 = 2 * 100 * math.sin(19 * math.pi / (2 * (2 * n + 1)))
     assert w[-1] == pytest.approx(1.5 * w10, rel=1e-8)
     hd = receptance_direct(

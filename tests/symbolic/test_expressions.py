@@ -1,6 +1,6 @@
 """The whitelist expression parser: what it accepts, what it rejects, and that it runs nothing.
 
-The grammar is DESIGN.md section 5 (lagrange): numbers, declared names, + - * / ^ **, unary
+The grammar is docs/model-reference.md (lagrange): numbers, declared names, + - * / ^ **, unary
 minus, and sin cos tan exp log sqrt sinh cosh with one positional argument.
 """
 

@@ -881,7 +881,7 @@ def divergence_pressures(stiffness: np.ndarray, a0: np.ndarray) -> np.ndarray:
 # -- the flutter result --------------------------------------------------------------------
 @dataclass(frozen=True)
 class FlutterResult(Result):
-    """Flutter and divergence of an aeroelastic system (DESIGN.md section 5, ``flutter``)."""
+    """Flutter and divergence of an aeroelastic system (docs/model-reference.md, ``flutter``)."""
 
     method: str = value("", "p, k or pk")
     aerodynamics: str = value("", "the aerodynamic model")

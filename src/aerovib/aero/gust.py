@@ -500,7 +500,7 @@ class _RandomPlots:
 
 @dataclass(frozen=True)
 class GustResponse(_RandomPlots, Result):
-    """Response to continuous random turbulence (DESIGN.md section 5, ``gust``)."""
+    """Response to continuous random turbulence (docs/model-reference.md, ``gust``)."""
 
     speed: float = value("m/s", "U")
     dynamic_pressure: float = value("Pa", "rho U^2 / 2")

@@ -508,7 +508,7 @@ def _steady_divergence(section: TypicalSection) -> float | None:
 
 @dataclass(frozen=True)
 class SectionProperties(Result):
-    """The properties of a typical section, in both forms (DESIGN.md section 5)."""
+    """The properties of a typical section, in both forms (docs/model-reference.md)."""
 
     semichord: float = value("m", "b")
     a: float = value("", "elastic axis aft of mid-chord, in semichords")

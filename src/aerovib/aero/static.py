@@ -105,7 +105,7 @@ def _speed(section: TypicalSection, q: float | None) -> float | None:
 
 @dataclass(frozen=True)
 class DivergenceResult(Result):
-    """Static divergence of a typical section (DESIGN.md section 5, ``divergence``)."""
+    """Static divergence of a typical section (docs/model-reference.md, ``divergence``)."""
 
     divergence_speed: float | None = value("m/s", "U_D (null: no divergence)")
     divergence_dynamic_pressure: float | None = value("Pa", "q_D")
@@ -146,7 +146,7 @@ class DivergenceResult(Result):
 
 @dataclass(frozen=True)
 class ReversalResult(Result):
-    """Control reversal of a typical section with a flap (DESIGN.md section 5, ``reversal``)."""
+    """Control reversal of a typical section with a flap (docs/model-reference.md, ``reversal``)."""
 
     reversal_speed: float | None = value("m/s", "U_R (null: none)")
     reversal_dynamic_pressure: float | None = value("Pa", "q_R")

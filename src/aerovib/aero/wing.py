@@ -1507,7 +1507,7 @@ class StripAerodynamics:
 # -- results ------------------------------------------------------------------------------
 @dataclass(frozen=True)
 class WingProperties(Result):
-    """The properties of a cantilever wing (DESIGN.md section 5, ``wing``)."""
+    """The properties of a cantilever wing (docs/model-reference.md, ``wing``)."""
 
     semispan: float = value("m", "L")
     reference_semichord: float = value("m", "b_ref, the mean semichord (k = omega b_ref / U)")
@@ -1595,7 +1595,7 @@ class WingProperties(Result):
 
 @dataclass(frozen=True)
 class WingDivergenceResult(Result):
-    """Static divergence of a wing (DESIGN.md section 5, ``divergence``)."""
+    """Static divergence of a wing (docs/model-reference.md, ``divergence``)."""
 
     divergence_speed: float | None = value("m/s", "U_D (null: no divergence)")
     divergence_dynamic_pressure: float | None = value("Pa", "q_D")
@@ -1666,7 +1666,7 @@ class WingDivergenceResult(Result):
 
 @dataclass(frozen=True)
 class WingReversalResult(Result):
-    """Aileron reversal of a wing (DESIGN.md section 5, ``reversal``)."""
+    """Aileron reversal of a wing (docs/model-reference.md, ``reversal``)."""
 
     reversal_speed: float | None = value("m/s", "U_R: rolling moment of the aileron = 0")
     reversal_dynamic_pressure: float | None = value("Pa", "q_R")

@@ -34,9 +34,9 @@ count as converged.
 Round-off. A factorization of K is backward stable: the solver's eigenvalues are exact for
 K + dK with ||dK|| ~ eps ||K||, so lambda_n moves by up to eps ||K|| ||phi_n||^2 (phi_n
 M-normalized), i.e. relatively by eps ||K|| ||phi_n||^2 / lambda_n. For a fourth-order
-(beam) mesh that grows like N^4 and ruins the lowest modes of fine meshes (DESIGN.md
-section 6) when the eigenvalues are the solver's Ritz values. Here they are the Rayleigh
-quotients of the solver's eigenvectors computed from the element strains,
+(beam) mesh that grows like N^4 and ruins the lowest modes of fine meshes
+(benchmarks/bench_continuous.py) when the eigenvalues are the solver's Ritz values. Here they
+are the Rayleigh quotients of the solver's eigenvectors computed from the element strains,
 ||G phi||^2 / phi^T M phi with K = G^T G, a sum of squares without that cancellation: mode 1
 of a 1,000-element cantilever comes out to 1e-12 instead of 2e-6. The machinery still
 charges every mode on every mesh the (pessimistic) first-order bound, takes each mode from

@@ -109,7 +109,7 @@ def fixed_points(mass_ratio: float, frequency_ratio: float) -> tuple[np.ndarray,
 
 @dataclass(frozen=True)
 class AbsorberDesign(Result):
-    """A vibration absorber on a primary system (DESIGN.md section 5, mdof ``absorber``)."""
+    """A vibration absorber on a primary system (docs/model-reference.md, mdof ``absorber``)."""
 
     damped: bool = value("", "Den Hartog's damped optimum (true) or the undamped tuned absorber")
     dof: int = value("", "the DOF the absorber is attached to")

@@ -400,7 +400,7 @@ def _proportional_poles(system: MDOF, count: int) -> tuple[np.ndarray, np.ndarra
 
 @dataclass(frozen=True)
 class ModalResult(Result):
-    """The modes of an mdof system (DESIGN.md section 5, analysis ``modes``)."""
+    """The modes of an mdof system (docs/model-reference.md, analysis ``modes``)."""
 
     natural_frequencies_rad_s: np.ndarray = value("rad/s", "undamped natural frequencies")
     natural_frequencies_hz: np.ndarray = value("Hz", "undamped natural frequencies / 2 pi")

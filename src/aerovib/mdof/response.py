@@ -793,7 +793,7 @@ def _size_problems(rows: int | None, points: int) -> list[Problem]:
 
 @dataclass(frozen=True)
 class MDOFFreeResponse(Result):
-    """Free vibration of an mdof system (DESIGN.md section 5, mdof ``free``)."""
+    """Free vibration of an mdof system (docs/model-reference.md, mdof ``free``)."""
 
     method: str = value("", "modal (closed form per mode) or state_space (matrix exponential)")
     modes: int | None = value("", "modes superposed (modal method)")
@@ -1127,7 +1127,7 @@ _UNITS = {"receptance": "m/N", "mobility": "m/(s N)", "accelerance": "m/(s^2 N)"
 
 @dataclass(frozen=True)
 class FrequencyResponse(Result):
-    """A frequency response function (DESIGN.md section 5, mdof ``frf``).
+    """A frequency response function (docs/model-reference.md, mdof ``frf``).
 
     Arrays run over frequency last: ``magnitude[k]`` for one input and output, one list per
     output DOF (``magnitude[o][k]``) for a list of outputs, ``magnitude[o][i][k]`` for lists
@@ -1381,6 +1381,18 @@ def _many(selection: Any) -> bool:
 # -- time response ---------------------------------------------------------------------------
 
 
+def _table_or_csv(history: Any) -> Any:
+    """A history is a CSV file or a table of ``time`` and ``value`` (lists of equal length)."""
+    if history.csv is not None:
+        if history.time is not None or history.value is not None:
+            raise fail("give csv or time and value, not both", key="csv")
+        return history
+    if history.time is None or history.value is None:
+        raise fail("needs time and value (lists of equal length) or csv", key="time")
+    _check_table(np.asarray(history.time), np.asarray(history.value), "time")
+    return history
+
+
 class ForceHistory(pydantic.BaseModel):
     """A force history at one DOF: a table (``time``, ``value``) or a CSV file.
 
@@ -1396,16 +1408,7 @@ class ForceHistory(pydantic.BaseModel):
     csv: DataFile | None = None
     column: str = "value"
 
-    @pydantic.model_validator(mode="after")
-    def _check(self) -> ForceHistory:
-        if self.csv is not None:
-            if self.time is not None or self.value is not None:
-                raise fail("give csv or time and value, not both", key="csv")
-            return self
-        if self.time is None or self.value is None:
-            raise fail("needs time and value (lists of equal length) or csv", key="time")
-        _check_table(np.asarray(self.time), self.value, "time")
-        return self
+    _check = pydantic.model_validator(mode="after")(lambda self: _table_or_csv(self))
 
 
 class BaseAcceleration(pydantic.BaseModel):
@@ -1422,16 +1425,7 @@ class BaseAcceleration(pydantic.BaseModel):
     csv: DataFile | None = None
     column: str = "value"
 
-    @pydantic.model_validator(mode="after")
-    def _check(self) -> BaseAcceleration:
-        if self.csv is not None:
-            if self.time is not None or self.value is not None:
-                raise fail("give csv or time and value, not both", key="csv")
-            return self
-        if self.time is None or self.value is None:
-            raise fail("needs time and value (lists of equal length) or csv", key="time")
-        _check_table(np.asarray(self.time), np.asarray(self.value), "time")
-        return self
+    _check = pydantic.model_validator(mode="after")(lambda self: _table_or_csv(self))
 
 
 def _as_table(entry: BaseAcceleration | None) -> dict[str, Any] | None:
@@ -1507,7 +1501,7 @@ def _read_csv(path: Path, column: str) -> tuple[np.ndarray, np.ndarray]:
 
 @dataclass(frozen=True)
 class TimeResponse(Result):
-    """Response to force histories (DESIGN.md section 5, mdof ``time_response``)."""
+    """Response to force histories (docs/model-reference.md, mdof ``time_response``)."""
 
     method: str = value(
         "",

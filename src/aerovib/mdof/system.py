@@ -744,7 +744,7 @@ class MDOF:
         return principal_coordinates(self)
 
     def properties(self) -> MDOFProperties:
-        """The properties of DESIGN.md section 5 (mdof); a big sparse model lists its lowest 10
+        """The properties of docs/model-reference.md (mdof); a big sparse model lists its lowest 10
         modes only (``lowest_only`` says so)."""
         from .modal import modal_damping_ratios, undamped_modes
 
@@ -808,7 +808,7 @@ class MDOF:
 
 @dataclass(frozen=True)
 class MDOFProperties(Result):
-    """The properties of an mdof system (DESIGN.md section 5)."""
+    """The properties of an mdof system (docs/model-reference.md)."""
 
     dof: int = value("", "number of degrees of freedom")
     static_coupling: bool = value("", "K has off-diagonal terms")

@@ -561,7 +561,7 @@ def _time_grid(w: float, wn: float, duration: float | None, points: int | None) 
 # -- harmonic: one frequency ------------------------------------------------------------------
 @dataclass(frozen=True)
 class HarmonicResponse(Result):
-    """Response of an sdof system to a harmonic forcing (DESIGN.md section 5, sdof ``harmonic``)."""
+    """Response of an sdof system to a harmonic forcing (sdof ``harmonic``)."""
 
     coordinate: str = value("", "translation or rotation")
     excitation: str = value("", "force, base (support motion) or unbalance")
@@ -907,7 +907,7 @@ def harmonic_response(
 # -- frequency_sweep: curves against frequency ------------------------------------------------
 @dataclass(frozen=True)
 class FrequencySweep(Result):
-    """Steady state over a frequency range (DESIGN.md section 5, sdof ``frequency_sweep``).
+    """Steady state over a frequency range (docs/model-reference.md, sdof ``frequency_sweep``).
 
     The curves are one list per damping ratio when a family ``damping_ratios`` was asked for,
     else one list for the system's own damping ratio.

@@ -223,7 +223,7 @@ def coulomb_response(
 
 @dataclass(frozen=True)
 class FreeResponse(Result):
-    """Free vibration of an sdof system (DESIGN.md section 5, sdof ``free``)."""
+    """Free vibration of an sdof system (docs/model-reference.md, sdof ``free``)."""
 
     coordinate: str = value("", "translation or rotation")
     damping_class: str = value("", "the damping class of the system")

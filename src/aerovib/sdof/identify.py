@@ -89,7 +89,7 @@ _TOL = {"ftol": 1e-12, "xtol": 1e-12, "gtol": 1e-12}
 
 @dataclass(frozen=True)
 class Identification(Result):
-    """What every identification gives (DESIGN.md section 5, sdof ``identify``)."""
+    """What every identification gives (docs/model-reference.md, sdof ``identify``)."""
 
     natural_frequency_rad_s: float = value("rad/s", "identified omega_n (least-squares fit)")
     natural_frequency_hz: float = value("Hz", "omega_n / 2 pi")

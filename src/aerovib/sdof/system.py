@@ -353,7 +353,7 @@ class SDOF:
         return "marginally_stable"
 
     def properties(self) -> SDOFProperties:
-        """Every property of DESIGN.md section 5 (sdof), as a result."""
+        """Every property of docs/model-reference.md (sdof), as a result."""
         wn, zeta = self.natural_frequency_rad_s, self.zeta
         oscillates = wn is not None and zeta is not None and abs(zeta) < 1
         wd = wn * math.sqrt((1 - zeta) * (1 + zeta)) if oscillates else None
@@ -424,7 +424,7 @@ class SDOF:
 
 @dataclass(frozen=True)
 class SDOFProperties(Result):
-    """The properties of an sdof system (DESIGN.md section 5)."""
+    """The properties of an sdof system (docs/model-reference.md)."""
 
     coordinate: str = value("", "translation or rotation")
     mass: float = value("kg", "mass (or inertia), equivalent mass when given as element forms")

@@ -560,7 +560,7 @@ def _integrate(
 
 @dataclass(frozen=True)
 class TimeResponse(Result):
-    """Response of an sdof system to a step, an impulse or a force history (DESIGN.md section 5)."""
+    """Response of an sdof system to a step, an impulse or a force history."""
 
     coordinate: str = value("", "translation or rotation")
     excitation: str = value("", "the force applied")

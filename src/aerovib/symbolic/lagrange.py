@@ -1089,7 +1089,7 @@ def _not_a_coordinate(name: str, coordinates: Any) -> str:
 
 @dataclass(frozen=True)
 class LagrangeProperties(Result):
-    """Derived equations, equilibrium and linearization of a lagrange system (DESIGN.md 5)."""
+    """Derived equations, equilibrium and linearization of a lagrange system."""
 
     coordinates: list[str] = value("", "the generalized coordinates q_i")
     parameters: dict = value("SI", "parameter values in SI base units")
@@ -1626,7 +1626,7 @@ def lagrange_modes(
     Returns
     -------
     ModalResult
-        As the mdof ``modes`` analysis (DESIGN.md section 5).
+        As the mdof ``modes`` analysis (docs/model-reference.md).
 
     Raises
     ------
