@@ -30,7 +30,7 @@ from rich.table import Table
 from rich.text import Text
 
 from . import __version__
-from .errors import AnalysisError, ModelError, Problem
+from .errors import AnalysisError, ModelError, OutputError, Problem
 
 try:  # typer >= 0.17 carries its own copy of click
     from typer._click.exceptions import UsageError
@@ -272,7 +272,6 @@ def sweep(
 
 def _check_sweep_folder(out: Path, model: Path, resume: bool, overwrite: bool) -> None:
     """Refuse a sweep folder that cannot be written, or whose records would be lost."""
-    from .report.output import OutputError
     from .sweep.run import DEFINITION
     from .sweep.store import PARTS, RECORDS, stored_format
 
@@ -444,8 +443,6 @@ def main() -> None:
     command-line parser's own: one line and a pointer to ``--help``, exit 2, like a bad
     model file.
     """
-    from .report.output import OutputError
-
     try:
         code = app(prog_name="aerovib", standalone_mode=False)  # typer.Exit's code, or None
     except UsageError as error:

@@ -76,7 +76,6 @@ from typing import Literal, NamedTuple
 
 import numpy as np
 import scipy.linalg
-import scipy.optimize
 from numpy.typing import ArrayLike
 from threadpoolctl import ThreadpoolController
 
@@ -450,6 +449,8 @@ def settling_time(
         return sign * (((a * s + b) * s + c) * s + d) - band
 
     lo = float(s_out[j])
+    import scipy.optimize  # only here: importing it costs 0.3 s of every start-up
+
     s = 1.0 if excess(1.0) >= 0 else scipy.optimize.brentq(excess, lo, 1.0, xtol=1e-15)
     return t0 + (int(i[j]) + s) * dt
 

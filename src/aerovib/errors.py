@@ -2,7 +2,8 @@
 
 ``AerovibError`` is the root. Bad input is a :class:`ModelError`, which is also a
 ``ValueError`` (as scipy raises for bad arguments); a problem that has no solution or does
-not converge is an :class:`AnalysisError`, also a ``RuntimeError``.
+not converge is an :class:`AnalysisError`, also a ``RuntimeError``; an output folder that
+cannot be written is an :class:`OutputError`.
 
 A :class:`ModelError` carries every problem found, each with the key it concerns and the rule
 broken, so that a model file with three mistakes is reported once with all three::
@@ -15,7 +16,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["AerovibError", "AnalysisError", "ModelError", "Problem"]
+__all__ = ["AerovibError", "AnalysisError", "ModelError", "OutputError", "Problem"]
 
 
 class AerovibError(Exception):
@@ -73,3 +74,15 @@ def _join_key(section: str, key: str) -> str:
     if not key:
         return section
     return f"{section}{key}" if key.startswith("[") else f"{section}.{key}"
+
+
+class OutputError(AerovibError):
+    """An output folder that cannot be written: one line, naming it and the reason.
+
+    ``exit_code`` is 2 when the place given is wrong (a file where the folder goes, the
+    working folder itself) and 1 when the machine refuses (a full disk, no permission).
+    """
+
+    def __init__(self, message: str, exit_code: int = 1) -> None:
+        super().__init__(message)
+        self.exit_code = exit_code

@@ -43,7 +43,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..errors import AerovibError
+from ..errors import OutputError
 from .figures import SYSTEM, Figure, figure_path, render_figures
 from .html import render_report
 
@@ -112,18 +112,6 @@ OUTPUTS = (RESULTS, ARRAYS, REPORT, FIGURES)
 FIGURE_FORMATS = ("both", "svg", "png", "none")
 """``--figures``: SVG in the page and PNG files (both, the default), SVG only, PNG only (the
 page shows the PNGs), or no figures at all."""
-
-
-class OutputError(AerovibError):
-    """An output folder that cannot be written: one line, naming it and the reason.
-
-    ``exit_code`` is 2 when the place given is wrong (a file where the folder goes, the
-    working folder itself) and 1 when the machine refuses (a full disk, no permission).
-    """
-
-    def __init__(self, message: str, exit_code: int = 1) -> None:
-        super().__init__(message)
-        self.exit_code = exit_code
 
 
 def write_outputs(
