@@ -343,3 +343,32 @@ def test_wing_root_loads_by_force_summation_converge_with_their_estimates():
     assert r.rms_root_shear == r.rms["root_shear"]
     modal = plain(wing, outputs=wing.outputs(), loads=None)  # EI w''(0), GJ theta'(0)
     assert modal.rms["root_torque"] < 0.98 * reference.rms["root_torque"]
+
+
+def test_wing_gust_meets_an_accuracy_by_doubling_the_modes():
+    # accuracy = 1e-2 from 1+1 assumed modes: the 1+1 estimates (against 2+2) miss it (tip
+    # twist 5.8e-2), so the modes double to 2+2, whose estimates against 4+4 meet it. The
+    # reference is 16 coupled FE modes on 40 elements (4e-5 from converged on these outputs,
+    # test_wing_root_loads_by_force_summation_converge_with_their_estimates): each reported
+    # RMS is within its estimate of it, and within the accuracy asked
+    import dataclasses
+
+    from aerovib.aero.gust import _gust, _wing_plant
+
+    reference_wing = Wing(**GOLAND, structure="finite_elements", modes=16, damping_ratio=0.02)
+    plant = _wing_plant(reference_wing, "unsteady", True)
+    reference = _gust(plant, 100.0, "von_karman", 1.0, None, "exact")
+    coarse = Wing(**GOLAND, modes=(1, 1), damping_ratio=0.02)
+    plain = wing_gust(coarse, speed=100.0)
+    assert plain.accuracy is None and plain.accuracy_met is None
+    assert plain.rms_error_estimates["tip_twist"] > 1e-2 * plain.rms["tip_twist"]
+    r = wing_gust(coarse, speed=100.0, accuracy=1e-2)
+    assert r.accuracy == 1e-2 and r.accuracy_met is True and r.estimate_modes == 8
+    for name, rms in r.rms.items():
+        error = abs(rms - reference.rms[name])
+        assert error <= r.rms_error_estimates[name] <= 1e-2 * rms
+    # buffet takes the same target
+    f, p = [0.0, 50.0, 100.0], [100.0, 100.0, 0.0]
+    b = wing_buffet(dataclasses.replace(coarse), speed=60.0, frequencies=f, psd=p, accuracy=1e-2)
+    assert b.accuracy_met is True
+    assert all(e <= 1e-2 * b.rms[n] for n, e in b.rms_error_estimates.items())

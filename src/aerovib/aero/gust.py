@@ -525,6 +525,10 @@ class GustResponse(_RandomPlots, Result):
         "", "wing: bound on each RMS's modal-truncation error, 2 |RMS(2n modes) - RMS|"
     )
     estimate_modes: int | None = value("", "wing: the modes of the estimate's finer model")
+    accuracy: float | None = value("", "wing: relative accuracy asked of every RMS (refines)")
+    accuracy_met: bool | None = value(
+        "", "wing: every rms_error_estimate <= accuracy times its RMS (null: no target)"
+    )
     zero_crossing_rates_hz: dict = value("1/s", "Rice's N_0 of every output")
     units: dict = value("", "unit of every output")
     frequencies_rad_s: np.ndarray = value("rad/s", "quadrature nodes of the PSD curves")
@@ -558,6 +562,10 @@ class BuffetResponse(_RandomPlots, Result):
         "", "wing: bound on each RMS's modal-truncation error, 2 |RMS(2n modes) - RMS|"
     )
     estimate_modes: int | None = value("", "wing: the modes of the estimate's finer model")
+    accuracy: float | None = value("", "wing: relative accuracy asked of every RMS (refines)")
+    accuracy_met: bool | None = value(
+        "", "wing: every rms_error_estimate <= accuracy times its RMS (null: no target)"
+    )
     zero_crossing_rates_hz: dict = value("1/s", "Rice's N_0 of every output")
     units: dict = value("", "unit of every output")
     frequencies_rad_s: np.ndarray = value("rad/s", "quadrature nodes of the PSD curves")
@@ -677,6 +685,7 @@ def wing_gust(
     sears: Sears = "exact",
     aerodynamics: Aero = "unsteady",
     apparent_mass: bool = True,
+    accuracy: Annotated[float, Field(gt=0, lt=0.1)] | None = None,
 ) -> GustResponse:
     """Response of a wing to continuous vertical turbulence: tip deflection, root moment.
 
@@ -700,6 +709,11 @@ def wing_gust(
         Motion-induced forces: Theodorsen strips, or C = 1.
     apparent_mass : bool
         Keep the apparent-mass terms.
+    accuracy : float, optional
+        A relative accuracy asked of every RMS: the modes are doubled until each
+        ``rms_error_estimates`` entry is at most ``accuracy`` times its RMS, or no more modes
+        are available (``accuracy_met`` says which). Without it the wing's own modes are used
+        and the estimates only reported.
 
     Returns
     -------
@@ -716,6 +730,7 @@ def wing_gust(
             scale_length,
             sears,
         ),
+        accuracy,
     )
 
 
@@ -819,6 +834,7 @@ def wing_buffet(
     center_of_pressure: Annotated[float, Field(ge=0, le=1)] = 0.5,
     aerodynamics: Aero = "unsteady",
     apparent_mass: bool = True,
+    accuracy: Annotated[float, Field(gt=0, lt=0.1)] | None = None,
 ) -> BuffetResponse:
     """Buffeting of a wing: a tabulated pressure PSD on the whole wing, fully correlated.
 
@@ -839,6 +855,9 @@ def wing_buffet(
         Motion-induced forces.
     apparent_mass : bool
         Keep the apparent-mass terms.
+    accuracy : float, optional
+        A relative accuracy asked of every RMS, met by doubling the modes (as in
+        :func:`wing_gust`).
 
     Returns
     -------
@@ -855,6 +874,7 @@ def wing_buffet(
             psd_unit,
             center_of_pressure,
         ),
+        accuracy,
     )
 
 
@@ -874,18 +894,37 @@ def _finer_modes(wing: Wing) -> Wing | None:
     return dataclasses.replace(wing, modes=(2 * nb, 2 * nt))
 
 
-def _wing_estimate(wing: Wing, analyse: Any) -> Any:
+def _wing_estimate(wing: Wing, analyse: Any, accuracy: float | None = None) -> Any:
     """The response of ``wing`` with error estimates: 2 |rms_2n - rms_n| per output, from the
     same analysis with twice the modes (:func:`_finer_modes`). The error of the n-mode value
     is |rms_n - rms_2n| (1 + 1 / (2^p - 1)) for convergence like n^-p, within the estimate
     for any p >= 1 (the modal truncation of displacements and of loads by force summation
-    converges faster than 1/n)."""
+    converges faster than 1/n).
+
+    With ``accuracy``, the modes are doubled (each finer run serving as the next coarse one)
+    until every estimate is at most ``accuracy`` times its RMS or no finer model exists."""
     import dataclasses
 
     result = analyse(wing)
     finer = _finer_modes(wing)
-    if finer is None:
-        return result
-    fine = analyse(finer)
-    estimates = {name: 2.0 * abs(fine.rms[name] - v) for name, v in result.rms.items()}
-    return dataclasses.replace(result, rms_error_estimates=estimates, estimate_modes=finer.n)
+    if finer is None:  # no estimate, so an accuracy asked for is not shown to be met
+        return dataclasses.replace(
+            result, accuracy=accuracy, accuracy_met=None if accuracy is None else False
+        )
+    while True:
+        fine = analyse(finer)
+        estimates = {name: 2.0 * abs(fine.rms[name] - v) for name, v in result.rms.items()}
+        met = accuracy is not None and all(
+            e <= accuracy * abs(result.rms[name]) for name, e in estimates.items()
+        )
+        further = _finer_modes(finer)
+        if accuracy is None or met or further is None:
+            break
+        wing, result, finer = finer, fine, further
+    return dataclasses.replace(
+        result,
+        rms_error_estimates=estimates,
+        estimate_modes=finer.n,
+        accuracy=accuracy,
+        accuracy_met=None if accuracy is None else bool(met),
+    )
