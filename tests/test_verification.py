@@ -65,14 +65,69 @@ def test_the_list():
     assert loose == [], loose
 
 
+EXACT = {"value": "exact", "method": "closed form"}
+
+
+def test_every_case_says_whether_its_value_is_exact_or_approximate():
+    assert all(c.value in ("exact", "approximate") for c in CASES)
+    assert all(isinstance(c.method, str) and c.method.strip() for c in CASES)
+    kinds = {c.value for c in CASES}
+    assert kinds == {"exact", "approximate"}
+
+
+def test_the_value_kind_has_no_default_and_is_checked():
+    with pytest.raises(TypeError, match="value"):
+        Case("x", "test", "1", "arithmetic", 1.0, lambda: 1.0, 1e-9)  # type: ignore[call-arg]
+    with pytest.raises(ValueError, match="value must be one of"):
+        Case("x", "test", "1", "arithmetic", 1.0, lambda: 1.0, 1e-9, value="close", method="x")
+    with pytest.raises(ValueError, match="method must say"):
+        Case("x", "test", "1", "arithmetic", 1.0, lambda: 1.0, 1e-9, value="exact", method=" ")
+
+
+@pytest.mark.parametrize(
+    "case_id, value, method",
+    [
+        ("elements-helical", "exact", "closed form"),  # k = G d^4 / (8 n D^3)
+        ("sdof-rayleigh-cantilever", "approximate", "Rayleigh"),  # 33/140 effective mass
+        ("rayleigh-cantilever-static", "approximate", "Rayleigh quotient"),
+        ("dunkerley-rao-7-1", "approximate", "Dunkerley"),  # a lower bound by design
+        ("ritz-cantilever-1", "approximate", "Rayleigh-Ritz"),
+        ("iteration-shear-frame-1", "approximate", "matrix iteration"),
+        ("forced-coulomb", "exact", "Den Hartog"),  # Den Hartog's exact solution (1931)
+        ("forced-coulomb-equivalent-viscous", "approximate", "equivalent viscous"),
+        ("beam-clamped-free-1", "exact", "root of the frequency equation"),
+        ("beam-fem-pinned", "approximate", "finite elements"),
+        ("beam-euler-pinned-pinned", "exact", "closed form"),
+        ("beam-euler-clamped-free", "approximate", "finite elements"),
+        ("wing-fe-goland-1", "approximate", "finite elements, 40 elements"),
+        ("wing-coupled-1", "approximate", "assumed modes 12+12"),
+        ("wing-goland-flutter-patil", "approximate", "assumed modes 4+3"),
+        ("rod-end-force", "approximate", "modal superposition"),
+        ("servo-rfa-section", "approximate", "rational-function fit"),
+        ("theodorsen-f-0.1", "exact", "closed form"),
+        ("mdof-rao-5-1-w1", "exact", "eigenvalues"),
+    ],
+)
+def test_spot_checks_of_the_value_kind(case_id, value, method):
+    case = next(c for c in CASES if c.id == case_id)
+    assert (case.value, method in case.method) == (value, True), case.method
+
+
+def test_the_manual_shows_each_value_kind():
+    case = next(c for c in CASES if c.id == "wing-fe-goland-1")
+    text = manual([Outcome(case, 48.15, 1e-5, True)])
+    assert "| approximate (finite elements, 40 elements) |" in text
+    assert "*exact* when" in text and "*approximate* when" in text
+
+
 def test_the_areas_appear_in_the_order_of_the_course():
     order = list(dict.fromkeys(c.area for c in CASES))
     assert order == list(AREAS)
 
 
 def test_a_failing_or_broken_case_is_reported_not_raised():
-    wrong = Case("x", "test", "1 + 1", "arithmetic", 3.0, lambda: 1 + 1, 1e-9)
-    broken = Case("y", "test", "1 / 0", "arithmetic", 1.0, lambda: 1 / 0, 1e-9, "m")
+    wrong = Case("x", "test", "1 + 1", "arithmetic", 3.0, lambda: 1 + 1, 1e-9, **EXACT)
+    broken = Case("y", "test", "1 / 0", "arithmetic", 1.0, lambda: 1 / 0, 1e-9, "m", **EXACT)
     outcomes = [verify(wrong), verify(broken)]
     assert [o.passed for o in outcomes] == [False, False]
     assert outcomes[0].error == pytest.approx(1 / 3)
@@ -80,8 +135,8 @@ def test_a_failing_or_broken_case_is_reported_not_raised():
     text = manual(outcomes)
     assert "2 cases, 0 passed, 2 failed" in text
     assert (
-        "| 2 | test | 1 / 0 | arithmetic | 1 m | — | — | 1.0e-09 rel. | **FAIL** ZeroDivisionError"
-        in text
+        "| 2 | test | 1 / 0 | arithmetic | 1 m | — | exact (closed form) | — | 1.0e-09 rel. "
+        "| **FAIL** ZeroDivisionError" in text
     )
 
 
@@ -98,5 +153,5 @@ def test_make_verify_writes_the_manual(tmp_path, capsys, monkeypatch):
 
 
 def test_outcome_fields():
-    o = verify(Case("z", "test", "zero", "arithmetic", 0.0, lambda: 1e-12, 1e-9))
+    o = verify(Case("z", "test", "zero", "arithmetic", 0.0, lambda: 1e-12, 1e-9, **EXACT))
     assert isinstance(o, Outcome) and o.passed and o.error == 1e-12  # absolute at zero

@@ -24,14 +24,17 @@ import argparse
 import math
 import sys
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cache
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 
 __all__ = ["CASES", "Case", "Outcome", "manual", "verify"]
+
+VALUE_KINDS = ("exact", "approximate")
+"""What aerovib's value of a case is (:attr:`Case.value`)."""
 
 CLOSED_FORM = 1e-9
 """Relative tolerance of a closed-form reference (round-off of a few operations)."""
@@ -61,6 +64,16 @@ class Case:
         Unit of the values (SI).
     absolute : bool
         Compare absolute errors (tables given to a fixed number of decimals).
+    value : {"exact", "approximate"}
+        What aerovib's value is: ``"exact"`` when it is a closed form, or the root of the
+        defining equation found to round-off or to an iteration tolerance far below
+        ``tolerance``; ``"approximate"`` when it carries a truncation, mesh, fit or
+        approximate-theory error by design (finite elements, assumed modes, modal truncation,
+        Rayleigh, Dunkerley, Ritz, matrix iteration, equivalent viscous damping, rational-
+        function fits). Every case states it (keyword only, no default).
+    method : str
+        How aerovib gets its value, in a few words (``"closed form"``, ``"root of the
+        frequency equation"``, ``"finite elements, 40 elements"``...).
     """
 
     id: str
@@ -72,6 +85,14 @@ class Case:
     tolerance: float
     unit: str = ""
     absolute: bool = False
+    value: Literal["exact", "approximate"] = field(kw_only=True)
+    method: str = field(kw_only=True)
+
+    def __post_init__(self) -> None:
+        if self.value not in VALUE_KINDS:
+            raise ValueError(f"case {self.id}: value must be one of {VALUE_KINDS}")
+        if not self.method.strip():
+            raise ValueError(f"case {self.id}: method must say how the value is computed")
 
 
 @dataclass(frozen=True)
@@ -1184,6 +1205,8 @@ CASES: tuple[Case, ...] = (
         lambda: _harmonic_motion().properties().amplitude,
         5e-7 / 0.401123,
         "m",
+        value="exact",
+        method="closed form",
     ),
     Case(
         "harmonic-hz",
@@ -1194,6 +1217,8 @@ CASES: tuple[Case, ...] = (
         lambda: _harmonic_motion().properties().frequency_hz,
         5e-6 / 4.77465,
         "Hz",
+        value="exact",
+        method="closed form",
     ),
     Case(
         "harmonic-rpm",
@@ -1204,6 +1229,8 @@ CASES: tuple[Case, ...] = (
         lambda: _harmonic_motion().properties().frequency_rpm,
         5e-4 / 286.479,
         "rpm",
+        value="exact",
+        method="closed form",
     ),
     Case(
         "harmonic-sum-amplitude",
@@ -1213,6 +1240,8 @@ CASES: tuple[Case, ...] = (
         14.1477,
         lambda: _rao_1_18().amplitude,
         1e-5,
+        value="exact",
+        method="closed form (phasor sum)",
     ),
     Case(
         "harmonic-sum-phase",
@@ -1223,6 +1252,8 @@ CASES: tuple[Case, ...] = (
         lambda: math.degrees(-_rao_1_18().cosine_phase),
         1e-5,
         "deg",
+        value="exact",
+        method="closed form (phasor sum)",
     ),
     Case(
         "harmonic-beats",
@@ -1233,6 +1264,8 @@ CASES: tuple[Case, ...] = (
         lambda: _beats().beat_period,
         CLOSED_FORM,
         "s",
+        value="exact",
+        method="closed form",
     ),
     # -- elements --------------------------------------------------------------------------
     Case(
@@ -1244,6 +1277,8 @@ CASES: tuple[Case, ...] = (
         lambda: _elements().helical("80 GPa", "5 mm", "50 mm", 10),
         CLOSED_FORM,
         "N/m",
+        value="exact",
+        method="closed form",
     ),
     Case(
         "elements-axial-bar",
@@ -1254,6 +1289,8 @@ CASES: tuple[Case, ...] = (
         lambda: _elements().axial_bar("200 GPa", "2 m", area="1 cm^2"),
         CLOSED_FORM,
         "N/m",
+        value="exact",
+        method="closed form",
     ),
     Case(
         "elements-cantilever",
@@ -1264,6 +1301,8 @@ CASES: tuple[Case, ...] = (
         lambda: _elements().cantilever("200 GPa", "1e-8 m^4", "1 m"),
         CLOSED_FORM,
         "N/m",
+        value="exact",
+        method="closed form",
     ),
     Case(
         "elements-simply-supported",
@@ -1274,6 +1313,8 @@ CASES: tuple[Case, ...] = (
         lambda: _elements().simply_supported_center(200e9, 1e-8, 2.0),
         CLOSED_FORM,
         "N/m",
+        value="exact",
+        method="closed form",
     ),
     Case(
         "elements-torsion-shaft",
@@ -1284,6 +1325,8 @@ CASES: tuple[Case, ...] = (
         lambda: _elements().torsion_shaft("80 GPa", "1 m", diameter="10 mm"),
         CLOSED_FORM,
         "N m/rad",
+        value="exact",
+        method="closed form",
     ),
     Case(
         "elements-series",
@@ -1294,6 +1337,8 @@ CASES: tuple[Case, ...] = (
         lambda: _elements().evaluate({"series": ["8 kN/m", "8 kN/m"]}, "stiffness")[0],
         CLOSED_FORM,
         "N/m",
+        value="exact",
+        method="closed form",
     ),
     # -- sdof properties and free vibration ------------------------------------------------
     Case(
@@ -1305,6 +1350,8 @@ CASES: tuple[Case, ...] = (
         lambda: _sdof(mass="10 kg", stiffness="4 kN/m").natural_frequency_rad_s,
         CLOSED_FORM,
         "rad/s",
+        value="exact",
+        method="closed form",
     ),
     Case(
         "sdof-static-deflection",
@@ -1315,6 +1362,8 @@ CASES: tuple[Case, ...] = (
         lambda: _sdof(mass=10, stiffness=4000, gravity="9.81 m/s^2").properties().static_deflection,
         CLOSED_FORM,
         "m",
+        value="exact",
+        method="closed form",
     ),
     Case(
         "sdof-torsional-pendulum",
@@ -1337,6 +1386,8 @@ CASES: tuple[Case, ...] = (
         ),
         CLOSED_FORM,
         "rad/s",
+        value="exact",
+        method="closed form",
     ),
     Case(
         "sdof-rayleigh-cantilever",
@@ -1360,6 +1411,8 @@ CASES: tuple[Case, ...] = (
         ),
         CLOSED_FORM,
         "rad/s",
+        value="approximate",
+        method="Rayleigh's effective mass (33/140 of the beam's)",
     ),
     Case(
         "sdof-critical-damping",
@@ -1374,6 +1427,8 @@ CASES: tuple[Case, ...] = (
         ),
         CLOSED_FORM,
         "N s/m",
+        value="exact",
+        method="closed form",
     ),
     Case(
         "sdof-log-decrement",
@@ -1383,6 +1438,8 @@ CASES: tuple[Case, ...] = (
         2 * math.pi * 0.1 / math.sqrt(0.99),
         lambda: _sdof(mass=10, stiffness=4000, damping_ratio=0.1).properties().log_decrement,
         CLOSED_FORM,
+        value="exact",
+        method="closed form",
     ),
     Case(
         "sdof-gun-recoil",
@@ -1402,6 +1459,8 @@ CASES: tuple[Case, ...] = (
         ),
         1e-5,
         "m",
+        value="exact",
+        method="closed form (critically damped free vibration)",
     ),
     Case(
         "sdof-coulomb-half-cycles",
@@ -1419,6 +1478,8 @@ CASES: tuple[Case, ...] = (
             .half_cycles
         ),
         0.0,
+        value="exact",
+        method="closed form, half cycle by half cycle",
     ),
     Case(
         "sdof-gun-recoil-peak",
@@ -1436,6 +1497,8 @@ CASES: tuple[Case, ...] = (
         ),
         1e-5,
         "m",
+        value="exact",
+        method="closed form (critically damped free vibration)",
     ),
     # -- sdof forced -----------------------------------------------------------------------
     Case(
@@ -1452,6 +1515,8 @@ CASES: tuple[Case, ...] = (
             .peak_magnification
         ),
         CLOSED_FORM,
+        value="exact",
+        method="closed form",
     ),
     Case(
         "forced-isolator",
@@ -1469,6 +1534,8 @@ CASES: tuple[Case, ...] = (
             .transmissibility
         ),
         CLOSED_FORM,
+        value="exact",
+        method="closed form",
     ),
     Case(
         "forced-road-20",
@@ -1479,6 +1546,8 @@ CASES: tuple[Case, ...] = (
         lambda: _road(20).amplitude,
         5e-5 / 0.0550,
         "m",
+        value="exact",
+        method="closed form",
     ),
     Case(
         "forced-road-100",
@@ -1489,6 +1558,8 @@ CASES: tuple[Case, ...] = (
         lambda: _road(100).amplitude,
         5e-7 / 0.0424660,
         "m",
+        value="exact",
+        method="closed form",
     ),
     Case(
         "forced-fan-amplitude",
@@ -1499,6 +1570,8 @@ CASES: tuple[Case, ...] = (
         lambda: _fan().amplitude,
         5e-8 / 0.3973e-3,
         "m",
+        value="exact",
+        method="closed form",
     ),
     Case(
         "forced-fan-force",
@@ -1509,6 +1582,8 @@ CASES: tuple[Case, ...] = (
         lambda: _fan().transmitted_force,
         5e-4,
         "N",
+        value="exact",
+        method="closed form",
     ),
     Case(
         "forced-coulomb",
@@ -1520,6 +1595,8 @@ CASES: tuple[Case, ...] = (
         _coulomb_forced(),
         CLOSED_FORM,
         "m",
+        value="exact",
+        method="Den Hartog's exact solution",
     ),
     Case(
         "forced-coulomb-equivalent-viscous",
@@ -1531,6 +1608,8 @@ CASES: tuple[Case, ...] = (
         _coulomb_forced("equivalent_viscous_amplitude"),
         CLOSED_FORM,
         "m",
+        value="approximate",
+        method="equivalent viscous damping",
     ),
     # -- instruments -----------------------------------------------------------------------
     Case(
@@ -1542,6 +1621,8 @@ CASES: tuple[Case, ...] = (
         lambda: _vibrometer().vibration_amplitude,
         5e-6 / 3.96e-3,
         "m",
+        value="exact",
+        method="closed form",
     ),
     Case(
         "instrument-accelerometer-zeta",
@@ -1551,6 +1632,8 @@ CASES: tuple[Case, ...] = (
         0.655602,
         lambda: _accelerometer().damping_ratio,
         5e-7 / 0.655602,
+        value="exact",
+        method="closed form of the optimum damping",
     ),
     Case(
         "instrument-accelerometer-fn",
@@ -1561,6 +1644,8 @@ CASES: tuple[Case, ...] = (
         lambda: _accelerometer().natural_frequency_hz,
         5e-3 / 1714.0,
         "Hz",
+        value="exact",
+        method="closed form",
     ),
     Case(
         "instrument-accelerometer-c",
@@ -1571,6 +1656,8 @@ CASES: tuple[Case, ...] = (
         lambda: _accelerometer().damping,
         5e-4 / 141.209,
         "N s/m",
+        value="exact",
+        method="closed form",
     ),
     # -- transient -------------------------------------------------------------------------
     Case(
@@ -1582,6 +1669,8 @@ CASES: tuple[Case, ...] = (
         lambda: _step().peak_time,
         5e-7 / 0.157871,
         "s",
+        value="exact",
+        method="closed form",
     ),
     Case(
         "step-overshoot",
@@ -1591,6 +1680,8 @@ CASES: tuple[Case, ...] = (
         0.729248,
         lambda: _step().overshoot,
         5e-7 / 0.729248,
+        value="exact",
+        method="closed form",
     ),
     Case(
         "step-peak",
@@ -1601,6 +1692,8 @@ CASES: tuple[Case, ...] = (
         lambda: _step().peak_displacement,
         5e-8 / 0.0432312,
         "m",
+        value="exact",
+        method="closed form",
     ),
     Case(
         "impulse-peak-time",
@@ -1611,6 +1704,8 @@ CASES: tuple[Case, ...] = (
         lambda: _impulse().peak_time,
         5e-8 / 0.0739019,
         "s",
+        value="exact",
+        method="closed form",
     ),
     Case(
         "impulse-peak",
@@ -1621,6 +1716,8 @@ CASES: tuple[Case, ...] = (
         lambda: _impulse().peak_displacement,
         5e-8 / 0.021565,
         "m",
+        value="exact",
+        method="closed form",
     ),
     Case(
         "transient-blast",
@@ -1631,6 +1728,8 @@ CASES: tuple[Case, ...] = (
         lambda: abs(_blast().peak_displacement),
         5e-7 / 0.022344,
         "m",
+        value="exact",
+        method="exact discretization (first-order hold)",
     ),
     Case(
         "shock-amplification",
@@ -1640,6 +1739,8 @@ CASES: tuple[Case, ...] = (
         1.024219,
         lambda: _shock().system_amplification,
         5e-7 / 1.024219,
+        value="exact",
+        method="exact discretization, peaks between samples to 2.4e-7",
     ),
     Case(
         "shock-acceleration",
@@ -1650,6 +1751,8 @@ CASES: tuple[Case, ...] = (
         lambda: _shock().system_max_absolute_acceleration,
         5e-4 / 301.325,
         "m/s^2",
+        value="exact",
+        method="exact discretization, peaks between samples to 2.4e-7",
     ),
     Case(
         "shock-deflection",
@@ -1660,6 +1763,8 @@ CASES: tuple[Case, ...] = (
         lambda: _shock().system_max_relative_displacement,
         5e-8 / 0.0122122,
         "m",
+        value="exact",
+        method="exact discretization, peaks between samples to 2.4e-7",
     ),
     Case(
         "periodic-x1",
@@ -1670,6 +1775,8 @@ CASES: tuple[Case, ...] = (
         lambda: _square_wave().response_amplitudes[1],
         5e-8 / 0.0352952,
         "m",
+        value="exact",
+        method="closed form of each harmonic",
     ),
     Case(
         "periodic-x3",
@@ -1680,6 +1787,8 @@ CASES: tuple[Case, ...] = (
         lambda: _square_wave().response_amplitudes[3],
         5e-8 / 0.0725859,
         "m",
+        value="exact",
+        method="closed form of each harmonic",
     ),
     Case(
         "periodic-x5",
@@ -1690,6 +1799,8 @@ CASES: tuple[Case, ...] = (
         lambda: _square_wave().response_amplitudes[5],
         5e-9 / 0.00431377,
         "m",
+        value="exact",
+        method="closed form of each harmonic",
     ),
     Case(
         "periodic-peak",
@@ -1700,6 +1811,8 @@ CASES: tuple[Case, ...] = (
         lambda: abs(_square_wave().peak_displacement),
         5e-7 / 0.100248,
         "m",
+        value="exact",
+        method="Fourier series summed to 1e-8",
     ),
     # -- mdof modes ------------------------------------------------------------------------
     Case(
@@ -1711,6 +1824,8 @@ CASES: tuple[Case, ...] = (
         lambda: _modes(_walls(3.0, 1200.0)).natural_frequencies_rad_s[0],
         CLOSED_FORM,
         "rad/s",
+        value="exact",
+        method="eigenvalues of (K, M)",
     ),
     Case(
         "mdof-rao-5-1-w2",
@@ -1721,6 +1836,8 @@ CASES: tuple[Case, ...] = (
         lambda: _modes(_walls(3.0, 1200.0)).natural_frequencies_rad_s[1],
         CLOSED_FORM,
         "rad/s",
+        value="exact",
+        method="eigenvalues of (K, M)",
     ),
     Case(
         "mdof-rao-5-3-w1",
@@ -1731,6 +1848,8 @@ CASES: tuple[Case, ...] = (
         lambda: _rao_5_3().natural_frequencies_rad_s[0],
         CLOSED_FORM,
         "rad/s",
+        value="exact",
+        method="eigenvalues of (K, M)",
     ),
     Case(
         "mdof-rao-5-3-w2",
@@ -1741,6 +1860,8 @@ CASES: tuple[Case, ...] = (
         lambda: _rao_5_3().natural_frequencies_rad_s[1],
         CLOSED_FORM,
         "rad/s",
+        value="exact",
+        method="eigenvalues of (K, M)",
     ),
     Case(
         "mdof-rao-5-3-shape1",
@@ -1750,6 +1871,8 @@ CASES: tuple[Case, ...] = (
         2.0,
         lambda: _rao_5_3().mode_shapes[0, 1] / _rao_5_3().mode_shapes[0, 0],
         CLOSED_FORM,
+        value="exact",
+        method="eigenvalues of (K, M)",
     ),
     Case(
         "mdof-rao-5-3-shape2",
@@ -1759,6 +1882,8 @@ CASES: tuple[Case, ...] = (
         -5.0,
         lambda: _rao_5_3().mode_shapes[1, 1] / _rao_5_3().mode_shapes[1, 0],
         CLOSED_FORM,
+        value="exact",
+        method="eigenvalues of (K, M)",
     ),
     Case(
         "mdof-rao-torsional-1",
@@ -1769,6 +1894,8 @@ CASES: tuple[Case, ...] = (
         lambda: _rao_torsional()[0],
         5e-5,
         absolute=True,
+        value="exact",
+        method="eigenvalues of (K, M)",
     ),
     Case(
         "mdof-rao-torsional-2",
@@ -1779,6 +1906,8 @@ CASES: tuple[Case, ...] = (
         lambda: _rao_torsional()[1],
         5e-5,
         absolute=True,
+        value="exact",
+        method="eigenvalues of (K, M)",
     ),
     Case(
         "mdof-car-w1",
@@ -1790,6 +1919,8 @@ CASES: tuple[Case, ...] = (
         5e-5,
         "rad/s",
         absolute=True,
+        value="exact",
+        method="eigenvalues of (K, M)",
     ),
     Case(
         "mdof-car-w2",
@@ -1801,6 +1932,8 @@ CASES: tuple[Case, ...] = (
         5e-5,
         "rad/s",
         absolute=True,
+        value="exact",
+        method="eigenvalues of (K, M)",
     ),
     Case(
         "mdof-car-node1",
@@ -1812,6 +1945,8 @@ CASES: tuple[Case, ...] = (
         5e-5,
         "m",
         absolute=True,
+        value="exact",
+        method="eigenvalues of (K, M)",
     ),
     Case(
         "mdof-car-node2",
@@ -1823,6 +1958,8 @@ CASES: tuple[Case, ...] = (
         5e-5,
         "m",
         absolute=True,
+        value="exact",
+        method="eigenvalues of (K, M)",
     ),
     Case(
         "mdof-chopra-w1",
@@ -1833,6 +1970,8 @@ CASES: tuple[Case, ...] = (
         lambda: _chopra().natural_frequencies_rad_s[0],
         CLOSED_FORM,
         "rad/s",
+        value="exact",
+        method="eigenvalues of (K, M)",
     ),
     Case(
         "mdof-chopra-w2",
@@ -1843,6 +1982,8 @@ CASES: tuple[Case, ...] = (
         lambda: _chopra().natural_frequencies_rad_s[1],
         CLOSED_FORM,
         "rad/s",
+        value="exact",
+        method="eigenvalues of (K, M)",
     ),
     Case(
         "mdof-chopra-shape1",
@@ -1852,6 +1993,8 @@ CASES: tuple[Case, ...] = (
         0.5,
         lambda: _chopra_shape(0),
         CLOSED_FORM,
+        value="exact",
+        method="eigenvalues of (K, M)",
     ),
     Case(
         "mdof-chopra-shape2",
@@ -1861,6 +2004,8 @@ CASES: tuple[Case, ...] = (
         -1.0,
         lambda: _chopra_shape(1),
         CLOSED_FORM,
+        value="exact",
+        method="eigenvalues of (K, M)",
     ),
     Case(
         "mdof-rayleigh-damping-1",
@@ -1870,6 +2015,8 @@ CASES: tuple[Case, ...] = (
         0.02,
         lambda: _chopra().damping_ratios[0],
         CLOSED_FORM,
+        value="exact",
+        method="closed form (Rayleigh damping fit at two modes)",
     ),
     Case(
         "mdof-rayleigh-damping-2",
@@ -1879,6 +2026,8 @@ CASES: tuple[Case, ...] = (
         0.05,
         lambda: _chopra().damping_ratios[1],
         CLOSED_FORM,
+        value="exact",
+        method="closed form (Rayleigh damping fit at two modes)",
     ),
     Case(
         "mdof-chain-fixed-free-1",
@@ -1889,6 +2038,8 @@ CASES: tuple[Case, ...] = (
         lambda: _chain("fixed-free", 1),
         CLOSED_FORM,
         "rad/s",
+        value="exact",
+        method="eigenvalues of (K, M)",
     ),
     Case(
         "mdof-chain-fixed-free-12",
@@ -1899,6 +2050,8 @@ CASES: tuple[Case, ...] = (
         lambda: _chain("fixed-free", 12),
         CLOSED_FORM,
         "rad/s",
+        value="exact",
+        method="eigenvalues of (K, M)",
     ),
     Case(
         "mdof-chain-fixed-fixed-1",
@@ -1909,6 +2062,8 @@ CASES: tuple[Case, ...] = (
         lambda: _chain("fixed-fixed", 1),
         CLOSED_FORM,
         "rad/s",
+        value="exact",
+        method="eigenvalues of (K, M)",
     ),
     Case(
         "mdof-chain-free-free-2",
@@ -1919,6 +2074,8 @@ CASES: tuple[Case, ...] = (
         lambda: _chain("free-free", 2),
         CLOSED_FORM,
         "rad/s",
+        value="exact",
+        method="eigenvalues of (K, M)",
     ),
     Case(
         "mdof-chain-20000",
@@ -1930,6 +2087,8 @@ CASES: tuple[Case, ...] = (
         lambda: _chain("fixed-free", 1, count=20_000, k=1e6, m=1.0),
         1e-7,
         "rad/s",
+        value="exact",
+        method="sparse shift-invert eigensolver",
     ),
     Case(
         "mdof-free-free-pair",
@@ -1942,6 +2101,8 @@ CASES: tuple[Case, ...] = (
         ).natural_frequencies_rad_s[1],
         CLOSED_FORM,
         "rad/s",
+        value="exact",
+        method="eigenvalues of (K, M)",
     ),
     Case(
         "mdof-complex-frequency",
@@ -1952,6 +2113,8 @@ CASES: tuple[Case, ...] = (
         lambda: _complex_modes().natural_frequencies_rad_s[0],
         CLOSED_FORM,
         "rad/s",
+        value="exact",
+        method="eigenvalues of the state matrix",
     ),
     Case(
         "mdof-complex-damping",
@@ -1961,6 +2124,8 @@ CASES: tuple[Case, ...] = (
         -_characteristic_pole().real / abs(_characteristic_pole()),
         lambda: _complex_modes().damping_ratios[0],
         CLOSED_FORM,
+        value="exact",
+        method="eigenvalues of the state matrix",
     ),
     Case(
         "mdof-stiff-joint-w1",
@@ -1973,6 +2138,8 @@ CASES: tuple[Case, ...] = (
         lambda: _stiff_pair_w1(50.0, 30.0, 2e4, 2e15),
         CLOSED_FORM,
         "rad/s",
+        value="exact",
+        method="eigenvalues of (K, M)",
     ),
     Case(
         "mdof-rigid-coupling-w1",
@@ -1984,6 +2151,8 @@ CASES: tuple[Case, ...] = (
         lambda: _stiff_pair_w1(1.0, 1.0, 1.0, 1e16),
         CLOSED_FORM,
         "rad/s",
+        value="exact",
+        method="eigenvalues of (K, M)",
     ),
     # -- mdof response ---------------------------------------------------------------------
     Case(
@@ -1996,6 +2165,8 @@ CASES: tuple[Case, ...] = (
         lambda: _rao_5_6(0),
         CLOSED_FORM,
         "m",
+        value="exact",
+        method="direct solution of (K - w^2 M) X = F",
     ),
     Case(
         "mdof-harmonic-x2",
@@ -2006,6 +2177,8 @@ CASES: tuple[Case, ...] = (
         lambda: _rao_5_6(1),
         CLOSED_FORM,
         "m",
+        value="exact",
+        method="direct solution of (K - w^2 M) X = F",
     ),
     Case(
         "mdof-free-release",
@@ -2016,6 +2189,8 @@ CASES: tuple[Case, ...] = (
         _two_mass_release,
         CLOSED_FORM,
         "m",
+        value="exact",
+        method="modal superposition, every mode",
     ),
     Case(
         "mdof-step",
@@ -2027,6 +2202,8 @@ CASES: tuple[Case, ...] = (
         _two_mass_step,
         CLOSED_FORM,
         "m",
+        value="exact",
+        method="exact discretization in modal coordinates, every mode",
     ),
     Case(
         "mdof-support-motion",
@@ -2038,6 +2215,8 @@ CASES: tuple[Case, ...] = (
         _ground_motion(1),
         CLOSED_FORM,
         "m",
+        value="exact",
+        method="direct solution of the complex frequency response",
     ),
     # -- absorbers -------------------------------------------------------------------------
     Case(
@@ -2049,6 +2228,8 @@ CASES: tuple[Case, ...] = (
         lambda: _diesel().absorber_stiffness,
         CLOSED_FORM,
         "N/m",
+        value="exact",
+        method="closed form",
     ),
     Case(
         "absorber-diesel-mass",
@@ -2060,6 +2241,8 @@ CASES: tuple[Case, ...] = (
         5e-5,
         "kg",
         absolute=True,
+        value="exact",
+        method="closed form",
     ),
     Case(
         "absorber-diesel-w1",
@@ -2071,6 +2254,8 @@ CASES: tuple[Case, ...] = (
         lambda: _diesel().natural_frequencies_rad_s[0],
         CLOSED_FORM,
         "rad/s",
+        value="exact",
+        method="eigenvalues of (K, M)",
     ),
     Case(
         "absorber-diesel-w2",
@@ -2081,6 +2266,8 @@ CASES: tuple[Case, ...] = (
         lambda: _diesel().natural_frequencies_rad_s[1],
         CLOSED_FORM,
         "rad/s",
+        value="exact",
+        method="eigenvalues of (K, M)",
     ),
     Case(
         "absorber-band-low",
@@ -2092,6 +2279,8 @@ CASES: tuple[Case, ...] = (
         lambda: _band().operating_band_rad_s[0],
         CLOSED_FORM,
         "rad/s",
+        value="exact",
+        method="closed form (roots of |X1| = limit)",
     ),
     Case(
         "absorber-band-high",
@@ -2102,6 +2291,8 @@ CASES: tuple[Case, ...] = (
         lambda: _band().operating_band_rad_s[1],
         CLOSED_FORM,
         "rad/s",
+        value="exact",
+        method="closed form (roots of |X1| = limit)",
     ),
     Case(
         "absorber-den-hartog-tuning",
@@ -2111,6 +2302,8 @@ CASES: tuple[Case, ...] = (
         0.8,
         lambda: _den_hartog().optimal_frequency_ratio,
         CLOSED_FORM,
+        value="exact",
+        method="Den Hartog's closed form",
     ),
     Case(
         "absorber-den-hartog-damping",
@@ -2120,6 +2313,8 @@ CASES: tuple[Case, ...] = (
         math.sqrt(3 * 0.25 / (8 * 1.25**3)),
         lambda: _den_hartog().optimal_damping_ratio,
         CLOSED_FORM,
+        value="exact",
+        method="Den Hartog's closed form",
     ),
     Case(
         "absorber-den-hartog-p",
@@ -2129,6 +2324,8 @@ CASES: tuple[Case, ...] = (
         3.0,
         lambda: _den_hartog().fixed_point_magnifications[0],
         CLOSED_FORM,
+        value="exact",
+        method="Den Hartog's closed form",
     ),
     Case(
         "absorber-den-hartog-q",
@@ -2138,6 +2335,8 @@ CASES: tuple[Case, ...] = (
         3.0,
         lambda: _den_hartog().fixed_point_magnifications[1],
         CLOSED_FORM,
+        value="exact",
+        method="Den Hartog's closed form",
     ),
     Case(
         "absorber-den-hartog-p-frequency",
@@ -2148,6 +2347,8 @@ CASES: tuple[Case, ...] = (
         lambda: _den_hartog().fixed_point_frequencies_rad_s[0],
         CLOSED_FORM,
         "rad/s",
+        value="exact",
+        method="Den Hartog's closed form",
     ),
     # -- strings, rods, shafts -------------------------------------------------------------
     Case(
@@ -2165,6 +2366,8 @@ CASES: tuple[Case, ...] = (
         5e-3,
         "Hz",
         absolute=True,
+        value="exact",
+        method="closed form (wave solution)",
     ),
     Case(
         "rod-fixed-free",
@@ -2175,6 +2378,8 @@ CASES: tuple[Case, ...] = (
         lambda: _rod("fixed-free", 1),
         CLOSED_FORM,
         "rad/s",
+        value="exact",
+        method="closed form (wave solution)",
     ),
     Case(
         "rod-fixed-fixed",
@@ -2185,6 +2390,8 @@ CASES: tuple[Case, ...] = (
         lambda: _rod("fixed-fixed", 2),
         CLOSED_FORM,
         "rad/s",
+        value="exact",
+        method="closed form (wave solution)",
     ),
     Case(
         "rod-free-free",
@@ -2195,6 +2402,8 @@ CASES: tuple[Case, ...] = (
         lambda: _rod("free-free", 2),
         CLOSED_FORM,
         "rad/s",
+        value="exact",
+        method="closed form (wave solution)",
     ),
     *(
         Case(
@@ -2206,6 +2415,8 @@ CASES: tuple[Case, ...] = (
             (lambda n=n: _rod_tip_mass()[n]),
             5e-11,
             absolute=True,
+            value="exact",
+            method="root of the frequency equation",
         )
         for n, root in enumerate((0.8603335890, 3.4256184595, 6.4372981792))
     ),
@@ -2223,6 +2434,8 @@ CASES: tuple[Case, ...] = (
         ),
         CLOSED_FORM,
         "rad/s",
+        value="exact",
+        method="closed form (wave solution)",
     ),
     Case(
         "shaft-stepped-f1",
@@ -2236,6 +2449,8 @@ CASES: tuple[Case, ...] = (
         5e-4,
         "Hz",
         absolute=True,
+        value="approximate",
+        method="finite elements refined to 1e-8",
     ),
     Case(
         "shaft-stepped-f2",
@@ -2247,6 +2462,8 @@ CASES: tuple[Case, ...] = (
         5e-3,
         "Hz",
         absolute=True,
+        value="approximate",
+        method="finite elements refined to 1e-8",
     ),
     Case(
         "rod-end-force",
@@ -2259,6 +2476,8 @@ CASES: tuple[Case, ...] = (
         _rod_end_force,
         1e-6,
         "m",
+        value="approximate",
+        method="modal superposition, 200 modes with static correction",
     ),
     Case(
         "rod-fem-rate",
@@ -2270,6 +2489,8 @@ CASES: tuple[Case, ...] = (
         lambda: _rate(_aerovib().Rod(length=1, youngs_modulus=1, density=1, area=1), (8, 16, 32)),
         0.05,
         absolute=True,
+        value="approximate",
+        method="finite elements, 8, 16 and 32 elements",
     ),
     # -- beams -----------------------------------------------------------------------------
     *(
@@ -2284,6 +2505,8 @@ CASES: tuple[Case, ...] = (
             (lambda boundary=boundary, n=n: _beta_l(boundary)[n]),
             _digits(root, 9),
             absolute=True,
+            value="exact",
+            method="root of the frequency equation",
         )
         for boundary, n, rigid, root in (
             ("clamped-free", 0, 0, 1.87510407),
@@ -2307,6 +2530,8 @@ CASES: tuple[Case, ...] = (
             (lambda mode=mode, i=i: _cantilever_nodes()[mode][i]),
             5e-4,
             absolute=True,
+            value="exact",
+            method="root of the mode shape",
         )
         for mode, i, node in ((1, 0, 0.783), (2, 0, 0.504), (2, 1, 0.868))
     ),
@@ -2319,6 +2544,8 @@ CASES: tuple[Case, ...] = (
         lambda: _beam(tip_mass=1).modes(count=1).beta_l[0],
         5e-5,
         absolute=True,
+        value="exact",
+        method="root of the frequency equation",
     ),
     Case(
         "beam-tip-mass-beta",
@@ -2331,6 +2558,8 @@ CASES: tuple[Case, ...] = (
         lambda: _aluminium_strip().beta_l[0],
         5e-6,
         absolute=True,
+        value="exact",
+        method="root of the frequency equation",
     ),
     Case(
         "beam-tip-mass-f1",
@@ -2342,6 +2571,8 @@ CASES: tuple[Case, ...] = (
         5e-5,
         "Hz",
         absolute=True,
+        value="exact",
+        method="root of the frequency equation",
     ),
     Case(
         "beam-girder-f1",
@@ -2354,6 +2585,8 @@ CASES: tuple[Case, ...] = (
         5e-5,
         "Hz",
         absolute=True,
+        value="exact",
+        method="closed form",
     ),
     Case(
         "beam-girder-f3",
@@ -2365,6 +2598,8 @@ CASES: tuple[Case, ...] = (
         5e-4,
         "Hz",
         absolute=True,
+        value="exact",
+        method="closed form",
     ),
     Case(
         "beam-tip-receptance",
@@ -2376,6 +2611,8 @@ CASES: tuple[Case, ...] = (
         lambda: _tip_receptance(80.0),
         1e-7,
         "m/N",
+        value="approximate",
+        method="modal superposition with static correction",
     ),
     Case(
         "beam-tip-static",
@@ -2386,6 +2623,8 @@ CASES: tuple[Case, ...] = (
         lambda: _tip_receptance(0.0),
         CLOSED_FORM,
         "m/N",
+        value="exact",
+        method="static correction (closed form)",
     ),
     Case(
         "beam-fem-pinned",
@@ -2401,6 +2640,8 @@ CASES: tuple[Case, ...] = (
         ),
         1e-8,
         "rad/s",
+        value="approximate",
+        method="finite elements refined to 1e-8",
     ),
     Case(
         "beam-fem-rate",
@@ -2412,6 +2653,8 @@ CASES: tuple[Case, ...] = (
         lambda: _rate(_beam(), (10, 20, 40)),
         0.1,
         absolute=True,
+        value="approximate",
+        method="finite elements, 10, 20 and 40 elements",
     ),
     Case(
         "beam-timoshenko",
@@ -2423,6 +2666,8 @@ CASES: tuple[Case, ...] = (
         lambda: _timoshenko("analytic"),
         CLOSED_FORM,
         "rad/s",
+        value="exact",
+        method="closed form",
     ),
     Case(
         "beam-timoshenko-fem",
@@ -2434,6 +2679,8 @@ CASES: tuple[Case, ...] = (
         lambda: _timoshenko("fem"),
         1e-8,
         "rad/s",
+        value="approximate",
+        method="finite elements refined to 1e-8",
     ),
     Case(
         "beam-timoshenko-cutoff",
@@ -2446,6 +2693,8 @@ CASES: tuple[Case, ...] = (
         lambda: _timoshenko_mode("pinned-pinned", 7),
         CLOSED_FORM,
         "rad/s",
+        value="exact",
+        method="closed form",
     ),
     Case(
         "beam-timoshenko-pinned-upper",
@@ -2457,6 +2706,8 @@ CASES: tuple[Case, ...] = (
         lambda: _timoshenko_mode("pinned-pinned", 8),
         CLOSED_FORM,
         "rad/s",
+        value="exact",
+        method="closed form",
     ),
     Case(
         "beam-timoshenko-cantilever-1",
@@ -2469,6 +2720,8 @@ CASES: tuple[Case, ...] = (
         lambda: _timoshenko_mode("clamped-free", 1),
         1e-11,
         "rad/s",
+        value="exact",
+        method="root of the frequency determinant",
     ),
     Case(
         "beam-timoshenko-cantilever-8",
@@ -2480,6 +2733,8 @@ CASES: tuple[Case, ...] = (
         lambda: _timoshenko_mode("clamped-free", 8),
         1e-11,
         "rad/s",
+        value="exact",
+        method="root of the frequency determinant",
     ),
     Case(
         "beam-winkler-rail",
@@ -2492,6 +2747,8 @@ CASES: tuple[Case, ...] = (
         lambda: _loaded_beam(1, foundation_stiffness="40 MN/m^2").natural_frequencies_rad_s[0],
         CLOSED_FORM,
         "rad/s",
+        value="exact",
+        method="closed form",
     ),
     Case(
         "beam-winkler-cantilever-fem",
@@ -2509,6 +2766,8 @@ CASES: tuple[Case, ...] = (
         ).natural_frequencies_rad_s[1],
         1e-8,
         "rad/s",
+        value="approximate",
+        method="finite elements refined to 1e-9",
     ),
     Case(
         "beam-axial-tension",
@@ -2519,6 +2778,8 @@ CASES: tuple[Case, ...] = (
         lambda: _loaded_beam(1, axial_force="300 kN").natural_frequencies_rad_s[0],
         CLOSED_FORM,
         "rad/s",
+        value="exact",
+        method="closed form",
     ),
     Case(
         "beam-axial-compression-fem",
@@ -2535,6 +2796,8 @@ CASES: tuple[Case, ...] = (
         ),
         1e-8,
         "rad/s",
+        value="approximate",
+        method="finite elements refined to 1e-8",
     ),
     *(
         Case(
@@ -2548,6 +2811,8 @@ CASES: tuple[Case, ...] = (
             (lambda boundary=boundary: _buckling(boundary)),
             1e-8 if fem else CLOSED_FORM,
             "N",
+            value="approximate" if fem else "exact",
+            method="finite elements, extrapolated" if fem else "closed form",
         )
         for boundary, load, text, fem in (
             ("pinned-pinned", math.pi**2, "pi^2 EI / L^2", False),
@@ -2566,6 +2831,8 @@ CASES: tuple[Case, ...] = (
         lambda: _beam(boundary="pinned-pinned").modes(count=10).nodal_points[9][4],
         CLOSED_FORM,
         "m",
+        value="exact",
+        method="root of the mode shape",
     ),
     # -- Lagrange's equations --------------------------------------------------------------
     Case(
@@ -2577,6 +2844,8 @@ CASES: tuple[Case, ...] = (
         lambda: _pendulum(2.0).natural_frequencies_rad_s[0],
         CLOSED_FORM,
         "rad/s",
+        value="exact",
+        method="linearized Lagrange equations, eigenvalues",
     ),
     Case(
         "lagrange-pendulum-period",
@@ -2588,6 +2857,8 @@ CASES: tuple[Case, ...] = (
         _pendulum_period,
         1e-6,
         "s",
+        value="exact",
+        method="numerical integration, rtol 1e-10",
     ),
     Case(
         "lagrange-double-pendulum-1",
@@ -2598,6 +2869,8 @@ CASES: tuple[Case, ...] = (
         lambda: _double_pendulum()[0],
         CLOSED_FORM,
         "rad/s",
+        value="exact",
+        method="linearized Lagrange equations, eigenvalues",
     ),
     Case(
         "lagrange-double-pendulum-2",
@@ -2608,6 +2881,8 @@ CASES: tuple[Case, ...] = (
         lambda: _double_pendulum()[1],
         CLOSED_FORM,
         "rad/s",
+        value="exact",
+        method="linearized Lagrange equations, eigenvalues",
     ),
     Case(
         "lagrange-cart-1",
@@ -2619,6 +2894,8 @@ CASES: tuple[Case, ...] = (
         lambda: _cart_pendulum()[0],
         CLOSED_FORM,
         "rad/s",
+        value="exact",
+        method="linearized Lagrange equations, eigenvalues",
     ),
     Case(
         "lagrange-cart-2",
@@ -2630,6 +2907,8 @@ CASES: tuple[Case, ...] = (
         lambda: _cart_pendulum()[1],
         CLOSED_FORM,
         "rad/s",
+        value="exact",
+        method="linearized Lagrange equations, eigenvalues",
     ),
     Case(
         "lagrange-rolling-cylinder",
@@ -2640,6 +2919,8 @@ CASES: tuple[Case, ...] = (
         _rolling_cylinder,
         CLOSED_FORM,
         "rad/s",
+        value="exact",
+        method="linearized Lagrange equations, eigenvalues",
     ),
     Case(
         "lagrange-compound-pendulum",
@@ -2651,6 +2932,8 @@ CASES: tuple[Case, ...] = (
         _compound_pendulum,
         CLOSED_FORM,
         "rad/s",
+        value="exact",
+        method="linearized Lagrange equations, eigenvalues",
     ),
     Case(
         "lagrange-hoop-equilibrium",
@@ -2661,6 +2944,8 @@ CASES: tuple[Case, ...] = (
         lambda: _hoop().equilibrium["theta"],
         CLOSED_FORM,
         "rad",
+        value="exact",
+        method="root of the effective potential's slope",
     ),
     Case(
         "lagrange-hoop-frequency",
@@ -2671,6 +2956,8 @@ CASES: tuple[Case, ...] = (
         lambda: _hoop().natural_frequencies_rad_s[0],
         CLOSED_FORM,
         "rad/s",
+        value="exact",
+        method="linearized Lagrange equations, eigenvalues",
     ),
     Case(
         "lagrange-dissipation",
@@ -2681,6 +2968,8 @@ CASES: tuple[Case, ...] = (
         8 / (2 * math.sqrt(1600)),
         _damped_lagrange,
         CLOSED_FORM,
+        value="exact",
+        method="linearized Lagrange equations, eigenvalues",
     ),
     Case(
         "lagrange-forced",
@@ -2692,6 +2981,8 @@ CASES: tuple[Case, ...] = (
         _forced_lagrange,
         1e-6,
         "m",
+        value="exact",
+        method="numerical integration, rtol 1e-10",
     ),
     Case(
         "lagrange-equilibrium",
@@ -2702,6 +2993,8 @@ CASES: tuple[Case, ...] = (
         _hanging_spring,
         CLOSED_FORM,
         "m",
+        value="exact",
+        method="root of dV/dx",
     ),
     Case(
         "lagrange-gyroscopic-1",
@@ -2714,6 +3007,8 @@ CASES: tuple[Case, ...] = (
         lambda: _gyroscopic()[0],
         CLOSED_FORM,
         "rad/s",
+        value="exact",
+        method="linearized Lagrange equations, eigenvalues",
     ),
     Case(
         "lagrange-gyroscopic-2",
@@ -2725,6 +3020,8 @@ CASES: tuple[Case, ...] = (
         lambda: _gyroscopic()[-1],
         CLOSED_FORM,
         "rad/s",
+        value="exact",
+        method="linearized Lagrange equations, eigenvalues",
     ),
     # -- approximate methods ---------------------------------------------------------------
     Case(
@@ -2738,6 +3035,8 @@ CASES: tuple[Case, ...] = (
         lambda: _rayleigh(_beam()),
         CLOSED_FORM,
         "rad/s",
+        value="approximate",
+        method="Rayleigh quotient, static deflection",
     ),
     Case(
         "rayleigh-pinned-static",
@@ -2749,6 +3048,8 @@ CASES: tuple[Case, ...] = (
         lambda: _rayleigh(_beam(boundary="pinned-pinned")),
         CLOSED_FORM,
         "rad/s",
+        value="approximate",
+        method="Rayleigh quotient, static deflection",
     ),
     Case(
         "rayleigh-clamped-polynomial",
@@ -2759,6 +3060,8 @@ CASES: tuple[Case, ...] = (
         lambda: _rayleigh(_beam(boundary="clamped-clamped"), shape="x^2*(L - x)^2"),
         CLOSED_FORM,
         "rad/s",
+        value="approximate",
+        method="Rayleigh quotient, assumed shape",
     ),
     Case(
         "rayleigh-clamped-cosine",
@@ -2769,6 +3072,8 @@ CASES: tuple[Case, ...] = (
         lambda: _rayleigh(_beam(boundary="clamped-clamped"), shape="1 - cos(2*pi*x/L)"),
         CLOSED_FORM,
         "rad/s",
+        value="approximate",
+        method="Rayleigh quotient, assumed shape",
     ),
     Case(
         "rayleigh-tip-load-shape",
@@ -2780,6 +3085,8 @@ CASES: tuple[Case, ...] = (
         lambda: _rayleigh(_aluminium_strip_system(), shape="x^2*(3*L - x)"),
         CLOSED_FORM,
         "rad/s",
+        value="approximate",
+        method="Rayleigh quotient, assumed shape",
     ),
     Case(
         "rayleigh-mdof-static",
@@ -2790,6 +3097,8 @@ CASES: tuple[Case, ...] = (
         lambda: _rayleigh(_three_masses()),
         CLOSED_FORM,
         "rad/s",
+        value="approximate",
+        method="Rayleigh quotient, static deflection",
     ),
     Case(
         "rayleigh-mdof-shape",
@@ -2800,6 +3109,8 @@ CASES: tuple[Case, ...] = (
         lambda: _rayleigh(_three_masses(), shape=[1, 2, 3]),
         CLOSED_FORM,
         "rad/s",
+        value="approximate",
+        method="Rayleigh quotient, assumed shape",
     ),
     Case(
         "dunkerley-rao-7-1",
@@ -2811,6 +3122,8 @@ CASES: tuple[Case, ...] = (
         _rao_7_1,
         5e-5,
         absolute=True,
+        value="approximate",
+        method="Dunkerley's formula",
     ),
     Case(
         "dunkerley-mdof",
@@ -2821,6 +3134,8 @@ CASES: tuple[Case, ...] = (
         lambda: _dunkerley(_three_masses()),
         CLOSED_FORM,
         "rad/s",
+        value="approximate",
+        method="Dunkerley's formula",
     ),
     Case(
         "dunkerley-pulleys",
@@ -2832,6 +3147,8 @@ CASES: tuple[Case, ...] = (
         _pulleys,
         CLOSED_FORM,
         "rad/s",
+        value="approximate",
+        method="Dunkerley's formula",
     ),
     Case(
         "dunkerley-cantilever",
@@ -2844,6 +3161,8 @@ CASES: tuple[Case, ...] = (
         _cantilever_two_masses,
         CLOSED_FORM,
         "rad/s",
+        value="approximate",
+        method="Dunkerley's formula",
     ),
     Case(
         "dunkerley-shaft",
@@ -2855,6 +3174,8 @@ CASES: tuple[Case, ...] = (
         _shaft_disks,
         CLOSED_FORM,
         "rad/s",
+        value="approximate",
+        method="Dunkerley's formula",
     ),
     Case(
         "ritz-cantilever-1",
@@ -2866,6 +3187,8 @@ CASES: tuple[Case, ...] = (
         lambda: _ritz(_beam(), 2),
         CLOSED_FORM,
         "rad/s",
+        value="approximate",
+        method="Rayleigh-Ritz, 2 terms",
     ),
     Case(
         "ritz-cantilever-2",
@@ -2876,6 +3199,8 @@ CASES: tuple[Case, ...] = (
         lambda: _ritz(_beam(), 2, mode=2),
         CLOSED_FORM,
         "rad/s",
+        value="approximate",
+        method="Rayleigh-Ritz, 2 terms",
     ),
     Case(
         "ritz-pinned-one-term",
@@ -2886,6 +3211,8 @@ CASES: tuple[Case, ...] = (
         lambda: _ritz(_beam(boundary="pinned-pinned"), 1),
         CLOSED_FORM,
         "rad/s",
+        value="approximate",
+        method="Rayleigh-Ritz, 1 term",
     ),
     Case(
         "ritz-string-one-term",
@@ -2900,6 +3227,8 @@ CASES: tuple[Case, ...] = (
         ),
         CLOSED_FORM,
         "rad/s",
+        value="approximate",
+        method="Rayleigh-Ritz, 1 term",
     ),
     Case(
         "ritz-trigonometric-exact",
@@ -2910,6 +3239,8 @@ CASES: tuple[Case, ...] = (
         lambda: _ritz(_beam(boundary="pinned-pinned"), 5, mode=3, family="trigonometric"),
         CLOSED_FORM,
         "rad/s",
+        value="exact",
+        method="Rayleigh-Ritz, 5 sine terms (the exact modes)",
     ),
     *(
         Case(
@@ -2922,6 +3253,8 @@ CASES: tuple[Case, ...] = (
             (lambda j=j: _shear_frame().natural_frequencies_rad_s[j - 1]),
             CLOSED_FORM,
             "rad/s",
+            value="approximate",
+            method="matrix iteration with sweeping to 1e-10",
         )
         for j, angle, printed in (
             (1, "pi", "17.2364"),
@@ -2940,6 +3273,8 @@ CASES: tuple[Case, ...] = (
             _theodorsen(k, part),
             5e-5,
             absolute=True,
+            value="exact",
+            method="closed form (Bessel functions)",
         )
         for k, f, g in _THEODORSEN
         for part, ref in (("F", f), ("G", g))
@@ -2953,6 +3288,8 @@ CASES: tuple[Case, ...] = (
         math.sqrt(8),
         lambda: _section().properties().divergence_speed_ratio,
         CLOSED_FORM,
+        value="exact",
+        method="closed form",
     ),
     Case(
         "section-reversal",
@@ -2963,6 +3300,8 @@ CASES: tuple[Case, ...] = (
         _reversal,
         CLOSED_FORM,
         "Pa",
+        value="exact",
+        method="closed form",
     ),
     Case(
         "section-flutter-steady",
@@ -2972,6 +3311,8 @@ CASES: tuple[Case, ...] = (
         1.8425,
         lambda: _flutter(method="p", aerodynamics="steady"),
         5e-5 / 1.8425,
+        value="exact",
+        method="eigenvalues (p method), crossing by Brent's method",
     ),
     Case(
         "section-flutter-pk",
@@ -2981,6 +3322,8 @@ CASES: tuple[Case, ...] = (
         2.17,
         _flutter,
         0.01,
+        value="exact",
+        method="p-k iteration to 1e-10, crossing by Brent's method",
     ),
     Case(
         "section-flutter-k",
@@ -2990,6 +3333,8 @@ CASES: tuple[Case, ...] = (
         2.17,
         lambda: _flutter(method="k", points=150),
         0.01,
+        value="exact",
+        method="k method, crossing by Brent's method",
     ),
     Case(
         "section-flutter-frequency",
@@ -2999,6 +3344,8 @@ CASES: tuple[Case, ...] = (
         0.65,
         lambda: _aerovib().flutter_analysis(_section(), speed_max=3.2).flutter_frequency_ratio,
         0.005 / 0.65,
+        value="exact",
+        method="p-k iteration to 1e-10, crossing by Brent's method",
     ),
     Case(
         "section-flutter-lpw",
@@ -3016,6 +3363,8 @@ CASES: tuple[Case, ...] = (
             .flutter_speed_ratio
         ),
         5e-5 / 6.2851,
+        value="exact",
+        method="p-k iteration to 1e-10, crossing by Brent's method",
     ),
     # -- the wing --------------------------------------------------------------------------
     Case(
@@ -3027,6 +3376,8 @@ CASES: tuple[Case, ...] = (
         _wing_divergence,
         CLOSED_FORM,
         "Pa",
+        value="exact",
+        method="assumed modes (the first torsion mode is the exact shape)",
     ),
     Case(
         "wing-divergence-a0",
@@ -3037,6 +3388,8 @@ CASES: tuple[Case, ...] = (
         lambda: _wing_divergence(elastic_axis=0.4, lift_curve_slope=5.5),
         CLOSED_FORM,
         "Pa",
+        value="exact",
+        method="assumed modes (the first torsion mode is the exact shape)",
     ),
     Case(
         "wing-goland-divergence",
@@ -3047,6 +3400,8 @@ CASES: tuple[Case, ...] = (
         _goland_speed,
         0.5 / 252,
         "m/s",
+        value="exact",
+        method="assumed modes (the first torsion mode is the exact shape)",
     ),
     Case(
         "wing-uncoupled-bending",
@@ -3058,6 +3413,8 @@ CASES: tuple[Case, ...] = (
         lambda: _uncoupled_wing()[0],
         CLOSED_FORM,
         "rad/s",
+        value="exact",
+        method="assumed modes 4+3 (the exact uncoupled modes)",
     ),
     Case(
         "wing-uncoupled-torsion",
@@ -3068,6 +3425,8 @@ CASES: tuple[Case, ...] = (
         lambda: _uncoupled_wing()[1],
         CLOSED_FORM,
         "rad/s",
+        value="exact",
+        method="assumed modes 4+3 (the exact uncoupled modes)",
     ),
     *(
         Case(
@@ -3081,6 +3440,8 @@ CASES: tuple[Case, ...] = (
             _digits(printed, digits),
             "rad/s",
             absolute=True,
+            value="approximate",
+            method="assumed modes 12+12",
         )
         for n, printed, digits in ((0, 48.1523, 6), (1, 95.7026, 6), (2, 243.735, 6))
     ),
@@ -3095,6 +3456,8 @@ CASES: tuple[Case, ...] = (
         lambda: _goland_flutter().flutter_speed,
         0.01,
         "m/s",
+        value="approximate",
+        method="strip theory, p-k, assumed modes 4+3",
     ),
     Case(
         "wing-goland-flutter-goland",
@@ -3106,6 +3469,8 @@ CASES: tuple[Case, ...] = (
         lambda: _goland_flutter().flutter_speed,
         0.015,
         "m/s",
+        value="approximate",
+        method="strip theory, p-k, assumed modes 4+3",
     ),
     Case(
         "wing-goland-flutter-frequency",
@@ -3116,6 +3481,8 @@ CASES: tuple[Case, ...] = (
         lambda: _goland_flutter().flutter_frequency_rad_s,
         0.015,
         "rad/s",
+        value="approximate",
+        method="strip theory, p-k, assumed modes 4+3",
     ),
     Case(
         "wing-aileron-reversal",
@@ -3129,6 +3496,8 @@ CASES: tuple[Case, ...] = (
         0.05,
         "Pa",
         absolute=True,
+        value="approximate",
+        method="assumed modes 2+24",
     ),
     *(
         Case(
@@ -3142,6 +3511,8 @@ CASES: tuple[Case, ...] = (
             _digits(printed, digits),
             "rad/s",
             absolute=True,
+            value="approximate",
+            method="finite elements, 40 elements",
         )
         for n, printed, digits in ((0, 48.1523, 6), (1, 95.7026, 6), (2, 243.735, 6))
     ),
@@ -3158,6 +3529,8 @@ CASES: tuple[Case, ...] = (
             (lambda n=n: _stepped_wing()[n]),
             2e-6,
             "rad/s",
+            value="approximate",
+            method="finite elements, 40 elements",
         )
         for n, exact in ((0, 33.590215), (1, 104.913710), (2, 158.594752))
     ),
@@ -3172,6 +3545,8 @@ CASES: tuple[Case, ...] = (
         _stepped_divergence,
         1e-7,
         "Pa",
+        value="approximate",
+        method="finite elements, 20 elements, refined to 1e-6",
     ),
     Case(
         "wing-hale-flutter",
@@ -3184,6 +3559,8 @@ CASES: tuple[Case, ...] = (
         lambda: _hale_flutter().flutter_speed,
         0.01,
         "m/s",
+        value="approximate",
+        method="strip theory, p-k, assumed modes (default counts)",
     ),
     Case(
         "wing-hale-flutter-frequency",
@@ -3194,6 +3571,8 @@ CASES: tuple[Case, ...] = (
         lambda: _hale_flutter().flutter_frequency_rad_s,
         0.012,
         "rad/s",
+        value="approximate",
+        method="strip theory, p-k, assumed modes (default counts)",
     ),
     Case(
         "wing-hale-divergence",
@@ -3204,6 +3583,8 @@ CASES: tuple[Case, ...] = (
         _hale_divergence,
         0.005,
         "m/s",
+        value="exact",
+        method="assumed modes (the first torsion mode is the exact shape)",
     ),
     Case(
         "wing-flutter-store-fe",
@@ -3216,6 +3597,8 @@ CASES: tuple[Case, ...] = (
         lambda: _store_flutter("finite_elements").flutter_speed,
         1e-8,
         "m/s",
+        value="approximate",
+        method="p-k on 10 finite-element modes",
     ),
     Case(
         "wing-flutter-store-assumed",
@@ -3227,6 +3610,8 @@ CASES: tuple[Case, ...] = (
         lambda: _store_flutter("assumed_modes").flutter_speed,
         3e-6,
         "m/s",
+        value="approximate",
+        method="p-k on assumed modes 8+8, refined to 32+32",
     ),
     Case(
         "wing-flutter-tip-store-example",
@@ -3239,6 +3624,8 @@ CASES: tuple[Case, ...] = (
         lambda: _tip_store_example_flutter().flutter_speed,
         1e-8,
         "m/s",
+        value="approximate",
+        method="p-k on 10 finite-element modes",
     ),
     Case(
         "wing-divergence-tip-loss",
@@ -3252,6 +3639,8 @@ CASES: tuple[Case, ...] = (
         lambda: _wing_divergence(tip_loss=True),
         1e-7,
         "Pa",
+        value="approximate",
+        method="assumed modes 4+3, refined to 1e-6",
     ),
     # -- gusts -----------------------------------------------------------------------------
     Case(
@@ -3264,6 +3653,8 @@ CASES: tuple[Case, ...] = (
         lambda: _spectrum_variance("dryden"),
         CLOSED_FORM,
         "m^2/s^2",
+        value="exact",
+        method="numerical quadrature to round-off",
     ),
     Case(
         "gust-von-karman-variance",
@@ -3275,6 +3666,8 @@ CASES: tuple[Case, ...] = (
         lambda: _spectrum_variance("von_karman"),
         CLOSED_FORM,
         "m^2/s^2",
+        value="exact",
+        method="numerical quadrature to round-off",
     ),
     Case(
         "gust-dryden-zero",
@@ -3285,6 +3678,8 @@ CASES: tuple[Case, ...] = (
         lambda: float(_gust().dryden_psd(0.0, 2.0, 500.0, 100.0)),
         CLOSED_FORM,
         "m^2/s",
+        value="exact",
+        method="closed form",
     ),
     Case(
         "gust-von-karman-constant",
@@ -3295,6 +3690,8 @@ CASES: tuple[Case, ...] = (
         lambda: _gust().VON_KARMAN_A,
         5e-4,
         absolute=True,
+        value="exact",
+        method="closed form",
     ),
     Case(
         "gust-von-karman-asymptote",
@@ -3307,6 +3704,8 @@ CASES: tuple[Case, ...] = (
         lambda: float(_gust().von_karman_psd(1e6, 2.0, 500.0, 100.0)),
         CLOSED_FORM,
         "m^2/s",
+        value="exact",
+        method="closed form",
     ),
     Case(
         "gust-sears-real",
@@ -3317,6 +3716,8 @@ CASES: tuple[Case, ...] = (
         _sears_bessel("real"),
         lambda: _sears("real"),
         CLOSED_FORM,
+        value="exact",
+        method="closed form (Bessel functions)",
     ),
     Case(
         "gust-sears-imaginary",
@@ -3327,6 +3728,8 @@ CASES: tuple[Case, ...] = (
         _sears_bessel("imaginary"),
         lambda: _sears("imaginary"),
         CLOSED_FORM,
+        value="exact",
+        method="closed form (Bessel functions)",
     ),
     Case(
         "gust-sears-asymptote",
@@ -3337,6 +3740,8 @@ CASES: tuple[Case, ...] = (
         1.0,
         lambda: abs(complex(_gust().sears_function(1e5))) * math.sqrt(2 * math.pi * 1e5),
         CLOSED_FORM,
+        value="exact",
+        method="closed form (Bessel functions)",
     ),
     Case(
         "gust-white-noise-rms",
@@ -3350,6 +3755,8 @@ CASES: tuple[Case, ...] = (
         lambda: _white_noise()[0],
         CLOSED_FORM,
         "m",
+        value="exact",
+        method="numerical quadrature to round-off",
     ),
     Case(
         "gust-white-noise-n0",
@@ -3360,6 +3767,8 @@ CASES: tuple[Case, ...] = (
         lambda: _white_noise()[1],
         CLOSED_FORM,
         "Hz",
+        value="exact",
+        method="numerical quadrature to round-off",
     ),
     Case(
         "gust-buffet-table",
@@ -3371,6 +3780,8 @@ CASES: tuple[Case, ...] = (
         _buffet_table,
         CLOSED_FORM,
         "Pa",
+        value="exact",
+        method="closed-form integral of the piecewise-linear table",
     ),
     # -- aeroservoelasticity ---------------------------------------------------------------
     Case(
@@ -3383,6 +3794,8 @@ CASES: tuple[Case, ...] = (
         1.0,
         lambda: _rfa_ratio("section"),
         0.01,
+        value="approximate",
+        method="Roger's rational-function fit",
     ),
     Case(
         "servo-rfa-wing",
@@ -3394,6 +3807,8 @@ CASES: tuple[Case, ...] = (
         1.0,
         lambda: _rfa_ratio("wing"),
         0.01,
+        value="approximate",
+        method="Roger's rational-function fit, assumed modes",
     ),
     Case(
         "servo-jones-fit",
@@ -3404,6 +3819,8 @@ CASES: tuple[Case, ...] = (
         0.0,
         lambda: _servo_jones().fit_error,
         1e-12,
+        value="exact",
+        method="least-squares fit, exact for R.T. Jones's C(k) and its lags",
     ),
     Case(
         "servo-jones-flutter",
@@ -3413,6 +3830,8 @@ CASES: tuple[Case, ...] = (
         1.0,
         lambda: _servo_jones().open_loop_flutter_speed / _servo_jones().pk_flutter_speed,
         CLOSED_FORM,
+        value="exact",
+        method="state space with the exact fit of R.T. Jones's C(k)",
     ),
 )
 """Every reference case, in the order of the manual."""
@@ -3451,8 +3870,18 @@ def manual(outcomes: Sequence[Outcome]) -> str:
         "states (a finite-element or integration accuracy, the spread between published "
         "models). The test suite runs the same list (`tests/test_verification.py`).",
         "",
-        "| # | area | problem | source | reference | aerovib | error | tolerance | result |",
-        "| --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+        "The column *aerovib value* says what aerovib's number is, and how it is computed: "
+        "*exact* when it is a closed form or the root of its defining equation found to "
+        "round-off (or to an iteration tolerance far below the case's tolerance: a frequency "
+        "equation, an eigenvalue problem, an exact discretization); *approximate* when it "
+        "carries an error by design (a finite-element mesh, assumed modes, a truncated modal "
+        "sum, the Rayleigh, Dunkerley, Ritz or matrix-iteration estimate, an equivalent "
+        "viscous damping, a rational-function fit, strip theory against another theory). A "
+        "case passing says that error is within its tolerance, not that it is zero.",
+        "",
+        "| # | area | problem | source | reference | aerovib | aerovib value | error "
+        "| tolerance | result |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for n, o in enumerate(outcomes, 1):
         c = o.case
@@ -3468,6 +3897,7 @@ def manual(outcomes: Sequence[Outcome]) -> str:
             c.source,
             f"{c.reference:.10g}{unit}",
             value,
+            f"{c.value} ({c.method})",
             error,
             f"{c.tolerance:.1e} {kind}",
             verdict,
