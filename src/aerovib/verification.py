@@ -1241,7 +1241,7 @@ CASES: tuple[Case, ...] = (
         lambda: _rao_1_18().amplitude,
         1e-5,
         value="exact",
-        method="closed form (phasor sum)",
+        method="closed form, phasor sum",
     ),
     Case(
         "harmonic-sum-phase",
@@ -1253,7 +1253,7 @@ CASES: tuple[Case, ...] = (
         1e-5,
         "deg",
         value="exact",
-        method="closed form (phasor sum)",
+        method="closed form, phasor sum",
     ),
     Case(
         "harmonic-beats",
@@ -1412,7 +1412,7 @@ CASES: tuple[Case, ...] = (
         CLOSED_FORM,
         "rad/s",
         value="approximate",
-        method="Rayleigh's effective mass (33/140 of the beam's)",
+        method="Rayleigh's effective mass, 33/140 of the beam's",
     ),
     Case(
         "sdof-critical-damping",
@@ -1460,7 +1460,7 @@ CASES: tuple[Case, ...] = (
         1e-5,
         "m",
         value="exact",
-        method="closed form (critically damped free vibration)",
+        method="closed form, critically damped free vibration",
     ),
     Case(
         "sdof-coulomb-half-cycles",
@@ -1498,7 +1498,7 @@ CASES: tuple[Case, ...] = (
         1e-5,
         "m",
         value="exact",
-        method="closed form (critically damped free vibration)",
+        method="closed form, critically damped free vibration",
     ),
     # -- sdof forced -----------------------------------------------------------------------
     Case(
@@ -1729,7 +1729,7 @@ CASES: tuple[Case, ...] = (
         5e-7 / 0.022344,
         "m",
         value="exact",
-        method="exact discretization (first-order hold)",
+        method="exact discretization, first-order hold; peak between samples to 4e-10",
     ),
     Case(
         "shock-amplification",
@@ -1740,7 +1740,7 @@ CASES: tuple[Case, ...] = (
         lambda: _shock().system_amplification,
         5e-7 / 1.024219,
         value="exact",
-        method="exact discretization, peaks between samples to 2.4e-7",
+        method="exact discretization, peak between samples to 1e-13",
     ),
     Case(
         "shock-acceleration",
@@ -1752,7 +1752,7 @@ CASES: tuple[Case, ...] = (
         5e-4 / 301.325,
         "m/s^2",
         value="exact",
-        method="exact discretization, peaks between samples to 2.4e-7",
+        method="exact discretization, peak between samples to 1e-13",
     ),
     Case(
         "shock-deflection",
@@ -1764,7 +1764,7 @@ CASES: tuple[Case, ...] = (
         5e-8 / 0.0122122,
         "m",
         value="exact",
-        method="exact discretization, peaks between samples to 2.4e-7",
+        method="exact discretization, peak between samples to 1e-13",
     ),
     Case(
         "periodic-x1",
@@ -1812,7 +1812,7 @@ CASES: tuple[Case, ...] = (
         5e-7 / 0.100248,
         "m",
         value="exact",
-        method="Fourier series summed to 1e-8",
+        method="Fourier series summed to 1e-8, peak read between samples",
     ),
     # -- mdof modes ------------------------------------------------------------------------
     Case(
@@ -1825,7 +1825,7 @@ CASES: tuple[Case, ...] = (
         CLOSED_FORM,
         "rad/s",
         value="exact",
-        method="eigenvalues of (K, M)",
+        method="eigenvalues of K and M",
     ),
     Case(
         "mdof-rao-5-1-w2",
@@ -1837,7 +1837,7 @@ CASES: tuple[Case, ...] = (
         CLOSED_FORM,
         "rad/s",
         value="exact",
-        method="eigenvalues of (K, M)",
+        method="eigenvalues of K and M",
     ),
     Case(
         "mdof-rao-5-3-w1",
@@ -1849,7 +1849,7 @@ CASES: tuple[Case, ...] = (
         CLOSED_FORM,
         "rad/s",
         value="exact",
-        method="eigenvalues of (K, M)",
+        method="eigenvalues of K and M",
     ),
     Case(
         "mdof-rao-5-3-w2",
@@ -1861,7 +1861,7 @@ CASES: tuple[Case, ...] = (
         CLOSED_FORM,
         "rad/s",
         value="exact",
-        method="eigenvalues of (K, M)",
+        method="eigenvalues of K and M",
     ),
     Case(
         "mdof-rao-5-3-shape1",
@@ -1872,7 +1872,7 @@ CASES: tuple[Case, ...] = (
         lambda: _rao_5_3().mode_shapes[0, 1] / _rao_5_3().mode_shapes[0, 0],
         CLOSED_FORM,
         value="exact",
-        method="eigenvalues of (K, M)",
+        method="eigenvalues of K and M",
     ),
     Case(
         "mdof-rao-5-3-shape2",
@@ -1883,7 +1883,7 @@ CASES: tuple[Case, ...] = (
         lambda: _rao_5_3().mode_shapes[1, 1] / _rao_5_3().mode_shapes[1, 0],
         CLOSED_FORM,
         value="exact",
-        method="eigenvalues of (K, M)",
+        method="eigenvalues of K and M",
     ),
     Case(
         "mdof-rao-torsional-1",
@@ -1895,7 +1895,7 @@ CASES: tuple[Case, ...] = (
         5e-5,
         absolute=True,
         value="exact",
-        method="eigenvalues of (K, M)",
+        method="eigenvalues of K and M",
     ),
     Case(
         "mdof-rao-torsional-2",
@@ -1907,7 +1907,7 @@ CASES: tuple[Case, ...] = (
         5e-5,
         absolute=True,
         value="exact",
-        method="eigenvalues of (K, M)",
+        method="eigenvalues of K and M",
     ),
     Case(
         "mdof-car-w1",
@@ -1920,7 +1920,7 @@ CASES: tuple[Case, ...] = (
         "rad/s",
         absolute=True,
         value="exact",
-        method="eigenvalues of (K, M)",
+        method="eigenvalues of K and M",
     ),
     Case(
         "mdof-car-w2",
@@ -1933,7 +1933,7 @@ CASES: tuple[Case, ...] = (
         "rad/s",
         absolute=True,
         value="exact",
-        method="eigenvalues of (K, M)",
+        method="eigenvalues of K and M",
     ),
     Case(
         "mdof-car-node1",
@@ -1946,7 +1946,7 @@ CASES: tuple[Case, ...] = (
         "m",
         absolute=True,
         value="exact",
-        method="eigenvalues of (K, M)",
+        method="eigenvalues of K and M",
     ),
     Case(
         "mdof-car-node2",
@@ -1959,7 +1959,7 @@ CASES: tuple[Case, ...] = (
         "m",
         absolute=True,
         value="exact",
-        method="eigenvalues of (K, M)",
+        method="eigenvalues of K and M",
     ),
     Case(
         "mdof-chopra-w1",
@@ -1971,7 +1971,7 @@ CASES: tuple[Case, ...] = (
         CLOSED_FORM,
         "rad/s",
         value="exact",
-        method="eigenvalues of (K, M)",
+        method="eigenvalues of K and M",
     ),
     Case(
         "mdof-chopra-w2",
@@ -1983,7 +1983,7 @@ CASES: tuple[Case, ...] = (
         CLOSED_FORM,
         "rad/s",
         value="exact",
-        method="eigenvalues of (K, M)",
+        method="eigenvalues of K and M",
     ),
     Case(
         "mdof-chopra-shape1",
@@ -1994,7 +1994,7 @@ CASES: tuple[Case, ...] = (
         lambda: _chopra_shape(0),
         CLOSED_FORM,
         value="exact",
-        method="eigenvalues of (K, M)",
+        method="eigenvalues of K and M",
     ),
     Case(
         "mdof-chopra-shape2",
@@ -2005,7 +2005,7 @@ CASES: tuple[Case, ...] = (
         lambda: _chopra_shape(1),
         CLOSED_FORM,
         value="exact",
-        method="eigenvalues of (K, M)",
+        method="eigenvalues of K and M",
     ),
     Case(
         "mdof-rayleigh-damping-1",
@@ -2016,7 +2016,7 @@ CASES: tuple[Case, ...] = (
         lambda: _chopra().damping_ratios[0],
         CLOSED_FORM,
         value="exact",
-        method="closed form (Rayleigh damping fit at two modes)",
+        method="closed form, Rayleigh damping fitted at two modes",
     ),
     Case(
         "mdof-rayleigh-damping-2",
@@ -2027,7 +2027,7 @@ CASES: tuple[Case, ...] = (
         lambda: _chopra().damping_ratios[1],
         CLOSED_FORM,
         value="exact",
-        method="closed form (Rayleigh damping fit at two modes)",
+        method="closed form, Rayleigh damping fitted at two modes",
     ),
     Case(
         "mdof-chain-fixed-free-1",
@@ -2039,7 +2039,7 @@ CASES: tuple[Case, ...] = (
         CLOSED_FORM,
         "rad/s",
         value="exact",
-        method="eigenvalues of (K, M)",
+        method="eigenvalues of K and M",
     ),
     Case(
         "mdof-chain-fixed-free-12",
@@ -2051,7 +2051,7 @@ CASES: tuple[Case, ...] = (
         CLOSED_FORM,
         "rad/s",
         value="exact",
-        method="eigenvalues of (K, M)",
+        method="eigenvalues of K and M",
     ),
     Case(
         "mdof-chain-fixed-fixed-1",
@@ -2063,7 +2063,7 @@ CASES: tuple[Case, ...] = (
         CLOSED_FORM,
         "rad/s",
         value="exact",
-        method="eigenvalues of (K, M)",
+        method="eigenvalues of K and M",
     ),
     Case(
         "mdof-chain-free-free-2",
@@ -2075,7 +2075,7 @@ CASES: tuple[Case, ...] = (
         CLOSED_FORM,
         "rad/s",
         value="exact",
-        method="eigenvalues of (K, M)",
+        method="eigenvalues of K and M",
     ),
     Case(
         "mdof-chain-20000",
@@ -2102,7 +2102,7 @@ CASES: tuple[Case, ...] = (
         CLOSED_FORM,
         "rad/s",
         value="exact",
-        method="eigenvalues of (K, M)",
+        method="eigenvalues of K and M",
     ),
     Case(
         "mdof-complex-frequency",
@@ -2139,7 +2139,7 @@ CASES: tuple[Case, ...] = (
         CLOSED_FORM,
         "rad/s",
         value="exact",
-        method="eigenvalues of (K, M)",
+        method="eigenvalues of K and M",
     ),
     Case(
         "mdof-rigid-coupling-w1",
@@ -2152,7 +2152,7 @@ CASES: tuple[Case, ...] = (
         CLOSED_FORM,
         "rad/s",
         value="exact",
-        method="eigenvalues of (K, M)",
+        method="eigenvalues of K and M",
     ),
     # -- mdof response ---------------------------------------------------------------------
     Case(
@@ -2166,7 +2166,7 @@ CASES: tuple[Case, ...] = (
         CLOSED_FORM,
         "m",
         value="exact",
-        method="direct solution of (K - w^2 M) X = F",
+        method="direct solution of Z(w) X = F",
     ),
     Case(
         "mdof-harmonic-x2",
@@ -2178,7 +2178,7 @@ CASES: tuple[Case, ...] = (
         CLOSED_FORM,
         "m",
         value="exact",
-        method="direct solution of (K - w^2 M) X = F",
+        method="direct solution of Z(w) X = F",
     ),
     Case(
         "mdof-free-release",
@@ -2255,7 +2255,7 @@ CASES: tuple[Case, ...] = (
         CLOSED_FORM,
         "rad/s",
         value="exact",
-        method="eigenvalues of (K, M)",
+        method="eigenvalues of K and M",
     ),
     Case(
         "absorber-diesel-w2",
@@ -2267,7 +2267,7 @@ CASES: tuple[Case, ...] = (
         CLOSED_FORM,
         "rad/s",
         value="exact",
-        method="eigenvalues of (K, M)",
+        method="eigenvalues of K and M",
     ),
     Case(
         "absorber-band-low",
@@ -2280,7 +2280,7 @@ CASES: tuple[Case, ...] = (
         CLOSED_FORM,
         "rad/s",
         value="exact",
-        method="closed form (roots of |X1| = limit)",
+        method="closed form, roots of |X1| = limit",
     ),
     Case(
         "absorber-band-high",
@@ -2292,7 +2292,7 @@ CASES: tuple[Case, ...] = (
         CLOSED_FORM,
         "rad/s",
         value="exact",
-        method="closed form (roots of |X1| = limit)",
+        method="closed form, roots of |X1| = limit",
     ),
     Case(
         "absorber-den-hartog-tuning",
@@ -2367,7 +2367,7 @@ CASES: tuple[Case, ...] = (
         "Hz",
         absolute=True,
         value="exact",
-        method="closed form (wave solution)",
+        method="closed form, wave solution",
     ),
     Case(
         "rod-fixed-free",
@@ -2379,7 +2379,7 @@ CASES: tuple[Case, ...] = (
         CLOSED_FORM,
         "rad/s",
         value="exact",
-        method="closed form (wave solution)",
+        method="closed form, wave solution",
     ),
     Case(
         "rod-fixed-fixed",
@@ -2391,7 +2391,7 @@ CASES: tuple[Case, ...] = (
         CLOSED_FORM,
         "rad/s",
         value="exact",
-        method="closed form (wave solution)",
+        method="closed form, wave solution",
     ),
     Case(
         "rod-free-free",
@@ -2403,7 +2403,7 @@ CASES: tuple[Case, ...] = (
         CLOSED_FORM,
         "rad/s",
         value="exact",
-        method="closed form (wave solution)",
+        method="closed form, wave solution",
     ),
     *(
         Case(
@@ -2435,7 +2435,7 @@ CASES: tuple[Case, ...] = (
         CLOSED_FORM,
         "rad/s",
         value="exact",
-        method="closed form (wave solution)",
+        method="closed form, wave solution",
     ),
     Case(
         "shaft-stepped-f1",
@@ -2624,7 +2624,7 @@ CASES: tuple[Case, ...] = (
         CLOSED_FORM,
         "m/N",
         value="exact",
-        method="static correction (closed form)",
+        method="static correction, closed form",
     ),
     Case(
         "beam-fem-pinned",
@@ -3240,7 +3240,7 @@ CASES: tuple[Case, ...] = (
         CLOSED_FORM,
         "rad/s",
         value="exact",
-        method="Rayleigh-Ritz, 5 sine terms (the exact modes)",
+        method="Rayleigh-Ritz, 5 sine terms: the exact modes",
     ),
     *(
         Case(
@@ -3274,7 +3274,7 @@ CASES: tuple[Case, ...] = (
             5e-5,
             absolute=True,
             value="exact",
-            method="closed form (Bessel functions)",
+            method="closed form, Bessel functions",
         )
         for k, f, g in _THEODORSEN
         for part, ref in (("F", f), ("G", g))
@@ -3312,7 +3312,7 @@ CASES: tuple[Case, ...] = (
         lambda: _flutter(method="p", aerodynamics="steady"),
         5e-5 / 1.8425,
         value="exact",
-        method="eigenvalues (p method), crossing by Brent's method",
+        method="p method eigenvalues, crossing by Brent's method",
     ),
     Case(
         "section-flutter-pk",
@@ -3377,7 +3377,7 @@ CASES: tuple[Case, ...] = (
         CLOSED_FORM,
         "Pa",
         value="exact",
-        method="assumed modes (the first torsion mode is the exact shape)",
+        method="assumed modes, the first torsion mode the exact shape",
     ),
     Case(
         "wing-divergence-a0",
@@ -3389,7 +3389,7 @@ CASES: tuple[Case, ...] = (
         CLOSED_FORM,
         "Pa",
         value="exact",
-        method="assumed modes (the first torsion mode is the exact shape)",
+        method="assumed modes, the first torsion mode the exact shape",
     ),
     Case(
         "wing-goland-divergence",
@@ -3401,7 +3401,7 @@ CASES: tuple[Case, ...] = (
         0.5 / 252,
         "m/s",
         value="exact",
-        method="assumed modes (the first torsion mode is the exact shape)",
+        method="assumed modes, the first torsion mode the exact shape",
     ),
     Case(
         "wing-uncoupled-bending",
@@ -3414,7 +3414,7 @@ CASES: tuple[Case, ...] = (
         CLOSED_FORM,
         "rad/s",
         value="exact",
-        method="assumed modes 4+3 (the exact uncoupled modes)",
+        method="assumed modes 4+3, the exact uncoupled modes",
     ),
     Case(
         "wing-uncoupled-torsion",
@@ -3426,7 +3426,7 @@ CASES: tuple[Case, ...] = (
         CLOSED_FORM,
         "rad/s",
         value="exact",
-        method="assumed modes 4+3 (the exact uncoupled modes)",
+        method="assumed modes 4+3, the exact uncoupled modes",
     ),
     *(
         Case(
@@ -3546,7 +3546,7 @@ CASES: tuple[Case, ...] = (
         1e-7,
         "Pa",
         value="approximate",
-        method="finite elements, 20 elements, refined to 1e-6",
+        method="finite elements, 20 elements",
     ),
     Case(
         "wing-hale-flutter",
@@ -3560,7 +3560,7 @@ CASES: tuple[Case, ...] = (
         0.01,
         "m/s",
         value="approximate",
-        method="strip theory, p-k, assumed modes (default counts)",
+        method="strip theory, p-k, assumed modes, default counts",
     ),
     Case(
         "wing-hale-flutter-frequency",
@@ -3572,7 +3572,7 @@ CASES: tuple[Case, ...] = (
         0.012,
         "rad/s",
         value="approximate",
-        method="strip theory, p-k, assumed modes (default counts)",
+        method="strip theory, p-k, assumed modes, default counts",
     ),
     Case(
         "wing-hale-divergence",
@@ -3584,7 +3584,7 @@ CASES: tuple[Case, ...] = (
         0.005,
         "m/s",
         value="exact",
-        method="assumed modes (the first torsion mode is the exact shape)",
+        method="assumed modes, the first torsion mode the exact shape",
     ),
     Case(
         "wing-flutter-store-fe",
@@ -3717,7 +3717,7 @@ CASES: tuple[Case, ...] = (
         lambda: _sears("real"),
         CLOSED_FORM,
         value="exact",
-        method="closed form (Bessel functions)",
+        method="closed form, Bessel functions",
     ),
     Case(
         "gust-sears-imaginary",
@@ -3729,7 +3729,7 @@ CASES: tuple[Case, ...] = (
         lambda: _sears("imaginary"),
         CLOSED_FORM,
         value="exact",
-        method="closed form (Bessel functions)",
+        method="closed form, Bessel functions",
     ),
     Case(
         "gust-sears-asymptote",
@@ -3741,7 +3741,7 @@ CASES: tuple[Case, ...] = (
         lambda: abs(complex(_gust().sears_function(1e5))) * math.sqrt(2 * math.pi * 1e5),
         CLOSED_FORM,
         value="exact",
-        method="closed form (Bessel functions)",
+        method="closed form, Bessel functions",
     ),
     Case(
         "gust-white-noise-rms",
