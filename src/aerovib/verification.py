@@ -6,7 +6,10 @@ or 1e-9 relative for a closed form; a looser one only with its reason in the sou
 finite-element or integration accuracy, the spread between published models). The areas
 follow the course: harmonic motion and elements, sdof, mdof and absorbers, strings, rods,
 shafts and beams, Lagrange's equations, the approximate methods, Theodorsen's function, the
-typical section, the wing, gusts and aeroservoelasticity. The test suite runs every case
+typical section, the wing, gusts and aeroservoelasticity. Each case also says whether
+aerovib's value is exact (a closed form, or its defining equation solved to round-off) or
+approximate (a mesh, assumed modes, a truncation, a fit or an approximate method by design),
+and how it is computed (:attr:`Case.value`, :attr:`Case.method`). The test suite runs every case
 (``tests/test_verification.py``) and ``make verify`` writes ``docs/verification.md`` from the
 same list, so the two cannot drift apart::
 
@@ -16,6 +19,8 @@ same list, so the two cannot drift apart::
 >>> outcome = verify(case)
 >>> outcome.passed, round(outcome.value, 6)   # G d^4 / (8 n D^3)
 (True, 5000.0)
+>>> case.value, case.method
+('exact', 'closed form')
 """
 
 from __future__ import annotations
@@ -3808,7 +3813,7 @@ CASES: tuple[Case, ...] = (
         lambda: _rfa_ratio("wing"),
         0.01,
         value="approximate",
-        method="Roger's rational-function fit, assumed modes",
+        method="Roger's rational-function fit",
     ),
     Case(
         "servo-jones-fit",
