@@ -374,3 +374,14 @@ num = 1000
 
     spec = spec_of(loads(text, source="grid.toml"))
     assert 64 * spec.size <= peak_bytes(lambda: spec.points) <= 72 * spec.size
+
+
+def test_an_explicit_mesh_is_estimated_before_it_is_built():
+    # elements = 5,000,000 (the largest the key takes) would need about 20 GB: refused in
+    # check under a 16 GB limit, in one line naming elements
+    model = BEAM.format(count=5).replace('kind = "modes"', 'kind = "modes"\nelements = 5_000_000')
+    with budget.memory_limit("16GB"), pytest.raises(ModelError) as info:
+        loads(model, source="beam.toml")
+    message = str(info.value)
+    assert message.startswith("beam.toml: [analysis.0].elements: a mesh of 5,000,000 elements")
+    assert "about 20 GB of memory" in message and len(message.splitlines()) == 1

@@ -545,17 +545,32 @@ SAMPLE_BYTES = 21 * 8
 the beam's closed form, about 7 x 8 for finite elements)."""
 
 
+MESH_BYTES = 4000
+"""Peak memory per element of a mesh given by ``elements`` [bytes], with its companion meshes
+of half and a quarter as many elements (measured: 2.6 kB per element for a 20,000-element
+beam, 5 modes: matrices, factorization, eigenvectors)."""
+
+
 def _memory_problems(
-    system: Member, count: int, points: int, key: str, fem: bool, nodal: bool = True
+    system: Member,
+    count: int,
+    points: int,
+    key: str,
+    fem: bool,
+    nodal: bool = True,
+    elements: int | None = None,
 ) -> list[Problem]:
-    """Mode shapes sampled at ``points``, and (``nodal``) the nodal-point search of
+    """Mode shapes sampled at ``points``, (``nodal``) the nodal-point search of
     _nodal_points (all but the closed forms of strings, rods and shafts, whose nodes are
-    known)."""
+    known), and the mesh of ``elements`` when it is given."""
     searched = nodal and (fem or system.analytic_reason() is not None or system.kind == "beam")
     grid = max(2001, 40 * count + 1) if searched else 0
     try:
         what = f"{count:,} modes sampled at {points + grid:,} points"
         require_memory(SAMPLE_BYTES * count * (points + grid), what, key)
+        if elements is not None:
+            mesh = f"a mesh of {elements:,} elements (with its half and quarter meshes)"
+            require_memory(MESH_BYTES * elements, mesh, "elements")
     except ModelError as error:
         return error.problems
     return []
@@ -576,6 +591,7 @@ def _modes_problems(system: Member, settings: Mapping[str, Any]) -> list[Problem
         settings["points"],
         "count",
         settings["method"] == "fem" or bool(elements or settings["tolerance"]),
+        elements=elements,
     )
 
 
