@@ -71,6 +71,8 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from threadpoolctl import threadpool_limits
 
+from .errors import AnalysisError
+
 __all__ = [
     "DENSE_SIZE",
     "RIGID_TOLERANCE",
@@ -105,6 +107,13 @@ WIDE_SPECTRUM = 1e4
 
 STRAIN_CONDITION = 1e-10
 """A springs model whose K leaves the dense route less relative accuracy takes the strain factor."""
+
+ARPACK_RESTARTS = 1000
+"""Restarts allowed to ARPACK (its default, 10 n, lets an ill-conditioned pencil run for hours)."""
+
+RELAXED_TOLERANCE = 1e-10
+"""ARPACK's relative tolerance on a second try, when machine precision was not reached (the
+Rayleigh-Ritz step that follows refines the values)."""
 
 RESOLVABLE = 1e-6
 """The strain-factor route refuses a model whose eigenvalue error bound exceeds this."""
@@ -636,17 +645,27 @@ class Pencil:
         # ARPACK's vector updates are memory-bound: one BLAS thread was 1.7x faster than two
         # on this 2-core machine with other work running (1e6-DOF chain, 7.4 s against 13 s)
         with threadpool_limits(limits=1, user_api="blas"):
-            values, vectors = spla.eigsh(
-                self.K,
-                k=count,
-                M=self._mass_operator(),
-                sigma=shift,
-                which="LM",
-                OPinv=f.operator(),
-                v0=v0,
-                tol=0.0,
-            )
-        return values, vectors
+            for tol in (0.0, RELAXED_TOLERANCE):  # machine precision, then relaxed
+                try:
+                    return spla.eigsh(
+                        self.K,
+                        k=count,
+                        M=self._mass_operator(),
+                        sigma=shift,
+                        which="LM",
+                        OPinv=f.operator(),
+                        v0=v0,
+                        tol=tol,
+                        maxiter=ARPACK_RESTARTS,
+                    )
+                except spla.ArpackNoConvergence:
+                    continue
+        raise AnalysisError(
+            f"the shift-invert Lanczos iteration found no {count} lowest modes of {self.n:,} DOFs"
+            f" within {ARPACK_RESTARTS:,} restarts, even to a relative tolerance of"
+            f" {RELAXED_TOLERANCE:g}: the problem is too ill-conditioned for float64 (a"
+            " fourth-order mesh much finer than its modes need?)"
+        )
 
     @cached_property
     def _spring_network(self) -> tuple[sp.csr_matrix, np.ndarray, np.ndarray] | None:
