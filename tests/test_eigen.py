@@ -350,3 +350,38 @@ def test_rank_deficient_k_that_factors_keeps_its_rigid_body_mode(n, scale, seed)
     pairs = eigensolve(B @ B.T, M)
     assert pairs.rigid_body_modes == 1 and pairs.eigenvalues[0] == 0.0
     assert pairs.eigenvalues[1] > 1e-6 * pairs.eigenvalues[-1]
+
+
+def test_arpack_is_bounded_and_retried_at_a_relaxed_tolerance(monkeypatch):
+    # ARPACK's default of 10 n restarts lets an ill-conditioned pencil run for many minutes:
+    # the restarts are bounded, a second try relaxes the tolerance (the Rayleigh-Ritz step
+    # refines the values), and a third failure is an AnalysisError (exit 3), never a hang.
+    # Reference: the fixed-fixed chain, lambda_j = 4 sin^2(j pi / (2 (n + 1)))
+    import aerovib.eigen as eigen
+    from aerovib import AnalysisError
+
+    n = 2000
+    K = sp.diags([-np.ones(n - 1), 2 * np.ones(n), -np.ones(n - 1)], [-1, 0, 1], format="csc")
+    M = sp.identity(n, format="csc")
+    exact = 4 * np.sin(np.arange(1, 4) * np.pi / (2 * (n + 1))) ** 2
+    real = eigen.spla.eigsh
+    tolerances = []
+
+    def stubborn(*args, **kwargs):
+        tolerances.append(kwargs["tol"])
+        assert kwargs["maxiter"] == eigen.ARPACK_RESTARTS
+        if kwargs["tol"] == 0.0:
+            raise eigen.spla.ArpackNoConvergence("no convergence", np.empty(0), np.empty((n, 0)))
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(eigen.spla, "eigsh", stubborn)
+    pairs = eigensolve(K, M, count=3)
+    assert tolerances == [0.0, eigen.RELAXED_TOLERANCE]
+    assert pairs.eigenvalues == pytest.approx(exact, rel=1e-9)
+
+    def never(*args, **kwargs):
+        raise eigen.spla.ArpackNoConvergence("no convergence", np.empty(0), np.empty((n, 0)))
+
+    monkeypatch.setattr(eigen.spla, "eigsh", never)
+    with pytest.raises(AnalysisError, match="within 1,000 restarts"):
+        eigensolve(K, M, count=3)
