@@ -1352,10 +1352,8 @@ def frequency_response(
     keep += [ins.size] if _many(input) else []
     h = np.moveaxis(h, 0, -1).reshape(*keep, w.size)  # (o, i, f), scalar axes dropped
     error = np.moveaxis(error, 0, -1).reshape(*keep, w.size)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        phase = np.angle(h)
-        ratio = np.where(error == 0, 0.0, error / np.abs(h))
-    worst = float(np.max(ratio)) if ratio.size else 0.0
+    phase = np.angle(h)
+    worst = _worst_relative(error, h)
     return FrequencyResponse(
         type=type,
         method=found.method,
@@ -1459,6 +1457,14 @@ def _history(entry: dict[str, Any]) -> tuple[np.ndarray, np.ndarray]:
     if entry.get("csv") is None:
         return np.asarray(entry["time"], dtype=float), np.asarray(entry["value"], dtype=float)
     return _read_csv(Path(entry["csv"]), entry.get("column", "value"))
+
+
+def _worst_relative(error: np.ndarray, h: np.ndarray) -> float:
+    """The largest error / |h| (0 where the error is 0, also where h is 0 there): the
+    relative error estimate of a response; inf where h vanishes and the error does not."""
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ratio = np.where(error == 0, 0.0, error / np.abs(h))
+    return float(np.nanmax(ratio)) if ratio.size else 0.0
 
 
 def _check_table(time: np.ndarray, values: np.ndarray, key: str) -> None:
@@ -2118,9 +2124,7 @@ def _periodic_forcing(
     v = np.array([c for _, c in sampled]).reshape(outputs.size, t.size)
     tp, xp = peak(x, v, dt)
     error = found.error[: keep + 1] @ np.abs(b[forced])
-    with np.errstate(invalid="ignore", divide="ignore"):
-        ratio = np.where(error == 0, 0.0, error / np.abs(h[: keep + 1]))
-    worst = float(np.nanmax(ratio)) if ratio.size else 0.0
+    worst = _worst_relative(error, h[: keep + 1])
     return ForcedResponse(
         excitation=label,
         method=found.method,

@@ -38,7 +38,7 @@ from pydantic import Field
 from ..errors import ModelError, Problem
 from ..model.schema import analysis
 from ..results import Result, new_axes, value
-from ..sdof.shock import oscillator_maxima
+from ..sdof.shock import band_problems, oscillator_maxima
 from ..sdof.transient import excitation, signal
 from ..units import quantity
 from .response import (
@@ -109,12 +109,7 @@ def _shock_problems(system: MDOF, settings: Mapping[str, Any]) -> list[Problem]:
         problems.append(
             Problem("", "needs proportional damping (modal oscillators); this system's is general")
         )
-    low, high = settings["frequency_min"], settings["frequency_max"]
-    if low and high and low >= high:
-        problems.append(
-            Problem("frequency_max", f"must be above frequency_min (got {high:g} rad/s)")
-        )
-    return problems
+    return problems + band_problems(settings)
 
 
 @analysis(check=_shock_problems)

@@ -210,12 +210,16 @@ def _shock_problems(system: SDOF, settings: Mapping[str, Any]) -> list[Problem]:
         problems.append(
             Problem("damping_ratio", "is required: the system has no damping ratio >= 0")
         )
+    return problems + band_problems(settings)
+
+
+def band_problems(settings: Mapping[str, Any]) -> list[Problem]:
+    """The spectrum's band: ``frequency_max`` above ``frequency_min`` when both are given
+    (shared by the sdof and mdof shock spectra)."""
     low, high = settings["frequency_min"], settings["frequency_max"]
     if low and high and low >= high:
-        problems.append(
-            Problem("frequency_max", f"must be above frequency_min (got {high:g} rad/s)")
-        )
-    return problems
+        return [Problem("frequency_max", f"must be above frequency_min (got {high:g} rad/s)")]
+    return []
 
 
 @analysis(check=_shock_problems)
