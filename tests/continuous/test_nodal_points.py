@@ -125,18 +125,21 @@ def test_beam_with_point_masses_by_finite_elements_keeps_the_count():
     assert r.nodal_points[1] == pytest.approx([centre], abs=1e-9)
 
 
+STOCKY_STEEL = {  # the Timoshenko beam: steel, L = 0.5 m, 0.1 x 0.1 m, pinned-pinned
+    "length": 0.5,
+    "second_moment": 0.1**4 / 12,
+    "boundary": "pinned-pinned",
+    "theory": "timoshenko",
+    "shear_coefficient": 5 / 6,
+    "youngs_modulus": 210e9,
+    "shear_modulus": 80e9,
+    "density": 7850.0,
+    "area": 0.01,
+}
+
+
 def test_timoshenko_pinned_nodes_by_wavenumber():
-    beam = Beam(
-        length=0.5,
-        second_moment=0.1**4 / 12,
-        boundary="pinned-pinned",
-        theory="timoshenko",
-        shear_coefficient=5 / 6,
-        youngs_modulus=210e9,
-        shear_modulus=80e9,
-        density=7850.0,
-        area=0.01,
-    )
+    beam = Beam(**STOCKY_STEEL)
     m = beam.modes(count=10)
     omega = m.natural_frequencies_rad_s
     cutoff = math.sqrt(5 / 6 * 80e9 * 0.01 / (7850.0 * 0.1**4 / 12))
@@ -163,17 +166,7 @@ def test_a_mesh_too_coarse_for_the_modes_asked_for_is_refused():
 def test_timoshenko_shear_mode_by_finite_elements_has_no_nodes():
     # the pinned-pinned n = 0 mode at the cutoff has w = 0: the mesh's w is round-off, which
     # has no nodes to report
-    beam = Beam(
-        length=0.5,
-        second_moment=0.1**4 / 12,
-        boundary="pinned-pinned",
-        theory="timoshenko",
-        shear_coefficient=5 / 6,
-        youngs_modulus=210e9,
-        shear_modulus=80e9,
-        density=7850.0,
-        area=0.01,
-    )
+    beam = Beam(**STOCKY_STEEL)
     fem = beam.modes(count=8, method="fem", elements=200)
     exact = beam.modes(count=8)
     for a, b in zip(exact.nodal_points, fem.nodal_points, strict=True):
