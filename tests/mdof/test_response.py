@@ -389,9 +389,7 @@ def test_truncated_modal_frf_with_residual_matches_direct():
     hd = receptance_direct(s.mass_matrix, s.damping_matrix, s.stiffness_matrix, w, ins, outs)
     trunc = modal_basis(s, 40)
     assert not trunc.complete
-    res = residual_flexibility(
-        s.mass_matrix, s.stiffness_matrix, trunc.frequencies, trunc.shapes, ins, outs
-    )
+    res = residual_flexibility(s.mass_matrix, s.stiffness_matrix, trunc.shapes, ins, outs)
     with_res = receptance_modal(w, trunc.frequencies, trunc.shapes, trunc.damping, ins, outs, res)
     static = receptance_modal(
         w, trunc.frequencies, trunc.shapes, trunc.damping, ins, outs, (res[0], 0 * res[1])
@@ -438,9 +436,7 @@ def test_free_free_truncated_residual_uses_a_shift():
     assert b.shift < 0 and b.frequencies[0] == 0
     ins, outs = np.array([0]), np.array([0, n - 1])
     w = np.linspace(1.0, 0.5 * b.frequencies[-1], 200)
-    res = residual_flexibility(
-        s.mass_matrix, s.stiffness_matrix, b.frequencies, b.shapes, ins, outs, b.shift
-    )
+    res = residual_flexibility(s.mass_matrix, s.stiffness_matrix, b.shapes, ins, outs, b.shift)
     hm = receptance_modal(w, b.frequencies, b.shapes, b.damping, ins, outs, res)
     hd = receptance_direct(s.mass_matrix, None, s.stiffness_matrix, w, ins, outs)
     assert np.max(np.abs(hm - hd) / np.abs(hd).max(axis=0)) < 1e-5
@@ -527,7 +523,6 @@ def test_time_response_truncated_with_residual():
     r0, _ = residual_flexibility(
         s.mass_matrix,
         s.stiffness_matrix,
-        b.frequencies,
         b.shapes,
         np.array([n - 1]),
         np.array([n - 1, n // 2]),
@@ -1027,7 +1022,6 @@ def test_general_damping_sparse_chain_truncated_with_residual():
     r0, _ = residual_flexibility(
         s.mass_matrix,
         s.stiffness_matrix,
-        modes.frequencies_rad_s,
         modes.shapes,
         np.array([n - 1]),
         np.array([n - 1, n // 2]),

@@ -390,7 +390,6 @@ def receptance_modal(
 def residual_flexibility(
     mass: Any,
     stiffness: Any,
-    natural_frequencies: np.ndarray,
     shapes: np.ndarray,
     inputs: np.ndarray,
     outputs: np.ndarray,
@@ -564,7 +563,6 @@ def _modal_receptance(
         residual = residual_flexibility(
             system.mass_matrix,
             system.stiffness_matrix,
-            basis.frequencies,
             basis.shapes,
             inputs,
             outputs,
@@ -1765,7 +1763,6 @@ def _superpose(
         r = residual_flexibility(
             system.mass_matrix,
             system.stiffness_matrix,
-            wr,
             shapes,
             forced,
             outputs,

@@ -208,7 +208,6 @@ def shock_spectrum(
         static, _ = residual_flexibility(
             system.mass_matrix,
             system.stiffness_matrix,
-            wr,
             shapes,
             forced,
             np.arange(n),
