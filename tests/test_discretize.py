@@ -17,7 +17,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from aerovib import ModelError
-from aerovib.discretize import (
+from aerovib.numerics.discretize import (
     block_diagonalize,
     modal_response,
     peak,
@@ -457,7 +457,7 @@ def test_import_does_not_load_scipy_signal():
     import sys
 
     code = (
-        "import sys, aerovib, aerovib.discretize, aerovib.mdof.response, aerovib.sdof.shock; "
+        "import sys, aerovib, aerovib.numerics.discretize, aerovib.mdof.response, aerovib.sdof.shock; "
         "[getattr(aerovib, name) for name in aerovib.__all__]; "
         "print('scipy.signal' in sys.modules)"
     )

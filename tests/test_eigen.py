@@ -19,7 +19,7 @@ import scipy.sparse as sp
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from aerovib.eigen import (
+from aerovib.numerics.eigen import (
     Eigenpairs,
     NotSemidefiniteError,
     Pencil,
@@ -285,7 +285,7 @@ def test_stiff_beam_mesh_keeps_its_lowest_mode_elastic():
 def test_scaled_condition_ignores_row_and_column_grading():
     # A = D1 C D2 with C = [[2, 1], [1, 2]] (cond 3): the scaled condition is C's, not A's
     # (Demmel et al., Linear Algebra Appl. 299 (1999) 21, section 5)
-    from aerovib.eigen import _scaled_condition
+    from aerovib.numerics.eigen import _scaled_condition
 
     C = np.array([[2.0, 1.0], [1.0, 2.0]])
     A = np.diag([1e10, 1.0]) @ C @ np.diag([1.0, 1e-150])
@@ -297,7 +297,7 @@ def test_scaled_condition_ignores_row_and_column_grading():
 
 
 def test_springs_factor_and_floating_parts():
-    from aerovib.eigen import Springs
+    from aerovib.numerics.eigen import Springs
 
     # 0-1 joined, 1 to ground; 2-3 joined, floating; 4 alone: two floating parts
     springs = Springs(np.array([0, 1, 2]), np.array([1, -1, 3]), np.array([4.0, 9.0, 1.0]))
@@ -357,7 +357,7 @@ def test_arpack_is_bounded_and_retried_at_a_relaxed_tolerance(monkeypatch):
     # the restarts are bounded, a second try relaxes the tolerance (the Rayleigh-Ritz step
     # refines the values), and a third failure is an AnalysisError (exit 3), never a hang.
     # Reference: the fixed-fixed chain, lambda_j = 4 sin^2(j pi / (2 (n + 1)))
-    import aerovib.eigen as eigen
+    import aerovib.numerics.eigen as eigen
     from aerovib import AnalysisError
 
     n = 2000

@@ -41,7 +41,7 @@ from aerovib.elements import (
     torsion_shaft,
 )
 from aerovib.errors import ModelError, Problem
-from aerovib.model.schema import problems_from, system
+from aerovib.schema import problems_from, system
 
 REL = 1e-12
 

@@ -31,7 +31,7 @@ from hypothesis import strategies as st
 from aerovib.errors import AnalysisError, ModelError
 from aerovib.model.loader import loads
 from aerovib.model.registry import ANALYSES, SYSTEMS
-from aerovib.model.schema import system_keys
+from aerovib.schema import system_keys
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 SOURCE = "fuzz.toml"

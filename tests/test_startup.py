@@ -102,7 +102,7 @@ def test_listing_the_kinds_imports_nothing():
 
 def test_every_path_of_the_registry_resolves():
     from aerovib import aero, approx, sdof
-    from aerovib.model.schema import Analysis
+    from aerovib.schema import Analysis
 
     assert SYSTEMS["sdof"] is sdof.SDOF and SYSTEMS["typical_section"] is aero.TypicalSection
     assert ANALYSES["sdof"]["free"] is sdof.free_vibration

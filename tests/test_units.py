@@ -222,7 +222,7 @@ def test_identify_mass_option_uses_the_grammar():
     """``aerovib identify decay --mass`` reads its value like any model-file quantity."""
     from pathlib import Path
 
-    from aerovib.sdof.identify import identification_run
+    from aerovib.model.identification import identification_run
 
     data = Path(__file__).parent.parent / "examples" / "identify_decay" / "decay.csv"
     with pytest.raises(ModelError, match=r"^--mass: 'kg\^9\^9\^9' is not a unit: chained"):

@@ -23,7 +23,14 @@ from typing import TYPE_CHECKING, Any
 
 __version__ = "0.1.0"
 
-_SUBMODULES = frozenset({"approx", "continuous", "eigen", "elements", "units"})
+_SUBMODULES = {
+    "approx": "approx",
+    "continuous": "continuous",
+    "eigen": "numerics.eigen",
+    "elements": "elements",
+    "numerics": "numerics",
+    "units": "units",
+}
 _FROM: dict[str, tuple[str, ...]] = {
     "aero": (
         "TypicalSection",
@@ -39,7 +46,7 @@ _FROM: dict[str, tuple[str, ...]] = {
     ),
     "approx": ("compare_methods", "dunkerley", "matrix_iteration", "rayleigh", "rayleigh_ritz"),
     "continuous": ("Beam", "Rod", "Shaft", "String"),
-    "discretize": ("modal_response",),
+    "numerics.discretize": ("modal_response",),
     "errors": ("AerovibError", "AnalysisError", "ModelError"),
     "harmonic": ("HarmonicMotion",),
     "mdof": (
@@ -107,6 +114,7 @@ __all__ = [
     "matrix_iteration",
     "modal_analysis",
     "modal_response",
+    "numerics",
     "rayleigh",
     "rayleigh_ritz",
     "reversal",
@@ -131,7 +139,7 @@ __all__ = [
 def __getattr__(name: str) -> Any:
     """``aerovib.<name>``: import the public name from its module on first use, and keep it."""
     if name in _SUBMODULES:
-        found = importlib.import_module(f"{__name__}.{name}")
+        found = importlib.import_module(f"{__name__}.{_SUBMODULES[name]}")
     elif name in _MODULE_OF:
         module = importlib.import_module(f"{__name__}.{_MODULE_OF[name]}")
         found = getattr(module, name)
@@ -146,7 +154,7 @@ def __dir__() -> list[str]:
 
 
 if TYPE_CHECKING:  # what type checkers and IDEs see: the names, eagerly
-    from . import approx, continuous, eigen, elements, units
+    from . import approx, continuous, elements, numerics, units
     from .aero import (
         TypicalSection,
         Wing,
@@ -161,7 +169,6 @@ if TYPE_CHECKING:  # what type checkers and IDEs see: the names, eagerly
     )
     from .approx import compare_methods, dunkerley, matrix_iteration, rayleigh, rayleigh_ritz
     from .continuous import Beam, Rod, Shaft, String
-    from .discretize import modal_response
     from .errors import AerovibError, AnalysisError, ModelError
     from .harmonic import HarmonicMotion
     from .mdof import (
@@ -173,6 +180,8 @@ if TYPE_CHECKING:  # what type checkers and IDEs see: the names, eagerly
         vibration_absorber,
     )
     from .model.loader import RunResult, load, loads, run
+    from .numerics import eigen
+    from .numerics.discretize import modal_response
     from .sdof import (
         SDOF,
         design_instrument,

@@ -325,7 +325,7 @@ def examples(
     stem = name.removesuffix(".toml")
     names = [f.stem for f in files]
     if stem not in names:  # only a shipped example: never a path out of the folder
-        from .model.schema import suggest
+        from .schema import suggest
 
         raise ModelError(f"no example named {name!r}{suggest(stem, names)}; see 'aerovib examples'")
     source = folder / f"{stem}.toml"
@@ -389,8 +389,8 @@ def identify_frf(
 def _identify(
     type: str, data: Path, out: Path | None, json: bool, figures: str, **settings: object
 ) -> None:
+    from .model.identification import identification_run
     from .report.output import check_out_dir, write_json_only, write_outputs
-    from .sdof.identify import identification_run
 
     _check_choice(figures, "--figures", ("both", "svg", "png", "none"), data)
     out_dir = out if out is not None else Path("out") / data.stem

@@ -40,7 +40,7 @@ import pydantic
 from pydantic import BeforeValidator, WithJsonSchema
 
 from .errors import ModelError, Problem
-from .model.schema import fail, suggest
+from .schema import fail, suggest
 from .units import DIMENSIONS, to_si
 
 __all__ = [
@@ -1156,7 +1156,7 @@ def element_quantity(
 
     Notes
     -----
-    A problem is raised as :func:`aerovib.model.schema.fail` with the key of the *first*
+    A problem is raised as :func:`aerovib.schema.fail` with the key of the *first*
     problem (its sub-path inside the form, empty at the top level), so that the model loader
     reports ``[system].stiffness.series[1].cantilever.length``. When the form has several
     problems, the others follow the first message, separated by ``"; "``, each prefixed with

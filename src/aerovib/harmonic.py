@@ -64,8 +64,8 @@ import numpy as np
 from pydantic import PlainValidator, WithJsonSchema
 
 from .errors import ModelError, Problem
-from .model.schema import analysis, fail, system
 from .results import Result, new_axes, value
+from .schema import analysis, fail, system
 from .units import quantity, shown, to_base_si_with_unit, to_si
 
 __all__ = [

@@ -30,7 +30,6 @@ import scipy.sparse as sp
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from aerovib import eigen
 from aerovib.cli import examples_dir
 from aerovib.errors import AnalysisError, ModelError
 from aerovib.mdof import (
@@ -43,6 +42,7 @@ from aerovib.mdof import (
     undamped_modes,
 )
 from aerovib.model.loader import run
+from aerovib.numerics import eigen
 
 
 def chain_closed_form(n, ends, k=1.0, m=1.0, modes=None):

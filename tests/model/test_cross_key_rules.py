@@ -20,7 +20,7 @@ import aerovib
 from aerovib import ModelError, loads
 from aerovib.errors import Problem
 from aerovib.model.registry import ANALYSES
-from aerovib.model.schema import Analysis, analysis
+from aerovib.schema import Analysis, analysis
 
 SDOF = "kind = 'sdof'\nmass = 1\nstiffness = 100\ndamping_ratio = 0.1"
 ROTOR = "kind = 'sdof'\ncoordinate = 'rotation'\ninertia = 1\nstiffness = 100\ndamping_ratio = 0.1"

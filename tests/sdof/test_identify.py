@@ -23,13 +23,13 @@ from hypothesis import strategies as st
 
 from aerovib import SDOF, AnalysisError, ModelError, loads, run
 from aerovib.cli import examples_dir
+from aerovib.model.identification import identification_run
 from aerovib.sdof.free import free_response
 from aerovib.sdof.identify import (
     decay,
     fit_file,
     frf,
     identification,
-    identification_run,
     read_csv,
 )
 

@@ -22,7 +22,7 @@ from threadpoolctl import threadpool_limits
 
 from aerovib import SDOF, AnalysisError, ModelError, run
 from aerovib.cli import examples_dir
-from aerovib.discretize import second_order_response
+from aerovib.numerics.discretize import second_order_response
 from aerovib.sdof.periodic import (
     fourier_series,
     periodic_steady_state,

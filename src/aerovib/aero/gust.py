@@ -71,8 +71,8 @@ import scipy.special
 from pydantic import Field
 
 from ..errors import AnalysisError, Problem
-from ..model.schema import analysis
 from ..results import Result, new_axes, value
+from ..schema import analysis
 from ..units import quantity
 from .flutter import AeroelasticSystem, pk_sweep
 from .section import TypicalSection

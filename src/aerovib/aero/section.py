@@ -57,8 +57,8 @@ import numpy as np
 from pydantic import Field
 
 from ..errors import ModelError, Problem
-from ..model.schema import analysis, system
 from ..results import Result, new_axes, value
+from ..schema import analysis, system
 from ..units import quantity
 from .flutter import (
     Aerodynamics,

@@ -60,8 +60,8 @@ from pydantic import AfterValidator, Field
 
 from ..errors import ModelError, Problem
 from ..mdof.statespace import StateSpace
-from ..model.schema import CONFIG, analysis
 from ..results import Result, new_axes, value
+from ..schema import CONFIG, analysis
 from ..units import quantity
 from .flutter import AeroelasticSystem, FlutterResult, solve_flutter
 from .gust import KUSSNER, sears_function

@@ -41,8 +41,8 @@ import scipy.linalg
 from pydantic import Field
 
 from ..errors import Problem
-from ..model.schema import analysis
 from ..results import Result, new_axes, value
+from ..schema import analysis
 from ..units import quantity
 from .flutter import divergence_pressures
 from .section import TypicalSection

@@ -95,8 +95,8 @@ from ..continuous.bending_torsion import (
     mesh_nodes,
 )
 from ..errors import ModelError, Problem
-from ..model.schema import CONFIG, analysis, system
 from ..results import Result, new_axes, value
+from ..schema import CONFIG, analysis, system
 from ..units import quantity
 from .flutter import (
     Aerodynamics,

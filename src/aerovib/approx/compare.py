@@ -24,8 +24,8 @@ import numpy as np
 from pydantic import Field
 
 from ..errors import AerovibError, ModelError, Problem
-from ..model.schema import analysis
 from ..results import Result, new_axes, value
+from ..schema import analysis
 from .dunkerley import dunkerley
 from .iteration import matrix_iteration
 from .rayleigh import rayleigh

@@ -57,8 +57,8 @@ import scipy.sparse as sp
 from ..continuous.fem import Attachment
 from ..errors import AnalysisError, ModelError, Problem
 from ..mdof import MDOF
-from ..model.schema import analysis
 from ..results import Result, new_axes, value
+from ..schema import analysis
 from .ritz import fundamental_reference, rigid_body_count, system_problems
 
 __all__ = [

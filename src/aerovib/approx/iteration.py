@@ -44,11 +44,11 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from pydantic import Field
 
-from .. import eigen
 from ..errors import AnalysisError, ModelError, Problem
 from ..mdof import MDOF
-from ..model.schema import analysis
+from ..numerics import eigen
 from ..results import Result, new_axes, value
+from ..schema import analysis
 from .dunkerley import require_supported
 from .ritz import padded, reference_modes, relative_errors, system_problems
 

@@ -42,8 +42,8 @@ from pydantic import Field
 
 from ..errors import ModelError, Problem
 from ..mdof import MDOF
-from ..model.schema import analysis
 from ..results import Result, new_axes, value
+from ..schema import analysis
 from ..symbolic.expressions import parse_expression
 from .dunkerley import require_supported, static_deflection, stiffness_solver
 from .ritz import (

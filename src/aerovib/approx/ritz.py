@@ -66,14 +66,14 @@ import numpy as np
 import numpy.polynomial.legendre as leg
 from pydantic import Field
 
-from .. import eigen
 from ..continuous import AccuracyWarning
 from ..continuous import modes as member_modes
 from ..continuous.fem import Attachment
 from ..errors import AnalysisError, ModelError, Problem
 from ..mdof import MDOF, undamped_modes
-from ..model.schema import analysis
+from ..numerics import eigen
 from ..results import Result, new_axes, value
+from ..schema import analysis
 
 __all__ = [
     "FAMILIES",
@@ -121,7 +121,7 @@ def is_member(system: Any) -> bool:
 def system_problems(system: Any, method: str) -> list[Problem]:
     """Empty when ``system`` is an mdof system or an Euler-Bernoulli member, else why not.
 
-    Every approximate method's cross-key check starts with it (:mod:`aerovib.model.schema`).
+    Every approximate method's cross-key check starts with it (:mod:`aerovib.schema`).
     """
     if isinstance(system, MDOF):
         return []

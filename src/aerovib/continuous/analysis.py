@@ -36,8 +36,8 @@ from pydantic import Field
 
 from ..budget import require_memory
 from ..errors import AnalysisError, ModelError, Problem
-from ..model.schema import CONFIG, analysis
 from ..results import Result, new_axes, value
+from ..schema import CONFIG, analysis
 from ..units import quantity
 from .fem import AccuracyWarning, Attachment, ConvergedModes, converged_modes, single_mesh
 

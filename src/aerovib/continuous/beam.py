@@ -54,7 +54,7 @@ from typing import Any, Literal
 import numpy as np
 
 from ..errors import ModelError, Problem
-from ..model.schema import system
+from ..schema import system
 from ..units import quantity
 from .analysis import Member, PointMass, Segment, Spring
 from .fem import Attachment, Interval, beam_model

@@ -43,7 +43,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
-from ..eigen import eigensolve
+from ..numerics.eigen import eigensolve
 
 __all__ = ["BendingTorsionModel", "PointInertia", "bending_torsion_model", "mesh_nodes"]
 
@@ -145,7 +145,7 @@ class BendingTorsionModel:
 
     def modes(self, count: int) -> tuple[np.ndarray, np.ndarray]:
         """The lowest ``count`` natural frequencies [rad/s] and their vectors on all DOFs
-        (M-orthonormal, root DOFs zero), through :func:`aerovib.eigen.eigensolve`."""
+        (M-orthonormal, root DOFs zero), through :func:`aerovib.numerics.eigen.eigensolve`."""
         pairs = eigensolve(self.stiffness, self.mass, min(count, self.stiffness.shape[0]))
         vectors = np.zeros((self.dofs, pairs.vectors.shape[1]))
         vectors[3:] = pairs.vectors

@@ -58,8 +58,8 @@ import numpy as np
 import scipy.linalg
 import scipy.sparse as sp
 
-from ..eigen import eigensolve
 from ..errors import AnalysisError
+from ..numerics.eigen import eigensolve
 
 __all__ = [
     "AccuracyWarning",
@@ -167,8 +167,8 @@ class FEModel:
     def solve(self, count: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
         """The lowest ``count`` eigenpairs: lambda, full vectors (all DOFs), round-off, rigid.
 
-        The eigenvectors come from :func:`aerovib.eigen.eigensolve`; each eigenvalue is their
-        Rayleigh quotient from the element strains, ||G phi||^2 / phi^T M phi with K = G^T G:
+        The eigenvectors come from :func:`aerovib.numerics.eigen.eigensolve`; each eigenvalue is
+        their Rayleigh quotient from the element strains, ||G phi||^2 / phi^T M phi with K = G^T G:
         a sum of squares, free of the cancellation in phi^T K phi and of the ill-conditioned
         Ritz values of a stiff mesh (on a 5,000-element cantilever, mode 1 to 3e-8 where the
         Ritz value is 5e-4 off). The round-off is the first-order bound of the module

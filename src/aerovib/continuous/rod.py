@@ -36,7 +36,7 @@ from typing import Any, Literal
 import numpy as np
 
 from ..errors import ModelError, Problem
-from ..model.schema import system
+from ..schema import system
 from ..units import quantity
 from .analysis import Member, PointMass, Segment, Spring
 from .beam import bisect

@@ -19,7 +19,7 @@ from __future__ import annotations
 from typing import Any, Literal
 
 from ..errors import ModelError, Problem
-from ..model.schema import system
+from ..schema import system
 from ..units import quantity
 from .analysis import PointMass, Segment, Spring
 from .rod import WaveMember

@@ -52,10 +52,10 @@ import scipy.optimize
 import scipy.sparse as sp
 from pydantic import Field
 
-from ..eigen import eigensolve
 from ..errors import ModelError, Problem
-from ..model.schema import analysis
+from ..numerics.eigen import eigensolve
 from ..results import Result, new_axes, value
+from ..schema import analysis
 from ..units import quantity
 from .response import MODAL_MAX, receptance
 from .system import MDOF

@@ -1,6 +1,6 @@
 r"""Modal analysis of an mdof system: undamped modes, damping ratios, complex modes, MAC.
 
-Undamped modes solve K phi = omega^2 M phi through :mod:`aerovib.eigen` (dense ``eigh`` for
+Undamped modes solve K phi = omega^2 M phi through :mod:`aerovib.numerics.eigen` (dense ``eigh`` for
 small models, shift-invert Lanczos for the lowest ``count`` of big sparse ones; a small model
 given by its springs takes the strain-factor route, K = B^T B, whose SVD keeps every
 frequency to relative round-off however stiff or graded the springs and masses are, and counts
@@ -47,10 +47,10 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from pydantic import Field
 
-from .. import eigen
 from ..errors import AnalysisError, ModelError, Problem
-from ..model.schema import analysis
+from ..numerics import eigen
 from ..results import Result, new_axes, value
+from ..schema import analysis
 from ..units import quantity
 from .system import MDOF
 
@@ -93,7 +93,7 @@ class Modes:
     shapes : ndarray, shape (dof, n)
         Mass-normalized mode shapes in columns.
     residuals : ndarray, shape (n,)
-        ||K phi - omega^2 M phi|| / ||K phi|| per mode (see :mod:`aerovib.eigen`).
+        ||K phi - omega^2 M phi|| / ||K phi|| per mode (see :mod:`aerovib.numerics.eigen`).
     rigid_body_modes : int
         Number of zero frequencies.
     eigenvalues : ndarray, shape (n,)
@@ -135,7 +135,7 @@ def undamped_modes(system: MDOF, count: int | None = None, sigma: float | None =
     system : MDOF
     count : int, optional
         How many modes (default: all; 10 for a sparse model above
-        :data:`aerovib.eigen.DENSE_SIZE` DOFs).
+        :data:`aerovib.numerics.eigen.DENSE_SIZE` DOFs).
     sigma : float, optional
         Find the ``count`` modes with omega^2 nearest this shift [rad^2/s^2] instead of the
         lowest.

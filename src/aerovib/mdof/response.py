@@ -40,12 +40,12 @@ equations when the damping is proportional (Phi^T C Phi diagonal, c_r = 2 zeta_r
   with s = 0, or s = -omega_1^2 (the lowest elastic mode) when rigid-body modes make K
   singular. The truncated modes' damping is left out. Mobility is i w H, accelerance -w^2 H.
 * Time response to arbitrary forces: the modal equations discretized exactly
-  (:func:`aerovib.discretize.second_order_response` with k = w_r^2, c = c_r, so that a
+  (:func:`aerovib.numerics.discretize.second_order_response` with k = w_r^2, c = c_r, so that a
   damped rigid-body mode is exact too; force linear between samples), plus R_0 f(t)
   for the truncated modes (the mode-acceleration correction).
 * General (non-proportional) damping: the modal equations stay coupled through the full
   modal damping matrix Phi^T C Phi; their first-order form is discretized exactly as a whole
-  (:func:`coupled_modal_response`, :func:`aerovib.discretize.state_space_response`: a
+  (:func:`coupled_modal_response`, :func:`aerovib.numerics.discretize.state_space_response`: a
   well-conditioned block diagonalization, so that critically damped and repeated poles are
   exact too). Dense systems keep every mode (exact); a sparse model keeps the lowest
   ``modes`` (default 20), with the static correction of the others and without their
@@ -68,13 +68,18 @@ import scipy.sparse
 import scipy.sparse.linalg
 from pydantic import AfterValidator, BeforeValidator, ConfigDict, Field, WithJsonSchema
 
-from ..discretize import block_diagonalize, peak, second_order_response, state_space_response
-from ..eigen import DENSE_SIZE, factorize
 from ..elements import _Problems, _value_in
 from ..errors import AnalysisError, ModelError, Problem
 from ..io.tables import describe_header, read_columns
-from ..model.schema import DataFile, analysis, fail
+from ..numerics.discretize import (
+    block_diagonalize,
+    peak,
+    second_order_response,
+    state_space_response,
+)
+from ..numerics.eigen import DENSE_SIZE, factorize
 from ..results import Result, new_axes, value
+from ..schema import DataFile, analysis, fail
 from ..sdof.free import free_response
 from ..sdof.periodic import periodic_force, periodic_steady_state_of
 from ..sdof.transient import aligned_time_step, excitation, signal
@@ -1800,7 +1805,7 @@ def coupled_modal_response(
 
     is similar (by x = Phi q) to A = [[0, I], [-M^-1 K, -M^-1 C]] when every mode is kept, and
     is discretized exactly for a force linear between samples
-    (:func:`aerovib.discretize.state_space_response`).
+    (:func:`aerovib.numerics.discretize.state_space_response`).
 
     Parameters
     ----------

@@ -36,8 +36,8 @@ import numpy as np
 from pydantic import Field
 
 from ..errors import ModelError, Problem
-from ..model.schema import analysis
 from ..results import Result, new_axes, value
+from ..schema import analysis
 from ..sdof.shock import band_problems, oscillator_maxima
 from ..sdof.transient import excitation, signal
 from ..units import quantity
@@ -243,7 +243,7 @@ def _time_history(
 ) -> np.ndarray:
     """z_j(t) of every DOF, exactly discretized, 64 samples in the highest mode's period
     (the pulse's corners as samples), the peaks read on the samples and between them."""
-    from ..discretize import peak
+    from ..numerics.discretize import peak
     from ..sdof.transient import aligned_time_step
 
     basis = modal_basis(system, _time_modes(system, modes))

@@ -23,7 +23,7 @@ The API (stable; the response analyses build on it):
   ``damping_kind`` (``"none" | "proportional" | "rayleigh" | "modal" | "general"``),
   ``rayleigh`` (a :class:`RayleighDamping` when C = alpha M + beta K), ``modal_damping``
   (the given ratios), ``static_coupling``, ``dynamic_coupling``, ``pencil`` (the
-  :class:`aerovib.eigen.Pencil`), and thin methods ``modes()``, ``undamped_modes()``,
+  :class:`aerovib.numerics.eigen.Pencil`), and thin methods ``modes()``, ``undamped_modes()``,
   ``complex_modes()``, ``principal_coordinates()``, ``properties()``.
 * :class:`RayleighDamping` with :meth:`RayleighDamping.fit` (two target damping ratios).
 * :func:`save_matrices` / :func:`load_matrices`: the ``matrices = "file.npz"`` format.
@@ -32,7 +32,8 @@ Validation (every problem reported at once, keyed): one source for each matrix; 
 matching sizes; finite; symmetric (|A - A^T| <= 1e-10 max|A|); DOF indices in range; M
 positive definite (Cholesky; for a sparse diagonal M, positive diagonal; for another sparse M,
 positive LDL^T pivots); K positive semi-definite when given as a matrix (K - sigma M with
-sigma = -1e-10 max K_ii/M_ii must have positive pivots, see :mod:`aerovib.eigen`; springs and
+sigma = -1e-10 max K_ii/M_ii must have positive pivots, see :mod:`aerovib.numerics.eigen`;
+springs and
 chains are positive semi-definite by construction). C is checked for symmetry only (negative
 damping is allowed).
 
@@ -69,13 +70,13 @@ from pydantic import (
 )
 from pydantic.dataclasses import dataclass as pydantic_dataclass
 
-from .. import eigen
 from ..budget import require_memory
 from ..elements import ElementSpec, evaluate
 from ..errors import ModelError, Problem
 from ..io.matrices import load_matrices, read_matrix, save_matrices
-from ..model.schema import CONFIG, DataFile, fail, problems_from, system
+from ..numerics import eigen
 from ..results import Result, value
+from ..schema import CONFIG, DataFile, fail, problems_from, system
 from ..units import parse_quantity, quantity, shown
 
 __all__ = [

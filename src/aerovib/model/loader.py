@@ -26,7 +26,7 @@ from ..errors import AnalysisError, ModelError, Problem
 from ..io.files import MAX_MODEL_BYTES, read_bytes
 from ..io.paths import allowing
 from ..results import Result, jsonable
-from .schema import problems_from, shown, suggest, system_keys, unknown_keys
+from ..schema import problems_from, shown, suggest, system_keys, unknown_keys
 
 __all__ = ["AnalysisRun", "Model", "RunResult", "from_data", "load", "loads", "run"]
 
@@ -281,7 +281,7 @@ def _from_data(data: dict[str, Any], text: str, source: str) -> Model:
         analyses.append(AnalysisSpec(akind, function, settings))
 
     if "sweep" in data and kind is not None:
-        from ..sweep.spec import sweep_problems
+        from .sweep import sweep_problems
 
         try:
             problems += sweep_problems(data)

@@ -1,7 +1,7 @@
 """From a model file's ``kind`` to the system class and the analysis functions.
 
 Adding an analysis is one module (the function, declared with
-:func:`aerovib.model.schema.analysis`) plus one line here.
+:func:`aerovib.schema.analysis`) plus one line here.
 
 The tables name each class and function by its import path (``"module:name"``) and import it
 the first time it is looked up, so that checking or running an ``sdof`` model imports the

@@ -78,8 +78,8 @@ import numpy as np
 from pydantic import Field
 
 from ..errors import AnalysisError, Problem
-from ..model.schema import analysis
 from ..results import Result, new_axes, value
+from ..schema import analysis
 from ..units import quantity
 from .free import free_response
 from .system import SDOF, rotational_rows

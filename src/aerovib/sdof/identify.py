@@ -59,8 +59,8 @@ from pydantic import Field
 
 from ..errors import AnalysisError, ModelError, Problem
 from ..io.tables import describe_header, read_columns, read_csv
-from ..model.schema import DataFile, analysis
 from ..results import Result, new_axes, value
+from ..schema import DataFile, analysis
 from ..units import to_si
 from .system import SDOF, rotational_rows
 
@@ -72,7 +72,6 @@ __all__ = [
     "fit_file",
     "frf",
     "identification",
-    "identification_run",
     "read_csv",
 ]
 
@@ -926,63 +925,3 @@ def identification(
     if type == "decay":
         result = replace(result, coordinate=system.coordinate)
     return result
-
-
-def identification_run(
-    path: str | Path,
-    type: Literal["decay", "frf"],
-    *,
-    mass: float | str | None = None,
-    cycles: int | None = None,
-) -> Any:
-    """A :class:`~aerovib.model.loader.RunResult` for ``aerovib identify``: one analysis.
-
-    The system is the identified one (a decay: the given mass, 1 kg otherwise, with
-    k = m omega_n^2 and the identified damping ratio; a receptance: the fitted k, m, c), and
-    the model text is the equivalent model file, which reproduces the run.
-    """
-    from ..model.loader import AnalysisRun, RunResult, loads
-
-    path = Path(path)
-    m = to_si(mass, "mass", key="--mass", rule="positive") if mass is not None else None
-    result = fit_file(path, type, mass=m if m is not None else 1.0, cycles=cycles)
-    if type == "decay":
-        system = {
-            "mass": m if m is not None else 1.0,
-            "stiffness": result.stiffness,
-            "damping_ratio": result.damping_ratio,
-        }
-        note = "the known mass" if m is not None else "per unit mass (no mass given)"
-    else:
-        system = {"mass": result.mass, "stiffness": result.stiffness, "damping": result.damping}
-        note = "fitted to the receptance"
-    lines = [
-        f"# Equivalent model file of `aerovib identify {type} {path.name}`",
-        "[model]",
-        f"title = {_toml_string(f'Identification from {path.name}: {TITLES[type]}')}",
-        "",
-        f"[system]  # the identified system, {note}",
-        'kind = "sdof"',
-        *(f"{key} = {float(val)!r}" for key, val in system.items()),
-        "",
-        "[[analysis]]",
-        'kind = "identify"',
-        f'type = "{type}"',
-        f"data = {_toml_string(path.name)}",
-        *([f"cycles = {cycles}"] if cycles is not None else []),
-        "",
-    ]
-    model = loads("\n".join(lines), source=str(path))
-    spec = model.analyses[0]
-    if type == "decay" and m is None:
-        result = replace(result, mass=None, stiffness=None, damping=None)
-    return RunResult(
-        model, model.system.properties(), [AnalysisRun(spec.kind, spec.settings, result)]
-    )
-
-
-def _toml_string(text: str) -> str:
-    """A TOML basic string (JSON's escapes are TOML's)."""
-    import json
-
-    return json.dumps(text, ensure_ascii=False)

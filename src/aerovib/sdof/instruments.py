@@ -40,8 +40,8 @@ import numpy as np
 from pydantic import Field
 
 from ..errors import ModelError, Problem
-from ..model.schema import analysis
 from ..results import Result, new_axes, value
+from ..schema import analysis
 from ..units import quantity
 from .forced import magnification_factor, phase_lag
 from .system import SDOF, rotational_rows

@@ -11,7 +11,7 @@ natural frequency omega and damping ratio zeta; in the relative coordinate z = x
 The spectrum is max |z| and max |x''| over all time against omega (Rao, *Mechanical
 Vibrations*, 6th ed., section 4.6; Harris & Piersol, *Harris' Shock and Vibration Handbook*,
 5th ed., chapter 8). All the oscillators are the modes of one call to
-:func:`aerovib.discretize.modal_response` over the span of the pulse (its *primary*
+:func:`aerovib.numerics.discretize.modal_response` over the span of the pulse (its *primary*
 response); after the pulse each is in free vibration, whose largest excursion (*residual*
 response) follows in closed form from its state at the end of the pulse: the larger of the
 state itself and the first stationary point, t_1 = atan2(v omega_d, sigma v + omega^2 q) /
@@ -30,10 +30,10 @@ from typing import Annotated, Any, Literal
 import numpy as np
 from pydantic import Field
 
-from ..discretize import modal_response, peak
 from ..errors import ModelError, Problem
-from ..model.schema import analysis
+from ..numerics.discretize import modal_response, peak
 from ..results import Result, new_axes, value
+from ..schema import analysis
 from ..units import quantity
 from .system import SDOF, rotational_rows
 from .transient import Excitation, aligned_time_step, excitation, signal
@@ -42,7 +42,7 @@ __all__ = ["ShockSpectrum", "oscillator_maxima", "residual_peak", "shock_spectru
 
 SAMPLES_PER_PERIOD = 64
 """Steps per period of the highest frequency: the peak between samples is then read to
-(2 pi / 64)^4 / 384 = 2.4e-7 (see :func:`aerovib.discretize.peak`)."""
+(2 pi / 64)^4 / 384 = 2.4e-7 (see :func:`aerovib.numerics.discretize.peak`)."""
 
 _BATCH = 4_000_000  # numbers per array in one call of the integrator
 

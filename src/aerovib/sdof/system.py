@@ -26,8 +26,8 @@ import numpy as np
 
 from ..elements import element_quantity
 from ..errors import ModelError, Problem
-from ..model.schema import system
 from ..results import Result, new_axes, value
+from ..schema import system
 from ..units import quantity
 
 __all__ = ["RATE_MAX", "RATE_MIN", "SDOF", "SDOFProperties", "poles", "rotational_rows"]

@@ -14,7 +14,8 @@ the step peaking at t_p = pi / omega_d with the overshoot e^{-zeta pi / sqrt(1 -
 (:func:`aerovib.sdof.free.free_response`) from the right initial state, so that every damping
 class, zeta = 1 exactly and zeta > 1 included, is exact.
 
-Every other force goes through the one integrator, :func:`aerovib.discretize.modal_response`
+Every other force goes through the one integrator,
+:func:`aerovib.numerics.discretize.modal_response`
 (exact for a force that is piecewise linear between samples). A force is one of
 
 * a pulse, ``{ pulse = "half_sine", amplitude = "1 kN", duration = "10 ms" }``, starting at
@@ -40,7 +41,7 @@ Every other force goes through the one integrator, :func:`aerovib.discretize.mod
   default 1e-6).
 
 Peaks and the 2 % settling time are read between samples on the cubic Hermite interpolant of
-the exact samples (:func:`aerovib.discretize.peak`).
+the exact samples (:func:`aerovib.numerics.discretize.peak`).
 """
 
 from __future__ import annotations
@@ -56,10 +57,10 @@ import pydantic
 from pydantic import BeforeValidator, Field, ValidationInfo, WithJsonSchema
 
 from ..budget import require_memory
-from ..discretize import peak, second_order_response, settling_time
 from ..errors import ModelError, Problem
-from ..model.schema import DataFile, analysis, fail, suggest
+from ..numerics.discretize import peak, second_order_response, settling_time
 from ..results import Result, new_axes, value
+from ..schema import DataFile, analysis, fail, suggest
 from ..units import quantity, to_si
 from .free import _time_to_rest, free_response
 from .periodic import (

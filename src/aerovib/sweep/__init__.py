@@ -3,7 +3,7 @@
 A sweep varies parameters of a model by their key paths (``system.mass``,
 ``analysis.0.frequency``) over lists, ranges, full grids, Latin-hypercube or random samples
 of named distributions, and collects outputs by result key path. It is written in the
-model file as a ``[sweep]`` table (see :mod:`aerovib.sweep.spec`) and run with
+model file as a ``[sweep]`` table (see :mod:`aerovib.model.sweep`) and run with
 ``aerovib sweep MODEL.toml``, or from Python::
 
     >>> import aerovib
@@ -36,8 +36,8 @@ from typing import Any
 
 from ..errors import ModelError, Problem
 from ..model.loader import Model, load
+from ..model.sweep import Parameter, SweepSpec, parse_sweep
 from .run import SweepResult, read_records, read_table, run_sweep
-from .spec import Parameter, SweepSpec, parse_sweep
 
 __all__ = [
     "Parameter",

@@ -52,9 +52,9 @@ import numpy as np
 from .. import __version__
 from ..errors import AnalysisError, ModelError, Problem
 from ..model.loader import Model, from_data, run
+from ..model.sweep import REDUCTIONS, SweepSpec
 from ..report.output import atomic_write
 from ..results import Result, jsonable, value
-from .spec import REDUCTIONS, SweepSpec
 from .store import PARTS, RECORDS, clear, pyarrow_modules, read_records, stored_format, writer
 
 __all__ = [

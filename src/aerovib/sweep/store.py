@@ -37,6 +37,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import ModelError, Problem
+from ..model.sweep import NEEDS_PYARROW
 
 __all__ = [
     "PARTS",
@@ -53,10 +54,6 @@ __all__ = [
 RECORDS = "sweep.jsonl"
 PARTS = "records"
 """The folder of the Parquet parts, in the sweep's folder."""
-NEEDS_PYARROW = (
-    "'parquet' needs pyarrow, which is not installed: pip install 'aerovib[parquet]' "
-    "(or use format = 'jsonl')"
-)
 _PART = re.compile(r"^part-(\d+)\.parquet$")
 _INT64 = (-(2**63), 2**63 - 1)
 

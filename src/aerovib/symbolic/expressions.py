@@ -43,7 +43,7 @@ from typing import Any
 import sympy
 
 from ..errors import ModelError, Problem
-from ..model.schema import suggest
+from ..schema import suggest
 
 __all__ = [
     "CONSTANTS",

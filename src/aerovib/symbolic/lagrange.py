@@ -76,8 +76,8 @@ from ..errors import AnalysisError, ModelError, Problem
 from ..mdof import MDOF, ModalResult, modal_analysis
 from ..mdof.modal import count_problems
 from ..mdof.statespace import propagate
-from ..model.schema import analysis, fail, suggest, system
 from ..results import Result, new_axes, value
+from ..schema import analysis, fail, suggest, system
 from ..units import quantity, to_base_si
 from .expressions import CONSTANTS, FUNCTIONS, MAX_WORK, derivative_work, parse_expression
 

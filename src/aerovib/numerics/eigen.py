@@ -71,7 +71,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from threadpoolctl import threadpool_limits
 
-from .errors import AnalysisError
+from ..errors import AnalysisError
 
 __all__ = [
     "DENSE_SIZE",

@@ -61,8 +61,13 @@ import numpy as np
 
 from ..budget import require_memory
 from ..errors import ModelError, Problem
-from ..model.schema import suggest, unknown_keys
+from ..schema import suggest, unknown_keys
 from ..units import DIMENSIONS, QuantitySpec, to_si
+
+NEEDS_PYARROW = (
+    "'parquet' needs pyarrow, which is not installed: pip install 'aerovib[parquet]' "
+    "(or use format = 'jsonl')"
+)
 
 __all__ = [
     "BACKENDS",
@@ -341,8 +346,6 @@ def _parse(
     if form is not None and form not in FORMATS:
         problems.append(Problem("[sweep].format", _choose(form, FORMATS)))
     elif form == "parquet" and importlib.util.find_spec("pyarrow") is None:
-        from .store import NEEDS_PYARROW
-
         problems.append(Problem("[sweep].format", NEEDS_PYARROW))
     entries = table.get("parameter")
     if entries is None:
@@ -576,8 +579,8 @@ def _distribution(r: _Reader, design: str) -> dict[str, Any]:
 
 def _parameter_dimensions(path: str, data: Mapping[str, Any]) -> tuple[str, ...] | None:
     """Check that ``path`` names a key of the model; the dimensions that key may hold."""
-    from ..model.registry import ANALYSES, SYSTEMS
-    from ..model.schema import system_keys
+    from ..schema import system_keys
+    from .registry import ANALYSES, SYSTEMS
 
     keys = path.split(".")
     system = data.get("system") if isinstance(data.get("system"), Mapping) else {}
@@ -651,7 +654,7 @@ def _outputs(
     given: Any, data: Mapping[str, Any]
 ) -> tuple[list[str], dict[str, str], list[Problem]]:
     """The output paths (checked against the result classes), their units and problems."""
-    from ..model.registry import ANALYSES, SYSTEMS
+    from .registry import ANALYSES, SYSTEMS
 
     system = data.get("system") if isinstance(data.get("system"), Mapping) else {}
     kind = system.get("kind")

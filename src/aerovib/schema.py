@@ -33,9 +33,9 @@ import pydantic
 from pydantic import BeforeValidator, ConfigDict, ValidationError, ValidationInfo, WithJsonSchema
 from pydantic_core import PydanticCustomError
 
-from ..errors import ModelError, Problem
-from ..io.paths import confine
-from ..units import shown
+from .errors import ModelError, Problem
+from .io.paths import confine
+from .units import shown
 
 __all__ = [
     "Check",

@@ -32,7 +32,7 @@ mode omega = 0. The recurrence then runs per mode as a second-order IIR filter
 ``method="duhamel"`` evaluates the same discrete response as a convolution (Duhamel's
 integral, Rao, *Mechanical Vibrations*, 6th ed., section 4.5): the discrete impulse
 response Phi^m (Gamma_0 - Gamma_1/dt + Phi Gamma_1/dt) is taken at every m from the closed
-form of free vibration (:func:`aerovib.sdof.free.free_response`) and convolved with the
+form of free vibration (:func:`aerovib.numerics.oscillator.free_response`) and convolved with the
 input by FFT (``scipy.signal.fftconvolve``). It gives the same numbers to round-off; its
 round-off does not accumulate from step to step, at O(n log n) cost instead of O(n).
 
@@ -79,7 +79,7 @@ import scipy.linalg
 from numpy.typing import ArrayLike
 from threadpoolctl import ThreadpoolController
 
-from .errors import ModelError, Problem
+from ..errors import ModelError, Problem
 
 __all__ = [
     "Decoupling",
@@ -290,7 +290,7 @@ def _convolution(k: float, c: float, r: np.ndarray, xi0: np.ndarray, u: np.ndarr
     """The same xi as :func:`_recurrence`, by Duhamel's sum: free response + (Phi^m r) * u."""
     import scipy.signal
 
-    from .sdof.free import free_response
+    from .oscillator import free_response
 
     n = u.size
     tau = np.arange(n, dtype=float)
