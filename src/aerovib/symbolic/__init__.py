@@ -4,17 +4,24 @@ A :class:`LagrangeSystem` takes generalized coordinates, parameters and the ener
 (or sympy expressions), derives the equations of motion with sympy, finds and classifies the
 equilibrium, linearizes about it (mass, damping and stiffness matrices handed to the mdof
 modal analysis) and integrates the full nonlinear equations (:func:`simulate`).
+
+The names are imported when first used: importing this package loads neither sympy (that
+happens when a system is built or an expression parsed) nor scipy.integrate (when a
+simulation starts). :mod:`aerovib.symbolic.lagrange` lists the modules.
 """
 
-from .expressions import check_expression, parse_expression
-from .lagrange import (
-    LagrangeProperties,
-    LagrangeSystem,
-    Simulation,
-    lagrange_modes,
-    simulate,
-    to_base_si,
-)
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from ..units import to_base_si
+    from .expressions import check_expression, parse_expression
+    from .modes import lagrange_modes
+    from .results import LagrangeProperties, Simulation
+    from .simulation import simulate
+    from .system import LagrangeSystem
 
 __all__ = [
     "LagrangeProperties",
@@ -26,3 +33,28 @@ __all__ = [
     "simulate",
     "to_base_si",
 ]
+
+_WHERE = {
+    "LagrangeProperties": "aerovib.symbolic.results",
+    "LagrangeSystem": "aerovib.symbolic.system",
+    "Simulation": "aerovib.symbolic.results",
+    "check_expression": "aerovib.symbolic.expressions",
+    "lagrange_modes": "aerovib.symbolic.modes",
+    "parse_expression": "aerovib.symbolic.expressions",
+    "simulate": "aerovib.symbolic.simulation",
+    "to_base_si": "aerovib.units",
+}
+
+
+def __getattr__(name: str) -> Any:
+    try:
+        module = _WHERE[name]
+    except KeyError:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}") from None
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *_WHERE})

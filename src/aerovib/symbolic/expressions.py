@@ -44,6 +44,7 @@ import sympy
 
 from ..errors import ModelError, Problem
 from ..schema import suggest
+from .names import CONSTANT_NAMES, FUNCTION_NAMES, MAX_WORK
 
 __all__ = [
     "CONSTANTS",
@@ -59,19 +60,10 @@ __all__ = [
     "parse_expression",
 ]
 
-FUNCTIONS: Mapping[str, Any] = {
-    "cos": sympy.cos,
-    "cosh": sympy.cosh,
-    "exp": sympy.exp,
-    "log": sympy.log,
-    "sin": sympy.sin,
-    "sinh": sympy.sinh,
-    "sqrt": sympy.sqrt,
-    "tan": sympy.tan,
-}
+FUNCTIONS: Mapping[str, Any] = {name: getattr(sympy, name) for name in FUNCTION_NAMES}
 """The functions an expression may call (``log`` is the natural logarithm)."""
 
-CONSTANTS: Mapping[str, sympy.Expr] = {"pi": sympy.pi}
+CONSTANTS: Mapping[str, sympy.Expr] = {name: getattr(sympy, name) for name in CONSTANT_NAMES}
 """Names every expression knows without a declaration."""
 
 MAX_LENGTH = 2000
@@ -89,11 +81,6 @@ MAX_BITS = 4096
 MAX_CALL_DEPTH = 4
 """Deepest nesting of function calls (``sin(cos(exp(x)))`` is 3). Each level multiplies the
 size of every derivative: ``exp(exp(...))`` 38 deep took sympy over a minute."""
-
-MAX_WORK = 10_000
-"""Largest estimated work of the derivatives of one expression (:func:`derivative_work`).
-The examples' energies stay below 3,500 (a double pendulum's kinetic energy: 3,174); the
-work sympy does grows with this estimate, a few seconds per 10,000."""
 
 DERIVATIVE_ORDER = 3
 """The order of derivative the work is estimated for: Lagrange's equations differentiate an
