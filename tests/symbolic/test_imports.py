@@ -1,0 +1,73 @@
+"""What each step of a lagrange model imports: sympy once a system is built, scipy.integrate
+once a simulation starts, neither when the package is imported.
+
+The check is on the modules a fresh interpreter holds after each step (``sys.modules``), not
+on a time.
+"""
+
+import json
+import os
+import subprocess
+import sys
+
+from aerovib.cli import examples_dir
+
+PROBE = """
+import json, sys
+
+def loaded():
+    return {name: name in sys.modules for name in ("sympy", "scipy.integrate")}
+
+steps = {}
+import aerovib.symbolic
+from aerovib.symbolic import LagrangeSystem, lagrange_modes, simulate
+from aerovib.symbolic.lagrange import MAX_TOTAL_WORK, LagrangeProperties, Simulation
+steps["import"] = loaded()
+system = LagrangeSystem(
+    coordinates=["theta"],
+    parameters={"g": 9.81, "L": 1.0},
+    kinetic_energy="L^2*theta_dot^2/2",
+    potential_energy="-g*L*cos(theta)",
+)
+lagrange_modes(system)
+steps["build"] = loaded()
+simulate(system, duration=1.0, points=11)
+steps["simulate"] = loaded()
+print(json.dumps(steps))
+"""
+
+CHECK = """
+import sys
+from aerovib.cli import main
+sys.argv = ["aerovib", "check", sys.argv[1]]
+try:
+    main()
+except SystemExit as stop:
+    assert not stop.code, stop.code
+print("scipy.integrate" in sys.modules, "sympy" in sys.modules)
+"""
+
+
+def run(code: str, *args: str) -> str:
+    done = subprocess.run(
+        [sys.executable, "-c", code, *args],
+        capture_output=True,
+        text=True,
+        env={**os.environ, "MPLBACKEND": "Agg"},
+        timeout=120,
+    )
+    assert done.returncode == 0, done.stderr
+    return done.stdout.strip().splitlines()[-1]
+
+
+def test_sympy_is_imported_when_a_system_is_built_and_scipy_integrate_when_it_moves():
+    steps = json.loads(run(PROBE))
+    assert steps["import"] == {"sympy": False, "scipy.integrate": False}
+    assert steps["build"] == {"sympy": True, "scipy.integrate": False}
+    assert steps["simulate"] == {"sympy": True, "scipy.integrate": True}
+
+
+def test_check_of_a_lagrange_model_with_a_simulation_does_not_load_the_integrator():
+    model = examples_dir() / "double_pendulum.toml"
+    assert 'kind = "simulate"' in model.read_text()
+    assert run(CHECK, str(model)) == "False True"
