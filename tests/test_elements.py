@@ -592,3 +592,24 @@ def test_field_metadata_and_json_schema():
 def test_module_exports_exist():
     for name in elements.__all__:
         assert hasattr(elements, name), name
+
+
+def test_the_formulas_import_neither_pydantic_nor_the_schema():
+    """The springs, masses and combinations are formulas: the model-file grammar and the
+    pydantic field type import them, never the reverse (read with ast: nothing runs)."""
+    import ast
+    from pathlib import Path
+
+    package = Path(elements.__file__).parent
+    formulas = ("inputs", "sections", "springs", "masses", "combinations")
+    for name in formulas:
+        tree = ast.parse((package / f"{name}.py").read_text())
+        found = set()
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Import):
+                found.update(a.name for a in node.names)
+            elif isinstance(node, ast.ImportFrom):
+                found.add("." * node.level + (node.module or ""))
+        assert not any(m.split(".")[0] == "pydantic" for m in found), (name, found)
+        below = {m.lstrip(".").removeprefix("aerovib.") for m in found}
+        assert not below & {"schema", "grammar", "field"}, (name, found)
