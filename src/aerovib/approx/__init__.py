@@ -10,6 +10,7 @@ on mdof systems and on strings, rods, shafts and beams with attachments.
 True
 """
 
+from .admissible import AdmissibleFunctions, admissible_functions
 from .compare import ComparisonResult, compare_methods
 from .dunkerley import (
     DunkerleyResult,
@@ -20,14 +21,8 @@ from .dunkerley import (
 )
 from .iteration import IterationResult, matrix_iteration, sturm_count
 from .rayleigh import RayleighResult, rayleigh, rayleigh_quotient
-from .ritz import (
-    AdmissibleFunctions,
-    Reference,
-    RitzResult,
-    admissible_functions,
-    rayleigh_ritz,
-    reference_modes,
-)
+from .reference import Reference, reference_modes
+from .ritz import RitzResult, rayleigh_ritz
 
 __all__ = [
     "AdmissibleFunctions",

@@ -29,7 +29,8 @@ from ..schema import analysis
 from .dunkerley import dunkerley
 from .iteration import matrix_iteration
 from .rayleigh import rayleigh
-from .ritz import fundamental_reference, rayleigh_ritz, rigid_body_count, system_problems
+from .reference import fundamental_reference, rigid_body_count, system_problems
+from .ritz import rayleigh_ritz
 
 __all__ = ["ComparisonResult", "compare_methods"]
 

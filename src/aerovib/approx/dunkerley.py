@@ -59,7 +59,7 @@ from ..errors import AnalysisError, ModelError, Problem
 from ..mdof import MDOF
 from ..results import Result, new_axes, value
 from ..schema import analysis
-from .ritz import fundamental_reference, rigid_body_count, system_problems
+from .reference import fundamental_reference, rigid_body_count, system_problems
 
 __all__ = [
     "MAX_DOF",

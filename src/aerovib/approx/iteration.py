@@ -50,7 +50,7 @@ from ..numerics import eigen
 from ..results import Result, new_axes, value
 from ..schema import analysis
 from .dunkerley import require_supported
-from .ritz import padded, reference_modes, relative_errors, system_problems
+from .reference import padded, reference_modes, relative_errors, system_problems
 
 __all__ = ["SEPARATION", "IterationResult", "matrix_iteration", "sturm_count"]
 

@@ -45,15 +45,9 @@ from ..mdof import MDOF
 from ..results import Result, new_axes, value
 from ..schema import analysis
 from ..symbolic.expressions import parse_expression
+from .admissible import admissible_functions, member_forms, monomial_derivatives
 from .dunkerley import require_supported, static_deflection, stiffness_solver
-from .ritz import (
-    Reference,
-    _monomial_derivatives,
-    admissible_functions,
-    fundamental_reference,
-    member_forms,
-    system_problems,
-)
+from .reference import Reference, fundamental_reference, system_problems
 
 __all__ = ["RayleighResult", "rayleigh", "rayleigh_quotient"]
 
@@ -214,7 +208,7 @@ def _rigid_functions(forms: Any, rigid: int) -> Callable[[np.ndarray, int], np.n
 
     def evaluate(x: np.ndarray, d: int = 0) -> np.ndarray:
         xi = np.asarray(x, float) / forms.length
-        mono = _monomial_derivatives(xi, candidates.shape[0], d)
+        mono = monomial_derivatives(xi, candidates.shape[0], d)
         return candidates.T @ mono / forms.length**d
 
     K, M = forms.gram(evaluate, points=4)
