@@ -23,7 +23,9 @@ from typing import Annotated, Any, Literal
 import numpy as np
 from pydantic import Field
 
+from ..continuous.analysis import Member
 from ..errors import AerovibError, ModelError, Problem
+from ..mdof import MDOF
 from ..results import Result, new_axes, value
 from ..schema import analysis
 from .dunkerley import dunkerley
@@ -115,7 +117,7 @@ def _compare_problems(system: Any, settings: Mapping[str, Any]) -> list[Problem]
 
 @analysis(check=_compare_problems)
 def compare_methods(
-    system: Any,
+    system: MDOF | Member,
     *,
     terms: Annotated[int, Field(ge=1, le=200)] = 6,
     family: Literal["polynomial", "trigonometric"] | None = None,

@@ -54,12 +54,13 @@ import numpy as np
 import scipy.linalg as la
 import scipy.sparse as sp
 
+from ..continuous.analysis import Member
 from ..continuous.fem import Attachment
 from ..errors import AnalysisError, ModelError, Problem
 from ..mdof import MDOF
-from ..results import Result, new_axes, value
+from ..results import new_axes, value
 from ..schema import analysis
-from .reference import fundamental_reference, rigid_body_count, system_problems
+from .reference import FundamentalEstimate, fundamental_reference, rigid_body_count, system_problems
 
 __all__ = [
     "MAX_DOF",
@@ -256,19 +257,15 @@ def influence_coefficients(
 
 
 @dataclass(frozen=True)
-class DunkerleyResult(Result):
+class DunkerleyResult(FundamentalEstimate):
     """Dunkerley's lower bound on the fundamental frequency, term by term."""
 
     natural_frequency_rad_s: float = value("rad/s", "omega_D = (sum of 1/omega_ii^2)^(-1/2)")
     natural_frequency_hz: float = value("Hz", "omega_D / 2 pi")
-    exact_natural_frequency_rad_s: float | None = value(
-        "rad/s", "exact fundamental (closed form, converged finite elements, or modal)"
-    )
     relative_error: float | None = value(
         "", "(omega_D - omega_1) / omega_1 (negative: a lower bound)"
     )
     bound: str = value("", "lower: Dunkerley's estimate never exceeds the fundamental")
-    exact_method: str | None = value("", "analytic, fem or modal")
     components: list = value("", "what each term is: the member, a mass, an inertia or a DOF")
     partial_frequencies_rad_s: np.ndarray = value(
         "rad/s", "omega_ii: each component alone (the member, or one mass on the massless member)"
@@ -299,11 +296,7 @@ class DunkerleyResult(Result):
         ax.set_yticks(range(len(share)), labels, fontsize="small")
         ax.invert_yaxis()
         ax.set_xlabel("share of 1 / omega_D^2")
-        title = f"Dunkerley: {self.natural_frequency_rad_s:.5g} rad/s (lower bound)"
-        if self.exact_natural_frequency_rad_s is not None:
-            title += f", exact {self.exact_natural_frequency_rad_s:.5g} rad/s"
-            if self.relative_error is not None:
-                title += f" ({100 * self.relative_error:+.2f} %)"
+        title = self.title("Dunkerley", "+.2f")
         ax.set_title(title, fontsize="medium")
         return ax
 
@@ -371,7 +364,7 @@ def _dunkerley_problems(system: Any, settings: Mapping[str, Any]) -> list[Proble
 
 
 @analysis(check=_dunkerley_problems)
-def dunkerley(system: Any) -> DunkerleyResult:
+def dunkerley(system: MDOF | Member) -> DunkerleyResult:
     r"""Dunkerley's lower bound on the fundamental frequency, from the influence coefficients.
 
     1 / omega_D^2 = sum_i a_ii m_i (mdof: the trace of K^-1 M), plus 1 / omega_b^2 of the
@@ -400,17 +393,10 @@ def dunkerley(system: Any) -> DunkerleyResult:
         names, a, d = _member_terms(system)
     omega = 1.0 / math.sqrt(float(np.sum(d)))
     reference = fundamental_reference(system)
-    exact = reference.elastic()
-    error = None if exact is None else (omega - exact) / exact
     with np.errstate(divide="ignore"):
         partial = np.where(d > 0, 1.0 / np.sqrt(np.where(d > 0, d, 1.0)), np.inf)
     return DunkerleyResult(
-        natural_frequency_rad_s=omega,
-        natural_frequency_hz=omega / (2 * math.pi),
-        exact_natural_frequency_rad_s=exact,
-        relative_error=error,
-        bound="lower",
-        exact_method=reference.method,
+        **DunkerleyResult.against(omega, reference, "lower"),
         components=names,
         partial_frequencies_rad_s=partial,
         influence_coefficients=a,

@@ -44,13 +44,14 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from pydantic import Field
 
+from ..continuous.analysis import Member
 from ..errors import AnalysisError, ModelError, Problem
 from ..mdof import MDOF
 from ..numerics import eigen
 from ..results import Result, new_axes, value
 from ..schema import analysis
 from .dunkerley import require_supported
-from .reference import padded, reference_modes, relative_errors, system_problems
+from .reference import entry, padded, reference_modes, relative_errors, system_problems
 
 __all__ = ["SEPARATION", "IterationResult", "matrix_iteration", "sturm_count"]
 
@@ -137,7 +138,7 @@ class IterationResult(Result):
         rows = []
         for j, w in enumerate(self.natural_frequencies_rad_s):
             doc = f"{self.iterations[j]} iterations"
-            exact = _entry(self.exact_natural_frequency_rad_s, j)
+            exact = entry(self.exact_natural_frequency_rad_s, j, positive=True)
             if exact is not None:
                 doc += f"; exact {exact:.6g} rad/s, error {(w - exact) / exact:+.2e}"
             rows.append((f"mode {j + 1}", f"{w:.6g} rad/s ({w / (2 * math.pi):.6g} Hz)", doc))
@@ -155,13 +156,6 @@ class IterationResult(Result):
         ax.set_title("Matrix iteration (Stodola): convergence")
         ax.legend(loc="best", fontsize="small")
         return ax
-
-
-def _entry(array: Any, j: int) -> float | None:
-    if array is None or j >= np.size(array):
-        return None
-    v = float(np.asarray(array, float)[j])
-    return v if math.isfinite(v) and v > 0 else None
 
 
 @dataclass
@@ -304,7 +298,7 @@ def _iteration_problems(system: Any, settings: Mapping[str, Any]) -> list[Proble
 
 @analysis(check=_iteration_problems)
 def matrix_iteration(
-    system: Any,
+    system: MDOF | Member,
     *,
     modes: Annotated[int, Field(ge=1, le=1000)] = 1,
     tolerance: Annotated[float, Field(gt=0, lt=0.01)] = 1e-10,

@@ -40,14 +40,15 @@ import scipy.linalg as la
 import sympy
 from pydantic import Field
 
+from ..continuous.analysis import Member
 from ..errors import ModelError, Problem
 from ..mdof import MDOF
-from ..results import Result, new_axes, value
+from ..results import new_axes, value
 from ..schema import analysis
 from ..symbolic.expressions import parse_expression
 from .admissible import admissible_functions, member_forms, monomial_derivatives
 from .dunkerley import require_supported, static_deflection, stiffness_solver
-from .reference import Reference, fundamental_reference, system_problems
+from .reference import FundamentalEstimate, Reference, fundamental_reference, system_problems
 
 __all__ = ["RayleighResult", "rayleigh", "rayleigh_quotient"]
 
@@ -69,20 +70,16 @@ def rayleigh_quotient(stiffness: Any, mass: Any, shape: np.ndarray) -> float:
 
 
 @dataclass(frozen=True)
-class RayleighResult(Result):
+class RayleighResult(FundamentalEstimate):
     """Rayleigh's estimate of the fundamental frequency: an upper bound."""
 
     natural_frequency_rad_s: float = value("rad/s", "omega_R, the Rayleigh quotient's root")
     natural_frequency_hz: float = value("Hz", "omega_R / 2 pi")
-    exact_natural_frequency_rad_s: float | None = value(
-        "rad/s", "exact fundamental (closed form, converged finite elements, or modal)"
-    )
     relative_error: float | None = value(
         "", "(omega_R - omega_1) / omega_1 (positive: an upper bound)"
     )
     bound: str = value("", "upper: the Rayleigh quotient never falls below omega_1^2")
     shape: str = value("", "the trial shape: static deflection, the expression, or given values")
-    exact_method: str | None = value("", "analytic, fem or modal")
     generalized_mass: float = value("kg", "T* / (omega^2 / 2) with the shape scaled to a peak of 1")
     generalized_stiffness: float = value("N/m", "2 U_max with the shape scaled to a peak of 1")
     rigid_body_modes: int = value("", "rigid-body modes the shape was made M-orthogonal to")
@@ -98,11 +95,7 @@ class RayleighResult(Result):
         if self.exact_shape is not None:
             ax.plot(self.positions, self.exact_shape, "k--", lw=1, label="exact mode 1")
         ax.axhline(0, color="0.6", lw=0.6)
-        title = f"Rayleigh: {self.natural_frequency_rad_s:.5g} rad/s (upper bound)"
-        if self.exact_natural_frequency_rad_s is not None:
-            title += f", exact {self.exact_natural_frequency_rad_s:.5g} rad/s"
-            if self.relative_error is not None:
-                title += f" ({100 * self.relative_error:+.3g} %)"
+        title = self.title("Rayleigh", "+.3g")
         ax.set_title(title, fontsize="medium")
         ax.set_xlabel("DOF" if self.shape_is_vector else "position x [m]")
         ax.set_ylabel("shape (peak 1)")
@@ -291,7 +284,7 @@ def _shape_problems(system: Any, settings: Mapping[str, Any]) -> list[Problem]:
 
 @analysis(check=_shape_problems)
 def rayleigh(
-    system: Any,
+    system: MDOF | Member,
     *,
     shape: str | list[float] = "static",
     points: Annotated[int, Field(ge=2, le=100_001)] = 201,
@@ -338,15 +331,9 @@ def rayleigh(
     if exact_shape is not None:
         exact_shape = exact_shape / _peak(exact_shape)
         exact_shape = exact_shape * (1.0 if trial @ exact_shape >= 0 else -1.0)
-    exact = reference.elastic(0)
     return RayleighResult(
-        natural_frequency_rad_s=omega,
-        natural_frequency_hz=omega / (2 * math.pi),
-        exact_natural_frequency_rad_s=exact,
-        relative_error=None if exact is None else (omega - exact) / exact,
-        bound="upper",
+        **RayleighResult.against(omega, reference, "upper"),
         shape=found["text"],
-        exact_method=reference.method,
         generalized_mass=found["m"] / peak**2,
         generalized_stiffness=found["k"] / peak**2,
         rigid_body_modes=reference.rigid_body_modes,

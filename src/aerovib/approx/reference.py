@@ -3,11 +3,12 @@
 The exact references (:func:`reference_modes`) are the closed-form modes of a uniform member
 (:mod:`aerovib.continuous`), its finite-element modes converged to 1e-9 otherwise, and the
 modal analysis of an mdof system. Each method's result reports its error against them
-(:func:`relative_errors`).
+(:func:`relative_errors`); the one-frequency estimates share :class:`FundamentalEstimate`.
 """
 
 from __future__ import annotations
 
+import math
 import warnings
 from dataclasses import dataclass
 from typing import Any
@@ -19,11 +20,14 @@ from ..continuous import modes as member_modes
 from ..errors import Problem
 from ..mdof import MDOF, undamped_modes
 from ..numerics import eigen
+from ..results import Result, value
 
 __all__ = [
     "MAX_FEM_REFERENCE",
     "REFERENCE_TOLERANCE",
+    "FundamentalEstimate",
     "Reference",
+    "entry",
     "fundamental_reference",
     "is_member",
     "padded",
@@ -165,6 +169,15 @@ def padded(values: np.ndarray, size: int) -> np.ndarray:
     return out
 
 
+def entry(values: Any, j: int, positive: bool = False) -> float | None:
+    """Entry ``j`` of an optional array as a float; None where it is missing, not finite, or
+    (``positive``) not above 0 — as a summary shows a value it may not have."""
+    if values is None or j >= np.size(values):
+        return None
+    v = float(np.asarray(values, float)[j])
+    return v if math.isfinite(v) and (v > 0 or not positive) else None
+
+
 def relative_errors(estimate: np.ndarray, exact: np.ndarray | None) -> np.ndarray | None:
     """(estimate - exact) / exact, NaN where the exact value is 0 or unknown."""
     if exact is None:
@@ -176,3 +189,41 @@ def relative_errors(estimate: np.ndarray, exact: np.ndarray | None) -> np.ndarra
     with np.errstate(divide="ignore", invalid="ignore"):
         out[:k] = np.where(ex > 0, (estimate[:k] - ex) / ex, np.nan)
     return out
+
+
+@dataclass(frozen=True)
+class FundamentalEstimate(Result):
+    """An estimate of the fundamental frequency beside the exact one: the keys Dunkerley's
+    lower bound and Rayleigh's upper bound share (each names its estimate in its own words)."""
+
+    natural_frequency_rad_s: float = value("rad/s", "the estimate of omega_1")
+    natural_frequency_hz: float = value("Hz", "natural_frequency_rad_s / 2 pi")
+    exact_natural_frequency_rad_s: float | None = value(
+        "rad/s", "exact fundamental (closed form, converged finite elements, or modal)"
+    )
+    relative_error: float | None = value("", "(estimate - omega_1) / omega_1")
+    bound: str = value("", "lower or upper: the side of omega_1 the estimate is on")
+    exact_method: str | None = value("", "analytic, fem or modal")
+
+    @staticmethod
+    def against(omega: float, reference: Reference, bound: str) -> dict[str, Any]:
+        """The shared keys of an estimate ``omega`` [rad/s] against ``reference``."""
+        exact = reference.elastic(0)
+        return {
+            "natural_frequency_rad_s": omega,
+            "natural_frequency_hz": omega / (2 * math.pi),
+            "exact_natural_frequency_rad_s": exact,
+            "relative_error": None if exact is None else (omega - exact) / exact,
+            "bound": bound,
+            "exact_method": reference.method,
+        }
+
+    def title(self, method: str, percent: str) -> str:
+        """``Method: omega rad/s (lower bound), exact omega_1 rad/s (error %)``, the error
+        written with the format ``percent``."""
+        title = f"{method}: {self.natural_frequency_rad_s:.5g} rad/s ({self.bound} bound)"
+        if self.exact_natural_frequency_rad_s is not None:
+            title += f", exact {self.exact_natural_frequency_rad_s:.5g} rad/s"
+            if self.relative_error is not None:
+                title += f" ({100 * self.relative_error:{percent}} %)"
+        return title

@@ -24,6 +24,7 @@ from typing import Annotated, Any, Literal
 import numpy as np
 from pydantic import Field
 
+from ..continuous.analysis import Member
 from ..errors import AnalysisError, ModelError, Problem
 from ..mdof import MDOF
 from ..numerics import eigen
@@ -40,6 +41,7 @@ from .dunkerley import stiffness_solver
 from .reference import (
     REFERENCE_TOLERANCE,
     Reference,
+    entry,
     padded,
     reference_modes,
     relative_errors,
@@ -100,8 +102,8 @@ class RitzResult(Result):
         rows = []
         for j, w in enumerate(self.natural_frequencies_rad_s[:20]):
             doc = "Ritz estimate (upper bound)"
-            ex = _item(self.exact_natural_frequency_rad_s, j)
-            err = _item(self.relative_error, j)
+            ex = entry(self.exact_natural_frequency_rad_s, j)
+            err = entry(self.relative_error, j)
             if ex is not None:
                 doc += f"; exact {ex:.6g} rad/s"
                 if err is not None:
@@ -123,7 +125,7 @@ class RitzResult(Result):
         n = np.asarray(self.convergence_terms)
         for j in range(min(table.shape[1], 6)):
             line = ax.plot(n, table[:, j], "o-", ms=4, label=f"mode {j + 1}")[0]
-            ex = _item(self.exact_natural_frequency_rad_s, j)
+            ex = entry(self.exact_natural_frequency_rad_s, j)
             if ex is not None and ex > 0:
                 ax.axhline(ex, color=line.get_color(), ls="--", lw=0.8)
         if np.nanmin(table[table > 0], initial=np.inf) < np.inf:
@@ -146,13 +148,6 @@ class RitzResult(Result):
         ax.set_title("Rayleigh-Ritz mode shapes")
         ax.legend(loc="best", fontsize="small")
         return ax
-
-
-def _item(array: Any, j: int) -> float | None:
-    if array is None or j >= np.size(array):
-        return None
-    v = float(np.asarray(array, float)[j])
-    return v if math.isfinite(v) else None
 
 
 def _solve(K: np.ndarray, M: np.ndarray, count: int | None = None) -> eigen.Eigenpairs:
@@ -256,7 +251,7 @@ def _given_vectors(system: MDOF, vectors: list[list[float]]) -> np.ndarray:
 
 @analysis(check=_ritz_problems)
 def rayleigh_ritz(
-    system: Any,
+    system: MDOF | Member,
     *,
     terms: Annotated[int, Field(ge=1, le=200)] = 6,
     family: Literal["polynomial", "trigonometric", "krylov"] | None = None,
