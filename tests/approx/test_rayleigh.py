@@ -263,3 +263,25 @@ def test_from_a_model_file():
     r.plot()
     with pytest.raises(ModelError, match=r"\[analysis.0\].shap: unknown key"):
         loads(MODEL.replace("shape =", "shap ="))
+
+
+def test_sympy_is_loaded_for_a_shape_written_as_an_expression_only():
+    """``aerovib check`` of an mdof model asking for ``rayleigh`` needs no sympy: importing
+    the approximate methods and the static-deflection shape load none; an expression does."""
+    import subprocess
+    import sys
+
+    code = """
+import sys
+from aerovib.approx import rayleigh
+from aerovib.continuous import Beam
+beam = Beam(length=1, youngs_modulus=1, second_moment=1, mass_per_length=1,
+            boundary="clamped-clamped")
+rayleigh(beam)
+print("sympy" in sys.modules, "scipy.integrate" in sys.modules)
+rayleigh(beam, shape="x^2*(L - x)^2")
+print("sympy" in sys.modules)
+"""
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split() == ["False", "False", "True"]

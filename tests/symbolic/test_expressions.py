@@ -232,7 +232,8 @@ def test_float_literals_keep_their_value():
 
 
 def test_function_calls_nest_at_most_four_deep():
-    """exp(exp(...exp(theta_dot)...)) 38 deep, 212 characters, took sympy 50 to 87 s."""
+    """exp(exp(...exp(theta_dot)...)) 38 deep: 212 characters, within MAX_LENGTH, whose
+    derivatives sympy does not finish."""
     assert parse("sin(cos(exp(sqrt(x))))") is not None
     text = "exp(" * 38 + "x" + ")" * 38
     assert len(text) < MAX_LENGTH
@@ -256,7 +257,8 @@ def test_derivative_work_counts_terms_as_differentiation_makes_them():
 
 
 def test_expensive_expressions_are_refused_before_sympy_differentiates():
-    """Twenty sums of five nested sines (749 characters) ran over ten minutes in check."""
+    """Twenty sums of five nested sines (749 characters): short text whose derivatives would
+    keep ``aerovib check`` busy without end."""
     chains = "+".join(f"sin(sin(sin(sin(x+y*{i}))))" for i in range(20))
     assert "would take too much work to differentiate" in message(chains)
     assert f"at most {expressions.MAX_WORK:,}" in message(chains)

@@ -37,7 +37,6 @@ from typing import Annotated, Any
 
 import numpy as np
 import scipy.linalg as la
-import sympy
 from pydantic import Field
 
 from ..continuous.analysis import Member
@@ -45,7 +44,6 @@ from ..errors import ModelError, Problem
 from ..mdof import MDOF
 from ..results import new_axes, value
 from ..schema import analysis
-from ..symbolic.expressions import parse_expression
 from .admissible import admissible_functions, member_forms, monomial_derivatives
 from .dunkerley import require_supported, static_deflection, stiffness_solver
 from .reference import FundamentalEstimate, Reference, fundamental_reference, system_problems
@@ -149,7 +147,14 @@ def _mdof(system: MDOF, shape: Any, reference: Reference) -> dict[str, Any]:
 
 
 def _expression(text: str, forms: Any) -> Callable[[np.ndarray, int], np.ndarray]:
-    """The user's w(x) and its derivatives, from the whitelist parser (never eval)."""
+    """The user's w(x) and its derivatives, from the whitelist parser (never eval).
+
+    sympy is imported here, for a shape written as an expression only.
+    """
+    import sympy
+
+    from ..symbolic.expressions import parse_expression
+
     X, L = sympy.Symbol("x", real=True), sympy.Symbol("L", positive=True)
     expr = parse_expression(text, {"x": X, "L": L}, key="shape").subs(L, forms.length)
     functions = [

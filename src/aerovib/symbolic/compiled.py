@@ -53,7 +53,7 @@ class Compiled:
         """(q, qd, t, p) as lists -> M (flat, row by row) + g, with M q'' + g = 0."""
         mass = [sympy.diff(r, a) for r in self.d.residuals for a in self.qdd]
         gyro = [r.xreplace(self._rest) for r in self.d.residuals]
-        # scalar calls at every step of the integrator: math is ten times faster than numpy
+        # scalar calls at every step of the integrator: math has far less overhead than numpy
         return self._fn([self.q, self.qd, self.t, self.p], mass + gyro, modules="math")
 
     @functools.cached_property

@@ -80,7 +80,8 @@ MAX_BITS = 4096
 
 MAX_CALL_DEPTH = 4
 """Deepest nesting of function calls (``sin(cos(exp(x)))`` is 3). Each level multiplies the
-size of every derivative: ``exp(exp(...))`` 38 deep took sympy over a minute."""
+size of every derivative: ``exp(exp(...))`` 38 deep, a short text, has derivatives too large
+for sympy to finish."""
 
 DERIVATIVE_ORDER = 3
 """The order of derivative the work is estimated for: Lagrange's equations differentiate an

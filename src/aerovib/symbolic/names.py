@@ -48,7 +48,7 @@ MAX_WORK = 10_000
 """Largest estimated work of the derivatives of one expression
 (:func:`aerovib.symbolic.expressions.derivative_work`). The examples' energies stay below
 3,500 (a double pendulum's kinetic energy: 3,174); the work sympy does grows with this
-estimate, a few seconds per 10,000."""
+estimate."""
 
 RESERVED = frozenset({TIME, *CONSTANT_NAMES, *FUNCTION_NAMES})
 """Names a coordinate or parameter may not take."""
