@@ -194,9 +194,11 @@ def simulate(
     """
     import scipy.integrate
 
+    from .compiled import compile_derivation  # sympy is loaded: the system was built
+
     n = len(system.coordinates)
     d = system._derivation
-    compiled = system._compiled
+    compiled = compile_derivation(d)
     p = system._values
     y0 = _initial_state(system, initial or {})
     lin = system._linear

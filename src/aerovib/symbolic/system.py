@@ -37,7 +37,7 @@ from .linearization import (
     symmetrized,
 )
 from .names import MAX_COORDINATES, MAX_WORK, VELOCITY, name_problem
-from .results import LagrangeProperties
+from .results import LagrangeProperties, Simulation
 
 if TYPE_CHECKING:
     import sympy
@@ -45,7 +45,6 @@ if TYPE_CHECKING:
     from ..mdof import MDOF
     from .compiled import Compiled
     from .derivation import Derivation
-    from .results import Simulation
 
 __all__ = ["MAX_TOTAL_WORK", "Expression", "LagrangeSystem", "Value"]
 
@@ -219,7 +218,6 @@ class LagrangeSystem:
                 self._check_inertia(m, f"at {self._named(guess)}")
             stabilities = [self._stability_at(d, compiled, x, p) for x in equilibria]
         object.__setattr__(self, "_derivation", d)
-        object.__setattr__(self, "_compiled", compiled)
         object.__setattr__(self, "_values", p)
         object.__setattr__(self, "_equilibria", equilibria)
         object.__setattr__(self, "_stabilities", stabilities)
