@@ -64,11 +64,15 @@ def quiet() -> Any:
 
 
 def call(function: Any, *args: Any) -> Any:
+    """``function(*args)`` with numpy's floating-point warnings off (a compiled function may
+    divide by zero or overflow; its caller checks the result)."""
     with np.errstate(all="ignore"):
         return function(*args)
 
 
 def as_array(value: Any, shape: tuple[int, ...] | None = None) -> np.ndarray:
+    """A compiled function's output as a float array, broadcast to ``shape`` (a constant
+    entry of a lambdified list comes back as a scalar)."""
     out = np.asarray(value, dtype=float)
     return out if shape is None else np.broadcast_to(out, shape).copy()
 
