@@ -71,3 +71,23 @@ def test_check_of_a_lagrange_model_with_a_simulation_does_not_load_the_integrato
     model = examples_dir() / "double_pendulum.toml"
     assert 'kind = "simulate"' in model.read_text()
     assert run(CHECK, str(model)) == "False True"
+
+
+OLD_NAMES = (
+    "ACCELERATION MAX_COORDINATES MAX_EXPANDED_TERMS MAX_NAME MAX_STEPS MAX_TOTAL_WORK "
+    "RANGE_SAMPLES RESERVED STEPS_PER_PERIOD TIME VELOCITY Compiled Derivation Expression "
+    "LagrangeProperties LagrangeSystem Linearization Simulation Value derive lagrange_modes "
+    "simulate to_base_si"
+).split()
+"""The names aerovib.symbolic.lagrange defined before it was split into modules."""
+
+
+def test_every_name_of_the_former_lagrange_module_is_still_there():
+    from aerovib import symbolic
+    from aerovib.symbolic import lagrange
+
+    for name in OLD_NAMES:
+        assert getattr(lagrange, name) is not None, name
+    for name in symbolic.__all__:
+        assert getattr(symbolic, name) is getattr(lagrange, name, getattr(symbolic, name))
+    assert set(lagrange.__all__) <= set(dir(lagrange))
