@@ -68,6 +68,12 @@ def test_the_list():
 EXACT = {"value": "exact", "method": "closed form"}
 
 
+def arithmetic(**fields) -> Case:
+    """A test case (``id="x"``, ``1 == 1``), exact by closed form unless ``fields`` say otherwise."""
+    keys = {"id": "x", "area": "test", "problem": "1", "source": "arithmetic", "reference": 1.0}
+    return Case(**(keys | {"compute": lambda: 1.0, "tolerance": 1e-9} | EXACT | fields))
+
+
 def test_every_case_says_whether_its_value_is_exact_or_approximate():
     assert all(c.value in ("exact", "approximate") for c in CASES)
     assert all(isinstance(c.method, str) and c.method.strip() for c in CASES)
@@ -76,12 +82,18 @@ def test_every_case_says_whether_its_value_is_exact_or_approximate():
 
 
 def test_the_value_kind_has_no_default_and_is_checked():
+    keys = {"id": "x", "area": "test", "problem": "1", "source": "arithmetic", "reference": 1.0}
     with pytest.raises(TypeError, match="value"):
-        Case("x", "test", "1", "arithmetic", 1.0, lambda: 1.0, 1e-9)  # type: ignore[call-arg]
+        Case(**keys, compute=lambda: 1.0, tolerance=1e-9)  # type: ignore[call-arg]
     with pytest.raises(ValueError, match="value must be one of"):
-        Case("x", "test", "1", "arithmetic", 1.0, lambda: 1.0, 1e-9, value="close", method="x")
+        arithmetic(value="close", method="x")
     with pytest.raises(ValueError, match="method must say"):
-        Case("x", "test", "1", "arithmetic", 1.0, lambda: 1.0, 1e-9, value="exact", method=" ")
+        arithmetic(method=" ")
+
+
+def test_every_field_is_a_keyword():
+    with pytest.raises(TypeError, match="positional"):
+        Case("x", "test", "1", "arithmetic", 1.0, lambda: 1.0, 1e-9, **EXACT)  # type: ignore[misc]
 
 
 @pytest.mark.parametrize(
@@ -126,8 +138,8 @@ def test_the_areas_appear_in_the_order_of_the_course():
 
 
 def test_a_failing_or_broken_case_is_reported_not_raised():
-    wrong = Case("x", "test", "1 + 1", "arithmetic", 3.0, lambda: 1 + 1, 1e-9, **EXACT)
-    broken = Case("y", "test", "1 / 0", "arithmetic", 1.0, lambda: 1 / 0, 1e-9, "m", **EXACT)
+    wrong = arithmetic(problem="1 + 1", reference=3.0, compute=lambda: 1 + 1)
+    broken = arithmetic(id="y", problem="1 / 0", compute=lambda: 1 / 0, unit="m")
     outcomes = [verify(wrong), verify(broken)]
     assert [o.passed for o in outcomes] == [False, False]
     assert outcomes[0].error == pytest.approx(1 / 3)
@@ -153,5 +165,5 @@ def test_make_verify_writes_the_manual(tmp_path, capsys, monkeypatch):
 
 
 def test_outcome_fields():
-    o = verify(Case("z", "test", "zero", "arithmetic", 0.0, lambda: 1e-12, 1e-9, **EXACT))
+    o = verify(arithmetic(id="z", problem="zero", reference=0.0, compute=lambda: 1e-12))
     assert isinstance(o, Outcome) and o.passed and o.error == 1e-12  # absolute at zero
