@@ -1,13 +1,25 @@
 """The verification manual's cases: each must pass, and the manual shows each one.
 
-The cases, their sources and tolerances live in aerovib.verification; `make verify` writes
-docs/verification.md from the same list.
+The cases, their sources and tolerances live in the aerovib.verification package, one module
+per area; `make verify` writes docs/verification.md from the same list.
 """
 
-import pytest
+import ast
+import dataclasses
+from pathlib import Path
 
+import numpy as np
+import pytest
+import scipy.sparse
+
+import aerovib
 from aerovib import verification
+from aerovib.model import examples
 from aerovib.verification import CASES, Case, Outcome, main, manual, verify
+from aerovib.verification.areas import MODULES
+from aerovib.verification.models import example_keys, example_path, example_system
+
+PACKAGE = Path(verification.__file__).parent
 
 OUTCOMES: dict[str, Outcome] = {}
 """The outcome of each case, computed once: by its own test, then read by the manual's."""
@@ -154,7 +166,7 @@ def test_a_failing_or_broken_case_is_reported_not_raised():
 
 @pytest.mark.xdist_group("verification")
 def test_make_verify_writes_the_manual(tmp_path, capsys, monkeypatch):
-    monkeypatch.setattr(verification, "verify", verified)  # each case computed once
+    monkeypatch.setattr(verification.document, "verify", verified)  # each case computed once
     path = tmp_path / "verification.md"
     assert main(["--write", str(path)]) == 0
     text = path.read_text()
@@ -167,3 +179,100 @@ def test_make_verify_writes_the_manual(tmp_path, capsys, monkeypatch):
 def test_outcome_fields():
     o = verify(arithmetic(id="z", problem="zero", reference=0.0, compute=lambda: 1e-12))
     assert isinstance(o, Outcome) and o.passed and o.error == 1e-12  # absolute at zero
+
+
+def test_each_area_module_holds_its_areas_in_order():
+    """The areas follow the modules: no area is split between two modules."""
+    areas = [[c.area for c in m.CASES] for m in MODULES]
+    assert [a for module in areas for a in module] == [c.area for c in CASES]
+    owners = {area: {i for i, module in enumerate(areas) if area in module} for area in AREAS}
+    assert all(len(modules) == 1 for modules in owners.values()), owners
+
+
+@pytest.mark.parametrize("path", sorted(PACKAGE.glob("*.py")), ids=lambda p: p.name)
+def test_no_module_of_the_manual_is_over_800_lines(path):
+    assert len(path.read_text(encoding="utf-8").splitlines()) <= 800
+
+
+def imported_units(path: Path) -> set[str]:
+    """The aerovib units (``aero``, ``model``, ``cli``...) a module of the package imports."""
+    units = set()
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        if isinstance(node, ast.ImportFrom) and node.level == 2:
+            names = [node.module] if node.module else [a.name for a in node.names]
+            units.update(n.split(".")[0] for n in names)
+        elif isinstance(node, ast.ImportFrom) and not node.level and node.module:
+            parts = node.module.split(".")
+            units.update(parts[1:2] if parts[0] == "aerovib" else [])
+    return units
+
+
+def test_the_manual_imports_no_other_front_end():
+    """Only the layers below (physics, model) and the root's version: never the report, the
+    sweep or the CLI (tests/test_layering.py holds the layers)."""
+    used = set().union(*(imported_units(p) for p in PACKAGE.glob("*.py")))
+    assert used & {"report", "sweep", "cli"} == set()
+    assert used <= {"aero", "sdof", "mdof", "continuous", "symbolic", "harmonic", "model"} | {
+        "__version__"
+    }, used
+
+
+def example_names() -> list[str]:
+    """The examples the cases read (``example_system("NAME")``, ``example_path("NAME")``),
+    and those the shared models read."""
+    names = set()
+    for path in PACKAGE.glob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if (
+                isinstance(node, ast.Call)
+                and getattr(node.func, "id", "") in ("example_system", "example_path")
+                and node.args
+                and isinstance(node.args[0], ast.Constant)
+            ):
+                names.add(node.args[0].value)
+    return sorted(names)
+
+
+def same_value(x, y) -> bool:
+    if scipy.sparse.issparse(x) or scipy.sparse.issparse(y):
+        return scipy.sparse.issparse(x) and scipy.sparse.issparse(y) and (x != y).nnz == 0
+    return np.array_equal(x, y) if isinstance(x, np.ndarray) else x == y
+
+
+def same_system(a, b) -> bool:
+    """Every field given to the constructor equal (arrays and sparse matrices entry by entry)."""
+    fields = [f.name for f in dataclasses.fields(a) if f.init]
+    return type(a) is type(b) and all(same_value(getattr(a, n), getattr(b, n)) for n in fields)
+
+
+def test_the_cases_read_the_shared_models_from_the_examples():
+    names = example_names()
+    assert {"goland_wing", "hale_wing_flutter", "typical_section_flutter", "flap_reversal"} <= set(
+        names
+    )
+    for name in names:
+        assert example_path(name).is_file(), name
+
+
+@pytest.mark.parametrize("name", example_names())
+def test_an_example_system_is_the_one_the_loader_builds(name):
+    assert same_system(example_system(name), aerovib.load(example_path(name)).system)
+
+
+def test_example_keys_leave_out_the_kind_and_the_keys_asked_and_are_a_copy():
+    keys = example_keys("goland_wing", without=["modes"])
+    assert "kind" not in keys and "modes" not in keys and keys["chord"] == "6 ft"
+    keys["chord"] = "1 m"
+    assert example_keys("goland_wing")["chord"] == "6 ft"
+    wing = example_system("goland_wing", without=["modes"], chord="2 m")
+    assert wing.chord == pytest.approx(2.0) and wing.semispan == pytest.approx(6.096)
+
+
+def test_the_examples_are_found_inside_an_installed_package(tmp_path, monkeypatch):
+    """The wheel puts examples/ in aerovib/_examples (tests/test_install.py builds one); a
+    source checkout has them at its root."""
+    assert examples.examples_dir() == Path(aerovib.__file__).parents[2] / "examples"
+    installed = tmp_path / "site-packages" / "aerovib"
+    (installed / "_examples").mkdir(parents=True)
+    monkeypatch.setattr(examples, "_PACKAGE", installed)
+    assert examples.examples_dir() == installed / "_examples"

@@ -31,6 +31,7 @@ from rich.text import Text
 
 from . import __version__
 from .errors import AnalysisError, ModelError, OutputError, Problem
+from .model.examples import examples_dir
 
 try:  # typer >= 0.17 carries its own copy of click
     from typer._click.exceptions import UsageError
@@ -404,12 +405,6 @@ def _identify(
         written = write_outputs(result, out_dir, figure_formats=figures)
     _print_summary(result)
     _wrote(out_dir / "report.html", f" and {len(written) - 1} more files")
-
-
-def examples_dir() -> Path:
-    """Where the examples are: inside the installed package, or the source tree's examples/."""
-    packaged = Path(__file__).parent / "_examples"
-    return packaged if packaged.is_dir() else Path(__file__).resolve().parents[2] / "examples"
 
 
 def _title(path: Path) -> str:

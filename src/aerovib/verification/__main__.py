@@ -1,0 +1,7 @@
+"""``python -m aerovib.verification [--write PATH]``: run the manual (:func:`document.main`)."""
+
+import sys
+
+from .document import main
+
+sys.exit(main())

@@ -1,0 +1,134 @@
+"""A reference case of the verification manual, and running one.
+
+A case is a problem with a known answer, computed through aerovib's public API. Every case,
+in every area module, keeps this contract:
+
+1. It is built with keywords only (``Case(id=..., problem=..., reference=..., ...)``): eleven
+   fields, none of them positional, so that a case reads as the row of the manual it becomes.
+2. ``id`` is unique in the manual, short and stable: it names the test
+   (``tests/test_verification.py::test_reference_case[id]``), so it never changes once
+   published.
+3. ``problem`` states what is computed with its data; ``source`` names the book, paper, table
+   or equation the ``reference`` comes from, or says it is a closed form.
+4. ``reference`` is the value as printed in the source, or its closed form (or defining
+   equation) evaluated apart from the code it checks; where a case compares two of
+   aerovib's methods (a state-space flutter speed against p-k), the reference is their
+   ratio, 1, and ``source`` says so.
+5. ``tolerance`` is the largest error the reference supports: half a unit of its last printed
+   digit (:func:`digits`), :data:`CLOSED_FORM` for a closed form, the reading precision of a
+   value read off a figure, or a bound the ``source`` states with its reason (a
+   finite-element or integration accuracy, the spread between published models). It is
+   relative, or absolute when ``absolute`` (tables printed to a fixed number of decimals)
+   or when the reference is zero.
+6. ``compute()`` takes no argument and returns aerovib's value as a number, through the
+   public API (``aerovib.Wing``, ``aerovib.flutter_analysis``...). The work happens when the
+   case runs, so a computation that fails is a failed outcome, not an import error.
+7. ``value`` says what aerovib's number is, ``"exact"`` or ``"approximate"`` (no default),
+   and ``method`` says in a few words how it is computed; both are printed in the manual.
+8. A case shares models through :mod:`aerovib.verification.models`: a model that ships in
+   ``examples/`` is read from there, never copied.
+
+:func:`verify` runs a case into an :class:`Outcome`; an exception is a failed outcome with
+its message, never a crash of the manual.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Literal
+
+__all__ = ["CLOSED_FORM", "VALUE_KINDS", "Case", "Outcome", "digits", "verify"]
+
+VALUE_KINDS = ("exact", "approximate")
+"""What aerovib's value of a case is (:attr:`Case.value`)."""
+
+CLOSED_FORM = 1e-9
+"""Relative tolerance of a closed-form reference (round-off of a few operations)."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class Case:
+    """One reference case (the contract is in :mod:`aerovib.verification.case`).
+
+    Attributes
+    ----------
+    id : str
+        Short unique name (test ids, anchors).
+    area : str
+        The part of aerovib it checks (``"sdof forced"``, ``"typical section"``...).
+    problem : str
+        What is computed, with its data.
+    source : str
+        Book, section, table or equation; or the closed form.
+    reference : float
+        The reference value.
+    compute : callable
+        ``compute()`` returns aerovib's value (through the public API).
+    tolerance : float
+        The largest error accepted: relative, or absolute when ``absolute``.
+    unit : str
+        Unit of the values (SI).
+    absolute : bool
+        Compare absolute errors (tables given to a fixed number of decimals).
+    value : {"exact", "approximate"}
+        What aerovib's value is: ``"exact"`` when it is a closed form, or the root of the
+        defining equation found to round-off or to an iteration tolerance far below
+        ``tolerance``; ``"approximate"`` when it carries a truncation, mesh, fit or
+        approximate-theory error by design (finite elements, assumed modes, modal truncation,
+        Rayleigh, Dunkerley, Ritz, matrix iteration, equivalent viscous damping, rational-
+        function fits). Every case states it (no default).
+    method : str
+        How aerovib gets its value, in a few words (``"closed form"``, ``"root of the
+        frequency equation"``, ``"finite elements, 40 elements"``...).
+    """
+
+    id: str
+    area: str
+    problem: str
+    source: str
+    reference: float
+    compute: Callable[[], float]
+    tolerance: float
+    unit: str = ""
+    absolute: bool = False
+    value: Literal["exact", "approximate"]
+    method: str
+
+    def __post_init__(self) -> None:
+        if self.value not in VALUE_KINDS:
+            raise ValueError(f"case {self.id}: value must be one of {VALUE_KINDS}")
+        if not self.method.strip():
+            raise ValueError(f"case {self.id}: method must say how the value is computed")
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """A case run: aerovib's value, its error (relative or absolute) and the verdict."""
+
+    case: Case
+    value: float | None
+    error: float | None
+    passed: bool
+    message: str = ""
+
+
+def verify(case: Case) -> Outcome:
+    """Run one case; an exception is a failed case with its message, not a crash."""
+    try:
+        value = float(case.compute())
+    except Exception as error:  # the manual reports it
+        return Outcome(case, None, None, False, f"{type(error).__name__}: {error}")
+    diff = abs(value - case.reference)
+    error = diff if case.absolute or case.reference == 0 else diff / abs(case.reference)
+    return Outcome(case, value, error, bool(error <= case.tolerance))
+
+
+def digits(value: float, significant: int) -> float:
+    """Half a unit in the last of ``significant`` printed digits of ``value`` (absolute).
+
+    >>> digits(48.1523, 6)   # printed to 4 decimals
+    5e-05
+    """
+    return 0.5 * 10.0 ** (math.floor(math.log10(abs(value))) - significant + 1)
