@@ -84,3 +84,9 @@ def test_pip_install_then_run_an_example_elsewhere(tmp_path):
     kt = 80e9 * math.pi * 0.003**4 / 32
     wn = data["system"]["properties"]["natural_frequency_rad_s"]
     assert wn == pytest.approx(math.sqrt(kt / 0.05), rel=1e-12)
+
+    # the verification manual reads its shared models (here the Goland wing) from the
+    # examples the wheel installs inside the package
+    case = "next(c for c in CASES if c.id == 'wing-divergence')"
+    check = f"from aerovib.verification import CASES, verify; assert verify({case}).passed"
+    run(python, "-c", check, cwd=work, env=env)
