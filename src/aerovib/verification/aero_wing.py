@@ -167,6 +167,11 @@ def _tip_loss_divergence_exact() -> float:
     return lam * wing.torsional_stiffness / (e * wing.chord * 2 * math.pi * wing.semispan**2)
 
 
+_BANERJEE = (48.1523, 95.7026, 243.735)
+"""The Goland wing's first three frequencies in vacuo [rad/s], six digits: the exact
+clamped-free frequency equation of the coupled bending-torsion beam (Banerjee 1989)."""
+
+
 CASES: tuple[Case, ...] = (
     Case(
         id="wing-divergence",
@@ -240,13 +245,13 @@ CASES: tuple[Case, ...] = (
             "Sound Vib. 129(3), 1989): 48.1523, 95.7026, 243.735 rad/s (7.66, 15.23, 38.79 Hz)",
             reference=printed,
             compute=(lambda n=n: _coupled_wing()[n]),
-            tolerance=digits(printed, significant),
+            tolerance=digits(printed, 6),
             unit="rad/s",
             absolute=True,
             value="approximate",
             method="assumed modes 12+12",
         )
-        for n, printed, significant in ((0, 48.1523, 6), (1, 95.7026, 6), (2, 243.735, 6))
+        for n, printed in enumerate(_BANERJEE)
     ),
     Case(
         id="wing-goland-flutter-patil",
@@ -312,13 +317,13 @@ CASES: tuple[Case, ...] = (
             "Sound Vib. 129(3), 1989): 48.1523, 95.7026, 243.735 rad/s",
             reference=printed,
             compute=(lambda n=n: _fe_goland()[n]),
-            tolerance=digits(printed, significant),
+            tolerance=digits(printed, 6),
             unit="rad/s",
             absolute=True,
             value="approximate",
             method="finite elements, 40 elements",
         )
-        for n, printed, significant in ((0, 48.1523, 6), (1, 95.7026, 6), (2, 243.735, 6))
+        for n, printed in enumerate(_BANERJEE)
     ),
     *(
         Case(

@@ -121,36 +121,27 @@ def _timoshenko(method: str) -> float:
     return beam.modes(count=1, method=method, **tolerance).natural_frequencies_rad_s[0]
 
 
-def _timoshenko_closed_form() -> float:
-    """The lower root of Han, Benaroya & Wei's eq. 53 for n = 1 (a quadratic in w^2)."""
-    e, g, rho, kappa = 210e9, 80e9, 7850.0, 5 / 6
+def _han_benaroya_wei(shear_modulus: float) -> tuple[float, float]:
+    """The two roots w of Han, Benaroya & Wei's eq. 53 for n = 1 (a quadratic in w^2) of the
+    stocky beam: the bending one, and the upper one of the second spectrum."""
+    e, g, rho, kappa = 210e9, shear_modulus, 7850.0, 5 / 6
     area, inertia, k = 0.01, 0.1**4 / 12, math.pi / 0.5
     kga = kappa * g * area
     a = rho * area * rho * inertia
     b = rho * area * (e * inertia * k**2 + kga) + rho * inertia * kga * k**2
     c = kga * e * inertia * k**4
-    return math.sqrt(2 * c / (b + math.sqrt(b * b - 4 * a * c)))
+    root = math.sqrt(b * b - 4 * a * c)
+    return math.sqrt(2 * c / (b + root)), math.sqrt((b + root) / (2 * a))
 
 
-_ISSUE_BEAM = {**_STOCKY, "theory": "timoshenko", "shear_coefficient": 5 / 6}
+_STOCKY_TIMOSHENKO = {**_STOCKY, "theory": "timoshenko", "shear_coefficient": 5 / 6}
 
 
 def _timoshenko_mode(boundary: str, mode: int, **changes: Any) -> float:
     beam = aerovib().Beam(
-        **(_ISSUE_BEAM | {"boundary": boundary, "shear_modulus": 210e9 / 2.6} | changes)
+        **(_STOCKY_TIMOSHENKO | {"boundary": boundary, "shear_modulus": 210e9 / 2.6} | changes)
     )
     return beam.modes(count=mode).natural_frequencies_rad_s[mode - 1]
-
-
-def _timoshenko_upper_root() -> float:
-    """The upper root of Han, Benaroya & Wei's eq. 53 for n = 1, G = E / 2.6."""
-    e, g, rho, kappa = 210e9, 210e9 / 2.6, 7850.0, 5 / 6
-    area, inertia, k = 0.01, 0.1**4 / 12, math.pi / 0.5
-    kga = kappa * g * area
-    a = rho * area * rho * inertia
-    b = rho * area * (e * inertia * k**2 + kga) + rho * inertia * kga * k**2
-    c = kga * e * inertia * k**4
-    return math.sqrt((b + math.sqrt(b * b - 4 * a * c)) / (2 * a))
 
 
 def _cutoff() -> float:
@@ -492,7 +483,7 @@ CASES: tuple[Case, ...] = (
         problem="stocky steel beam 0.5 m, 0.1 m square (L/h = 5), pinned-pinned, Timoshenko "
         "(kappa = 5/6): w_1",
         source="Han, Benaroya & Wei, J. Sound Vib. 225 (1999) 935, eq. 53 (lower root)",
-        reference=_timoshenko_closed_form(),
+        reference=_han_benaroya_wei(80e9)[0],
         compute=lambda: _timoshenko("analytic"),
         tolerance=CLOSED_FORM,
         unit="rad/s",
@@ -505,7 +496,7 @@ CASES: tuple[Case, ...] = (
         problem="the same beam by Timoshenko finite elements (tolerance 1e-8): w_1",
         source="Han, Benaroya & Wei, J. Sound Vib. 225 (1999) 935, eq. 53; Friedman & Kosmatka, "
         "Comput. Struct. 47 (1993) 473 (the element); tolerance: the accuracy asked",
-        reference=_timoshenko_closed_form(),
+        reference=_han_benaroya_wei(80e9)[0],
         compute=lambda: _timoshenko("fem"),
         tolerance=1e-8,
         unit="rad/s",
@@ -532,7 +523,7 @@ CASES: tuple[Case, ...] = (
         problem="the same beam: w_8, the upper root of the n = 1 quadratic (second spectrum)",
         source="Han, Benaroya & Wei, J. Sound Vib. 225 (1999) 935, eq. 53, upper root (exact: "
         "closed form)",
-        reference=_timoshenko_upper_root(),
+        reference=_han_benaroya_wei(210e9 / 2.6)[1],
         compute=lambda: _timoshenko_mode("pinned-pinned", 8),
         tolerance=CLOSED_FORM,
         unit="rad/s",
