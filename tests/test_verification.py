@@ -269,9 +269,12 @@ def test_example_keys_leave_out_the_kind_and_the_keys_asked_and_are_a_copy():
 
 
 def test_the_examples_are_found_inside_an_installed_package(tmp_path, monkeypatch):
-    """The wheel puts examples/ in aerovib/_examples (tests/test_install.py builds one); a
-    source checkout has them at its root."""
-    assert examples.examples_dir() == Path(aerovib.__file__).parents[2] / "examples"
+    """The wheel puts examples/ in aerovib/_examples (tests/test_install.py builds one and runs
+    a case that reads it); a source checkout has them at its root, beside src/."""
+    checkout = tmp_path / "checkout" / "src" / "aerovib"
+    checkout.mkdir(parents=True)
+    monkeypatch.setattr(examples, "_PACKAGE", checkout)
+    assert examples.examples_dir() == tmp_path / "checkout" / "examples"
     installed = tmp_path / "site-packages" / "aerovib"
     (installed / "_examples").mkdir(parents=True)
     monkeypatch.setattr(examples, "_PACKAGE", installed)
