@@ -94,7 +94,9 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     The exit code is 1 when a case fails (``make verify`` stops), 0 otherwise.
     """
-    parser = argparse.ArgumentParser(description="aerovib's verification manual")
+    parser = argparse.ArgumentParser(
+        prog="python -m aerovib.verification", description="aerovib's verification manual"
+    )
     parser.add_argument("--write", type=Path, help="write the manual (Markdown) to this file")
     args = parser.parse_args(argv)
     outcomes = [verify(c) for c in CASES]
