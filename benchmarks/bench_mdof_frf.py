@@ -35,8 +35,8 @@ def sparse_chain(quick: bool) -> Row:
 
     t_ours, r = best_of(ours)
     w = r.frequency_rad_s
-    M, K, C = (sp.csc_matrix(a) for a in (system.mass_matrix, system.stiffness_matrix,
-                                          system.damping_matrix))  # fmt: skip
+    M, K, C = (sp.csc_matrix(a) for a in (system.M, system.K,
+                                          system.C))  # fmt: skip
     f = np.zeros(n)
     f[-1] = 1.0
 
@@ -61,7 +61,7 @@ def dense_model(quick: bool) -> Row:
     K = 1e4 * (np.diag(np.full(n, 2.0)) - np.diag(np.ones(n - 1), 1) - np.diag(np.ones(n - 1), -1))
     K += 10.0 * (a @ a.T) / n
     damping = {"rayleigh": {"alpha": 0.5, "beta": 1e-4}}
-    C = MDOF(mass_matrix=M, stiffness_matrix=K, damping=damping).damping_matrix
+    C = MDOF(mass_matrix=M, stiffness_matrix=K, damping=damping).C
 
     def ours():  # a new system each time: its modes are not cached between calls
         system = MDOF(mass_matrix=M, stiffness_matrix=K, damping=damping)

@@ -37,7 +37,7 @@ def run(quick: bool = False) -> list[Row]:
     n = 500 if quick else 2000
     chain = {"count": n, "mass": 1.0, "stiffness": 1.0}
     sparse = MDOF(chain=chain)
-    K, M = sparse.stiffness_matrix.toarray(), sparse.mass_matrix.toarray()
+    K, M = sparse.K.toarray(), sparse.M.toarray()
 
     def baseline_dense():  # frequencies and mode shapes, as the modal analysis gives
         values, _ = la.eigh(K, M, subset_by_index=[0, 9])
@@ -74,7 +74,7 @@ def run(quick: bool = False) -> list[Row]:
 
     big = 30_000 if quick else 1_000_000
     system = MDOF(chain={"count": big, "mass": 1.0, "stiffness": 1.0})
-    Kb, Mb = system.stiffness_matrix, system.mass_matrix
+    Kb, Mb = system.K, system.M
     v0 = np.random.default_rng(0).standard_normal(big)
 
     def baseline_sparse():

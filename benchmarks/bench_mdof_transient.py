@@ -39,13 +39,13 @@ def run(quick: bool = False) -> list[Row]:
     assert system.damping_kind == "general"
     outputs = [n - 1, n // 2]
     t = np.linspace(0.0, DURATION, points)
-    ss = state_matrices(system.mass_matrix, system.damping_matrix, system.stiffness_matrix, [n - 1])
+    ss = state_matrices(system.M, system.C, system.K, [n - 1])
     a, b = ss.A, ss.B[:, 0]
 
     # the exact solution at a few times: x_s + [I 0] e^{At} (z0 - z_s)
     f = np.zeros(n)
     f[-1] = FORCE
-    xs = np.linalg.solve(system.stiffness_matrix, f)
+    xs = np.linalg.solve(system.K, f)
     check = np.linspace(0, points - 1, 41).astype(int)
     dz = np.concatenate([-xs, np.zeros(n)])
     reference = np.array([scipy.linalg.expm(a * t[k]) @ dz for k in check]).T[outputs]

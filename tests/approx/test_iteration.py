@@ -86,7 +86,7 @@ def test_converges_to_the_modal_result_on_random_chains(system):
     # at the rate rho = (w_i / w_i+1)^2 (a component: over sqrt(m_min)); 10x that, and 1e-8.
     # Hypothesis found w3 = 10.98, w4 = 11.02 rad/s (rho = 0.993): 4.3e-8, within 1.4e-8 x 3.2
     w = modes.frequencies_rad_s
-    m_min = float(np.min(np.diag(system.mass_matrix)))
+    m_min = float(np.min(np.diag(system.M)))
     for i in range(count):
         rho = (w[i] / w[i + 1]) ** 2 if i + 1 < system.dof else 0.0
         bound = 10 * 1e-10 * rho / (1 - rho) / math.sqrt(m_min) + 1e-8
@@ -133,12 +133,12 @@ def test_highest_mode_with_a_bad_start():
 def test_sturm_count():
     modes = undamped_modes(CHAIN).eigenvalues
     for sigma in (0.1, 0.5, 2.0, 4.0):
-        assert sturm_count(CHAIN.stiffness_matrix, CHAIN.mass_matrix, sigma) == np.sum(
+        assert sturm_count(CHAIN.K, CHAIN.M, sigma) == np.sum(
             modes < sigma
         )
     big = MDOF(chain={"count": 5000, "mass": 1, "stiffness": 1, "ends": "fixed-free"})
     lam = 4 * np.sin((2 * np.arange(1, 4) - 1) * math.pi / (2 * (2 * 5000 + 1))) ** 2
-    assert sturm_count(big.stiffness_matrix, big.mass_matrix, (lam[1] + lam[2]) / 2) == 2
+    assert sturm_count(big.K, big.M, (lam[1] + lam[2]) / 2) == 2
 
 
 @pytest.mark.parametrize(
@@ -197,5 +197,5 @@ def test_close_frequencies_converge_to_the_stated_shape_accuracy():
     exact = undamped_modes(system)
     shape = aligned(r.mode_shapes[2], exact.shapes[:, 2])
     rho = (exact.frequencies_rad_s[2] / exact.frequencies_rad_s[3]) ** 2
-    error = np.sqrt((r.mode_shapes[2] - shape) @ system.mass_matrix @ (r.mode_shapes[2] - shape))
+    error = np.sqrt((r.mode_shapes[2] - shape) @ system.M @ (r.mode_shapes[2] - shape))
     assert error <= 10 * 1e-10 * rho / (1 - rho)

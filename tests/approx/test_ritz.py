@@ -203,8 +203,8 @@ def test_mdof_krylov_vectors():
 def test_mdof_given_vectors():
     s = MDOF(masses=[1, 1, 1], stiffness_matrix=[[2, -1, 0], [-1, 2, -1], [0, -1, 1]])
     V = np.array([[1, 2, 3], [1, 0, -1]], float).T
-    Kr = V.T @ s.stiffness_matrix @ V
-    Mr = V.T @ s.mass_matrix @ V
+    Kr = V.T @ s.K @ V
+    Mr = V.T @ s.M @ V
     r = rayleigh_ritz(s, vectors=V.T.tolist())
     np.testing.assert_allclose(
         r.natural_frequencies_rad_s, np.sqrt(la.eigh(Kr, Mr, eigvals_only=True)), rtol=1e-12

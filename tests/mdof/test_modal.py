@@ -211,7 +211,7 @@ def test_repeated_frequencies_give_an_orthonormal_basis():
         [k / m, (k + 3 * c) / m, (k + 3 * c) / m]
     )
     phi = r.mode_shapes.T
-    assert phi.T @ s.mass_matrix @ phi == pytest.approx(np.eye(3), abs=1e-13)
+    assert phi.T @ s.M @ phi == pytest.approx(np.eye(3), abs=1e-13)
     assert r.orthogonality_error < 1e-13
 
 
@@ -245,7 +245,7 @@ def test_proportional_matrix_gives_the_same_ratios_as_the_rayleigh_route():
         ],
     }
     rayleigh = MDOF(**base, damping={"rayleigh": {"alpha": alpha, "beta": beta}})
-    matrix = MDOF(**base, damping_matrix=rayleigh.damping_matrix)
+    matrix = MDOF(**base, damping_matrix=rayleigh.C)
     assert matrix.damping_kind == "proportional" and rayleigh.damping_kind == "rayleigh"
     a, b = modal_analysis(rayleigh), modal_analysis(matrix)
     w = a.natural_frequencies_rad_s
@@ -291,7 +291,7 @@ def test_complex_modes_of_a_non_proportional_system_are_the_polynomial_roots():
     assert c.damping_ratios == pytest.approx(-upper[order].real / np.abs(upper[order]), rel=1e-10)
     # each shape solves (M s^2 + C s + K) x = 0
     for lam, x in zip(c.poles, c.mode_shapes, strict=True):
-        D = s.mass_matrix * lam**2 + s.damping_matrix * lam + s.stiffness_matrix
+        D = s.M * lam**2 + s.C * lam + s.K
         assert np.linalg.norm(D @ x) < 1e-10 * np.linalg.norm(D)
     r = modal_analysis(s)
     assert modal_damping_ratios(s, undamped_modes(s)) is None
@@ -312,11 +312,11 @@ def test_sparse_complex_modes_agree_with_dense(monkeypatch):
     base = MDOF(chain={"count": n, "mass": 1.0, "stiffness": 100.0})
     tip = sp.csr_matrix(([0.5], ([n - 1], [n - 1])), shape=(n, n))
     s = MDOF(
-        mass_matrix=base.mass_matrix, stiffness_matrix=base.stiffness_matrix, damping_matrix=tip
+        mass_matrix=base.M, stiffness_matrix=base.K, damping_matrix=tip
     )
     dense = MDOF(
-        mass_matrix=base.mass_matrix.toarray(),
-        stiffness_matrix=base.stiffness_matrix.toarray(),
+        mass_matrix=base.M.toarray(),
+        stiffness_matrix=base.K.toarray(),
         damping_matrix=tip.toarray(),
     )
     a = complex_modes(s, count=4)
@@ -333,8 +333,8 @@ def test_sparse_proportional_complex_modes_from_the_undamped_modes(monkeypatch):
     damping = {"rayleigh": {"alpha": 3 * w1, "beta": 1e-3}}  # mode 1 overdamped (zeta ~ 1.5)
     s = MDOF(chain=chain, damping=damping)
     dense = MDOF(
-        mass_matrix=s.mass_matrix.toarray(),
-        stiffness_matrix=s.stiffness_matrix.toarray(),
+        mass_matrix=s.M.toarray(),
+        stiffness_matrix=s.K.toarray(),
         damping=damping,
     )
     a, b = complex_modes(s, count=5), complex_modes(dense)
@@ -354,7 +354,7 @@ def test_principal_coordinates_diagonalize_m_and_k():
     assert p.mass_matrix == pytest.approx(np.eye(2), abs=1e-13)
     assert p.stiffness_matrix == pytest.approx(np.diag(w2), abs=1e-13)
     x = np.array([0.3, -0.7])
-    assert p.to_physical(p.to_principal(x, s.mass_matrix)) == pytest.approx(x, rel=1e-12)
+    assert p.to_physical(p.to_principal(x, s.M)) == pytest.approx(x, rel=1e-12)
     assert s.principal_coordinates().natural_frequencies_rad_s == pytest.approx(np.sqrt(w2))
 
 
@@ -443,7 +443,7 @@ def test_million_dof_chain_from_python_and_the_cli(tmp_path):
     n = 1_000_000
     w, _ = chain_closed_form(n, "fixed-free", modes=10)
     s = MDOF(chain={"count": n, "mass": "1 kg", "stiffness": "1 N/m"})
-    assert s.stiffness_matrix.nnz == 3 * n - 2  # memory linear in the DOFs
+    assert s.K.nnz == 3 * n - 2  # memory linear in the DOFs
     # the modes are solved once, through the command line (the same modal_analysis)
     model = tmp_path / "chain.toml"
     model.write_text(
@@ -535,7 +535,7 @@ def test_strain_factor_rigid_body_modes_come_from_the_spring_graph():
     assert r.rigid_body_modes == 2
     assert np.all(r.natural_frequencies_rad_s[:2] == 0.0)
     assert r.natural_frequencies_rad_s[2] ** 2 == pytest.approx(4.0 * 3.0 / 2.0, rel=1e-14)
-    K = s.stiffness_matrix
+    K = s.K
     assert np.linalg.norm(K @ r.mode_shapes[:2].T) < 1e-14  # the rigid shapes have no strain
     # a tiny elastic frequency beside a rigid mode stays elastic: m2 = 1e300
     heavy = MDOF(

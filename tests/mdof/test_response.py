@@ -365,7 +365,7 @@ def test_modal_and_direct_frf_agree(data, n, alpha, beta):
     )
     w = np.linspace(0.1, 40, 97)
     full = np.arange(n)
-    hd = receptance_direct(M, s.damping_matrix, K, w, full, full)
+    hd = receptance_direct(M, s.C, K, w, full, full)
     b = modal_basis(s)
     hm = receptance_modal(w, b.frequencies, b.shapes, b.damping, full, full)
     scale = np.abs(hd).max()
@@ -386,10 +386,10 @@ def test_truncated_modal_frf_with_residual_matches_direct():
     ins, outs = np.array([n - 1]), np.array([0, n // 2, n - 1])
     w10 = 200 * math.sin(19 * math.pi / (2 * (2 * n + 1)))  # the tenth mode of the chain
     w = np.linspace(0, 1.5 * w10, 301)
-    hd = receptance_direct(s.mass_matrix, s.damping_matrix, s.stiffness_matrix, w, ins, outs)
+    hd = receptance_direct(s.M, s.C, s.K, w, ins, outs)
     trunc = modal_basis(s, 40)
     assert not trunc.complete
-    res = residual_flexibility(s.mass_matrix, s.stiffness_matrix, trunc.shapes, ins, outs)
+    res = residual_flexibility(s.M, s.K, trunc.shapes, ins, outs)
     with_res = receptance_modal(w, trunc.frequencies, trunc.shapes, trunc.damping, ins, outs, res)
     static = receptance_modal(
         w, trunc.frequencies, trunc.shapes, trunc.damping, ins, outs, (res[0], 0 * res[1])
@@ -401,7 +401,7 @@ def test_truncated_modal_frf_with_residual_matches_direct():
     # at w = 0 the static correction makes the truncated sum exact: H(0) = K^-1
     np.testing.assert_allclose(with_res[0], hd[0], rtol=1e-10)
     # the sum of the residual and the kept modes' static part is K^-1 itself (exact identity)
-    kinv = np.linalg.inv(s.stiffness_matrix.toarray())
+    kinv = np.linalg.inv(s.K.toarray())
     kept = (trunc.shapes[outs] / trunc.frequencies**2) @ trunc.shapes[ins].T
     np.testing.assert_allclose(res[0] + kept, kinv[np.ix_(outs, ins)], rtol=1e-10)
 
@@ -416,9 +416,9 @@ def test_frf_auto_truncates_a_big_sparse_model():
     w10 = 2 * 100 * math.sin(19 * math.pi / (2 * (2 * n + 1)))
     assert w[-1] == pytest.approx(1.5 * w10, rel=1e-8)
     hd = receptance_direct(
-        s.mass_matrix,
-        s.damping_matrix,
-        s.stiffness_matrix,
+        s.M,
+        s.C,
+        s.K,
         w[::20],
         np.array([n - 1]),
         np.array([0, n - 1]),
@@ -436,9 +436,9 @@ def test_free_free_truncated_residual_uses_a_shift():
     assert b.shift < 0 and b.frequencies[0] == 0
     ins, outs = np.array([0]), np.array([0, n - 1])
     w = np.linspace(1.0, 0.5 * b.frequencies[-1], 200)
-    res = residual_flexibility(s.mass_matrix, s.stiffness_matrix, b.shapes, ins, outs, b.shift)
+    res = residual_flexibility(s.M, s.K, b.shapes, ins, outs, b.shift)
     hm = receptance_modal(w, b.frequencies, b.shapes, b.damping, ins, outs, res)
-    hd = receptance_direct(s.mass_matrix, None, s.stiffness_matrix, w, ins, outs)
+    hd = receptance_direct(s.M, None, s.K, w, ins, outs)
     assert np.max(np.abs(hm - hd) / np.abs(hd).max(axis=0)) < 1e-5
 
 
@@ -521,8 +521,8 @@ def test_time_response_truncated_with_residual():
     assert cut.modes == 20 and cut.residual and not ref.residual
     b = modal_basis(s, 20)
     r0, _ = residual_flexibility(
-        s.mass_matrix,
-        s.stiffness_matrix,
+        s.M,
+        s.K,
         b.shapes,
         np.array([n - 1]),
         np.array([n - 1, n // 2]),
@@ -719,17 +719,17 @@ def test_sparse_direct_solve_matches_dense():
     s = chain(n, damping=1.0)
     w = np.linspace(0, 150, 7)
     ins, outs = np.array([0, n - 1]), np.arange(n)
-    hs = receptance_direct(s.mass_matrix, s.damping_matrix, s.stiffness_matrix, w, ins, outs)
+    hs = receptance_direct(s.M, s.C, s.K, w, ins, outs)
     hd = receptance_direct(
-        s.mass_matrix.toarray(),
-        s.damping_matrix.toarray(),
-        s.stiffness_matrix.toarray(),
+        s.M.toarray(),
+        s.C.toarray(),
+        s.K.toarray(),
         w,
         ins,
         outs,
     )
     np.testing.assert_allclose(hs, hd, rtol=1e-10)
-    assert sp.issparse(s.mass_matrix)
+    assert sp.issparse(s.M)
 
 
 def test_two_storey_building_response_example():
@@ -1020,8 +1020,8 @@ def test_general_damping_sparse_chain_truncated_with_residual():
     assert cut.method == full.method == "state_space"
     modes = s.undamped_modes(count=20)
     r0, _ = residual_flexibility(
-        s.mass_matrix,
-        s.stiffness_matrix,
+        s.M,
+        s.K,
         modes.shapes,
         np.array([n - 1]),
         np.array([n - 1, n // 2]),
@@ -1210,8 +1210,8 @@ def test_time_response_base_acceleration_three_dof_against_a_state_space_referen
     s = MDOF(masses=masses, springs=springs, dampers=dampers)  # general damping
     table = {"time": [0.0, 0.5, 1.0, 3.0], "value": [0.0, 4.0, -2.0, -2.0]}
     r = time_response(s, base_acceleration=table, duration=3.0, points=3001)
-    M, K = s.mass_matrix, s.stiffness_matrix
-    C = s.damping_matrix
+    M, K = s.M, s.K
+    C = s.C
     ones = np.ones(3)
 
     def ground(t):
@@ -1312,8 +1312,8 @@ def test_forcing_pulse_three_dof_against_the_matrix_exponential(general):
     f0, td = 5.0, 0.3
     r = forced_response(s, force={"pulse": "rectangular", "amplitude": f0, "duration": td},
                         dof=2, duration=2.0)  # fmt: skip
-    M, K = s.mass_matrix, s.stiffness_matrix
-    C = s.damping_matrix
+    M, K = s.M, s.K
+    C = s.C
     a = state_matrices(M, C, K).A
     b = np.r_[np.zeros(3), np.linalg.solve(M, np.array([0, 0, f0]))]
 
@@ -1339,7 +1339,7 @@ def test_forcing_periodic_three_dof_is_the_long_time_response(general):
     force = {"periodic": {"wave": "triangle", "amplitude": amp, "period": tau}}
     r = forced_response(s, force=force, dof=1, duration=tau)
     assert r.response_synthesis_error <= 1e-6 and r.period == tau
-    M, K, C = s.mass_matrix, s.stiffness_matrix, s.damping_matrix
+    M, K, C = s.M, s.K, s.C
     b = np.array([0.0, 1.0, 0.0])
 
     def rhs(t, u):
@@ -1435,7 +1435,7 @@ def test_shock_spectrum_two_dof_undamped_rectangular_pulse_closed_form():
         s, base_acceleration={"pulse": "rectangular", "amplitude": a0, "duration": td},
         duration=3.0,
     )  # fmt: skip
-    M, K = s.mass_matrix, s.stiffness_matrix
+    M, K = s.M, s.K
     lam, phi = scipy.linalg.eigh(K, M)
     w = np.sqrt(lam)
     gamma = phi.T @ M @ np.ones(2)

@@ -9,9 +9,13 @@ References:
 - classical damping iff C M^-1 K = K M^-1 C (Caughey & O'Kelly, J. Appl. Mech. 32, 1965).
 """
 
+import dataclasses
 import gzip
 import json
 import math
+import os
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -33,9 +37,9 @@ RAO_5_3 = {
 
 def test_springs_between_dofs_and_ground():
     s = MDOF(**RAO_5_3)
-    assert np.array_equal(s.mass_matrix, np.diag([10.0, 1.0]))
-    assert np.array_equal(s.stiffness_matrix, [[35.0, -5.0], [-5.0, 5.0]])
-    assert s.damping_matrix is None and s.damping_kind == "none"
+    assert np.array_equal(s.M, np.diag([10.0, 1.0]))
+    assert np.array_equal(s.K, [[35.0, -5.0], [-5.0, 5.0]])
+    assert s.C is None and s.damping_kind == "none"
     assert s.dof == 2 and not s.is_sparse
     assert s.static_coupling and not s.dynamic_coupling
 
@@ -54,9 +58,9 @@ def test_a_graph_with_element_forms_and_repeated_springs():
         dampers=[{"between": [1, "ground"], "damping": "3 N s/m"}],
     )
     K = np.array([[5600.0, -5000.0, -500.0], [-5000.0, 6000.0, -1000.0], [-500.0, -1000.0, 1500.0]])
-    assert np.array_equal(s.stiffness_matrix, K)
-    assert np.array_equal(np.diag(s.mass_matrix), [1.0, 2.0, 2.0])  # 1 + 3/3
-    assert np.array_equal(s.damping_matrix, np.diag([0.0, 3.0, 0.0]))
+    assert np.array_equal(s.K, K)
+    assert np.array_equal(np.diag(s.M), [1.0, 2.0, 2.0])  # 1 + 3/3
+    assert np.array_equal(s.C, np.diag([0.0, 3.0, 0.0]))
     assert s.damping_kind == "general"
 
 
@@ -78,7 +82,7 @@ def test_rotational_dofs_take_rotational_units():
         ],
     )
     kt = 80e9 * math.pi * 0.01**4 / 32
-    assert s.stiffness_matrix[0, 0] == pytest.approx(kt + 50, rel=1e-12)
+    assert s.K[0, 0] == pytest.approx(kt + 50, rel=1e-12)
 
 
 @pytest.mark.parametrize(
@@ -87,25 +91,25 @@ def test_rotational_dofs_take_rotational_units():
 )
 def test_chain_is_built_sparse(ends, diagonal):
     s = MDOF(chain={"count": 4, "mass": "2 kg", "stiffness": "3 N/m", "ends": ends})
-    assert s.is_sparse and sp.issparse(s.stiffness_matrix)
-    K = s.stiffness_matrix.toarray()
+    assert s.is_sparse and sp.issparse(s.K)
+    K = s.K.toarray()
     assert np.array_equal(np.diag(K), 3.0 * np.array(diagonal))
     assert np.array_equal(np.diag(K, 1), [-3.0] * 3)
-    assert np.array_equal(s.mass_matrix.toarray(), 2 * np.eye(4))
-    assert s.damping_matrix is None
+    assert np.array_equal(s.M.toarray(), 2 * np.eye(4))
+    assert s.C is None
 
 
 def test_chain_dampers_are_stiffness_proportional():
     s = MDOF(chain={"count": 5, "mass": 1, "stiffness": 100, "damping": 2})
     assert s.damping_kind == "rayleigh"
     assert s.rayleigh == RayleighDamping(0.0, 0.02)
-    assert np.allclose(s.damping_matrix.toarray(), 0.02 * s.stiffness_matrix.toarray())
+    assert np.allclose(s.C.toarray(), 0.02 * s.K.toarray())
 
 
 def test_big_chain_memory_is_linear():
     s = MDOF(chain={"count": 200_000, "mass": 1, "stiffness": 1})
-    assert s.stiffness_matrix.nnz == 3 * 200_000 - 2
-    assert s.mass_matrix.nnz == 200_000
+    assert s.K.nnz == 3 * 200_000 - 2
+    assert s.M.nnz == 200_000
 
 
 def test_arrays_and_sparse_matrices_from_python():
@@ -113,7 +117,7 @@ def test_arrays_and_sparse_matrices_from_python():
     s = MDOF(mass_matrix=M, stiffness_matrix=K, damping_matrix=0.1 * K)
     assert s.damping_kind == "proportional"
     t = MDOF(mass_matrix=sp.csr_matrix(M), stiffness_matrix=K)
-    assert t.is_sparse and sp.issparse(t.stiffness_matrix)  # one storage for all
+    assert t.is_sparse and sp.issparse(t.K)  # one storage for all
     assert t.static_coupling and not t.dynamic_coupling
 
 
@@ -122,7 +126,7 @@ def test_matrix_entries_with_units():
         mass_matrix=[["1000 kg", 0], [0, "810 kg*m^2"]],
         stiffness_matrix=[["40 kN/m", "15 kN"], ["15 kN", "67.5 kN*m"]],
     )
-    assert np.array_equal(s.stiffness_matrix, [[40e3, 15e3], [15e3, 67.5e3]])
+    assert np.array_equal(s.K, [[40e3, 15e3], [15e3, 67.5e3]])
     with pytest.raises(ModelError, match=r"mass_matrix: an entry must be in kg"):
         MDOF(mass_matrix=[["1 m"]], stiffness_matrix=[[1]])
 
@@ -136,7 +140,7 @@ def test_coupling_flags():
 
 def test_matrix_market_and_npz_files(tmp_path):
     n = 50
-    K = MDOF(chain={"count": n, "mass": 1, "stiffness": 4}).stiffness_matrix
+    K = MDOF(chain={"count": n, "mass": 1, "stiffness": 4}).K
     scipy.io.mmwrite(tmp_path / "K.mtx", K, symmetry="symmetric")
     with open(tmp_path / "K.mtx", "rb") as f, gzip.open(tmp_path / "Kz.mtx.gz", "wb") as g:
         g.write(f.read())
@@ -148,7 +152,7 @@ def test_matrix_market_and_npz_files(tmp_path):
             stiffness_matrix={"file": str(tmp_path / name)},
             damping_matrix={"file": str(tmp_path / "C.npy")},
         )
-        assert s.is_sparse and (s.stiffness_matrix != K).nnz == 0
+        assert s.is_sparse and (s.K != K).nnz == 0
         assert s.damping_kind == "proportional"
 
 
@@ -161,7 +165,7 @@ def test_matrices_file_round_trip(tmp_path):
         found["damping_matrix"], np.ndarray
     )
     s = MDOF(matrices=str(path))
-    assert (s.stiffness_matrix != K).nnz == 0 and s.damping_kind == "proportional"
+    assert (s.K != K).nnz == 0 and s.damping_kind == "proportional"
     np.savez(tmp_path / "bad.npz", mass_matrix=np.eye(2), extra=np.eye(2))
     with pytest.raises(ModelError, match=r"^matrices: holds arrays extra that are not"):
         MDOF(matrices=str(tmp_path / "bad.npz"))
@@ -189,7 +193,7 @@ stiffness_matrix = [[2, -1], [-1, 1]]
     model = loads(
         '[system]\nkind = "mdof"\nmatrices = "chain.npz"\n', source=str(folder / "b.toml")
     )
-    assert np.array_equal(model.system.stiffness_matrix, [[2.0, -1.0], [-1.0, 1.0]])
+    assert np.array_equal(model.system.K, [[2.0, -1.0], [-1.0, 1.0]])
     with pytest.raises(ModelError, match=r"\[system\]\.mass_matrix: no such file: 'nope.mtx'"):
         loads(text.replace("M.mtx", "nope.mtx"), source=str(folder / "a.toml"))
 
@@ -209,7 +213,7 @@ def test_rayleigh_fit_closed_form():
         damping={"rayleigh": {"ratios": [z1, z2], "frequencies": ["1 Hz", "10 Hz"]}},
     )
     assert s.damping_kind == "rayleigh"
-    assert np.allclose(s.damping_matrix, r.alpha * s.mass_matrix + r.beta * s.stiffness_matrix)
+    assert np.allclose(s.C, r.alpha * s.M + r.beta * s.K)
     given = MDOF(**RAO_5_3, damping={"rayleigh": {"alpha": 0.1, "beta": "2 ms"}})
     assert given.rayleigh == RayleighDamping(0.1, 0.002)
 
@@ -219,7 +223,7 @@ def test_modal_damping_matrix_reproduces_the_ratios():
     assert s.damping_kind == "modal" and s.modal_damping == (0.02, 0.05)
     w = np.sqrt([2.5, 6.0])
     phi = s.undamped_modes().shapes
-    assert np.diag(phi.T @ s.damping_matrix @ phi) == pytest.approx(2 * np.array([0.02, 0.05]) * w)
+    assert np.diag(phi.T @ s.C @ phi) == pytest.approx(2 * np.array([0.02, 0.05]) * w)
     assert s._commutes()  # the modal damping matrix is classical
 
 
@@ -240,7 +244,7 @@ def test_damping_kind(damping, kind):
 
 def test_sparse_damping_kind_by_probing():
     base = MDOF(chain={"count": 500, "mass": 1, "stiffness": 10})
-    K, M = base.stiffness_matrix, base.mass_matrix
+    K, M = base.K, base.M
     assert MDOF(mass_matrix=M, stiffness_matrix=K, damping_matrix=0.01 * K + M).damping_kind == (
         "proportional"
     )
@@ -473,3 +477,115 @@ def test_a_solved_system_pickles_without_its_factorization():
     assert "pencil" not in t.__dict__ and t.properties().natural_frequencies_rad_s == pytest.approx(
         w
     )
+
+
+# -- a system keeps its inputs: dataclasses.replace builds the changed system -------------------
+
+
+def _two_dof_chain_frequencies(m: float, k: float) -> np.ndarray:
+    """Two equal masses m, springs k from ground to mass 0 and between the masses:
+    w^2 = (k / m) (3 -+ sqrt 5) / 2 (Rao, 6th ed., section 5.3, the characteristic equation
+    m^2 w^4 - 3 k m w^2 + k^2 = 0)."""
+    return np.sqrt(k / m * (3 - np.array([1, -1]) * math.sqrt(5)) / 2)
+
+
+CHAIN_2 = {
+    "masses": [1, 1],
+    "springs": [{"between": [0, "ground"], "stiffness": 50}, {"between": [0, 1], "stiffness": 50}],
+}
+
+
+def _frequencies(s: MDOF) -> np.ndarray:
+    return s.properties().natural_frequencies_rad_s
+
+
+def test_the_inputs_stay_as_given_and_the_matrices_have_their_own_names():
+    s = MDOF(**CHAIN_2)
+    assert s.masses == [1.0, 1.0] and s.mass_matrix is None and s.stiffness_matrix is None
+    assert np.array_equal(s.M, np.eye(2)) and np.array_equal(s.K, [[100, -50], [-50, 50]])
+    assert s.C is None and s.damping_matrix is None
+
+
+def test_replace_masses_of_a_chain_gives_the_closed_form_frequencies():
+    s = MDOF(**CHAIN_2)
+    assert _frequencies(s) == pytest.approx(_two_dof_chain_frequencies(1, 50), rel=1e-12)
+    heavy = dataclasses.replace(s, masses=[2, 2])
+    assert heavy.masses == [2.0, 2.0] and np.array_equal(heavy.M, 2 * np.eye(2))
+    assert _frequencies(heavy) == pytest.approx(_two_dof_chain_frequencies(2, 50), rel=1e-12)
+    assert _frequencies(s) == pytest.approx(_two_dof_chain_frequencies(1, 50), rel=1e-12)
+
+
+def test_replace_on_matrices_on_a_uniform_chain_and_on_damping():
+    s = MDOF(mass_matrix=np.eye(2), stiffness_matrix=[[100, -50], [-50, 50]])
+    heavy = dataclasses.replace(s, mass_matrix=2 * np.eye(2))
+    assert _frequencies(heavy) == pytest.approx(_two_dof_chain_frequencies(2, 50), rel=1e-12)
+    named = dataclasses.replace(s, coordinates=["x1", "x2"])
+    assert named.coordinates == ["x1", "x2"] and np.array_equal(named.K, s.K)
+
+    chain = MDOF(chain={"count": 2, "mass": 1, "stiffness": 50})
+    assert _frequencies(chain) == pytest.approx(_two_dof_chain_frequencies(1, 50), rel=1e-12)
+    heavier = dataclasses.replace(chain, chain={"count": 2, "mass": 2, "stiffness": 50})
+    assert _frequencies(heavier) == pytest.approx(_two_dof_chain_frequencies(2, 50), rel=1e-12)
+
+    damped = dataclasses.replace(MDOF(**CHAIN_2), damping={"modal": [0.05, 0.02]})
+    assert damped.damping_kind == "modal"
+    w = _two_dof_chain_frequencies(1, 50)
+    assert damped.properties().damping_ratios == pytest.approx([0.05, 0.02], rel=1e-10)
+    phi = damped.undamped_modes().shapes
+    assert np.diag(phi.T @ damped.C @ phi) == pytest.approx(2 * np.array([0.05, 0.02]) * w)
+
+
+def test_replace_on_matrix_market_and_npz_inputs(tmp_path):
+    K = sp.csr_matrix([[100.0, -50.0], [-50.0, 50.0]])
+    scipy.io.mmwrite(tmp_path / "M.mtx", sp.identity(2, format="csr"), symmetry="symmetric")
+    scipy.io.mmwrite(tmp_path / "M2.mtx", 2 * sp.identity(2, format="csr"), symmetry="symmetric")
+    scipy.io.mmwrite(tmp_path / "K.mtx", K, symmetry="symmetric")
+    s = MDOF(
+        mass_matrix={"file": str(tmp_path / "M.mtx")},
+        stiffness_matrix={"file": str(tmp_path / "K.mtx")},
+    )
+    assert _frequencies(s) == pytest.approx(_two_dof_chain_frequencies(1, 50), rel=1e-12)
+    heavy = dataclasses.replace(s, mass_matrix={"file": str(tmp_path / "M2.mtx")})
+    assert _frequencies(heavy) == pytest.approx(_two_dof_chain_frequencies(2, 50), rel=1e-12)
+    named = dataclasses.replace(s, coordinates=["a", "b"])
+    assert _frequencies(named) == pytest.approx(_two_dof_chain_frequencies(1, 50), rel=1e-12)
+
+    save_matrices(tmp_path / "one.npz", np.eye(2), K)
+    save_matrices(tmp_path / "two.npz", 2 * np.eye(2), K)
+    f = MDOF(matrices=str(tmp_path / "one.npz"))
+    assert f.matrices == tmp_path / "one.npz" and f.mass_matrix is None
+    assert _frequencies(f) == pytest.approx(_two_dof_chain_frequencies(1, 50), rel=1e-12)
+    g = dataclasses.replace(f, matrices=str(tmp_path / "two.npz"))
+    assert _frequencies(g) == pytest.approx(_two_dof_chain_frequencies(2, 50), rel=1e-12)
+    h = dataclasses.replace(f, coordinates=["a", "b"])
+    assert _frequencies(h) == pytest.approx(_two_dof_chain_frequencies(1, 50), rel=1e-12)
+
+
+def test_replace_reports_a_conflict_of_sources():
+    with pytest.raises(ModelError, match="^mass_matrix: give one of masses, mass_matrix$"):
+        dataclasses.replace(MDOF(**CHAIN_2), mass_matrix=np.eye(2))
+
+
+BUILD = """
+import sys
+from aerovib.mdof import MDOF
+MDOF(masses=[1, 1], springs=[{"between": [0, "ground"], "stiffness": 1},
+     {"between": [0, 1], "stiffness": 1}], damping={"modal": [0.02]})
+MDOF(mass_matrix=[[1, 0], [0, 1]], stiffness_matrix=[[2, -1], [-1, 1]],
+     damping={"rayleigh": {"alpha": 0.1, "beta": 0.01}})
+MDOF(chain={"count": 5000, "mass": 1, "stiffness": 1, "damping": 0.1})
+print(" ".join(sorted(m for m in sys.modules if m.startswith("aerovib"))))
+"""
+
+
+def test_building_a_system_imports_no_analysis_module():
+    """Building validates and assembles (mdof.system, numerics.eigen); modal damping's C is
+    built from the modes on first use, so not even a modal-damping system loads mdof.modal."""
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)}
+    found = subprocess.run(
+        [sys.executable, "-c", BUILD], capture_output=True, text=True, check=True, env=env
+    ).stdout.split()
+    assert "aerovib.mdof.system" in found
+    mdof = [m for m in found if m.startswith("aerovib.mdof.")]
+    assert mdof == ["aerovib.mdof.system"], mdof
+    assert not [m for m in found if m.startswith(("aerovib.sdof", "aerovib.model"))]

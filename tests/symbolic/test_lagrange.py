@@ -200,8 +200,8 @@ def test_two_dof_chain_matches_mdof_to_round_off():
         ],
     )
     ours, theirs = lagrange_modes(s), modal_analysis(mdof)
-    np.testing.assert_allclose(s.mass_matrix, mdof.mass_matrix, rtol=0, atol=1e-14)
-    np.testing.assert_allclose(s.stiffness_matrix, mdof.stiffness_matrix, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(s.mass_matrix, mdof.M, rtol=0, atol=1e-14)
+    np.testing.assert_allclose(s.stiffness_matrix, mdof.K, rtol=0, atol=1e-12)
     np.testing.assert_allclose(
         ours.natural_frequencies_rad_s, theirs.natural_frequencies_rad_s, rtol=1e-13
     )
@@ -305,7 +305,7 @@ def test_damped_two_dof_chain_has_the_mdof_damping_matrix():
         ],
         dampers=[{"between": [0, "ground"], "damping": 0.4}, {"between": [0, 1], "damping": 0.3}],
     )
-    np.testing.assert_allclose(s.damping_matrix, mdof.damping_matrix, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(s.damping_matrix, mdof.C, rtol=0, atol=1e-15)
     ours, theirs = lagrange_modes(s), modal_analysis(mdof)
     np.testing.assert_allclose(ours.damping_ratios, theirs.damping_ratios, rtol=1e-10)
     np.testing.assert_allclose(ours.poles, theirs.poles, rtol=1e-10)

@@ -93,7 +93,7 @@ def require_supported(
 def stiffness_solver(system: MDOF, method: str) -> Callable[[np.ndarray], np.ndarray]:
     """b -> K^-1 b for an mdof system with a positive definite K (ModelError otherwise)."""
     require_supported(system, method)
-    K = system.stiffness_matrix
+    K = system.K
     if system.is_sparse:
         factor = system.pencil.factor(0.0)
         return factor.solve
@@ -311,7 +311,7 @@ class DunkerleyResult(Result):
 def _mdof_terms(system: MDOF) -> tuple[list[str], np.ndarray, np.ndarray]:
     n = system.dof
     solve = stiffness_solver(system, "dunkerley")
-    M = system.mass_matrix
+    M = system.M
     a = np.empty(n)  # the influence coefficients a_ii = (K^-1)_ii
     d = np.empty(n)  # D_ii = sum_k (K^-1)_ik M_ki: column i of K^-1 is its row i
     block = 256

@@ -360,7 +360,7 @@ def matrix_iteration(
     require_supported(system, "matrix_iteration")
     mdof = isinstance(system, MDOF)
     if mdof:
-        K, M = system.stiffness_matrix, system.mass_matrix
+        K, M = system.K, system.M
         problem = _Problem(K, M, _solver(K), _solver(M))
         n = system.dof
         model = None

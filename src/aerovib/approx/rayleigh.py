@@ -140,7 +140,7 @@ def _project(K: np.ndarray, M: np.ndarray, rigid: int) -> tuple[float, float]:
 
 
 def _mdof(system: MDOF, shape: Any, reference: Reference) -> dict[str, Any]:
-    K, M, n = system.stiffness_matrix, system.mass_matrix, system.dof
+    K, M, n = system.K, system.M, system.dof
     rigid = reference.rigid_body_modes
     if isinstance(shape, str):
         require_supported(system, "the static shape", key="shape", hint="give a shape")

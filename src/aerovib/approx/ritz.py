@@ -667,7 +667,7 @@ def _krylov(system: MDOF, terms: int) -> np.ndarray:
     from .dunkerley import stiffness_solver
 
     solve = stiffness_solver(system, "rayleigh_ritz")
-    M = system.mass_matrix
+    M = system.M
     x = solve(M @ np.ones(system.dof))
     vectors = [x / math.sqrt(x @ (M @ x))]
     for _ in range(terms - 1):
@@ -732,7 +732,7 @@ def _ritz_problems(system: Any, settings: Mapping[str, Any]) -> list[Problem]:
 
 def _given_vectors(system: MDOF, vectors: list[list[float]]) -> np.ndarray:
     X = np.array(vectors, float).T
-    G = X.T @ (system.mass_matrix @ X)
+    G = X.T @ (system.M @ X)
     eig = np.linalg.eigvalsh((G + G.T) / 2)
     if eig[0] <= 1e-12 * eig[-1]:
         raise ModelError(Problem("vectors", "are linearly dependent (or one is zero)"))
@@ -787,8 +787,8 @@ def rayleigh_ritz(
             X, name = _given_vectors(system, vectors), "vectors"
         else:
             X, name = _krylov(system, terms), "krylov"
-        K = X.T @ (system.stiffness_matrix @ X)
-        M = X.T @ (system.mass_matrix @ X)
+        K = X.T @ (system.K @ X)
+        M = X.T @ (system.M @ X)
         K, M = (K + K.T) / 2, (M + M.T) / 2
         description = (
             "the given vectors"

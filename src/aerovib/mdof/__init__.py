@@ -1,66 +1,99 @@
-"""Multi-degree-of-freedom systems: assembly, modal analysis, damping, complex modes.
+"""Multi-degree-of-freedom systems: assembly, modal analysis, damping, complex modes, response.
 
 The system and modal API (see :mod:`aerovib.mdof.system` and :mod:`aerovib.mdof.modal`):
 
-* ``MDOF`` (kind ``mdof``): ``mass_matrix``, ``stiffness_matrix``, ``damping_matrix`` (dense
-  ndarrays, or scipy.sparse CSR for chains and big models; C None when undamped), ``dof``,
-  ``is_sparse``, ``damping_kind``, ``rayleigh``, ``modal_damping``, ``pencil``;
+* ``MDOF`` (kind ``mdof``): its fields are the inputs as given; the assembled ``M``, ``K``,
+  ``C`` (dense ndarrays, or scipy.sparse CSR for chains and big models; C None when
+  undamped), ``dof``, ``is_sparse``, ``damping_kind``, ``rayleigh``, ``modal_damping``,
+  ``pencil``;
 * ``undamped_modes(system, count=None, sigma=None) -> Modes`` (shapes (dof, n),
   mass-normalized), ``modal_damping_ratios(system, modes)``, ``complex_modes(system)``,
   ``modal_analysis`` (analysis ``modes``) ``-> ModalResult``, ``principal_coordinates``,
   ``mac``, ``RayleighDamping.fit``, ``save_matrices`` / ``load_matrices``.
+
+Each public name is imported from its module on first use (PEP 562), so that building a
+system loads no analysis module.
 """
 
-from .absorber import AbsorberDesign, den_hartog_damping, den_hartog_tuning, vibration_absorber
-from .modal import (
-    ComplexModes,
-    ModalResult,
-    Modes,
-    PrincipalCoordinates,
-    complex_modes,
-    mac,
-    modal_analysis,
-    modal_damping_ratios,
-    principal_coordinates,
-    undamped_modes,
-)
-from .response import (
-    FrequencyResponse,
-    HarmonicResponse,
-    MDOFFreeResponse,
-    TimeResponse,
-    frequency_response,
-    time_response,
-)
-from .statespace import StateSpace, to_statespace
-from .system import MDOF, MDOFProperties, RayleighDamping, load_matrices, save_matrices
+from __future__ import annotations
 
-__all__ = [
-    "MDOF",
-    "AbsorberDesign",
-    "ComplexModes",
-    "FrequencyResponse",
-    "HarmonicResponse",
-    "MDOFFreeResponse",
-    "MDOFProperties",
-    "ModalResult",
-    "Modes",
-    "PrincipalCoordinates",
-    "RayleighDamping",
-    "StateSpace",
-    "TimeResponse",
-    "complex_modes",
-    "den_hartog_damping",
-    "den_hartog_tuning",
-    "frequency_response",
-    "load_matrices",
-    "mac",
-    "modal_analysis",
-    "modal_damping_ratios",
-    "principal_coordinates",
-    "save_matrices",
-    "time_response",
-    "to_statespace",
-    "undamped_modes",
-    "vibration_absorber",
-]
+import importlib
+from typing import TYPE_CHECKING, Any
+
+_FROM: dict[str, tuple[str, ...]] = {
+    "absorber": (
+        "AbsorberDesign",
+        "den_hartog_damping",
+        "den_hartog_tuning",
+        "vibration_absorber",
+    ),
+    "modal": (
+        "ComplexModes",
+        "ModalResult",
+        "Modes",
+        "PrincipalCoordinates",
+        "complex_modes",
+        "mac",
+        "modal_analysis",
+        "modal_damping_ratios",
+        "principal_coordinates",
+        "undamped_modes",
+    ),
+    "response": (
+        "FrequencyResponse",
+        "HarmonicResponse",
+        "MDOFFreeResponse",
+        "TimeResponse",
+        "frequency_response",
+        "time_response",
+    ),
+    "statespace": ("StateSpace", "to_statespace"),
+    "system": ("MDOF", "MDOFProperties", "RayleighDamping", "load_matrices", "save_matrices"),
+}
+_MODULE_OF = {name: module for module, names in _FROM.items() for name in names}
+
+__all__ = sorted(_MODULE_OF)
+
+
+def __getattr__(name: str) -> Any:
+    module = _MODULE_OF.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    found = getattr(importlib.import_module(f".{module}", __name__), name)
+    globals()[name] = found
+    return found
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *__all__})
+
+
+if TYPE_CHECKING:
+    from .absorber import (
+        AbsorberDesign,
+        den_hartog_damping,
+        den_hartog_tuning,
+        vibration_absorber,
+    )
+    from .modal import (
+        ComplexModes,
+        ModalResult,
+        Modes,
+        PrincipalCoordinates,
+        complex_modes,
+        mac,
+        modal_analysis,
+        modal_damping_ratios,
+        principal_coordinates,
+        undamped_modes,
+    )
+    from .response import (
+        FrequencyResponse,
+        HarmonicResponse,
+        MDOFFreeResponse,
+        TimeResponse,
+        frequency_response,
+        time_response,
+    )
+    from .statespace import StateSpace, to_statespace
+    from .system import MDOF, MDOFProperties, RayleighDamping, load_matrices, save_matrices

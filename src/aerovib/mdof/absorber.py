@@ -345,8 +345,8 @@ def vibration_absorber(
 
     count = None if not system.is_sparse else min(n + 1, mode + 3)
     pairs = eigensolve(
-        _bordered(system.stiffness_matrix, dof, k2),
-        _bordered(system.mass_matrix, dof, 0.0, m2),
+        _bordered(system.K, dof, k2),
+        _bordered(system.M, dof, 0.0, m2),
         count=count,
     )
     natural = np.sqrt(np.maximum(pairs.eigenvalues, 0.0))

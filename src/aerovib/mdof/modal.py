@@ -162,6 +162,20 @@ def undamped_modes(system: MDOF, count: int | None = None, sigma: float | None =
         raise ModelError(problems)
     if count is None:
         count = _default_count(system)
+    damping = None
+    if system.damping_kind in ("proportional", "modal"):
+        damping = system.C  # modal damping: built from (and caching) the modes it needs
+    return solved_modes(system, count, sigma, damping)
+
+
+def solved_modes(
+    system: MDOF, count: int | None, sigma: float | None = None, damping: Any = None
+) -> Modes:
+    """The modes of :func:`undamped_modes` (``count`` None: all), cached on the system.
+
+    A repeated frequency's basis is rotated to diagonalize ``damping`` when it is given (a
+    proportional C); :attr:`MDOF.C` of modal damping is built from the unrotated modes.
+    """
     key = ("modes", count, sigma)
     cache = system._cache
     if key not in cache:
@@ -175,8 +189,8 @@ def undamped_modes(system: MDOF, count: int | None = None, sigma: float | None =
         except (np.linalg.LinAlgError, spla.ArpackNoConvergence, spla.ArpackError) as error:
             raise AnalysisError(f"the eigen-solver failed: {error}") from None
         vectors = pairs.vectors
-        if system.damping_kind in ("proportional", "modal") and system.damping_matrix is not None:
-            vectors = _diagonalize_clusters(pairs.eigenvalues, vectors, system.damping_matrix)
+        if damping is not None:
+            vectors = _diagonalize_clusters(pairs.eigenvalues, vectors, damping)
         cache[key] = Modes(
             frequencies_rad_s=np.sqrt(np.maximum(pairs.eigenvalues, 0.0)),
             shapes=vectors,
@@ -213,7 +227,7 @@ def _diagonalize_clusters(eigenvalues: np.ndarray, vectors: np.ndarray, C: Any) 
 
 
 def _projected_damping(system: MDOF, modes: Modes) -> np.ndarray:
-    P = modes.shapes.T @ (system.damping_matrix @ modes.shapes)
+    P = modes.shapes.T @ (system.C @ modes.shapes)
     return (P + P.T) / 2
 
 
@@ -317,8 +331,8 @@ def complex_modes(system: MDOF, count: int | None = None) -> ComplexModes:
     (10.0, 0.1)
     """
     n = system.dof
-    M, K = system.mass_matrix, system.stiffness_matrix
-    C = system.damping_matrix
+    M, K = system.M, system.K
+    C = system.C
     sparse_big = system.is_sparse and n > eigen.DENSE_SIZE
     if C is not None and not isinstance(C, np.ndarray) and not sp.issparse(C):
         C = C @ np.eye(n) if not sparse_big else C  # modal damping operator (dense: small)
@@ -589,7 +603,7 @@ def modal_analysis(
     w, phi = modes.frequencies_rad_s, modes.shapes
     error = modes.orthogonality_error
     if math.isnan(error):
-        M, K = system.mass_matrix, system.stiffness_matrix
+        M, K = system.M, system.K
         error = eigen.orthogonality(modes.eigenvalues, phi, K @ phi, M @ phi)
     peak = np.max(np.abs(phi), axis=0)
     masses = 1.0 / peak**2
@@ -667,11 +681,11 @@ def principal_coordinates(system: MDOF) -> PrincipalCoordinates:
     """
     modes = undamped_modes(system)
     phi = modes.shapes
-    C = system.damping_matrix
+    C = system.C
     return PrincipalCoordinates(
         transformation=phi,
-        mass_matrix=phi.T @ (system.mass_matrix @ phi),
-        stiffness_matrix=phi.T @ (system.stiffness_matrix @ phi),
+        mass_matrix=phi.T @ (system.M @ phi),
+        stiffness_matrix=phi.T @ (system.K @ phi),
         damping_matrix=None if C is None else phi.T @ (C @ phi),
         natural_frequencies_rad_s=modes.frequencies_rad_s,
     )

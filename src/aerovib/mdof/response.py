@@ -512,12 +512,12 @@ def receptance_estimated(
     auto = method == "auto"
     if auto:
         small = not system.is_sparse and system.dof <= DIRECT_LIMIT
-        damped = system.damping_matrix is not None
+        damped = system.C is not None
         method = "direct" if kind == "general" or (small and damped) else "modal"
     w = np.asarray(frequencies, dtype=float)
     shape = (w.size, len(outputs), len(inputs))
     if method == "direct":
-        if _operator(system.damping_matrix):
+        if _operator(system.C):
             raise ModelError(Problem("method", _DIRECT_NEEDS_MATRIX))
         return Receptance(
             _direct(system, w, inputs, outputs), "direct", None, np.zeros(shape), w.size
@@ -530,12 +530,12 @@ def receptance_estimated(
         h, error = _modal_receptance(system, basis, w, inputs, outputs)
         bad = np.any(error > tolerance * np.abs(h), axis=(1, 2))
         kept = basis.frequencies.size
-        more = _operator(system.damping_matrix) and kept < min(system.dof, MODAL_MAX)
+        more = _operator(system.C) and kept < min(system.dof, MODAL_MAX)
         if not (auto and bad.any() and more):
             break
         count = min(system.dof, 2 * kept, MODAL_MAX)
     used, direct = "modal", 0
-    if auto and bad.any() and not _operator(system.damping_matrix):
+    if auto and bad.any() and not _operator(system.C):
         h[bad] = _direct(system, w[bad], inputs, outputs)
         error[bad] = 0.0
         direct = int(bad.sum())
@@ -545,9 +545,9 @@ def receptance_estimated(
 
 def _direct(system: MDOF, w: np.ndarray, inputs: np.ndarray, outputs: np.ndarray) -> np.ndarray:
     return receptance_direct(
-        system.mass_matrix,
-        system.damping_matrix,
-        system.stiffness_matrix,
+        system.M,
+        system.C,
+        system.K,
         w,
         inputs,
         outputs,
@@ -563,11 +563,11 @@ def _modal_receptance(
     if not basis.complete:
         solve = _solver(system, basis.shift)
         if solve is None:
-            k = system.stiffness_matrix
-            solve = _spd_solver(k - basis.shift * system.mass_matrix if basis.shift else k)
+            k = system.K
+            solve = _spd_solver(k - basis.shift * system.M if basis.shift else k)
         residual = residual_flexibility(
-            system.mass_matrix,
-            system.stiffness_matrix,
+            system.M,
+            system.K,
             basis.shapes,
             inputs,
             outputs,
@@ -585,7 +585,7 @@ def _modal_receptance(
 def _damping_slope(system: MDOF, basis: ModalBasis) -> float | None:
     """sup c_r / w_r^2 over the modes left out (above w_top), or None when unknown."""
     top = float(basis.frequencies.max())
-    if system.damping_matrix is None:
+    if system.C is None:
         return 0.0
     rayleigh = system.rayleigh
     if rayleigh is not None:
@@ -656,7 +656,7 @@ def _residual_diagonals(
     F_2 = x_j^T M x_j >= 0; 16 eps of the full flexibility is added for their round-off.
     """
     eps = np.finfo(float).eps
-    m = system.mass_matrix
+    m = system.M
     a = 1.0 / (basis.frequencies**2 - basis.shift)
     f1, f2 = np.empty(dofs.size), np.empty(dofs.size)
     batch = max(1, min(256, _CHUNK // system.dof))
@@ -736,14 +736,14 @@ def _rigid(wr: np.ndarray) -> np.ndarray:
 
 def _modal_damping(system: MDOF, wr: np.ndarray, shapes: np.ndarray) -> np.ndarray:
     """c_r = phi_r^T C phi_r = 2 zeta_r w_r (0 undamped); C is diagonal in the modes."""
-    if system.damping_matrix is None:
+    if system.C is None:
         return np.zeros(wr.size)
     if system.damping_kind == "general":
         raise ModelError(
             "modal superposition needs proportional damping; this system's damping is "
             "general (non-proportional)"
         )
-    return np.einsum("ir,ir->r", shapes, np.asarray(system.damping_matrix @ shapes))
+    return np.einsum("ir,ir->r", shapes, np.asarray(system.C @ shapes))
 
 
 # -- free response ---------------------------------------------------------------------------
@@ -920,9 +920,9 @@ def free_vibration(
         from .statespace import state_space_free_response
 
         x, v = state_space_free_response(
-            system.mass_matrix,
-            system.damping_matrix,
-            system.stiffness_matrix,
+            system.M,
+            system.C,
+            system.K,
             x0,
             v0,
             float(t[1] - t[0]),
@@ -932,7 +932,7 @@ def free_vibration(
         return MDOFFreeResponse("state_space", None, outputs, t, x, v, _peaks(x))
     basis = modal_basis(system, modes)
     x, v = modal_free_response(
-        basis.frequencies, basis.shapes, basis.damping, system.mass_matrix, x0, v0, t, outputs
+        basis.frequencies, basis.shapes, basis.damping, system.M, x0, v0, t, outputs
     )
     return MDOFFreeResponse("modal", basis.frequencies.size, outputs, t, x, v, _peaks(x))
 
@@ -1036,8 +1036,8 @@ def support_load(system: MDOF, influence: np.ndarray) -> tuple[np.ndarray, np.nd
     ed., section 9.4, support excitation; for a spring network K r is each mass's ground
     stiffness, the springs between masses cancelling). C r is None without damping.
     """
-    k_r = np.asarray(system.stiffness_matrix @ influence, dtype=float)
-    c = system.damping_matrix
+    k_r = np.asarray(system.K @ influence, dtype=float)
+    c = system.C
     return k_r, None if c is None else np.asarray(c @ influence, dtype=float)
 
 
@@ -1095,13 +1095,13 @@ def harmonic_response(
         k_r, c_r = support_load(system, influence)
         ground = base_amplitude * (k_r + (0.0 if c_r is None else 1j * frequency * c_r))
         f = f + ground
-    if _operator(system.damping_matrix):  # modal damping of a sparse model: by its modes
+    if _operator(system.C):  # modal damping of a sparse model: by its modes
         forced = np.flatnonzero(f)
         h, _, _ = receptance(system, np.array([frequency]), forced, np.arange(n), "modal")
         x = h[0] @ f[forced]
     else:
         x = harmonic_solve(
-            system.mass_matrix, system.damping_matrix, system.stiffness_matrix, f, frequency
+            system.M, system.C, system.K, f, frequency
         )
     relative = None
     if base_amplitude is not None:
@@ -1259,7 +1259,7 @@ def _frf_problems(system: MDOF, settings: Mapping[str, Any]) -> list[Problem]:
     if ins is not None and outs is not None:
         problems += _size_problems(ins * outs, settings["points"])
     method = settings["method"]
-    if method == "direct" and _operator(system.damping_matrix):
+    if method == "direct" and _operator(system.C):
         problems.append(Problem("method", _DIRECT_NEEDS_MATRIX))
     if method == "modal" and system.damping_kind == "general":
         problems.append(Problem("method", _MODAL_NEEDS_PROPORTIONAL + "'direct'"))
@@ -1683,7 +1683,7 @@ def time_response(
         times, values = base_history
         influence = np.ones(n) if base_influence is None else base_influence
         ground_a = np.interp(t, times, values)
-        inertia = np.asarray(system.mass_matrix @ influence, dtype=float)
+        inertia = np.asarray(system.M @ influence, dtype=float)
         ground = (influence, ground_a, *support_motion(ground_a, dt))
     forced_dofs = {e["dof"] for e in forces}
     if ground is not None:
@@ -1751,7 +1751,7 @@ def _superpose(
     else:
         basis = modal_basis(system, count)
         wr, shapes, complete, shift = basis.frequencies, basis.shapes, basis.complete, basis.shift
-        mass = system.mass_matrix
+        mass = system.M
         q, qd = second_order_response(
             wr**2,
             basis.damping,
@@ -1766,8 +1766,8 @@ def _superpose(
     correct = not complete and forced.size > 0
     if correct:
         r = residual_flexibility(
-            system.mass_matrix,
-            system.stiffness_matrix,
+            system.M,
+            system.K,
             shapes,
             forced,
             outputs,
@@ -1833,14 +1833,14 @@ def coupled_modal_response(
     from .statespace import state_matrices
 
     m = frequencies.size
-    damping = system.damping_matrix
+    damping = system.C
     modal_damping = np.zeros((m, m)) if damping is None else shapes.T @ np.asarray(damping @ shapes)
     a = state_matrices(np.eye(m), modal_damping, np.diag(frequencies**2)).A
     decoupled = block_diagonalize(a)
     b = np.vstack([np.zeros((m, forced.size)), shapes[forced].T])
     rows = shapes[outputs]
     c = scipy.linalg.block_diag(rows, rows)
-    mass = system.mass_matrix
+    mass = system.M
     z0 = np.concatenate([shapes.T @ (mass @ x0), shapes.T @ (mass @ v0)])
     given = forced.size > 0
     y = state_space_response(

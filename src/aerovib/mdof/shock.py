@@ -177,7 +177,7 @@ def shock_spectrum(
     zeta_r = basis.damping / (2 * wr)
     if base:
         iota = np.ones(n) if base_influence is None else base_influence
-        load_shape = -np.asarray(system.mass_matrix @ iota, dtype=float)
+        load_shape = -np.asarray(system.M @ iota, dtype=float)
     else:
         load_shape = np.zeros(n)
         if distribution is None:
@@ -206,8 +206,8 @@ def shock_spectrum(
     if not basis.complete:
         forced = np.flatnonzero(load_shape)
         static, _ = residual_flexibility(
-            system.mass_matrix,
-            system.stiffness_matrix,
+            system.M,
+            system.K,
             shapes,
             forced,
             np.arange(n),

@@ -199,7 +199,7 @@ def to_statespace(
     ins = dof_indices(inputs, n, "inputs", default=np.arange(n))
     outs = dof_indices(outputs, n, "outputs", default=np.arange(n))
     ss = state_matrices(
-        system.mass_matrix, system.damping_matrix, system.stiffness_matrix, ins, outs, output
+        system.M, system.C, system.K, ins, outs, output
     )
     if not control:
         return ss

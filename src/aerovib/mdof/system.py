@@ -14,17 +14,22 @@ coefficients; the same for dampers and C).
 
 The API (stable; the response analyses build on it):
 
-* :class:`MDOF` (model-file kind ``mdof``). After construction ``mass_matrix``,
-  ``stiffness_matrix`` and ``damping_matrix`` hold the assembled matrices, whatever the input
-  form: dense ndarrays for small models, ``scipy.sparse`` CSR matrices for chains, sparse and
-  big (more than :data:`DENSE_LIMIT` DOFs) models; ``damping_matrix`` is None when undamped
-  (for modal damping on a sparse model it is a low-rank
-  :class:`scipy.sparse.linalg.LinearOperator`). Also ``dof``, ``is_sparse``,
+* :class:`MDOF` (model-file kind ``mdof``). Its fields are the inputs, kept as given (so
+  ``dataclasses.replace(system, masses=[2, 2])`` builds the changed system); the assembled
+  matrices, whatever the input form, are ``M``, ``K`` and ``C`` (as python-control's
+  ``StateSpace.A``): dense ndarrays for small models, ``scipy.sparse`` CSR matrices for
+  chains, sparse and big (more than :data:`DENSE_LIMIT` DOFs) models; ``C`` is None when
+  undamped (for modal damping on a sparse model it is a low-rank
+  :class:`scipy.sparse.linalg.LinearOperator`, built from the modes on first use). Also
+  ``dof``, ``is_sparse``,
   ``damping_kind`` (``"none" | "proportional" | "rayleigh" | "modal" | "general"``),
   ``rayleigh`` (a :class:`RayleighDamping` when C = alpha M + beta K), ``modal_damping``
   (the given ratios), ``static_coupling``, ``dynamic_coupling``, ``pencil`` (the
-  :class:`aerovib.numerics.eigen.Pencil`), and thin methods ``modes()``, ``undamped_modes()``,
-  ``complex_modes()``, ``principal_coordinates()``, ``properties()``.
+  :class:`aerovib.numerics.eigen.Pencil`), and one method per analysis kind (``modes()``,
+  ``free()``, ``harmonic()``, ``frf()``, ``time_response()``, ``forcing()``,
+  ``shock_spectrum()``, ``absorber()``) beside ``undamped_modes()``, ``complex_modes()``,
+  ``principal_coordinates()``, ``properties()``, ``to_statespace()``. Building a system
+  validates and assembles; it imports no analysis module.
 * :class:`RayleighDamping` with :meth:`RayleighDamping.fit` (two target damping ratios).
 * :func:`save_matrices` / :func:`load_matrices`: the ``matrices = "file.npz"`` format.
 
@@ -40,7 +45,7 @@ damping is allowed).
 >>> s = MDOF(masses=["10 kg", "1 kg"],
 ...          springs=[{"between": [0, "ground"], "stiffness": 30},
 ...                   {"between": [0, 1], "stiffness": 5}])
->>> s.stiffness_matrix
+>>> s.K
 array([[35., -5.],
        [-5.,  5.]])
 >>> s.static_coupling, s.dynamic_coupling
@@ -54,7 +59,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, Literal, NamedTuple
 
 import numpy as np
 import scipy.sparse as sp
@@ -485,142 +490,49 @@ class MDOF:
     coordinates: list[str] | None = None
 
     def __post_init__(self) -> None:
-        problems: list[Problem] = []
-        given = {
-            k
-            for k in (
-                "masses",
-                "mass_matrix",
-                "springs",
-                "stiffness_matrix",
-                "dampers",
-                "damping_matrix",
-                "damping",
-                "chain",
-                "matrices",
-            )
-            if getattr(self, k) is not None
-        }
-        from_file: dict[str, Any] = {}
-        if self.matrices is not None:
-            try:
-                from_file = load_matrices(self.matrices)
-            except (ValueError, OSError) as error:
-                raise ModelError([Problem("matrices", str(error))]) from None
-            for name in ("mass_matrix", "stiffness_matrix"):
-                if name not in from_file:
-                    problems.append(Problem("matrices", f"the file has no {name}"))
+        self._matrices  # assembles and validates: every problem of the inputs at once
 
-        def one_of(what: str, keys: Sequence[str], required: bool) -> str | None:
-            present = [k for k in keys if k in given]
-            if len(present) > 1:
-                problems.append(Problem(present[1], f"give one of {', '.join(present)}"))
-            if not present and required:
-                problems.append(
-                    Problem(keys[0], f"is required: give {what}, one of " + ", ".join(keys))
-                )
-            return present[0] if present else None
+    # -- the assembled matrices -------------------------------------------------------------
+    @cached_property
+    def _matrices(self) -> _Assembled:
+        return _assemble(self)
 
-        mass_source = one_of("the masses", ["masses", "mass_matrix", "chain", "matrices"], True)
-        stiff_source = one_of(
-            "the stiffness", ["springs", "stiffness_matrix", "chain", "matrices"], True
-        )
-        damp_keys = ["dampers", "damping_matrix", "damping"]
-        if self.chain is not None and self.chain.damping is not None:
-            damp_keys.append("chain")
-        if "damping_matrix" in from_file:
-            damp_keys.append("matrices")
-        damp_source = one_of("the damping", damp_keys, False)
-        if problems:
-            raise ModelError(problems)
+    @property
+    def M(self) -> Any:
+        """The mass matrix [kg, kg m, kg m^2]: a dense ndarray, or scipy.sparse CSR for chains,
+        sparse and big models."""
+        return self._matrices.M
 
-        # the mass matrix fixes the number of DOFs
-        if mass_source == "masses":
-            if not self.masses:
-                raise ModelError([Problem("masses", "needs at least one mass")])
-            n = len(self.masses)
-            M = _diagonal(np.asarray(self.masses, float), sparse=n > DENSE_LIMIT)
-        elif mass_source == "mass_matrix":
-            M = self.mass_matrix
-        elif mass_source == "chain":
-            M = _diagonal(np.full(self.chain.count, self.chain.mass), sparse=True)
-        else:
-            M = from_file["mass_matrix"]
-        n = M.shape[0]
-        problems += _check_matrix(M, mass_source, n)
-        if not problems and not _positive_definite(M):
-            problems.append(Problem(mass_source, "must be positive definite (the mass matrix)"))
+    @property
+    def K(self) -> Any:
+        """The stiffness matrix [N/m, N, N m], stored like :attr:`M`."""
+        return self._matrices.K
 
-        big = n > DENSE_LIMIT or sp.issparse(M)
-        if stiff_source == "springs":
-            K, found = _assemble(self.springs, "springs", "stiffness", n, big)
-            problems += found
-        elif stiff_source == "stiffness_matrix":
-            K = self.stiffness_matrix
-        elif stiff_source == "chain":
-            K = _chain_stiffness(self.chain.count, self.chain.stiffness, self.chain.ends)
-        else:
-            K = from_file.get("stiffness_matrix")
-        if K is not None and stiff_source != "springs":
-            problems += _check_matrix(K, stiff_source, n)
+    @cached_property
+    def C(self) -> Any:
+        """The damping matrix [N s/m, N s, N m s], stored like :attr:`M`; None when undamped.
 
-        C = None
-        if damp_source == "dampers":
-            C, found = _assemble(self.dampers, "dampers", "damping", n, big)
-            problems += found
-        elif damp_source == "damping_matrix":
-            C = self.damping_matrix
-            problems += _check_matrix(C, "damping_matrix", n)
-        elif damp_source == "matrices":
-            C = from_file["damping_matrix"]
-            problems += _check_matrix(C, "matrices", n)
-        elif damp_source == "chain":
-            C = (self.chain.damping / self.chain.stiffness) * K
-        if self.coordinates is not None and len(self.coordinates) != n:
-            problems.append(
-                Problem("coordinates", f"must name all {n} DOFs (got {len(self.coordinates)})")
-            )
-        seen: set[str] = set()
-        for name in self.coordinates or []:
-            if name in seen:
-                problems.append(Problem("coordinates", f"names {shown(name)} twice"))
-                break
-            seen.add(name)
-        if problems:
-            raise ModelError(problems)
-
-        # one storage for all three: sparse if any is sparse
-        if any(sp.issparse(A) for A in (M, K, C) if A is not None):
-            M, K = sp.csr_matrix(M), sp.csr_matrix(K)
-            C = sp.csr_matrix(C) if C is not None else None
-        object.__setattr__(self, "mass_matrix", M)
-        object.__setattr__(self, "stiffness_matrix", K)
-        if stiff_source in ("stiffness_matrix", "matrices"):
-            try:
-                self.pencil.shift()
-            except eigen.NotSemidefiniteError as error:
-                raise ModelError(
-                    [Problem(stiff_source, f"{error} (the stiffness matrix)")]
-                ) from None
+        Modal damping (``damping = { modal = [...] }``) is C = M (sum_j 2 zeta_j w_j phi_j
+        phi_j^T) M over the given modes (Chopra, *Dynamics of Structures*, 4th ed., section
+        11.5.1), computed from the undamped modes on first use; on a sparse model it is a
+        low-rank :class:`scipy.sparse.linalg.LinearOperator`.
+        """
         if self.damping is not None and self.damping.rayleigh is not None:
-            C = self.rayleigh.matrix(M, K)
-        object.__setattr__(self, "damping_matrix", C)
+            return self.rayleigh.matrix(self.M, self.K)
         if self.damping is not None and self.damping.modal is not None:
-            count = len(self.damping.modal)
-            if count > n:
-                raise ModelError([Problem("damping.modal", f"has {count} ratios for {n} modes")])
-            object.__setattr__(self, "damping_matrix", self._modal_damping_matrix())
+            return self._modal_damping_matrix()
+        return self._matrices.C
 
     # -- what the system is ---------------------------------------------------------------
     @property
     def dof(self) -> int:
         """Number of degrees of freedom."""
-        return self.mass_matrix.shape[0]
+        return self.M.shape[0]
 
     @property
     def is_sparse(self) -> bool:
         """True when the matrices are scipy.sparse (chains, sparse and big models)."""
-        return sp.issparse(self.mass_matrix)
+        return sp.issparse(self.M)
 
     @cached_property
     def pencil(self) -> eigen.Pencil:
@@ -632,15 +544,16 @@ class MDOF:
             second = np.array([-1 if b == "ground" else b for _, b in ends], dtype=int)
             k = np.array([e.stiffness for e in self.springs], dtype=float)
             springs = eigen.Springs(first, second, k)
-        return eigen.Pencil(self.stiffness_matrix, self.mass_matrix, springs=springs)
+        return eigen.Pencil(self.K, self.M, springs=springs)
 
     @cached_property
     def _cache(self) -> dict[Any, Any]:
         return {}
 
     def __getstate__(self) -> dict[str, Any]:
-        # the factorization and the solved modes are rebuilt when needed, not pickled
-        return {k: v for k, v in self.__dict__.items() if k not in ("pencil", "_cache")}
+        # the factorization, the solved modes and the modal damping built from them are
+        # rebuilt when needed, not pickled
+        return {k: v for k, v in self.__dict__.items() if k not in ("pencil", "_cache", "C")}
 
     @property
     def rayleigh(self) -> RayleighDamping | None:
@@ -670,12 +583,12 @@ class MDOF:
             return "rayleigh"
         if self.modal_damping is not None:
             return "modal"
-        if self.damping_matrix is None:
+        if self.C is None:
             return "none"
         return "proportional" if self._commutes() else "general"
 
     def _commutes(self) -> bool:
-        M, K, C = self.mass_matrix, self.stiffness_matrix, self.damping_matrix
+        M, K, C = self.M, self.K, self.C
         if not self.is_sparse:
             X = C @ np.linalg.solve(M, K)  # C M^-1 K; its transpose is K M^-1 C
             size = np.max(np.abs(X))
@@ -690,23 +603,22 @@ class MDOF:
     @property
     def static_coupling(self) -> bool:
         """True when K has off-diagonal terms (the coordinates are coupled by stiffness)."""
-        return _off_diagonal(self.stiffness_matrix)
+        return _off_diagonal(self.K)
 
     @property
     def dynamic_coupling(self) -> bool:
         """True when M has off-diagonal terms (coupled by inertia)."""
-        return _off_diagonal(self.mass_matrix)
+        return _off_diagonal(self.M)
 
     def _modal_damping_matrix(self) -> Any:
         """C = M (sum_j 2 zeta_j w_j phi_j phi_j^T) M over the given modes (Chopra 11.5.1)."""
-        ratios = np.asarray(self.damping.modal, float)
-        from .modal import undamped_modes
+        from .modal import solved_modes  # an analysis: on first use of C, never when built
 
-        modes = undamped_modes(self, count=len(ratios) if self.is_sparse else None)
+        ratios = np.asarray(self.damping.modal, float)
+        modes = solved_modes(self, len(ratios) if self.is_sparse else None)
         phi = modes.shapes[:, : len(ratios)]
         d = 2 * ratios * modes.frequencies_rad_s[: len(ratios)]
-        M = self.mass_matrix
-        B = M @ phi
+        B = self.M @ phi
         if not self.is_sparse:
             C = (B * d) @ B.T
             return (C + C.T) / 2
@@ -835,6 +747,144 @@ class MDOFProperties(Result):
         )
 
 
+# -- assembly ------------------------------------------------------------------------------
+
+
+class _Assembled(NamedTuple):
+    """The matrices of a system's inputs: M, K and C (None when no damping matrix is given)."""
+
+    M: Any
+    K: Any
+    C: Any
+
+
+_SOURCES = (
+    "masses",
+    "mass_matrix",
+    "springs",
+    "stiffness_matrix",
+    "dampers",
+    "damping_matrix",
+    "damping",
+    "chain",
+    "matrices",
+)
+
+
+def _assemble(system: MDOF) -> _Assembled:
+    """M, K and C from whichever input form was given, or a ModelError listing every problem.
+
+    Rayleigh and modal damping are not assembled here: :attr:`MDOF.C` builds them from M and K
+    (modal damping needs the modes) on first use.
+    """
+    problems: list[Problem] = []
+    given = {k for k in _SOURCES if getattr(system, k) is not None}
+    from_file: dict[str, Any] = {}
+    if system.matrices is not None:
+        try:
+            from_file = load_matrices(system.matrices)
+        except (ValueError, OSError) as error:
+            raise ModelError([Problem("matrices", str(error))]) from None
+        for name in ("mass_matrix", "stiffness_matrix"):
+            if name not in from_file:
+                problems.append(Problem("matrices", f"the file has no {name}"))
+
+    def one_of(what: str, keys: Sequence[str], required: bool) -> str | None:
+        present = [k for k in keys if k in given]
+        if len(present) > 1:
+            problems.append(Problem(present[1], f"give one of {', '.join(present)}"))
+        if not present and required:
+            problems.append(
+                Problem(keys[0], f"is required: give {what}, one of " + ", ".join(keys))
+            )
+        return present[0] if present else None
+
+    chain = system.chain
+    mass_source = one_of("the masses", ["masses", "mass_matrix", "chain", "matrices"], True)
+    stiff_source = one_of(
+        "the stiffness", ["springs", "stiffness_matrix", "chain", "matrices"], True
+    )
+    damp_keys = ["dampers", "damping_matrix", "damping"]
+    if chain is not None and chain.damping is not None:
+        damp_keys.append("chain")
+    if "damping_matrix" in from_file:
+        damp_keys.append("matrices")
+    damp_source = one_of("the damping", damp_keys, False)
+    if problems:
+        raise ModelError(problems)
+
+    # the mass matrix fixes the number of DOFs
+    if mass_source == "masses":
+        if not system.masses:
+            raise ModelError([Problem("masses", "needs at least one mass")])
+        n = len(system.masses)
+        M = _diagonal(np.asarray(system.masses, float), sparse=n > DENSE_LIMIT)
+    elif mass_source == "mass_matrix":
+        M = system.mass_matrix
+    elif mass_source == "chain":
+        M = _diagonal(np.full(chain.count, chain.mass), sparse=True)
+    else:
+        M = from_file["mass_matrix"]
+    n = M.shape[0]
+    problems += _check_matrix(M, mass_source, n)
+    if not problems and not _positive_definite(M):
+        problems.append(Problem(mass_source, "must be positive definite (the mass matrix)"))
+
+    big = n > DENSE_LIMIT or sp.issparse(M)
+    if stiff_source == "springs":
+        K, found = _assemble_elements(system.springs, "springs", "stiffness", n, big)
+        problems += found
+    elif stiff_source == "stiffness_matrix":
+        K = system.stiffness_matrix
+    elif stiff_source == "chain":
+        K = _chain_stiffness(chain.count, chain.stiffness, chain.ends)
+    else:
+        K = from_file.get("stiffness_matrix")
+    if K is not None and stiff_source != "springs":
+        problems += _check_matrix(K, stiff_source, n)
+
+    C = None
+    if damp_source == "dampers":
+        C, found = _assemble_elements(system.dampers, "dampers", "damping", n, big)
+        problems += found
+    elif damp_source == "damping_matrix":
+        C = system.damping_matrix
+        problems += _check_matrix(C, "damping_matrix", n)
+    elif damp_source == "matrices":
+        C = from_file["damping_matrix"]
+        problems += _check_matrix(C, "matrices", n)
+    elif damp_source == "chain":
+        C = (chain.damping / chain.stiffness) * K
+    if system.coordinates is not None and len(system.coordinates) != n:
+        problems.append(
+            Problem("coordinates", f"must name all {n} DOFs (got {len(system.coordinates)})")
+        )
+    seen: set[str] = set()
+    for name in system.coordinates or []:
+        if name in seen:
+            problems.append(Problem("coordinates", f"names {shown(name)} twice"))
+            break
+        seen.add(name)
+    modal = system.damping.modal if system.damping is not None else None
+    if modal is not None and len(modal) > n:
+        problems.append(Problem("damping.modal", f"has {len(modal)} ratios for {n} modes"))
+    if problems:
+        raise ModelError(problems)
+
+    # one storage for all three: sparse if any is sparse
+    if any(sp.issparse(A) for A in (M, K, C) if A is not None):
+        M, K = sp.csr_matrix(M), sp.csr_matrix(K)
+        C = sp.csr_matrix(C) if C is not None else None
+    if stiff_source in ("stiffness_matrix", "matrices"):
+        pencil = eigen.Pencil(K, M)
+        try:
+            pencil.shift()
+        except eigen.NotSemidefiniteError as error:
+            raise ModelError([Problem(stiff_source, f"{error} (the stiffness matrix)")]) from None
+        system.__dict__["pencil"] = pencil  # the cached property, with its factorization
+    return _Assembled(M, K, C)
+
+
 # -- assembly helpers ------------------------------------------------------------------------
 
 
@@ -853,7 +903,7 @@ def _chain_stiffness(count: int, k: float, ends: str) -> sp.csr_matrix:
     return sp.diags([off, main, off], [-1, 0, 1], format="csr")
 
 
-def _assemble(
+def _assemble_elements(
     elements: Sequence[Any], key: str, attribute: str, n: int, sparse: bool
 ) -> tuple[Any, list[Problem]]:
     """K (or C) of springs (dampers) between DOFs, with index problems keyed by element."""
