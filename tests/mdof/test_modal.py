@@ -311,9 +311,7 @@ def test_sparse_complex_modes_agree_with_dense(monkeypatch):
     n = 120
     base = MDOF(chain={"count": n, "mass": 1.0, "stiffness": 100.0})
     tip = sp.csr_matrix(([0.5], ([n - 1], [n - 1])), shape=(n, n))
-    s = MDOF(
-        mass_matrix=base.M, stiffness_matrix=base.K, damping_matrix=tip
-    )
+    s = MDOF(mass_matrix=base.M, stiffness_matrix=base.K, damping_matrix=tip)
     dense = MDOF(
         mass_matrix=base.M.toarray(),
         stiffness_matrix=base.K.toarray(),

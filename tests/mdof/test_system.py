@@ -562,7 +562,7 @@ def test_replace_on_matrix_market_and_npz_inputs(tmp_path):
 
 
 def test_replace_reports_a_conflict_of_sources():
-    with pytest.raises(ModelError, match="^mass_matrix: give one of masses, mass_matrix$"):
+    with pytest.raises(ModelError, match=r"^mass_matrix: give one of masses, mass_matrix$"):
         dataclasses.replace(MDOF(**CHAIN_2), mass_matrix=np.eye(2))
 
 

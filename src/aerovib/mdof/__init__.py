@@ -52,7 +52,35 @@ _FROM: dict[str, tuple[str, ...]] = {
 }
 _MODULE_OF = {name: module for module, names in _FROM.items() for name in names}
 
-__all__ = sorted(_MODULE_OF)
+__all__ = [
+    "MDOF",
+    "AbsorberDesign",
+    "ComplexModes",
+    "FrequencyResponse",
+    "HarmonicResponse",
+    "MDOFFreeResponse",
+    "MDOFProperties",
+    "ModalResult",
+    "Modes",
+    "PrincipalCoordinates",
+    "RayleighDamping",
+    "StateSpace",
+    "TimeResponse",
+    "complex_modes",
+    "den_hartog_damping",
+    "den_hartog_tuning",
+    "frequency_response",
+    "load_matrices",
+    "mac",
+    "modal_analysis",
+    "modal_damping_ratios",
+    "principal_coordinates",
+    "save_matrices",
+    "time_response",
+    "to_statespace",
+    "undamped_modes",
+    "vibration_absorber",
+]
 
 
 def __getattr__(name: str) -> Any:

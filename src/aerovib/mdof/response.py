@@ -1100,9 +1100,7 @@ def harmonic_response(
         h, _, _ = receptance(system, np.array([frequency]), forced, np.arange(n), "modal")
         x = h[0] @ f[forced]
     else:
-        x = harmonic_solve(
-            system.M, system.C, system.K, f, frequency
-        )
+        x = harmonic_solve(system.M, system.C, system.K, f, frequency)
     relative = None
     if base_amplitude is not None:
         relative = x - influence * base_amplitude

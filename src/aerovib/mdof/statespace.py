@@ -198,9 +198,7 @@ def to_statespace(
     n = system.dof
     ins = dof_indices(inputs, n, "inputs", default=np.arange(n))
     outs = dof_indices(outputs, n, "outputs", default=np.arange(n))
-    ss = state_matrices(
-        system.M, system.C, system.K, ins, outs, output
-    )
+    ss = state_matrices(system.M, system.C, system.K, ins, outs, output)
     if not control:
         return ss
     try:

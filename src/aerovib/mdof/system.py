@@ -490,7 +490,9 @@ class MDOF:
     coordinates: list[str] | None = None
 
     def __post_init__(self) -> None:
-        self._matrices  # assembles and validates: every problem of the inputs at once
+        # assemble and validate (every problem of the inputs at once); kept in the cache of
+        # the property below, which rebuilds it for a copy made without __init__
+        self.__dict__["_matrices"] = _assemble(self)
 
     # -- the assembled matrices -------------------------------------------------------------
     @cached_property
