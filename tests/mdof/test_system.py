@@ -587,5 +587,5 @@ def test_building_a_system_imports_no_analysis_module():
     ).stdout.split()
     assert "aerovib.mdof.system" in found
     mdof = [m for m in found if m.startswith("aerovib.mdof.")]
-    assert mdof == ["aerovib.mdof.system"], mdof
+    assert mdof == ["aerovib.mdof.assembly", "aerovib.mdof.inputs", "aerovib.mdof.system"], mdof
     assert not [m for m in found if m.startswith(("aerovib.sdof", "aerovib.model"))]

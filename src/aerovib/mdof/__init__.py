@@ -39,14 +39,12 @@ _FROM: dict[str, tuple[str, ...]] = {
         "principal_coordinates",
         "undamped_modes",
     ),
-    "response": (
-        "FrequencyResponse",
-        "HarmonicResponse",
-        "MDOFFreeResponse",
-        "TimeResponse",
-        "frequency_response",
-        "time_response",
-    ),
+    "forcing": ("ForcedResponse", "forced_response"),
+    "free": ("MDOFFreeResponse", "free_vibration"),
+    "frf": ("FrequencyResponse", "frequency_response"),
+    "harmonic": ("MDOFHarmonicResponse", "harmonic_response"),
+    "shock": ("MDOFShockSpectrum", "shock_spectrum"),
+    "transient": ("MDOFTimeResponse", "time_response"),
     "statespace": ("StateSpace", "to_statespace"),
     "system": ("MDOF", "MDOFProperties", "RayleighDamping", "load_matrices", "save_matrices"),
 }
@@ -56,26 +54,32 @@ __all__ = [
     "MDOF",
     "AbsorberDesign",
     "ComplexModes",
+    "ForcedResponse",
     "FrequencyResponse",
-    "HarmonicResponse",
     "MDOFFreeResponse",
+    "MDOFHarmonicResponse",
     "MDOFProperties",
+    "MDOFShockSpectrum",
+    "MDOFTimeResponse",
     "ModalResult",
     "Modes",
     "PrincipalCoordinates",
     "RayleighDamping",
     "StateSpace",
-    "TimeResponse",
     "complex_modes",
     "den_hartog_damping",
     "den_hartog_tuning",
+    "forced_response",
+    "free_vibration",
     "frequency_response",
+    "harmonic_response",
     "load_matrices",
     "mac",
     "modal_analysis",
     "modal_damping_ratios",
     "principal_coordinates",
     "save_matrices",
+    "shock_spectrum",
     "time_response",
     "to_statespace",
     "undamped_modes",
@@ -85,6 +89,10 @@ __all__ = [
 
 def __getattr__(name: str) -> Any:
     module = _MODULE_OF.get(name)
+    if module is None and name in ("HarmonicResponse", "TimeResponse"):
+        from .response import deprecated
+
+        return deprecated(name, __name__)
     if module is None:
         raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
     found = getattr(importlib.import_module(f".{module}", __name__), name)
@@ -103,6 +111,10 @@ if TYPE_CHECKING:
         den_hartog_tuning,
         vibration_absorber,
     )
+    from .forcing import ForcedResponse, forced_response
+    from .free import MDOFFreeResponse, free_vibration
+    from .frf import FrequencyResponse, frequency_response
+    from .harmonic import MDOFHarmonicResponse, harmonic_response
     from .modal import (
         ComplexModes,
         ModalResult,
@@ -115,13 +127,7 @@ if TYPE_CHECKING:
         principal_coordinates,
         undamped_modes,
     )
-    from .response import (
-        FrequencyResponse,
-        HarmonicResponse,
-        MDOFFreeResponse,
-        TimeResponse,
-        frequency_response,
-        time_response,
-    )
+    from .shock import MDOFShockSpectrum, shock_spectrum
     from .statespace import StateSpace, to_statespace
     from .system import MDOF, MDOFProperties, RayleighDamping, load_matrices, save_matrices
+    from .transient import MDOFTimeResponse, time_response

@@ -57,7 +57,8 @@ from ..numerics.eigen import eigensolve
 from ..results import Result, new_axes, value
 from ..schema import analysis
 from ..units import quantity
-from .response import MODAL_MAX, receptance
+from .basis import MODAL_MAX
+from .receptance import receptance
 from .system import MDOF
 
 __all__ = [

@@ -21,7 +21,7 @@ primary and residual, exact for the pulse linear between samples). The DOF peaks
 * ``peak_srss``: sqrt(sum_r (phi_jr Gamma_r D_r)^2), the square-root-of-sum-of-squares
   estimate (Chopra 13.7.2), neither a bound nor exact: for well-separated modes;
 * ``peak_time_history``: max |z_j| of the exact modal time history over the pulse and
-  ``duration`` after it (:func:`aerovib.mdof.response.forced_response`), against which the
+  ``duration`` after it (:func:`aerovib.mdof.forcing.forced_response`), against which the
   two combinations can be judged (``srss_error``).
 """
 
@@ -41,19 +41,9 @@ from ..schema import analysis
 from ..sdof.shock import band_problems, oscillator_maxima
 from ..sdof.transient import excitation, signal
 from ..units import quantity
-from .response import (
-    Count,
-    _default_duration,
-    _out_of_range,
-    _per_dof_problems,
-    _rigid,
-    _solver,
-    _superpose,
-    _time_modes,
-    dof_values,
-    modal_basis,
-    residual_flexibility,
-)
+from .basis import _default_duration, _rigid, _solver, modal_basis, residual_flexibility
+from .dofs import Count, _out_of_range, _per_dof_problems, dof_values
+from .superposition import _superpose, _time_modes
 from .system import MDOF
 
 __all__ = ["MDOFShockSpectrum", "shock_spectrum"]

@@ -193,7 +193,7 @@ def to_statespace(
     ModuleNotFoundError
         ``control=True`` without python-control installed (only that call fails).
     """
-    from .response import dof_indices
+    from .dofs import dof_indices
 
     n = system.dof
     ins = dof_indices(inputs, n, "inputs", default=np.arange(n))

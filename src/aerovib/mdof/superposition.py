@@ -1,0 +1,188 @@
+"""Modal superposition in time: the modal equations of an mdof system under forces linear
+between samples, uncoupled (proportional damping) or coupled by their damping (general
+damping), discretized exactly, plus the static correction of the modes left out."""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg
+import scipy.sparse
+import scipy.sparse.linalg
+
+from ..errors import Problem
+from ..numerics.discretize import (
+    block_diagonalize,
+    second_order_response,
+    state_space_response,
+)
+from .basis import MODAL_START, _solver, _undamped_basis, modal_basis, residual_flexibility
+from .statespace import DENSE_LIMIT as STATE_SPACE_LIMIT
+from .system import MDOF
+
+__all__ = ["coupled_modal_response"]
+
+
+def _time_modes(system: MDOF, modes: int | None) -> int | None:
+    """The modes :func:`time_response` superposes: ``modes``, or 20 of a sparse model, or all."""
+    return modes if modes is not None else (MODAL_START if system.is_sparse else None)
+
+
+def _time_coupled(system: MDOF, method: str) -> bool:
+    """Whether :func:`time_response` couples the modal equations by their damping matrix."""
+    return method == "state_space" or (method == "auto" and system.damping_kind == "general")
+
+
+def _superpose(
+    system: MDOF,
+    forced: np.ndarray,
+    load: np.ndarray,
+    dt: float,
+    x0: np.ndarray,
+    v0: np.ndarray,
+    outputs: np.ndarray,
+    count: int | None,
+    method: str,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, int, bool, bool]:
+    """x, x' at ``outputs`` from forces ``load`` (rows: the DOFs ``forced``) linear between
+    samples dt apart, by the modal equations discretized exactly (coupled by their damping
+    for general damping), plus the static correction of the modes left out. Also the poles,
+    the modes kept, whether the correction was added and whether the modes were coupled."""
+    steps = load.shape[1]
+    coupled = _time_coupled(system, method)
+    if coupled:
+        wr, shapes, complete, shift = _undamped_basis(system, count)
+        x, v, poles = coupled_modal_response(
+            system, wr, shapes, forced, load, dt, x0, v0, outputs, steps
+        )
+    else:
+        basis = modal_basis(system, count)
+        wr, shapes, complete, shift = basis.frequencies, basis.shapes, basis.complete, basis.shift
+        mass = system.M
+        q, qd = second_order_response(
+            wr**2,
+            basis.damping,
+            shapes[forced].T @ load,
+            dt,
+            initial_displacement=shapes.T @ (mass @ x0),
+            initial_velocity=shapes.T @ (mass @ v0),
+        )
+        rows = shapes[outputs]
+        x, v = rows @ q, rows @ qd
+        poles = _mode_poles(wr, basis.damping)
+    correct = not complete and forced.size > 0
+    if correct:
+        r = residual_flexibility(
+            system.M,
+            system.K,
+            shapes,
+            forced,
+            outputs,
+            shift,
+            _solver(system, shift),
+        )
+        x += r[0] @ load
+        v += r[0] @ np.gradient(load, dt, axis=1)
+    return x, v, poles, wr.size, correct, coupled
+
+
+def coupled_modal_response(
+    system: MDOF,
+    frequencies: np.ndarray,
+    shapes: np.ndarray,
+    forced: np.ndarray,
+    load: np.ndarray,
+    dt: float,
+    x0: np.ndarray,
+    v0: np.ndarray,
+    outputs: np.ndarray,
+    steps: int,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    r"""x, x' at ``outputs`` and the poles, from the modal equations coupled by their damping.
+
+    With x = Phi q (mass-normalized undamped modes, the columns of ``shapes``), any damping
+    matrix C gives q'' + C_q q' + Omega^2 q = Phi^T f with the full C_q = Phi^T C Phi
+    (diagonal only for proportional damping; Chopra, *Dynamics of Structures*, 4th ed.,
+    chapter 14, nonclassically damped systems). Its state form z = [q; q'],
+
+    .. math::
+
+        z' = \begin{bmatrix} 0 & I \\ -\Omega^2 & -C_q \end{bmatrix} z
+             + \begin{bmatrix} 0 \\ \Phi_f^T \end{bmatrix} f(t),
+
+    is similar (by x = Phi q) to A = [[0, I], [-M^-1 K, -M^-1 C]] when every mode is kept, and
+    is discretized exactly for a force linear between samples
+    (:func:`aerovib.numerics.discretize.state_space_response`).
+
+    Parameters
+    ----------
+    system : MDOF
+    frequencies, shapes : ndarray
+        omega_r [rad/s] (m,) and Phi (n, m).
+    forced : array of int
+        DOFs of the rows of ``load``.
+    load : ndarray, shape (len(forced), steps)
+        f(t_k) [N].
+    dt : float
+        Sample interval [s].
+    x0, v0 : ndarray, shape (n,)
+        x(0), x'(0).
+    outputs : array of int
+    steps : int
+        Number of samples.
+
+    Returns
+    -------
+    displacement, velocity : ndarray, shape (len(outputs), steps)
+    poles : ndarray, complex, shape (2 m,)
+        The eigenvalues of the state matrix (see :class:`aerovib.mdof.transient.MDOFTimeResponse`).
+    """
+    from .statespace import state_matrices
+
+    m = frequencies.size
+    damping = system.C
+    modal_damping = np.zeros((m, m)) if damping is None else shapes.T @ np.asarray(damping @ shapes)
+    a = state_matrices(np.eye(m), modal_damping, np.diag(frequencies**2)).A
+    decoupled = block_diagonalize(a)
+    b = np.vstack([np.zeros((m, forced.size)), shapes[forced].T])
+    rows = shapes[outputs]
+    c = scipy.linalg.block_diag(rows, rows)
+    mass = system.M
+    z0 = np.concatenate([shapes.T @ (mass @ x0), shapes.T @ (mass @ v0)])
+    given = forced.size > 0
+    y = state_space_response(
+        decoupled, b if given else None, load if given else None, dt, z0, c, n_steps=steps
+    )
+    return y[: outputs.size], y[outputs.size :], _sorted_poles(decoupled.poles)
+
+
+def _coupled_problems(count: int | None) -> list[Problem]:
+    """At most STATE_SPACE_LIMIT modes coupled by their damping (``count`` None: none)."""
+    if count is None or count <= STATE_SPACE_LIMIT:
+        return []
+    return [
+        Problem(
+            "modes",
+            f"general damping couples the modes in a dense state space of twice their "
+            f"number: at most {STATE_SPACE_LIMIT} modes (this would take {count}); "
+            "give modes = ... (the static correction covers the rest)",
+        )
+    ]
+
+
+def _sorted_poles(poles: np.ndarray) -> np.ndarray:
+    """By increasing |lambda|, a conjugate pair adjacent with its upper member first."""
+    poles = np.asarray(poles, dtype=complex)
+    return poles[np.lexsort((-poles.imag, np.abs(poles)))]
+
+
+def _mode_poles(frequencies: np.ndarray, damping: np.ndarray) -> np.ndarray:
+    """The roots of s^2 + c_r s + w_r^2 for every mode (the real ones without cancellation)."""
+    w2, half = np.asarray(frequencies, float) ** 2, 0.5 * np.asarray(damping, float)
+    disc = half * half - w2
+    root = np.sqrt(np.abs(disc))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        far = -(half + np.copysign(root, half))  # the larger real root in size
+        near = np.where(far != 0, w2 / far, 0.0)
+    upper = np.where(disc < 0, -half + 1j * root, far + 0j)
+    lower = np.where(disc < 0, -half - 1j * root, near + 0j)
+    return _sorted_poles(np.concatenate([upper, lower]))
