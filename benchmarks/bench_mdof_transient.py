@@ -7,6 +7,18 @@ tip to ground (50 N s/m) and between the first two masses (5 N s/m); a 100 N ste
 held for 20 s, 100,001 samples, the tip and mid-chain DOFs reported. The reference is the exact
 solution for a constant force, x_s + [I 0] e^{At} (z0 - z_s), with ``scipy.linalg.expm`` at 41
 of the sample times: every method's error is measured against it, not against another method.
+
+Measured on 2 cores with other work loading the machine (load average 10 to 12), one run each:
+
+- before (one complex filter per mode pair, ``state_space_response``; two BLAS threads):
+  aerovib 4.13 s against solve_ivp 39.4 s, 9.5x, max error 6.9e-12 of peak;
+- after (the poles' exponentials summed in closed form and one FFT convolution per output and
+  input, ``state_space_convolution``; the modes, the block diagonalization and the sums on one
+  BLAS thread): aerovib 2.26 s against solve_ivp 50.0 s, 22.1x, max error 6.8e-12 of peak.
+- BLAS threads alone, same code, same load: the whole ``time_response`` took 4.3 to 5.8 s with
+  two OpenBLAS threads and 1.5 to 2.4 s with one (the 200 x 200 eigensolution and products
+  spin-wait for a core). The block diagonalization (the real Schur form of the 400 x 400 modal
+  state matrix and its Sylvester sweeps) is now the largest part, about 60 %.
 """
 
 import numpy as np

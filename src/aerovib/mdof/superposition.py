@@ -1,6 +1,10 @@
 """Modal superposition in time: the modal equations of an mdof system under forces linear
 between samples, uncoupled (proportional damping) or coupled by their damping (general
-damping), discretized exactly, plus the static correction of the modes left out."""
+damping), discretized exactly, plus the static correction of the modes left out.
+
+The coupled path (general damping) solves the modes, block-diagonalizes the modal state matrix
+and sums its poles with BLAS on one thread: at these sizes threads gain little on a quiet
+machine and lose several times over on a busy one (``benchmarks/bench_mdof_transient.py``)."""
 
 from __future__ import annotations
 
@@ -12,8 +16,9 @@ import scipy.sparse.linalg
 from ..errors import Problem
 from ..numerics.discretize import (
     block_diagonalize,
+    one_blas_thread,
     second_order_response,
-    state_space_response,
+    state_space_convolution,
 )
 from .basis import MODAL_START, _solver, _undamped_basis, modal_basis, residual_flexibility
 from .statespace import DENSE_LIMIT as STATE_SPACE_LIMIT
@@ -50,10 +55,12 @@ def _superpose(
     steps = load.shape[1]
     coupled = _time_coupled(system, method)
     if coupled:
-        wr, shapes, complete, shift = _undamped_basis(system, count)
-        x, v, poles = coupled_modal_response(
-            system, wr, shapes, forced, load, dt, x0, v0, outputs, steps
-        )
+        # dense solves of at most a few thousand rows: one BLAS thread (module docstring)
+        with one_blas_thread():
+            wr, shapes, complete, shift = _undamped_basis(system, count)
+            x, v, poles = coupled_modal_response(
+                system, wr, shapes, forced, load, dt, x0, v0, outputs, steps
+            )
     else:
         basis = modal_basis(system, count)
         wr, shapes, complete, shift = basis.frequencies, basis.shapes, basis.complete, basis.shift
@@ -110,8 +117,11 @@ def coupled_modal_response(
              + \begin{bmatrix} 0 \\ \Phi_f^T \end{bmatrix} f(t),
 
     is similar (by x = Phi q) to A = [[0, I], [-M^-1 K, -M^-1 C]] when every mode is kept, and
-    is discretized exactly for a force linear between samples
-    (:func:`aerovib.numerics.discretize.state_space_response`).
+    is discretized exactly for a force linear between samples: block-diagonalized once, then
+    summed pole by pole with one convolution per output and input
+    (:func:`aerovib.numerics.discretize.state_space_convolution`; the blocks run as filters,
+    :func:`aerovib.numerics.discretize.state_space_response`, when there are many outputs and
+    inputs or close poles).
 
     Parameters
     ----------
@@ -136,12 +146,13 @@ def coupled_modal_response(
     poles : ndarray, complex, shape (2 m,)
         The eigenvalues of the state matrix (see :class:`aerovib.mdof.transient.MDOFTimeResponse`).
     """
-    from .statespace import state_matrices
-
     m = frequencies.size
     damping = system.C
-    modal_damping = np.zeros((m, m)) if damping is None else shapes.T @ np.asarray(damping @ shapes)
-    a = state_matrices(np.eye(m), modal_damping, np.diag(frequencies**2)).A
+    a = np.zeros((2 * m, 2 * m))
+    a[:m, m:] = np.eye(m)
+    a[m:, :m] = -np.diag(frequencies**2)
+    if damping is not None:
+        a[m:, m:] = -(shapes.T @ np.asarray(damping @ shapes))
     decoupled = block_diagonalize(a)
     b = np.vstack([np.zeros((m, forced.size)), shapes[forced].T])
     rows = shapes[outputs]
@@ -149,7 +160,9 @@ def coupled_modal_response(
     mass = system.M
     z0 = np.concatenate([shapes.T @ (mass @ x0), shapes.T @ (mass @ v0)])
     given = forced.size > 0
-    y = state_space_response(
+    # few outputs and inputs (the usual case): the poles' exponentials and one convolution per
+    # output and input; many: the blocks run as filters
+    y = state_space_convolution(
         decoupled, b if given else None, load if given else None, dt, z0, c, n_steps=steps
     )
     return y[: outputs.size], y[outputs.size :], _sorted_poles(decoupled.poles)

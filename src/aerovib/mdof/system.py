@@ -245,7 +245,10 @@ class MDOF:
     def _commutes(self) -> bool:
         M, K, C = self.M, self.K, self.C
         if not self.is_sparse:
-            X = C @ np.linalg.solve(M, K)  # C M^-1 K; its transpose is K M^-1 C
+            if self.dynamic_coupling:
+                X = C @ np.linalg.solve(M, K)  # C M^-1 K; its transpose is K M^-1 C
+            else:
+                X = C @ (K / np.diagonal(M)[:, None])
             size = np.max(np.abs(X))
             return bool(size == 0 or np.max(np.abs(X - X.T)) <= PROPORTIONAL_TOLERANCE * size)
         # sparse: probe with random vectors, x -> C M^-1 K x - K M^-1 C x

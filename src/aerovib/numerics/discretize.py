@@ -72,7 +72,7 @@ from __future__ import annotations
 
 import functools
 import math
-from typing import Literal, NamedTuple
+from typing import Any, Literal, NamedTuple
 
 import numpy as np
 import scipy.linalg
@@ -832,3 +832,184 @@ def _one_part(phi: np.ndarray, inp: np.ndarray, u: np.ndarray, xi0: np.ndarray):
         h[:, 2:] += (adj @ inp) @ u[:, :-2]
     den = [1.0, -(p11 + p22), p11 * p22 - p12 * p21]
     return scipy.signal.lfilter([1.0], den, h, axis=-1)
+
+
+CONVOLUTION_PRODUCTS = 16
+""":func:`state_space_convolution` takes this many outputs x inputs at most (else recurrence)."""
+
+_POWERS = 1 << 21
+"""Complex entries of one chunk of pole powers e^{lambda k dt} (32 MB)."""
+
+
+def state_space_convolution(
+    a: ArrayLike | Decoupling,
+    b: ArrayLike | None,
+    force: ArrayLike | None,
+    dt: float,
+    initial_state: ArrayLike | None = None,
+    output: ArrayLike | None = None,
+    hold: Hold = "foh",
+    n_steps: int | None = None,
+) -> np.ndarray:
+    r"""The outputs of :func:`state_space_response`, by the poles' exponentials and Duhamel's sum.
+
+    The same exact discretization (the blocks' Van Loan exponentials, the same hold), evaluated
+    for few outputs and inputs without running a filter per block. When every block of the
+    decoupling is a simple pole lambda_i (a real one, or a well-conditioned complex pair in its
+    eigenvector basis), its discrete state is eta_i(k) = mu_i^k eta_i(0) + sum_{j<k}
+    mu_i^{k-1-j} g_i u_j with mu_i^k = e^{lambda_i k dt} in closed form, so that
+
+    .. math::
+
+        y_k = \mathrm{Re} \sum_i c_i \eta_i(0) \mu_i^k
+              + \sum_{j<k} H_{k-1-j} u_j + D u_k, \qquad
+        H_m = \mathrm{Re} \sum_i c_i g_i^T \mu_i^m :
+
+    the free part and the discrete impulse responses H (one per output and input) are matrix
+    products with the pole powers, and the forced part is one convolution per output and input
+    (by FFT, ``scipy.fft``), as ``method="duhamel"`` of :func:`modal_response`. The powers come
+    from the closed form, not from repeated products, so that the round-off does not grow with
+    k. Anything else (a cluster of close poles, a nearly real pair, more than
+    :data:`CONVOLUTION_PRODUCTS` outputs x inputs, an argument that
+    :func:`state_space_response` refuses) is passed to :func:`state_space_response`.
+
+    Parameters and returns as :func:`state_space_response`.
+
+    Examples
+    --------
+    A damped oscillator x'' + 0.2 x' + x = 1 from rest, x = 1 - e^{-0.1 t} (cos w t +
+    0.1 / w sin w t) with w = sqrt(0.99), at the samples (Rao, 6th ed., section 4.3):
+
+    >>> t = 0.25 * np.arange(41)
+    >>> y = state_space_convolution([[0.0, 1.0], [-1.0, -0.2]], [[0.0], [1.0]],
+    ...                             np.ones((1, 41)), 0.25, output=[[1.0, 0.0]])
+    >>> w = math.sqrt(0.99)
+    >>> x = 1 - np.exp(-0.1 * t) * (np.cos(w * t) + 0.1 / w * np.sin(w * t))
+    >>> bool(np.max(np.abs(y[0] - x)) < 1e-14)
+    True
+    """
+    dec = a if isinstance(a, Decoupling) else block_diagonalize(a)
+
+    def recurrence() -> np.ndarray:
+        return state_space_response(dec, b, force, dt, initial_state, output, hold, n_steps)
+
+    m = dec.schur.shape[0]
+    if b is None or force is None:
+        if not isinstance(n_steps, int | np.integer) or n_steps < 1:
+            return recurrence()
+        bb, u = np.zeros((m, 0)), np.zeros((0, int(n_steps)))
+    else:
+        bb, u = np.asarray(b, dtype=float), np.asarray(force, dtype=float)
+        if bb.ndim != 2 or bb.shape[0] != m or u.ndim != 2 or u.shape[0] != bb.shape[1]:
+            return recurrence()
+    z0 = np.zeros(m) if initial_state is None else np.asarray(initial_state, dtype=float)
+    c = np.eye(m) if output is None else np.asarray(output, dtype=float)
+    fine = (
+        u.shape[1] >= 1
+        and z0.shape == (m,)
+        and c.ndim == 2
+        and c.shape[1] == m
+        and hold in ("foh", "zoh")
+        and isinstance(dt, int | float | np.floating)
+        and np.isfinite(dt)
+        and dt > 0
+        and all(np.all(np.isfinite(x)) for x in (bb, u, z0, c))
+        and c.shape[0] * u.shape[0] <= CONVOLUTION_PRODUCTS
+    )
+    t = dec.schur
+    pairs = {}
+    for p, s in dec.blocks if fine else ():
+        basis = _complex_pair(t[p : p + 2, p : p + 2]) if s == 2 else None
+        if s == 2 and basis is not None and len(_parts(t, p, p + 2)) == 1:
+            pairs[p] = basis
+        elif s != 1:
+            fine = False
+            break
+    if not fine:
+        return recurrence()
+    return _pole_sums(dec, pairs, bb, u, float(dt), z0, c, hold)
+
+
+def _pole_sums(
+    dec: Decoupling,
+    pairs: dict[int, tuple[complex, np.ndarray, np.ndarray]],
+    b: np.ndarray,
+    u: np.ndarray,
+    dt: float,
+    z0: np.ndarray,
+    c: np.ndarray,
+    hold: Hold,
+) -> np.ndarray:
+    """:func:`state_space_convolution` for simple poles (``pairs``: the complex ones' bases)."""
+    t, (n_in, steps), n_out = dec.schur, u.shape, c.shape[0]
+    cv, wb, w0 = c @ dec.vectors, dec.inverse @ b, dec.inverse @ z0
+    exponents, gains, inputs, starts = [], [], [], []
+    direct = np.zeros((n_out, n_in))
+    for s in (1, 2):
+        group = [p for p, size in dec.blocks if size == s]
+        if not group:
+            continue
+        aug = np.zeros((len(group), 3 * s, 3 * s))
+        for i, p in enumerate(group):
+            aug[i, :s, :s] = t[p : p + s, p : p + s] * dt
+        aug[:, :s, s : 2 * s] = np.eye(s)
+        aug[:, s : 2 * s, 2 * s :] = np.eye(s)
+        with _blas().limit(limits=1):
+            e = scipy.linalg.expm(aug)
+        phis, g0, g1 = e[:, :s, :s], e[:, :s, s : 2 * s], e[:, :s, 2 * s :]
+        p_mat, q_mat = (g0, np.zeros_like(g0)) if hold == "zoh" else (g0 - g1, g1)
+        r_mat = phis @ q_mat + p_mat
+        for i, p in enumerate(group):
+            rows = slice(p, p + s)
+            inp_q = (q_mat[i] @ wb[rows]) * dt
+            inp_r = (r_mat[i] @ wb[rows]) * dt
+            xi0 = w0[rows] - inp_q @ u[:, 0]
+            direct += cv[:, rows] @ inp_q
+            if s == 1:
+                exponents.append(t[p, p] * dt)
+                gains.append(cv[:, p])
+                inputs.append(inp_r[0])
+                starts.append(xi0[0])
+            else:
+                lam, basis, inverse = pairs[p]
+                exponents.append(lam * dt)
+                gains.append(2.0 * (cv[:, rows] @ basis[:, 0]))  # xi = 2 Re(v eta)
+                inputs.append(inverse[0] @ inp_r)
+                starts.append(inverse[0] @ xi0)
+    lam = np.array(exponents, dtype=complex)
+    gain = np.array(gains, dtype=complex).T  # (outputs, poles)
+    rows = np.vstack(
+        [
+            gain * np.array(starts, dtype=complex),
+            (gain[:, None, :] * np.array(inputs, dtype=complex).T[None]).reshape(-1, lam.size),
+        ]
+    )
+    sums = np.empty((rows.shape[0], steps))
+    chunk = max(1, min(steps, _POWERS // max(lam.size, 1)))
+    powers = np.exp(lam[:, None] * np.arange(chunk))  # e^{lambda j dt}, j < chunk
+    real, imag = np.ascontiguousarray(powers.real), np.ascontiguousarray(powers.imag)
+    with _blas().limit(limits=1):  # thin products: threads only contend on a busy machine
+        for k in range(0, steps, chunk):
+            size = min(chunk, steps - k)
+            scaled = rows * np.exp(lam * k)  # e^{lambda (k + j) dt} = e^{lambda k dt} e^{...}
+            sums[:, k : k + size] = scaled.real @ real[:, :size] - scaled.imag @ imag[:, :size]
+    y = sums[:n_out]
+    if n_in and steps > 1:
+        from scipy import fft
+
+        impulse = sums[n_out:].reshape(n_out, n_in, steps)[:, :, : steps - 1]
+        size = fft.next_fast_len(2 * steps - 3, real=True) if steps > 2 else 1
+        spectrum = fft.rfft(impulse, size, axis=-1)
+        load = fft.rfft(u[:, : steps - 1], size, axis=-1)
+        forced = fft.irfft(np.einsum("oif,if->of", spectrum, load), size, axis=-1)
+        y[:, 1:] += forced[:, : steps - 1]
+    if n_in:
+        y += direct @ u
+    return y
+
+
+def one_blas_thread() -> Any:
+    """A context in which BLAS and OpenMP run one thread: for the dense solves of a size where
+    threads gain little and, on a busy machine, lose several times over to spin-waiting (as
+    :func:`block_diagonalize` does; the timings are in ``benchmarks/bench_mdof_transient.py``)."""
+    return _blas().limit(limits=1)

@@ -1,0 +1,89 @@
+"""The coupled modal transient summed pole by pole (numerics.discretize.state_space_convolution).
+
+References:
+- a constant force F from rest: z(t) = z_s + e^{At} (z0 - z_s), z_s = -A^{-1} B F (the exact
+  solution of z' = A z + B F; Franklin, Powell & Workman, Digital Control of Dynamic Systems,
+  3rd ed., section 4.3), with scipy.linalg.expm;
+- a ramp force, linear between samples, is held exactly by the first-order hold: the same
+  discretization as state_space_response, which the sum must reproduce to round-off.
+"""
+
+import numpy as np
+import pytest
+import scipy.linalg
+
+from aerovib.mdof import MDOF
+from aerovib.mdof.statespace import state_matrices
+from aerovib.numerics.discretize import (
+    block_diagonalize,
+    state_space_convolution,
+    state_space_response,
+)
+
+
+def _chain(n=6, tip=3.0, root=0.5):
+    springs = [{"between": [0, "ground"], "stiffness": 400.0}]
+    springs += [{"between": [i, i + 1], "stiffness": 400.0} for i in range(n - 1)]
+    dampers = [
+        {"between": [n - 1, "ground"], "damping": tip},
+        {"between": [0, 1], "damping": root},
+    ]
+    return MDOF(masses=[1.0 + 0.1 * i for i in range(n)], springs=springs, dampers=dampers)
+
+
+def test_a_step_force_matches_the_matrix_exponential():
+    s = _chain()
+    assert s.damping_kind == "general"
+    n, force, dt, steps = s.dof, 10.0, 0.01, 2001
+    f = np.zeros(n)
+    f[-1] = force
+    step = [{"dof": n - 1, "time": [0.0, dt * (steps - 1)], "value": [force, force]}]
+    r = s.time_response(force=step, duration=dt * (steps - 1), points=steps, output="all")
+    a = state_matrices(s.M, s.C, s.K).A
+    xs = np.linalg.solve(s.K, f)
+    dz = np.concatenate([-xs, np.zeros(n)])
+    times = np.arange(0, steps, 100)
+    exact = np.array([scipy.linalg.expm(a * dt * k) @ dz for k in times]).T[:n] + xs[:, None]
+    error = np.max(np.abs(r.displacement[:, times] - exact)) / np.max(np.abs(exact))
+    assert error < 1e-11  # round-off seen: 2e-14
+
+
+@pytest.mark.parametrize("hold", ["foh", "zoh"])
+def test_the_sum_reproduces_the_recurrence(hold):
+    rng = np.random.default_rng(3)
+    s = _chain(8)
+    a = state_matrices(s.M, s.C, s.K).A
+    m = a.shape[0]
+    b = rng.standard_normal((m, 2))
+    u = np.cumsum(rng.standard_normal((2, 3000)), axis=1)
+    c = rng.standard_normal((3, m))
+    z0 = rng.standard_normal(m)
+    dec = block_diagonalize(a)
+    ours = state_space_convolution(dec, b, u, 0.005, z0, c, hold)
+    theirs = state_space_response(dec, b, u, 0.005, z0, c, hold)
+    assert np.max(np.abs(ours - theirs)) <= 1e-11 * np.max(np.abs(theirs))  # seen: 9e-15
+    free = state_space_convolution(dec, None, None, 0.005, z0, c, n_steps=500)
+    recurrence = state_space_response(dec, None, None, 0.005, z0, c, n_steps=500)
+    assert np.max(np.abs(free - recurrence)) <= 1e-11 * np.max(np.abs(recurrence))  # seen: 1e-14
+
+
+def test_a_critically_damped_mode_and_many_outputs_take_the_recurrence():
+    """A double pole (x'' + 2 x' + x = 0, x = (1 + t) e^{-t}) is one 2 x 2 block with real
+    eigenvalues: no simple pole, so the blocks run as filters, exact as before."""
+    t = 0.5 * np.arange(5)
+    y = state_space_convolution([[0.0, 1.0], [-1.0, -2.0]], None, None, 0.5, [1.0, 0.0],
+                                output=[[1.0, 0.0]], n_steps=5)  # fmt: skip
+    assert np.max(np.abs(y[0] - (1 + t) * np.exp(-t))) < 1e-15
+    a = state_matrices(np.eye(5), np.diag([0.1, 0, 0, 0, 0.2]), 4 * np.eye(5) - np.eye(5, k=1)
+                       - np.eye(5, k=-1)).A  # fmt: skip
+    u = np.ones((5, 50))
+    b = np.vstack([np.zeros((5, 5)), np.eye(5)])
+    many = state_space_convolution(a, b, u, 0.1, output=np.eye(10))  # 50 products > 16
+    assert np.array_equal(many, state_space_response(a, b, u, 0.1, output=np.eye(10)))
+
+
+def test_bad_arguments_get_the_recurrences_errors():
+    from aerovib.errors import ModelError
+
+    with pytest.raises(ModelError, match="dt: must be a positive number"):
+        state_space_convolution([[0.0, 1.0], [-1.0, -0.1]], None, None, -1.0, n_steps=3)
