@@ -177,7 +177,7 @@ def ritz_solution(K: np.ndarray, M: np.ndarray, count: int) -> tuple[np.ndarray,
 def _krylov(system: MDOF, terms: int) -> np.ndarray:
     """Load-dependent Ritz vectors x_1 = K^-1 M 1, x_(j+1) = K^-1 M x_j, M-orthonormal."""
     solve = stiffness_solver(system, "rayleigh_ritz")
-    M = system.mass_matrix
+    M = system.M
     x = solve(M @ np.ones(system.dof))
     vectors = [x / math.sqrt(x @ (M @ x))]
     for _ in range(terms - 1):
@@ -242,7 +242,7 @@ def _ritz_problems(system: Any, settings: Mapping[str, Any]) -> list[Problem]:
 
 def _given_vectors(system: MDOF, vectors: list[list[float]]) -> np.ndarray:
     X = np.array(vectors, float).T
-    G = X.T @ (system.mass_matrix @ X)
+    G = X.T @ (system.M @ X)
     eig = np.linalg.eigvalsh((G + G.T) / 2)
     if eig[0] <= 1e-12 * eig[-1]:
         raise ModelError(Problem("vectors", "are linearly dependent (or one is zero)"))
@@ -297,8 +297,8 @@ def rayleigh_ritz(
             X, name = _given_vectors(system, vectors), "vectors"
         else:
             X, name = _krylov(system, terms), "krylov"
-        K = X.T @ (system.stiffness_matrix @ X)
-        M = X.T @ (system.mass_matrix @ X)
+        K = X.T @ (system.K @ X)
+        M = X.T @ (system.M @ X)
         K, M = (K + K.T) / 2, (M + M.T) / 2
         description = (
             "the given vectors"

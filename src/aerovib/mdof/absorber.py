@@ -57,7 +57,8 @@ from ..numerics.eigen import eigensolve
 from ..results import Result, new_axes, value
 from ..schema import analysis
 from ..units import quantity
-from .response import MODAL_MAX, receptance
+from .basis import MODAL_MAX
+from .receptance import receptance
 from .system import MDOF
 
 __all__ = [
@@ -345,8 +346,8 @@ def vibration_absorber(
 
     count = None if not system.is_sparse else min(n + 1, mode + 3)
     pairs = eigensolve(
-        _bordered(system.stiffness_matrix, dof, k2),
-        _bordered(system.mass_matrix, dof, 0.0, m2),
+        _bordered(system.K, dof, k2),
+        _bordered(system.M, dof, 0.0, m2),
         count=count,
     )
     natural = np.sqrt(np.maximum(pairs.eigenvalues, 0.0))

@@ -21,7 +21,7 @@ primary and residual, exact for the pulse linear between samples). The DOF peaks
 * ``peak_srss``: sqrt(sum_r (phi_jr Gamma_r D_r)^2), the square-root-of-sum-of-squares
   estimate (Chopra 13.7.2), neither a bound nor exact: for well-separated modes;
 * ``peak_time_history``: max |z_j| of the exact modal time history over the pulse and
-  ``duration`` after it (:func:`aerovib.mdof.response.forced_response`), against which the
+  ``duration`` after it (:func:`aerovib.mdof.forcing.forced_response`), against which the
   two combinations can be judged (``srss_error``).
 """
 
@@ -41,19 +41,9 @@ from ..schema import analysis
 from ..sdof.shock import band_problems, oscillator_maxima
 from ..sdof.transient import excitation, signal
 from ..units import quantity
-from .response import (
-    Count,
-    _default_duration,
-    _out_of_range,
-    _per_dof_problems,
-    _rigid,
-    _solver,
-    _superpose,
-    _time_modes,
-    dof_values,
-    modal_basis,
-    residual_flexibility,
-)
+from .basis import _default_duration, _rigid, _solver, modal_basis, residual_flexibility
+from .dofs import Count, _out_of_range, _per_dof_problems, dof_values
+from .superposition import _superpose, _time_modes
 from .system import MDOF
 
 __all__ = ["MDOFShockSpectrum", "shock_spectrum"]
@@ -177,7 +167,7 @@ def shock_spectrum(
     zeta_r = basis.damping / (2 * wr)
     if base:
         iota = np.ones(n) if base_influence is None else base_influence
-        load_shape = -np.asarray(system.mass_matrix @ iota, dtype=float)
+        load_shape = -np.asarray(system.M @ iota, dtype=float)
     else:
         load_shape = np.zeros(n)
         if distribution is None:
@@ -206,8 +196,8 @@ def shock_spectrum(
     if not basis.complete:
         forced = np.flatnonzero(load_shape)
         static, _ = residual_flexibility(
-            system.mass_matrix,
-            system.stiffness_matrix,
+            system.M,
+            system.K,
             shapes,
             forced,
             np.arange(n),

@@ -193,14 +193,12 @@ def to_statespace(
     ModuleNotFoundError
         ``control=True`` without python-control installed (only that call fails).
     """
-    from .response import dof_indices
+    from .dofs import dof_indices
 
     n = system.dof
     ins = dof_indices(inputs, n, "inputs", default=np.arange(n))
     outs = dof_indices(outputs, n, "outputs", default=np.arange(n))
-    ss = state_matrices(
-        system.mass_matrix, system.damping_matrix, system.stiffness_matrix, ins, outs, output
-    )
+    ss = state_matrices(system.M, system.C, system.K, ins, outs, output)
     if not control:
         return ss
     try:
