@@ -1,4 +1,4 @@
-"""Tests of aerovib.harmonic against closed forms and Rao, Mechanical Vibrations.
+"""Tests of aerovib.harmonic_motion against closed forms and Rao, Mechanical Vibrations.
 
 Reference: S. S. Rao, *Mechanical Vibrations*, 6th ed. in SI units (Pearson, 2017),
 section 1.10 (harmonic motion): eqs. (1.35)-(1.38) amplitude and phase, (1.54)-(1.56)
@@ -19,9 +19,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-import aerovib.harmonic
+import aerovib.harmonic_motion
 from aerovib.errors import ModelError
-from aerovib.harmonic import (
+from aerovib.harmonic_motion import (
     Beats,
     HarmonicMotion,
     HarmonicMotionProperties,
@@ -53,7 +53,7 @@ def close_figures():
 
 def test_module_doctests():
     """The docstring examples (the classic example, Rao Examples 1.18 and 1.22) run."""
-    result = doctest.testmod(aerovib.harmonic, optionflags=doctest.ELLIPSIS)
+    result = doctest.testmod(aerovib.harmonic_motion, optionflags=doctest.ELLIPSIS)
     assert result.attempted > 10
     assert result.failed == 0
 
@@ -189,7 +189,7 @@ def test_harmonic_sum_rao_example_1_18():
     intermediates, so the printed values are checked to 1e-5.
     """
     m = HarmonicMotion(cos_amplitude=10, frequency=3.0)
-    r = m.harmonic_sum(cos_amplitude=15 * math.cos(2), sin_amplitude=-15 * math.sin(2))
+    r = m.sum(cos_amplitude=15 * math.cos(2), sin_amplitude=-15 * math.sin(2))
     exact_x = math.hypot(10 + 15 * math.cos(2), 15 * math.sin(2))
     exact_alpha = math.atan2(15 * math.sin(2), 10 + 15 * math.cos(2))
     assert r.amplitude == pytest.approx(exact_x, rel=REL)
@@ -342,7 +342,7 @@ def test_system_is_immutable(classic):
 def test_to_dict_json_round_trip(classic):
     for result in (
         classic.properties(),
-        classic.harmonic_sum(cos_amplitude=0.1),
+        classic.sum(cos_amplitude=0.1),
         classic.beats(frequency=31.0),
     ):
         data = result.to_dict()
@@ -356,7 +356,7 @@ def test_to_dict_json_round_trip(classic):
                  "carrier_frequency_rad_s", "max_amplitude", "min_amplitude"}  # fmt: skip
     assert beat_keys <= set(classic.beats(frequency=31.0).to_dict())
     sum_keys = {"amplitude", "sine_phase", "cosine_phase", "cos_amplitude", "sin_amplitude"}
-    assert sum_keys <= set(classic.harmonic_sum().to_dict())
+    assert sum_keys <= set(classic.sum().to_dict())
 
 
 def test_summary_and_html(classic):
@@ -374,7 +374,7 @@ def test_plots_return_axes(classic):
     assert set(p.figures()) == {"time_history", "phasor"}
     for plot in p.figures().values():
         assert isinstance(plot(), Axes)
-    assert isinstance(classic.harmonic_sum(sin_amplitude=0.2).plot(), Axes)
+    assert isinstance(classic.sum(sin_amplitude=0.2).plot(), Axes)
     assert isinstance(classic.beats(frequency=31.0).plot(), Axes)
     assert isinstance(HarmonicMotion(frequency=1.0).properties().plot_phasor(), Axes)
 
@@ -449,13 +449,13 @@ def test_any_dimension(cos, sin, unit, amplitude):
 
 def test_analyses_keep_the_unit():
     motion = HarmonicMotion(cos_amplitude="10 mm", frequency=20)
-    total = motion.harmonic_sum(cos_amplitude="5 mm", sin_amplitude=0.02)
+    total = motion.sum(cos_amplitude="5 mm", sin_amplitude=0.02)
     assert total.unit == "m" and total.cos_amplitude == pytest.approx(0.015, rel=1e-12)
     assert total.amplitude == pytest.approx(0.025, rel=1e-12)  # 3-4-5: 15 mm and 20 mm
     beat = motion.beats(frequency=21, amplitude="1 cm")
     assert beat.unit == "m" and beat.max_amplitude == pytest.approx(0.02, rel=1e-12)
     with pytest.raises(ModelError, match=r"^cos_amplitude: must be in the unit of the motion's"):
-        motion.harmonic_sum(cos_amplitude="5 deg")
+        motion.sum(cos_amplitude="5 deg")
     with pytest.raises(ModelError, match=r"^amplitude: is in m while the motion's amplitudes"):
         HarmonicMotion(cos_amplitude=1, frequency=20).beats(frequency=21, amplitude="1 cm")
     m = from_amplitude_phase("2 mm", "90 deg", 5.0)
@@ -479,3 +479,10 @@ def test_amplitudes_with_units_in_a_model_file():
     assert result.properties.unit == "m"
     assert result.properties.amplitude == pytest.approx(math.hypot(0.03, 0.4), rel=1e-12)
     assert result.analyses[0].result.cos_amplitude == pytest.approx(0.04, rel=1e-12)
+
+
+def test_sum_is_the_method_of_the_kind_and_harmonic_sum_its_deprecated_alias(classic):
+    new = classic.sum(cos_amplitude=0.1)
+    with pytest.warns(DeprecationWarning, match="use HarmonicMotion.sum"):
+        old = classic.harmonic_sum(cos_amplitude=0.1)
+    assert old.to_dict() == new.to_dict()

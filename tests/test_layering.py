@@ -38,7 +38,7 @@ LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("numerics", ("numerics",)),
     (
         "physics",
-        ("harmonic", "elements", "sdof", "mdof", "continuous", "symbolic", "approx", "aero"),
+        ("harmonic_motion", "elements", "sdof", "mdof", "continuous", "symbolic", "approx", "aero"),
     ),
     ("model", ("model",)),
     ("front ends", ("report", "sweep", "verification", "cli", "__init__", "__main__")),

@@ -48,7 +48,7 @@ _FROM: dict[str, tuple[str, ...]] = {
     "continuous": ("Beam", "Rod", "Shaft", "String"),
     "numerics.discretize": ("modal_response",),
     "errors": ("AerovibError", "AnalysisError", "ModelError"),
-    "harmonic": ("HarmonicMotion",),
+    "harmonic_motion": ("HarmonicMotion",),
     "mdof": (
         "MDOF",
         "frequency_response",
@@ -170,7 +170,7 @@ if TYPE_CHECKING:  # what type checkers and IDEs see: the names, eagerly
     from .approx import compare_methods, dunkerley, matrix_iteration, rayleigh, rayleigh_ritz
     from .continuous import Beam, Rod, Shaft, String
     from .errors import AerovibError, AnalysisError, ModelError
-    from .harmonic import HarmonicMotion
+    from .harmonic_motion import HarmonicMotion
     from .mdof import (
         MDOF,
         frequency_response,

@@ -139,11 +139,11 @@ def _harmonic_motion() -> Any:
 
 def _rao_1_18() -> Any:
     motion = _aerovib().HarmonicMotion(cos_amplitude=10, frequency=3.0)
-    return motion.harmonic_sum(cos_amplitude=15 * math.cos(2), sin_amplitude=-15 * math.sin(2))
+    return motion.sum(cos_amplitude=15 * math.cos(2), sin_amplitude=-15 * math.sin(2))
 
 
 def _beats() -> Any:
-    from .harmonic import beats
+    from .harmonic_motion import beats
 
     return beats(_aerovib().HarmonicMotion(cos_amplitude=0.01, frequency=20.0), frequency=21.0)
 

@@ -57,7 +57,7 @@ class LazyTable(Mapping[str, Any]):
 SYSTEMS: LazyTable = LazyTable(
     {
         "sdof": "aerovib.sdof:SDOF",
-        "harmonic_motion": "aerovib.harmonic:HarmonicMotion",
+        "harmonic_motion": "aerovib.harmonic_motion:HarmonicMotion",
         "mdof": "aerovib.mdof:MDOF",
         "lagrange": "aerovib.symbolic:LagrangeSystem",
         "typical_section": "aerovib.aero:TypicalSection",
@@ -97,8 +97,8 @@ ANALYSES: dict[str, LazyTable] = {
     ),
     "harmonic_motion": LazyTable(
         {
-            "sum": "aerovib.harmonic:harmonic_sum",
-            "beats": "aerovib.harmonic:beats",
+            "sum": "aerovib.harmonic_motion:harmonic_sum",
+            "beats": "aerovib.harmonic_motion:beats",
         }
     ),
     "mdof": LazyTable(

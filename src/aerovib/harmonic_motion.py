@@ -32,7 +32,7 @@ motions, eqs. (1.57)-(1.58) and Example 1.18; period, frequency and phase angle,
 
 The classic example x(t) = 0.03 cos 30t + 0.4 sin 30t:
 
->>> from aerovib.harmonic import HarmonicMotion
+>>> from aerovib.harmonic_motion import HarmonicMotion
 >>> motion = HarmonicMotion(cos_amplitude=0.03, sin_amplitude=0.4, frequency=30)
 >>> p = motion.properties()
 >>> round(p.amplitude, 6)
@@ -56,6 +56,7 @@ from __future__ import annotations
 
 import math
 import numbers
+import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Annotated, Any
@@ -347,9 +348,19 @@ class HarmonicMotion:
             unit=self.unit,
         )
 
-    def harmonic_sum(self, *, cos_amplitude: Any = 0.0, sin_amplitude: Any = 0.0) -> HarmonicSum:
-        """Add A2 cos wt + B2 sin wt at the same frequency: see :func:`harmonic_sum`."""
+    def sum(self, *, cos_amplitude: Any = 0.0, sin_amplitude: Any = 0.0) -> HarmonicSum:
+        """Add A2 cos wt + B2 sin wt at the same frequency (kind ``sum``): see
+        :func:`harmonic_sum`."""
         return harmonic_sum(self, cos_amplitude=cos_amplitude, sin_amplitude=sin_amplitude)
+
+    def harmonic_sum(self, *, cos_amplitude: Any = 0.0, sin_amplitude: Any = 0.0) -> HarmonicSum:
+        """Deprecated: :meth:`sum`, the name of the kind."""
+        warnings.warn(
+            "HarmonicMotion.harmonic_sum is deprecated: use HarmonicMotion.sum",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        return self.sum(cos_amplitude=cos_amplitude, sin_amplitude=sin_amplitude)
 
     def beats(self, *, frequency: Any, amplitude: Any = None) -> Beats:
         """Add a harmonic of a close frequency: see :func:`beats`."""
@@ -502,7 +513,7 @@ def harmonic_sum(
     book rounds intermediate values), i.e. ``cosine_phase`` = -1.301957 rad:
 
     >>> m = HarmonicMotion(cos_amplitude=10, frequency=1)
-    >>> r = m.harmonic_sum(cos_amplitude=15 * math.cos(2), sin_amplitude=-15 * math.sin(2))
+    >>> r = m.sum(cos_amplitude=15 * math.cos(2), sin_amplitude=-15 * math.sin(2))
     >>> round(r.amplitude, 6), round(math.degrees(-r.cosine_phase), 6)
     (14.147648, 74.596627)
     """
