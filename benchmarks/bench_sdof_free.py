@@ -13,7 +13,7 @@ def run(quick: bool = False) -> list[Row]:
     m, c, k = system.m, system.c, system.k
 
     def ours():
-        return aerovib.free_vibration(system, initial_displacement=0.01, duration=50.0, points=n)
+        return aerovib.free(system, initial_displacement=0.01, duration=50.0, points=n)
 
     def baseline():
         t = np.linspace(0, 50.0, n)

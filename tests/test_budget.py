@@ -14,10 +14,11 @@ from pathlib import Path
 
 import pytest
 
-from aerovib import SDOF, ModelError, budget, free_vibration
+from aerovib import SDOF, ModelError, budget
 from aerovib.continuous import Beam, Rod
 from aerovib.continuous.analysis import modes, response
 from aerovib.model.loader import loads
+from aerovib.sdof import free_vibration
 from aerovib.sdof.transient import forced_response
 
 EXE = Path(sys.executable).with_name("aerovib")

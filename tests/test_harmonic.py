@@ -319,7 +319,7 @@ def test_analysis_errors_name_the_key(classic):
         harmonic_sum(classic, cos_amplitud=1.0)
     with pytest.raises(ModelError, match="sin_amplitude: must be finite"):
         harmonic_sum(classic, sin_amplitude=math.inf)
-    with pytest.raises(TypeError):
+    with pytest.raises(TypeError, match=r"^harmonic_sum takes a HarmonicMotion, not an object"):
         harmonic_sum(object())
 
 

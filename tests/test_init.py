@@ -59,3 +59,18 @@ def test_star_import_and_unknown_names():
     assert set(aerovib.__all__) <= set(namespace)
     with pytest.raises(AttributeError, match="module 'aerovib' has no attribute 'SDOFF'"):
         aerovib.SDOFF  # noqa: B018
+
+
+def test_the_kind_functions_load_no_physics_until_called():
+    """``aerovib.<kind>`` is built from the registry's import paths (aerovib.analyses)."""
+    assert imported_after("import aerovib; aerovib.flutter; aerovib.modes; aerovib.sum") == set()
+    assert "sympy" not in imported_after(
+        "import aerovib; aerovib.modes(aerovib.MDOF(mass_matrix=[[1.0]], stiffness_matrix=[[4.0]]))"
+    )
+
+
+def test_former_names_warn_and_stay_out_of_all_and_dir():
+    for name in aerovib.DEPRECATED:
+        assert name not in aerovib.__all__ and name not in dir(aerovib)
+        with pytest.warns(DeprecationWarning, match=f"aerovib.{name} is deprecated"):
+            getattr(aerovib, name)

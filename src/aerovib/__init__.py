@@ -5,11 +5,17 @@ Systems are immutable descriptions, analyses are functions of a system, results 
 
     >>> import aerovib
     >>> machine = aerovib.SDOF(mass="10 kg", stiffness="4 kN/m", damping_ratio=0.1)
-    >>> response = aerovib.free_vibration(machine, initial_displacement="10 mm")
+    >>> response = aerovib.free(machine, initial_displacement="10 mm")
     >>> round(response.amplitude, 6)   # x0 / sqrt(1 - zeta^2)
     0.01005
 
 A model file runs the same way: ``aerovib.run("model.toml")``.
+
+The model-file ``kind`` of an analysis is its name: ``aerovib.<kind>(system, **keys)`` runs
+it on any system that has it (``aerovib.flutter(section)``, ``aerovib.flutter(wing)``), as
+the method ``system.<kind>(**keys)`` and ``kind = "<kind>"`` in a model file do
+(:mod:`aerovib.analyses`, docs/names.md). The former names (``aerovib.free_vibration``,
+``aerovib.wing_flutter`` ...) still work for one release, with a ``DeprecationWarning``.
 
 ``import aerovib`` is cheap: each public name is imported from its module the first time it
 is used (PEP 562 module ``__getattr__``), so a command, a sweep's worker or a script that
@@ -19,6 +25,7 @@ needs one part of the package does not load the others (numpy, scipy, sympy, pin
 from __future__ import annotations
 
 import importlib
+import warnings
 from typing import TYPE_CHECKING, Any
 
 __version__ = "0.1.0"
@@ -31,52 +38,77 @@ _SUBMODULES = {
     "numerics": "numerics",
     "units": "units",
 }
+KINDS = (
+    "free",
+    "harmonic",
+    "frequency_sweep",
+    "step",
+    "impulse",
+    "forcing",
+    "shock_spectrum",
+    "instrument",
+    "instrument_design",
+    "identify",
+    "sum",
+    "beats",
+    "modes",
+    "frf",
+    "time_response",
+    "absorber",
+    "response",
+    "divergence",
+    "reversal",
+    "flutter",
+    "gust",
+    "buffet",
+    "servo",
+    "simulate",
+    "rayleigh",
+    "dunkerley",
+    "rayleigh_ritz",
+    "matrix_iteration",
+    "compare_methods",
+)
+"""The analysis kinds: ``aerovib.<kind>(system, **keys)`` (:mod:`aerovib.analyses`)."""
+
 _FROM: dict[str, tuple[str, ...]] = {
-    "aero": (
-        "TypicalSection",
-        "Wing",
-        "divergence",
-        "flutter_analysis",
-        "reversal",
-        "section_gust",
-        "servo_analysis",
-        "theodorsen",
-        "wing_flutter",
-        "wing_gust",
-    ),
-    "approx": ("compare_methods", "dunkerley", "matrix_iteration", "rayleigh", "rayleigh_ritz"),
+    "aero": ("TypicalSection", "Wing", "theodorsen"),
+    "analyses": KINDS,
     "continuous": ("Beam", "Rod", "Shaft", "String"),
     "numerics.discretize": ("modal_response",),
     "errors": ("AerovibError", "AnalysisError", "ModelError"),
     "harmonic_motion": ("HarmonicMotion",),
-    "mdof": (
-        "MDOF",
-        "frequency_response",
-        "modal_analysis",
-        "time_response",
-        "to_statespace",
-        "vibration_absorber",
-    ),
+    "mdof": ("MDOF", "to_statespace"),
     "model.loader": ("RunResult", "load", "loads", "run"),
-    "sdof": (
-        "SDOF",
-        "design_instrument",
-        "forced_response",
-        "free_vibration",
-        "frequency_sweep",
-        "harmonic_response",
-        "identify",
-        "impulse_response",
-        "instrument_response",
-        "shock_spectrum",
-        "step_response",
-    ),
+    "sdof": ("SDOF",),
     "sweep": ("sweep",),
     "symbolic": ("LagrangeSystem",),
     "units": ("to_si", "ureg"),
 }
 _MODULE_OF = {name: module for module, names in _FROM.items() for name in names}
 
+DEPRECATED: dict[str, str] = {
+    "free_vibration": "free",
+    "harmonic_response": "harmonic",
+    "forced_response": "forcing",
+    "step_response": "step",
+    "impulse_response": "impulse",
+    "instrument_response": "instrument",
+    "design_instrument": "instrument_design",
+    "modal_analysis": "modes",
+    "frequency_response": "frf",
+    "vibration_absorber": "absorber",
+    "flutter_analysis": "flutter",
+    "wing_flutter": "flutter",
+    "section_gust": "gust",
+    "wing_gust": "gust",
+    "servo_analysis": "servo",
+}
+"""The former top-level names of analyses and their kinds. Each still works for one release,
+with a ``DeprecationWarning``: it gives ``aerovib.<kind>``, which runs the same function on
+the system it took (and takes the kind's other systems too)."""
+
+# every public name; the analysis kinds but ``sum`` (a star import would shadow the builtin)
 __all__ = [
     "MDOF",
     "SDOF",
@@ -92,37 +124,42 @@ __all__ = [
     "String",
     "TypicalSection",
     "Wing",
+    "absorber",
     "approx",
+    "beats",
+    "buffet",
     "compare_methods",
     "continuous",
-    "design_instrument",
     "divergence",
     "dunkerley",
     "eigen",
     "elements",
-    "flutter_analysis",
-    "forced_response",
-    "free_vibration",
-    "frequency_response",
+    "flutter",
+    "forcing",
+    "free",
     "frequency_sweep",
-    "harmonic_response",
+    "frf",
+    "gust",
+    "harmonic",
     "identify",
-    "impulse_response",
-    "instrument_response",
+    "impulse",
+    "instrument",
+    "instrument_design",
     "load",
     "loads",
     "matrix_iteration",
-    "modal_analysis",
     "modal_response",
+    "modes",
     "numerics",
     "rayleigh",
     "rayleigh_ritz",
+    "response",
     "reversal",
     "run",
-    "section_gust",
-    "servo_analysis",
+    "servo",
     "shock_spectrum",
-    "step_response",
+    "simulate",
+    "step",
     "sweep",
     "theodorsen",
     "time_response",
@@ -130,9 +167,6 @@ __all__ = [
     "to_statespace",
     "units",
     "ureg",
-    "vibration_absorber",
-    "wing_flutter",
-    "wing_gust",
 ]
 
 
@@ -140,6 +174,15 @@ def __getattr__(name: str) -> Any:
     """``aerovib.<name>``: import the public name from its module on first use, and keep it."""
     if name in _SUBMODULES:
         found = importlib.import_module(f"{__name__}.{_SUBMODULES[name]}")
+    elif name in DEPRECATED:  # not kept: each use warns
+        kind = DEPRECATED[name]
+        warnings.warn(
+            f"aerovib.{name} is deprecated: use aerovib.{kind}, which takes every system"
+            " that has the analysis",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        return getattr(importlib.import_module(f"{__name__}.analyses"), kind)
     elif name in _MODULE_OF:
         module = importlib.import_module(f"{__name__}.{_MODULE_OF[name]}")
         found = getattr(module, name)
@@ -155,46 +198,46 @@ def __dir__() -> list[str]:
 
 if TYPE_CHECKING:  # what type checkers and IDEs see: the names, eagerly
     from . import approx, continuous, elements, numerics, units
-    from .aero import (
-        TypicalSection,
-        Wing,
+    from .aero import TypicalSection, Wing, theodorsen
+    from .analyses import (
+        absorber,
+        beats,
+        buffet,
+        compare_methods,
         divergence,
-        flutter_analysis,
+        dunkerley,
+        flutter,
+        forcing,
+        free,
+        frequency_sweep,
+        frf,
+        gust,
+        harmonic,
+        identify,
+        impulse,
+        instrument,
+        instrument_design,
+        matrix_iteration,
+        modes,
+        rayleigh,
+        rayleigh_ritz,
+        response,
         reversal,
-        section_gust,
-        servo_analysis,
-        theodorsen,
-        wing_flutter,
-        wing_gust,
+        servo,
+        shock_spectrum,
+        simulate,
+        step,
+        time_response,
     )
-    from .approx import compare_methods, dunkerley, matrix_iteration, rayleigh, rayleigh_ritz
+    from .analyses import sum as sum
     from .continuous import Beam, Rod, Shaft, String
     from .errors import AerovibError, AnalysisError, ModelError
     from .harmonic_motion import HarmonicMotion
-    from .mdof import (
-        MDOF,
-        frequency_response,
-        modal_analysis,
-        time_response,
-        to_statespace,
-        vibration_absorber,
-    )
+    from .mdof import MDOF, to_statespace
     from .model.loader import RunResult, load, loads, run
     from .numerics import eigen
     from .numerics.discretize import modal_response
-    from .sdof import (
-        SDOF,
-        design_instrument,
-        forced_response,
-        free_vibration,
-        frequency_sweep,
-        harmonic_response,
-        identify,
-        impulse_response,
-        instrument_response,
-        shock_spectrum,
-        step_response,
-    )
+    from .sdof import SDOF
     from .sweep import sweep
     from .symbolic import LagrangeSystem
     from .units import to_si, ureg

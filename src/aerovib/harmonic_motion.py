@@ -155,12 +155,6 @@ Frequency = quantity("frequency", "positive")
 """A positive circular frequency [rad/s]; ``"10 Hz"`` is 2 pi 10 rad/s."""
 
 
-def _check_motion(motion: Any) -> HarmonicMotion:
-    if not isinstance(motion, HarmonicMotion):
-        raise TypeError(f"expected a HarmonicMotion, got {type(motion).__name__}")
-    return motion
-
-
 def _time(frequency: float, periods: float = 2.0, per_period: int = 200) -> np.ndarray:
     return np.linspace(0.0, periods * TWO_PI / frequency, int(periods * per_period) + 1)
 
@@ -482,7 +476,7 @@ class HarmonicSum(Result):
 
 def _sum_problems(motion: HarmonicMotion, settings: Mapping[str, Any]) -> list[Problem]:
     """The added amplitudes in the motion's unit (a plain number fits any)."""
-    return _same_unit(_check_motion(motion), settings)
+    return _same_unit(motion, settings)
 
 
 @analysis(check=_sum_problems)
@@ -517,7 +511,6 @@ def harmonic_sum(
     >>> round(r.amplitude, 6), round(math.degrees(-r.cosine_phase), 6)
     (14.147648, 74.596627)
     """
-    motion = _check_motion(motion)
     a1, b1, w = motion.cos_amplitude, motion.sin_amplitude, motion.frequency
     cos_amplitude, sin_amplitude = float(cos_amplitude), float(sin_amplitude)
     a, b = a1 + cos_amplitude, b1 + sin_amplitude
@@ -594,7 +587,7 @@ class Beats(Result):
 
 def _beats_problems(motion: HarmonicMotion, settings: Mapping[str, Any]) -> list[Problem]:
     """A second frequency different from the first (else there are no beats)."""
-    w1, w2 = _check_motion(motion).frequency, settings["frequency"]
+    w1, w2 = motion.frequency, settings["frequency"]
     problems = _same_unit(motion, {"amplitude": settings["amplitude"]})
     if math.isclose(w1, w2, rel_tol=1e-12, abs_tol=0.0):
         text = (
@@ -649,7 +642,6 @@ def beats(
     >>> r.beat_frequency_rad_s, round(r.beat_period, 6), r.max_amplitude, r.min_amplitude
     (1.0, 6.283185, 0.02, 0.0)
     """
-    motion = _check_motion(motion)
     w1 = motion.frequency
     w2 = frequency
     x1 = math.hypot(motion.cos_amplitude, motion.sin_amplitude)

@@ -23,11 +23,13 @@ import difflib
 import functools
 import inspect
 import os
+import types
+import typing
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import fields as dataclass_fields
 from pathlib import Path
 from types import MappingProxyType
-from typing import Annotated, Any, TypeVar, overload
+from typing import Annotated, Any, TypeVar, Union, overload
 
 import pydantic
 from pydantic import BeforeValidator, ConfigDict, ValidationError, ValidationInfo, WithJsonSchema
@@ -38,15 +40,18 @@ from .io.paths import confine
 from .units import shown
 
 __all__ = [
+    "Analysis",
     "Check",
     "DataFile",
     "analysis",
+    "either_of",
     "fail",
     "problems_from",
     "shown",
     "suggest",
     "system",
     "unknown_keys",
+    "with_article",
 ]
 
 T = TypeVar("T")
@@ -230,11 +235,13 @@ class Analysis:
         functools.update_wrapper(self, function)
         self.function = function
         self.check = check
-        params = list(inspect.signature(function).parameters.values())[1:]
-        hints = inspect.get_annotations(function, eval_str=True)
+        first, *params = [*inspect.signature(function).parameters.values()] or [None]
+        self._system_parameter = first.name if first is not None else None
+        self._systems: tuple[type, ...] | None = None  # resolved at the first call
+        self._kinds: dict[str, tuple[str, ...]] = {}
         definitions = {
             p.name: (
-                hints.get(p.name, Any),
+                _resolved(function, p.annotation) if p.annotation is not p.empty else Any,
                 ... if p.default is inspect.Parameter.empty else p.default,
             )
             for p in params
@@ -246,7 +253,72 @@ class Analysis:
 
     @property
     def keys(self) -> list[str]:
+        """The settings (model-file keys), in the order of the signature."""
         return list(self.settings_model.model_fields)
+
+    @property
+    def systems(self) -> tuple[type, ...]:
+        """The system classes (or protocols) the analysis takes, from the type annotation of
+        its first parameter; ``()`` when it has none (or ``Any``): it then takes any object.
+
+        The annotation is resolved on first use, not when the function is decorated, so a
+        string annotation may name a class its module imports further down."""
+        if self._systems is None:
+            parameters = inspect.signature(self.function).parameters
+            first = parameters.get(self._system_parameter or "")
+            annotation = first.annotation if first is not None else Any
+            self._systems = _classes(_resolved(self.function, annotation))
+        return self._systems
+
+    @property
+    def system_names(self) -> tuple[str, ...]:
+        """The names of :attr:`systems` (``("TypicalSection", "Wing")``)."""
+        return tuple(cls.__name__ for cls in self.systems)
+
+    @property
+    def kinds(self) -> Mapping[str, tuple[str, ...]]:
+        """The model-file kinds the analysis is registered as, each with the names of every
+        system class of that kind (``{"flutter": ("TypicalSection", "Wing")}``): filled by
+        :meth:`register_kind`, from the model registry, when the registry first loads it."""
+        return MappingProxyType(self._kinds)
+
+    def register_kind(self, kind: str, systems: Iterable[str]) -> None:
+        """Record that the analysis is ``aerovib.<kind>`` for a system, beside ``systems``
+        (the class names of every system that has that kind): the wrong-system error then
+        names the function that takes them all."""
+        self._kinds[kind] = tuple(systems)
+
+    def takes(self, system: Any) -> bool:
+        """True when ``system`` is an instance of one of :attr:`systems` (or they are ``()``)."""
+        return not self.systems or any(_is_instance(system, cls) for cls in self.systems)
+
+    def require(self, system: Any) -> None:
+        """Raise ``TypeError`` naming the systems this analysis takes unless it takes ``system``.
+
+        Examples
+        --------
+        >>> from aerovib import SDOF
+        >>> @analysis
+        ... def mass(system: SDOF) -> float:
+        ...     return system.mass
+        >>> mass(3.0)
+        Traceback (most recent call last):
+        ...
+        TypeError: mass takes an SDOF, not a float
+        """
+        if self.takes(system):
+            return
+        given = type(system).__name__
+        text = f"{self.__name__} takes {either_of(self.system_names)}, not {with_article(given)}"
+        for kind, names in self._kinds.items():
+            if given in names:
+                also = "either" if len(names) == 2 else f"{with_article(given)} too"
+                text += f": use aerovib.{kind}, which takes {also}"
+                break
+            if set(names) - set(self.system_names):
+                text += f" (aerovib.{kind} takes {either_of(names)})"
+                break
+        raise TypeError(text)
 
     def validate(
         self, table: Mapping[str, Any], system: Any = None, base_dir: Path | None = None
@@ -257,8 +329,11 @@ class Analysis:
         the analysis's cross-key rules (``check``) run on the SI settings. The ``system``
         also gives the context: a rotational system takes angles where a translational one
         takes lengths. ``base_dir`` (the model file's folder) is where a relative
-        :data:`DataFile` path is looked for.
+        :data:`DataFile` path is looked for. A ``system`` the analysis does not take raises
+        ``TypeError`` (:meth:`require`).
         """
+        if system is not None:
+            self.require(system)
         problems = unknown_keys(table, self.keys)
         context = {"coordinate": getattr(system, "coordinate", None), "base_dir": base_dir}
         try:
@@ -286,10 +361,71 @@ class Analysis:
             return list(error.problems)
 
     def __call__(self, system: Any, /, **settings: Any) -> Any:
+        self.require(system)  # validate() checks it too, but the settings may name it first
         return self.function(system, **self.validate(settings, system))
+
+    def __repr__(self) -> str:
+        return f"<analysis {self.__module__}.{self.__qualname__}>"
 
     def __get__(self, instance: Any, owner: type | None = None) -> Any:
         return self if instance is None else functools.partial(self, instance)
+
+
+def _resolved(function: Callable[..., Any], annotation: Any) -> Any:
+    """One annotation evaluated in the function's module (``from __future__ import
+    annotations`` makes them strings), as :func:`typing.get_type_hints` would, but without
+    evaluating the others (a return type may name a class imported for type checkers only)."""
+    if not isinstance(annotation, str):
+        return annotation
+    namespace = inspect.unwrap(function).__globals__
+    return eval(annotation, namespace)
+
+
+def _classes(annotation: Any) -> tuple[type, ...]:
+    """The classes of a system annotation: a class, a union of classes or a protocol."""
+    if annotation is Any or annotation is inspect.Parameter.empty or annotation is None:
+        return ()
+    if typing.get_origin(annotation) is Annotated:
+        return _classes(typing.get_args(annotation)[0])
+    if typing.get_origin(annotation) in (Union, types.UnionType):
+        return tuple(cls for arg in typing.get_args(annotation) for cls in _classes(arg))
+    if isinstance(annotation, type):
+        return (annotation,)
+    raise TypeError(f"a system annotation must be a class, a union or a protocol: {annotation!r}")
+
+
+def _is_instance(value: Any, cls: type) -> bool:
+    """``isinstance``, also for a protocol that is not ``@runtime_checkable`` (every member
+    of the protocol present)."""
+    if not getattr(cls, "_is_protocol", False) or getattr(cls, "_is_runtime_protocol", False):
+        return isinstance(value, cls)
+    return all(hasattr(value, name) for name in _protocol_members(cls))
+
+
+def _protocol_members(cls: type) -> set[str]:
+    members: set[str] = set()
+    for base in cls.__mro__:
+        if base in (object, typing.Protocol, typing.Generic):
+            continue
+        names = [*vars(base), *getattr(base, "__annotations__", {})]
+        members.update(name for name in names if not name.startswith("_"))
+    return members
+
+
+_VOWEL_LETTERS = frozenset("AEFHILMNORSX")  # letters read with a leading vowel: "an SDOF"
+
+
+def with_article(name: str) -> str:
+    """``"a Wing"``, ``"an MDOF"``, ``"an int"``."""
+    initialism = len(name) > 1 and name[:2].isupper()
+    vowel = name[0] in _VOWEL_LETTERS if initialism else name[0].lower() in "aeiou"
+    return f"{'an' if vowel else 'a'} {name}"
+
+
+def either_of(names: Iterable[str]) -> str:
+    """``"a TypicalSection"``, ``"a TypicalSection or a Wing"``, ``"an MDOF, a Rod or a Beam"``."""
+    words = [with_article(name) for name in names]
+    return words[0] if len(words) == 1 else f"{', '.join(words[:-1])} or {words[-1]}"
 
 
 @overload

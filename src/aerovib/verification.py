@@ -149,20 +149,20 @@ def _beats() -> Any:
 
 
 def _step() -> Any:
-    return _aerovib().step_response(
+    return _aerovib().step(
         _sdof(mass="10 kg", stiffness="4 kN/m", damping_ratio=0.1), force_amplitude="100 N"
     )
 
 
 def _impulse() -> Any:
-    return _aerovib().impulse_response(
+    return _aerovib().impulse(
         _sdof(mass="10 kg", stiffness="4 kN/m", damping_ratio=0.1), impulse="5 N s"
     )
 
 
 def _blast() -> Any:
     force = {"table": {"time": [0, 0.1], "value": ["100 kN", "0 kN"]}}
-    return _aerovib().forced_response(
+    return _aerovib().forcing(
         _sdof(mass="10 t", stiffness="4 MN/m"), force=force, duration="1 s", time_step="1 ms"
     )
 
@@ -179,7 +179,7 @@ def _square_wave() -> Any:
     force = {
         "periodic": {"wave": "square", "amplitude": "10 N", "period": "1 s", "tolerance": 1e-8}
     }
-    return _aerovib().forced_response(
+    return _aerovib().forcing(
         _sdof(mass="1 kg", stiffness="400 N/m", damping_ratio=0.05), force=force
     )
 
@@ -187,23 +187,23 @@ def _square_wave() -> Any:
 def _road(speed_kmh: float) -> Any:
     w = 2 * math.pi * (speed_kmh / 3.6) / 6.0
     system = _sdof(mass="1200 kg", stiffness="400 kN/m", damping_ratio=0.5)
-    return _aerovib().harmonic_response(system, base_amplitude="0.05 m", frequency=w)
+    return _aerovib().harmonic(system, base_amplitude="0.05 m", frequency=w)
 
 
 def _fan() -> Any:
     system = _sdof(mass="380 kg", stiffness=380 * 9.81 / 0.045)
-    return _aerovib().harmonic_response(system, unbalance="0.15 kg m", frequency="1750 rpm")
+    return _aerovib().harmonic(system, unbalance="0.15 kg m", frequency="1750 rpm")
 
 
 def _accelerometer() -> Any:
     system = _sdof(mass="10 g", stiffness="1159796.97087 N/m", damping_ratio=0.6556024858190288)
-    return _aerovib().design_instrument(
+    return _aerovib().instrument_design(
         system, type="accelerometer", max_error="1 %", frequency_max="1 kHz"
     )
 
 
 def _vibrometer() -> Any:
-    return _aerovib().instrument_response(
+    return _aerovib().instrument(
         _sdof(mass=1, stiffness=16, damping_ratio=0.2),
         type="seismometer",
         max_error="1 %",
@@ -226,7 +226,7 @@ def _section(**changes: Any) -> Any:
 
 
 def _flutter(**settings: Any) -> float:
-    return _aerovib().flutter_analysis(_section(), speed_max=3.2, **settings).flutter_speed_ratio
+    return _aerovib().flutter(_section(), speed_max=3.2, **settings).flutter_speed_ratio
 
 
 def _reversal_closed_form() -> float:
@@ -254,7 +254,7 @@ def _theodorsen(k: float, part: str) -> Callable[[], float]:
 def _coulomb_forced(key: str = "amplitude") -> Callable[[], float]:
     def compute() -> float:
         system = _sdof(mass=10, stiffness=1000, friction_force=20)
-        return getattr(_aerovib().harmonic_response(system, force_amplitude=100, frequency=6), key)
+        return getattr(_aerovib().harmonic(system, force_amplitude=100, frequency=6), key)
 
     return compute
 
@@ -274,7 +274,7 @@ def _mdof(**kwargs: Any) -> Any:
 
 
 def _modes(system: Any, **settings: Any) -> Any:
-    return _aerovib().modal_analysis(system, **settings)
+    return _aerovib().modes(system, **settings)
 
 
 def _spring(i: int | str, j: int | str, k: Any) -> dict[str, Any]:
@@ -448,7 +448,7 @@ def _ground_motion_closed_form(dof: int) -> float:
 
 # -- absorbers ------------------------------------------------------------------------------
 def _absorber(system: Any, **settings: Any) -> Any:
-    return _aerovib().vibration_absorber(system, **settings)
+    return _aerovib().absorber(system, **settings)
 
 
 def _primary(m: float = 100.0, k: float = 1e6) -> Any:
@@ -963,7 +963,7 @@ def _coupled_wing() -> np.ndarray:
 
 @cache
 def _goland_flutter() -> Any:
-    return _aerovib().wing_flutter(_wing(modes=(4, 3)), speed_max="200 m/s", convergence=False)
+    return _aerovib().flutter(_wing(modes=(4, 3)), speed_max="200 m/s", convergence=False)
 
 
 def _aileron_reversal() -> float:
@@ -1031,7 +1031,7 @@ _HALE = {
 
 @cache
 def _hale_flutter() -> Any:
-    return _aerovib().wing_flutter(_aerovib().Wing(**_HALE), speed_max=45, convergence=False)
+    return _aerovib().flutter(_aerovib().Wing(**_HALE), speed_max=45, convergence=False)
 
 
 def _hale_divergence() -> float:
@@ -1054,7 +1054,7 @@ STRIP_EXACT = (
 def _store_flutter(structure: str) -> Any:
     modes = 10 if structure == "finite_elements" else (8, 8)
     wing = _wing(structure=structure, modes=modes, point_masses=[_STORE])
-    return _aerovib().wing_flutter(wing, speed_max="300 m/s", points=61, convergence=False)
+    return _aerovib().flutter(wing, speed_max="300 m/s", points=61, convergence=False)
 
 
 @cache
@@ -1062,7 +1062,7 @@ def _tip_store_example_flutter() -> Any:
     from .cli import examples_dir
 
     wing = _aerovib().load(examples_dir() / "wing_tip_store.toml").system
-    return _aerovib().wing_flutter(wing, speed_max="400 m/s", points=81, convergence=False)
+    return _aerovib().flutter(wing, speed_max="400 m/s", points=81, convergence=False)
 
 
 def _tip_loss_divergence_exact() -> float:
@@ -1145,7 +1145,7 @@ _A_VON_KARMAN = math.gamma(1 / 3) / (math.sqrt(math.pi) * math.gamma(5 / 6))
 
 # -- servo ----------------------------------------------------------------------------------
 def _servo(system: Any, **settings: Any) -> Any:
-    return _aerovib().servo_analysis(system, **settings)
+    return _aerovib().servo(system, **settings)
 
 
 def _servo_section() -> Any:
@@ -1454,7 +1454,7 @@ CASES: tuple[Case, ...] = (
         0.4,
         lambda: (
             _aerovib()
-            .free_vibration(
+            .free(
                 _sdof(mass="500 kg", stiffness="10 kN/m", damping_ratio=1.0),
                 initial_velocity="4.86261 m/s",
                 duration=1 / math.sqrt(20),
@@ -1475,7 +1475,7 @@ CASES: tuple[Case, ...] = (
         40,
         lambda: (
             _aerovib()
-            .free_vibration(
+            .free(
                 _sdof(mass=1, stiffness="157.913670417 N/m", friction_force="0.197392088 N"),
                 initial_displacement="10 cm",
                 points=4001,
@@ -1494,7 +1494,7 @@ CASES: tuple[Case, ...] = (
         0.4,
         lambda: (
             _aerovib()
-            .free_vibration(
+            .free(
                 _sdof(mass="500 kg", stiffness="10 kN/m", damping_ratio=1.0),
                 initial_velocity="4.86261 m/s",
             )
@@ -1514,7 +1514,7 @@ CASES: tuple[Case, ...] = (
         1 / (2 * 0.1 * math.sqrt(0.99)),
         lambda: (
             _aerovib()
-            .harmonic_response(
+            .harmonic(
                 _sdof(mass=4, stiffness=1600, damping_ratio=0.1), force_amplitude=10, frequency=7
             )
             .peak_magnification
@@ -1531,7 +1531,7 @@ CASES: tuple[Case, ...] = (
         0.1,
         lambda: (
             _aerovib()
-            .harmonic_response(
+            .harmonic(
                 _sdof(mass="40 kg", stiffness=40 * (1000 * 2 * math.pi / 60) ** 2 / 11),
                 force_amplitude="500 N",
                 frequency="1000 rpm",
@@ -3347,7 +3347,7 @@ CASES: tuple[Case, ...] = (
         "the same flutter point: omega_F / omega_theta",
         f"{HP}, chapter 5 (about 0.65, read from the figure)",
         0.65,
-        lambda: _aerovib().flutter_analysis(_section(), speed_max=3.2).flutter_frequency_ratio,
+        lambda: _aerovib().flutter(_section(), speed_max=3.2).flutter_frequency_ratio,
         0.005 / 0.65,
         value="exact",
         method="p-k iteration to 1e-10, crossing by Brent's method",
@@ -3360,7 +3360,7 @@ CASES: tuple[Case, ...] = (
         6.2851,
         lambda: (
             _aerovib()
-            .flutter_analysis(
+            .flutter(
                 _section(a=-0.5, x_theta=0.25, mu=100, r2=0.25, sigma=0.2),
                 speed_max=8,
                 theodorsen_function="rt_jones",

@@ -14,8 +14,8 @@ import scipy.linalg
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
-from aerovib import SDOF, ModelError, free_vibration
-from aerovib.sdof import coulomb_response, free_response
+from aerovib import SDOF, ModelError
+from aerovib.sdof import coulomb_response, free_response, free_vibration
 
 REL = 1e-6
 

@@ -13,7 +13,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from aerovib import SDOF, ModelError, free_vibration
+from aerovib import SDOF, ModelError
+from aerovib.sdof import free_vibration
 
 
 def test_underdamped_properties():

@@ -29,7 +29,13 @@ from ..schema import analysis
 from .dunkerley import dunkerley
 from .iteration import matrix_iteration
 from .rayleigh import rayleigh
-from .ritz import fundamental_reference, rayleigh_ritz, rigid_body_count, system_problems
+from .ritz import (
+    ApproximableSystem,
+    fundamental_reference,
+    rayleigh_ritz,
+    rigid_body_count,
+    system_problems,
+)
 
 __all__ = ["ComparisonResult", "compare_methods"]
 
@@ -114,7 +120,7 @@ def _compare_problems(system: Any, settings: Mapping[str, Any]) -> list[Problem]
 
 @analysis(check=_compare_problems)
 def compare_methods(
-    system: Any,
+    system: ApproximableSystem,
     *,
     terms: Annotated[int, Field(ge=1, le=200)] = 6,
     family: Literal["polynomial", "trigonometric"] | None = None,

@@ -59,7 +59,7 @@ from ..errors import AnalysisError, ModelError, Problem
 from ..mdof import MDOF
 from ..results import Result, new_axes, value
 from ..schema import analysis
-from .ritz import fundamental_reference, rigid_body_count, system_problems
+from .ritz import ApproximableSystem, fundamental_reference, rigid_body_count, system_problems
 
 __all__ = [
     "MAX_DOF",
@@ -371,7 +371,7 @@ def _dunkerley_problems(system: Any, settings: Mapping[str, Any]) -> list[Proble
 
 
 @analysis(check=_dunkerley_problems)
-def dunkerley(system: Any) -> DunkerleyResult:
+def dunkerley(system: ApproximableSystem) -> DunkerleyResult:
     r"""Dunkerley's lower bound on the fundamental frequency, from the influence coefficients.
 
     1 / omega_D^2 = sum_i a_ii m_i (mdof: the trace of K^-1 M), plus 1 / omega_b^2 of the

@@ -50,7 +50,7 @@ from ..numerics import eigen
 from ..results import Result, new_axes, value
 from ..schema import analysis
 from .dunkerley import require_supported
-from .ritz import padded, reference_modes, relative_errors, system_problems
+from .ritz import ApproximableSystem, padded, reference_modes, relative_errors, system_problems
 
 __all__ = ["SEPARATION", "IterationResult", "matrix_iteration", "sturm_count"]
 
@@ -304,7 +304,7 @@ def _iteration_problems(system: Any, settings: Mapping[str, Any]) -> list[Proble
 
 @analysis(check=_iteration_problems)
 def matrix_iteration(
-    system: Any,
+    system: ApproximableSystem,
     *,
     modes: Annotated[int, Field(ge=1, le=1000)] = 1,
     tolerance: Annotated[float, Field(gt=0, lt=0.01)] = 1e-10,

@@ -47,6 +47,7 @@ from ..schema import analysis
 from ..symbolic.expressions import parse_expression
 from .dunkerley import require_supported, static_deflection, stiffness_solver
 from .ritz import (
+    ApproximableSystem,
     Reference,
     _monomial_derivatives,
     admissible_functions,
@@ -297,7 +298,7 @@ def _shape_problems(system: Any, settings: Mapping[str, Any]) -> list[Problem]:
 
 @analysis(check=_shape_problems)
 def rayleigh(
-    system: Any,
+    system: ApproximableSystem,
     *,
     shape: str | list[float] = "static",
     points: Annotated[int, Field(ge=2, le=100_001)] = 201,

@@ -66,7 +66,7 @@ import numpy as np
 import numpy.polynomial.legendre as leg
 from pydantic import Field
 
-from ..continuous import AccuracyWarning
+from ..continuous import AccuracyWarning, Beam, Rod, Shaft, String
 from ..continuous import modes as member_modes
 from ..continuous.fem import Attachment
 from ..errors import AnalysisError, ModelError, Problem
@@ -75,10 +75,15 @@ from ..numerics import eigen
 from ..results import Result, new_axes, value
 from ..schema import analysis
 
+ApproximableSystem = MDOF | String | Rod | Shaft | Beam
+"""The systems every approximate method takes (the first parameter's annotation, which
+:mod:`aerovib.schema` checks): an mdof system or a continuous member."""
+
 __all__ = [
     "FAMILIES",
     "REFERENCE_TOLERANCE",
     "AdmissibleFunctions",
+    "ApproximableSystem",
     "MemberForms",
     "Reference",
     "RitzResult",
@@ -741,7 +746,7 @@ def _given_vectors(system: MDOF, vectors: list[list[float]]) -> np.ndarray:
 
 @analysis(check=_ritz_problems)
 def rayleigh_ritz(
-    system: Any,
+    system: ApproximableSystem,
     *,
     terms: Annotated[int, Field(ge=1, le=200)] = 6,
     family: Literal["polynomial", "trigonometric", "krylov"] | None = None,

@@ -13,19 +13,22 @@ everything (the sweep's forkserver does, once, before it forks its workers).
 from __future__ import annotations
 
 import importlib
-from collections.abc import Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from typing import Any
 
-__all__ = ["ANALYSES", "APPROXIMATE_METHODS", "SYSTEMS", "LazyTable", "load_all"]
+__all__ = ["ANALYSES", "APPROXIMATE_METHODS", "SYSTEMS", "LazyTable", "load_all", "systems_with"]
 
 
 class LazyTable(Mapping[str, Any]):
     """A read-only mapping from a name to an object given by its path ``"module:attribute"``,
     imported on first lookup and kept."""
 
-    def __init__(self, paths: Mapping[str, str]) -> None:
+    def __init__(
+        self, paths: Mapping[str, str], on_load: Callable[[str, Any], None] | None = None
+    ) -> None:
         self._paths = dict(paths)
         self._loaded: dict[str, Any] = {}
+        self._on_load = on_load
 
     def __getitem__(self, name: str) -> Any:
         try:
@@ -34,6 +37,8 @@ class LazyTable(Mapping[str, Any]):
             pass
         module, _, attribute = self._paths[name].partition(":")
         value = getattr(importlib.import_module(module), attribute)
+        if self._on_load is not None:
+            self._on_load(name, value)
         self._loaded[name] = value
         return value
 
@@ -147,6 +152,24 @@ ANALYSES: dict[str, LazyTable] = {
         for member in ("string", "rod", "shaft", "beam")
     },
 }
+
+
+def systems_with(kind: str) -> list[str]:
+    """The system kinds that have the analysis ``kind`` (``["typical_section", "wing"]``)."""
+    return [system for system, analyses in ANALYSES.items() if kind in analyses]
+
+
+def _register(kind: str, function: Any) -> None:
+    """Tell a loaded analysis its kind and the classes of every system that has that kind,
+    so that its wrong-system error names ``aerovib.<kind>``
+    (:meth:`aerovib.schema.Analysis.register_kind`)."""
+    register = getattr(function, "register_kind", None)
+    if register is not None:
+        register(kind, [SYSTEMS.path(system).rpartition(":")[2] for system in systems_with(kind)])
+
+
+for _table in (APPROXIMATE_METHODS, *ANALYSES.values()):
+    _table._on_load = _register
 
 
 def load_all() -> None:
