@@ -178,14 +178,20 @@ def test_the_implementation_functions_do_not_warn():
         assert free_vibration(SDOF(mass=1, stiffness=4), initial_displacement=0.1).amplitude == 0.1
 
 
-def test_docs_names_table_is_generated():
+def test_docs_names_table_is_generated(tmp_path):
     """docs/names.md carries the table :func:`aerovib.analyses.names_table` writes."""
     table = analyses.names_table()
-    assert table in NAMES_DOC.read_text(), (
-        "docs/names.md is stale: rerun `python -m aerovib.analyses` and paste the table"
+    text = NAMES_DOC.read_text()
+    between = text.partition(analyses.TABLE_START)[2].partition(analyses.TABLE_END)[0]
+    assert between == "\n" + table, (
+        "docs/names.md is stale: run `python -m aerovib.analyses --write docs/names.md`"
     )
     rows = table.splitlines()[2:]
-    functions = {(kind, table.path(kind)) for table in ANALYSES.values() for kind in table}
+    functions = {(kind, t.path(kind)) for t in ANALYSES.values() for kind in t}
     assert len(rows) == len(functions)
     assert "| `flutter` | `Wing` | `aerovib.aero.wing.wing_flutter` |" in table
     assert "| `servo` | `TypicalSection`, `Wing` | `aerovib.aero.servo.servo_analysis` |" in table
+    copy = tmp_path / "names.md"
+    copy.write_text(text.replace(between, "\nold table\n"))
+    analyses.write_table(str(copy))
+    assert copy.read_text() == text

@@ -32,7 +32,14 @@ from typing import Any
 
 from .model.registry import ANALYSES, SYSTEMS, systems_with
 
-__all__ = ["KINDS", "SUMMARIES", "implementation", "names_table", "system_kind"]
+__all__ = [
+    "KINDS",
+    "SUMMARIES",
+    "implementation",
+    "names_table",
+    "system_kind",
+    "write_table",
+]
 
 SUMMARIES: dict[str, str] = {
     "free": "Free vibration from initial displacements and velocities.",
@@ -236,5 +243,25 @@ def names_table() -> str:
     return "\n".join(rows) + "\n"
 
 
-if __name__ == "__main__":  # python -m aerovib.analyses: the table of docs/names.md
-    print(names_table(), end="")
+TABLE_START = "<!-- names table: python -m aerovib.analyses --write FILE -->"
+TABLE_END = "<!-- end of the names table -->"
+
+
+def write_table(path: str) -> None:
+    """Replace the table between :data:`TABLE_START` and :data:`TABLE_END` in ``path``."""
+    from pathlib import Path
+
+    file = Path(path)
+    text = file.read_text()
+    head, start, rest = text.partition(TABLE_START)
+    _, end, tail = rest.partition(TABLE_END)
+    if not start or not end:
+        raise SystemExit(f"{path}: no {TABLE_START!r} ... {TABLE_END!r} to replace")
+    file.write_text(f"{head}{start}\n{names_table()}{end}{tail}")
+
+
+if __name__ == "__main__":  # python -m aerovib.analyses [--write FILE]: the names table
+    if sys.argv[1:2] == ["--write"] and len(sys.argv) == 3:
+        write_table(sys.argv[2])
+    else:
+        print(names_table(), end="")
