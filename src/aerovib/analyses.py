@@ -104,14 +104,10 @@ def system_kind(analysis: str, system: Any) -> str:
     candidates = systems_with(analysis)
     if not candidates:
         raise ValueError(f"no analysis of kind {analysis!r}")
-    found = []
-    for kind in candidates:
-        module = SYSTEMS.path(kind).partition(":")[0]
-        if module not in sys.modules:  # an instance of its class would have imported it
-            continue
-        cls = SYSTEMS[kind]
-        if isinstance(system, cls):
-            found.append((len(cls.__mro__), kind))
+    # an instance of a class has imported the class's module: look there first, and import
+    # the other candidates only when none fits (the class may be defined elsewhere)
+    loaded = [k for k in candidates if SYSTEMS.path(k).partition(":")[0] in sys.modules]
+    found = _instances(system, loaded) or _instances(system, candidates)
     if not found:
         from .schema import either_of, with_article  # the error path only: pydantic
 
@@ -121,6 +117,13 @@ def system_kind(analysis: str, system: Any) -> str:
             f"not {with_article(type(system).__name__)}"
         )
     return max(found)[1]  # the most derived class: a subclass's own kind
+
+
+def _instances(system: Any, kinds: list[str]) -> list[tuple[int, str]]:
+    """The kinds whose class ``system`` is an instance of, each with its class's depth."""
+    return [
+        (len(SYSTEMS[kind].__mro__), kind) for kind in kinds if isinstance(system, SYSTEMS[kind])
+    ]
 
 
 def implementation(analysis: str, system: Any) -> Callable[..., Any]:
