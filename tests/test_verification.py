@@ -211,10 +211,16 @@ def test_the_manual_imports_no_other_front_end():
     """Only the layers below (physics, model) and the root's version: never the report, the
     sweep or the CLI (tests/test_layering.py holds the layers)."""
     used = set().union(*(imported_units(p) for p in PACKAGE.glob("*.py")))
-    assert used & {"report", "sweep", "cli"} == set()
-    assert used <= {"aero", "sdof", "mdof", "continuous", "symbolic", "harmonic", "model"} | {
-        "__version__"
-    }, used
+    assert used & {"report", "sweep", "sweeps", "cli"} == set()
+    assert used <= {
+        "aero",
+        "sdof",
+        "mdof",
+        "continuous",
+        "symbolic",
+        "harmonic_motion",
+        "model",
+    } | {"__version__"}, used
 
 
 def example_names() -> list[str]:

@@ -133,9 +133,7 @@ def test_highest_mode_with_a_bad_start():
 def test_sturm_count():
     modes = undamped_modes(CHAIN).eigenvalues
     for sigma in (0.1, 0.5, 2.0, 4.0):
-        assert sturm_count(CHAIN.K, CHAIN.M, sigma) == np.sum(
-            modes < sigma
-        )
+        assert sturm_count(CHAIN.K, CHAIN.M, sigma) == np.sum(modes < sigma)
     big = MDOF(chain={"count": 5000, "mass": 1, "stiffness": 1, "ends": "fixed-free"})
     lam = 4 * np.sin((2 * np.arange(1, 4) - 1) * math.pi / (2 * (2 * 5000 + 1))) ** 2
     assert sturm_count(big.K, big.M, (lam[1] + lam[2]) / 2) == 2

@@ -23,15 +23,13 @@ from typing import Annotated, Any, Literal
 import numpy as np
 from pydantic import Field
 
-from ..continuous.analysis import Member
 from ..errors import AerovibError, ModelError, Problem
-from ..mdof import MDOF
 from ..results import Result, new_axes, value
 from ..schema import analysis
 from .dunkerley import dunkerley
 from .iteration import matrix_iteration
 from .rayleigh import rayleigh
-from .reference import fundamental_reference, rigid_body_count, system_problems
+from .reference import ApproximableSystem, fundamental_reference, rigid_body_count, system_problems
 from .ritz import rayleigh_ritz
 
 __all__ = ["ComparisonResult", "compare_methods"]
@@ -117,7 +115,7 @@ def _compare_problems(system: Any, settings: Mapping[str, Any]) -> list[Problem]
 
 @analysis(check=_compare_problems)
 def compare_methods(
-    system: MDOF | Member,
+    system: ApproximableSystem,
     *,
     terms: Annotated[int, Field(ge=1, le=200)] = 6,
     family: Literal["polynomial", "trigonometric"] | None = None,

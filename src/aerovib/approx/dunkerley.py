@@ -54,13 +54,18 @@ import numpy as np
 import scipy.linalg as la
 import scipy.sparse as sp
 
-from ..continuous.analysis import Member
 from ..continuous.fem import Attachment
 from ..errors import AnalysisError, ModelError, Problem
 from ..mdof import MDOF
 from ..results import new_axes, value
 from ..schema import analysis
-from .reference import FundamentalEstimate, fundamental_reference, rigid_body_count, system_problems
+from .reference import (
+    ApproximableSystem,
+    FundamentalEstimate,
+    fundamental_reference,
+    rigid_body_count,
+    system_problems,
+)
 
 __all__ = [
     "MAX_DOF",
@@ -364,7 +369,7 @@ def _dunkerley_problems(system: Any, settings: Mapping[str, Any]) -> list[Proble
 
 
 @analysis(check=_dunkerley_problems)
-def dunkerley(system: MDOF | Member) -> DunkerleyResult:
+def dunkerley(system: ApproximableSystem) -> DunkerleyResult:
     r"""Dunkerley's lower bound on the fundamental frequency, from the influence coefficients.
 
     1 / omega_D^2 = sum_i a_ii m_i (mdof: the trace of K^-1 M), plus 1 / omega_b^2 of the

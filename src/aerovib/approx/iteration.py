@@ -44,14 +44,20 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from pydantic import Field
 
-from ..continuous.analysis import Member
 from ..errors import AnalysisError, ModelError, Problem
 from ..mdof import MDOF
 from ..numerics import eigen
 from ..results import Result, new_axes, value
 from ..schema import analysis
 from .dunkerley import require_supported
-from .reference import entry, padded, reference_modes, relative_errors, system_problems
+from .reference import (
+    ApproximableSystem,
+    entry,
+    padded,
+    reference_modes,
+    relative_errors,
+    system_problems,
+)
 
 __all__ = ["SEPARATION", "IterationResult", "matrix_iteration", "sturm_count"]
 
@@ -298,7 +304,7 @@ def _iteration_problems(system: Any, settings: Mapping[str, Any]) -> list[Proble
 
 @analysis(check=_iteration_problems)
 def matrix_iteration(
-    system: MDOF | Member,
+    system: ApproximableSystem,
     *,
     modes: Annotated[int, Field(ge=1, le=1000)] = 1,
     tolerance: Annotated[float, Field(gt=0, lt=0.01)] = 1e-10,

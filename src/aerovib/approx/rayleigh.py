@@ -39,14 +39,19 @@ import numpy as np
 import scipy.linalg as la
 from pydantic import Field
 
-from ..continuous.analysis import Member
 from ..errors import ModelError, Problem
 from ..mdof import MDOF
 from ..results import new_axes, value
 from ..schema import analysis
 from .admissible import admissible_functions, member_forms, monomial_derivatives
 from .dunkerley import require_supported, static_deflection, stiffness_solver
-from .reference import FundamentalEstimate, Reference, fundamental_reference, system_problems
+from .reference import (
+    ApproximableSystem,
+    FundamentalEstimate,
+    Reference,
+    fundamental_reference,
+    system_problems,
+)
 
 __all__ = ["RayleighResult", "rayleigh", "rayleigh_quotient"]
 
@@ -289,7 +294,7 @@ def _shape_problems(system: Any, settings: Mapping[str, Any]) -> list[Problem]:
 
 @analysis(check=_shape_problems)
 def rayleigh(
-    system: MDOF | Member,
+    system: ApproximableSystem,
     *,
     shape: str | list[float] = "static",
     points: Annotated[int, Field(ge=2, le=100_001)] = 201,

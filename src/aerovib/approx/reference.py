@@ -15,16 +15,21 @@ from typing import Any
 
 import numpy as np
 
-from ..continuous import AccuracyWarning
+from ..continuous import AccuracyWarning, Beam, Rod, Shaft, String
 from ..continuous import modes as member_modes
 from ..errors import Problem
 from ..mdof import MDOF, undamped_modes
 from ..numerics import eigen
 from ..results import Result, value
 
+ApproximableSystem = MDOF | String | Rod | Shaft | Beam
+"""The systems every approximate method takes (the first parameter's annotation, which
+:mod:`aerovib.schema` checks): an mdof system or a continuous member."""
+
 __all__ = [
     "MAX_FEM_REFERENCE",
     "REFERENCE_TOLERANCE",
+    "ApproximableSystem",
     "FundamentalEstimate",
     "Reference",
     "entry",

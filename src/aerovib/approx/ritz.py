@@ -24,7 +24,6 @@ from typing import Annotated, Any, Literal
 import numpy as np
 from pydantic import Field
 
-from ..continuous.analysis import Member
 from ..errors import AnalysisError, ModelError, Problem
 from ..mdof import MDOF
 from ..numerics import eigen
@@ -40,6 +39,7 @@ from .admissible import (
 from .dunkerley import stiffness_solver
 from .reference import (
     REFERENCE_TOLERANCE,
+    ApproximableSystem,
     Reference,
     entry,
     padded,
@@ -53,6 +53,7 @@ __all__ = [
     "REFERENCE_TOLERANCE",
     "TABLE_MODES",
     "AdmissibleFunctions",
+    "ApproximableSystem",
     "MemberForms",
     "Reference",
     "RitzResult",
@@ -251,7 +252,7 @@ def _given_vectors(system: MDOF, vectors: list[list[float]]) -> np.ndarray:
 
 @analysis(check=_ritz_problems)
 def rayleigh_ritz(
-    system: MDOF | Member,
+    system: ApproximableSystem,
     *,
     terms: Annotated[int, Field(ge=1, le=200)] = 6,
     family: Literal["polynomial", "trigonometric", "krylov"] | None = None,

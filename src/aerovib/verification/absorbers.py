@@ -18,7 +18,7 @@ __all__ = ["CASES"]
 
 
 def _absorber(system: Any, **settings: Any) -> Any:
-    return aerovib().vibration_absorber(system, **settings)
+    return aerovib().absorber(system, **settings)
 
 
 def _primary(m: float = 100.0, k: float = 1e6) -> Any:

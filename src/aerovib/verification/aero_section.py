@@ -27,7 +27,7 @@ def _section(**changes: Any) -> Any:
 
 
 def _flutter(**settings: Any) -> float:
-    return aerovib().flutter_analysis(_section(), speed_max=3.2, **settings).flutter_speed_ratio
+    return aerovib().flutter(_section(), speed_max=3.2, **settings).flutter_speed_ratio
 
 
 def _reversal_closed_form() -> float:
@@ -144,9 +144,7 @@ CASES: tuple[Case, ...] = (
         problem="the same flutter point: omega_F / omega_theta",
         source=f"{HP}, chapter 5 (about 0.65, read from the figure)",
         reference=0.65,
-        compute=lambda: (
-            aerovib().flutter_analysis(_section(), speed_max=3.2).flutter_frequency_ratio
-        ),
+        compute=lambda: aerovib().flutter(_section(), speed_max=3.2).flutter_frequency_ratio,
         tolerance=0.005 / 0.65,
         value="exact",
         method="p-k iteration to 1e-10, crossing by Brent's method",
@@ -159,7 +157,7 @@ CASES: tuple[Case, ...] = (
         reference=6.2851,
         compute=lambda: (
             aerovib()
-            .flutter_analysis(
+            .flutter(
                 _section(a=-0.5, x_theta=0.25, mu=100, r2=0.25, sigma=0.2),
                 speed_max=8,
                 theodorsen_function="rt_jones",

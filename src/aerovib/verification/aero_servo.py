@@ -15,7 +15,7 @@ __all__ = ["CASES"]
 
 
 def _servo(system: Any, **settings: Any) -> Any:
-    return aerovib().servo_analysis(system, **settings)
+    return aerovib().servo(system, **settings)
 
 
 def _servo_section() -> Any:

@@ -51,7 +51,7 @@ def _coupled_wing() -> np.ndarray:
 
 @cache
 def _goland_flutter() -> Any:
-    return aerovib().wing_flutter(goland_wing(modes=(4, 3)), speed_max="200 m/s", convergence=False)
+    return aerovib().flutter(goland_wing(modes=(4, 3)), speed_max="200 m/s", convergence=False)
 
 
 def _aileron_reversal() -> float:
@@ -113,7 +113,7 @@ def _hale() -> Any:
 
 @cache
 def _hale_flutter() -> Any:
-    return aerovib().wing_flutter(_hale(), speed_max=45, convergence=False)
+    return aerovib().flutter(_hale(), speed_max=45, convergence=False)
 
 
 def _hale_divergence() -> float:
@@ -136,13 +136,13 @@ STRIP_EXACT = (
 def _store_flutter(structure: str) -> Any:
     modes = 10 if structure == "finite_elements" else (8, 8)
     wing = goland_wing(structure=structure, modes=modes, point_masses=[_STORE])
-    return aerovib().wing_flutter(wing, speed_max="300 m/s", points=61, convergence=False)
+    return aerovib().flutter(wing, speed_max="300 m/s", points=61, convergence=False)
 
 
 @cache
 def _tip_store_example_flutter() -> Any:
     wing = example_system("wing_tip_store")
-    return aerovib().wing_flutter(wing, speed_max="400 m/s", points=81, convergence=False)
+    return aerovib().flutter(wing, speed_max="400 m/s", points=81, convergence=False)
 
 
 def _tip_loss_divergence_exact() -> float:

@@ -23,7 +23,7 @@ __all__ = ["CASES"]
 
 
 def _modes(system: Any, **settings: Any) -> Any:
-    return aerovib().modal_analysis(system, **settings)
+    return aerovib().modes(system, **settings)
 
 
 def _walls(m: float, k: float) -> Any:

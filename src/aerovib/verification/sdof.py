@@ -19,16 +19,16 @@ __all__ = ["CASES"]
 
 
 def _step() -> Any:
-    return aerovib().step_response(example_system("step_and_impulse"), force_amplitude="100 N")
+    return aerovib().step(example_system("step_and_impulse"), force_amplitude="100 N")
 
 
 def _impulse() -> Any:
-    return aerovib().impulse_response(example_system("step_and_impulse"), impulse="5 N s")
+    return aerovib().impulse(example_system("step_and_impulse"), impulse="5 N s")
 
 
 def _blast() -> Any:
     force = {"table": {"time": [0, 0.1], "value": ["100 kN", "0 kN"]}}
-    return aerovib().forced_response(
+    return aerovib().forcing(
         example_system("blast_load"), force=force, duration="1 s", time_step="1 ms"
     )
 
@@ -45,29 +45,29 @@ def _square_wave() -> Any:
     force = {
         "periodic": {"wave": "square", "amplitude": "10 N", "period": "1 s", "tolerance": 1e-8}
     }
-    return aerovib().forced_response(example_system("square_wave_forcing"), force=force)
+    return aerovib().forcing(example_system("square_wave_forcing"), force=force)
 
 
 def _road(speed_kmh: float) -> Any:
     w = 2 * math.pi * (speed_kmh / 3.6) / 6.0
     system = example_system("vehicle_on_sinusoidal_road")
-    return aerovib().harmonic_response(system, base_amplitude="0.05 m", frequency=w)
+    return aerovib().harmonic(system, base_amplitude="0.05 m", frequency=w)
 
 
 def _fan() -> Any:
     system = example_system("unbalanced_fan")  # 380 kg, 45 mm static deflection
-    return aerovib().harmonic_response(system, unbalance="0.15 kg m", frequency="1750 rpm")
+    return aerovib().harmonic(system, unbalance="0.15 kg m", frequency="1750 rpm")
 
 
 def _accelerometer() -> Any:
     system = example_system("accelerometer_design")
-    return aerovib().design_instrument(
+    return aerovib().instrument_design(
         system, type="accelerometer", max_error="1 %", frequency_max="1 kHz"
     )
 
 
 def _vibrometer() -> Any:
-    return aerovib().instrument_response(
+    return aerovib().instrument(
         example_system("vibrometer"),
         type="seismometer",
         max_error="1 %",
@@ -79,7 +79,7 @@ def _vibrometer() -> Any:
 def _coulomb_forced(key: str = "amplitude") -> Callable[[], float]:
     def compute() -> float:
         system = sdof_system(mass=10, stiffness=1000, friction_force=20)
-        return getattr(aerovib().harmonic_response(system, force_amplitude=100, frequency=6), key)
+        return getattr(aerovib().harmonic(system, force_amplitude=100, frequency=6), key)
 
     return compute
 
@@ -181,7 +181,7 @@ CASES: tuple[Case, ...] = (
         reference=0.4,
         compute=lambda: (
             aerovib()
-            .free_vibration(
+            .free(
                 example_system("gun_recoil"),
                 initial_velocity="4.86261 m/s",
                 duration=1 / math.sqrt(20),
@@ -202,7 +202,7 @@ CASES: tuple[Case, ...] = (
         reference=40,
         compute=lambda: (
             aerovib()
-            .free_vibration(
+            .free(
                 example_system("damped_friction_oscillator"),
                 initial_displacement="10 cm",
                 points=4001,
@@ -221,7 +221,7 @@ CASES: tuple[Case, ...] = (
         reference=0.4,
         compute=lambda: (
             aerovib()
-            .free_vibration(
+            .free(
                 example_system("gun_recoil"),
                 initial_velocity="4.86261 m/s",
             )
@@ -241,7 +241,7 @@ CASES: tuple[Case, ...] = (
         reference=1 / (2 * 0.1 * math.sqrt(0.99)),
         compute=lambda: (
             aerovib()
-            .harmonic_response(
+            .harmonic(
                 sdof_system(mass=4, stiffness=1600, damping_ratio=0.1),
                 force_amplitude=10,
                 frequency=7,
@@ -260,7 +260,7 @@ CASES: tuple[Case, ...] = (
         reference=0.1,
         compute=lambda: (
             aerovib()
-            .harmonic_response(
+            .harmonic(
                 sdof_system(mass="40 kg", stiffness=40 * (1000 * 2 * math.pi / 60) ** 2 / 11),
                 force_amplitude="500 N",
                 frequency="1000 rpm",

@@ -32,7 +32,7 @@ motions, eqs. (1.57)-(1.58) and Example 1.18; period, frequency and phase angle,
 
 The classic example x(t) = 0.03 cos 30t + 0.4 sin 30t:
 
->>> from aerovib.harmonic import HarmonicMotion
+>>> from aerovib.harmonic_motion import HarmonicMotion
 >>> motion = HarmonicMotion(cos_amplitude=0.03, sin_amplitude=0.4, frequency=30)
 >>> p = motion.properties()
 >>> round(p.amplitude, 6)
@@ -56,6 +56,7 @@ from __future__ import annotations
 
 import math
 import numbers
+import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Annotated, Any
@@ -152,12 +153,6 @@ Magnitude = Annotated[float, PlainValidator(_magnitude), _SCHEMA]
 """A finite, non-negative amplitude of any one dimension."""
 Frequency = quantity("frequency", "positive")
 """A positive circular frequency [rad/s]; ``"10 Hz"`` is 2 pi 10 rad/s."""
-
-
-def _check_motion(motion: Any) -> HarmonicMotion:
-    if not isinstance(motion, HarmonicMotion):
-        raise TypeError(f"expected a HarmonicMotion, got {type(motion).__name__}")
-    return motion
 
 
 def _time(frequency: float, periods: float = 2.0, per_period: int = 200) -> np.ndarray:
@@ -347,9 +342,19 @@ class HarmonicMotion:
             unit=self.unit,
         )
 
-    def harmonic_sum(self, *, cos_amplitude: Any = 0.0, sin_amplitude: Any = 0.0) -> HarmonicSum:
-        """Add A2 cos wt + B2 sin wt at the same frequency: see :func:`harmonic_sum`."""
+    def sum(self, *, cos_amplitude: Any = 0.0, sin_amplitude: Any = 0.0) -> HarmonicSum:
+        """Add A2 cos wt + B2 sin wt at the same frequency (kind ``sum``): see
+        :func:`harmonic_sum`."""
         return harmonic_sum(self, cos_amplitude=cos_amplitude, sin_amplitude=sin_amplitude)
+
+    def harmonic_sum(self, *, cos_amplitude: Any = 0.0, sin_amplitude: Any = 0.0) -> HarmonicSum:
+        """Deprecated: :meth:`sum`, the name of the kind."""
+        warnings.warn(
+            "HarmonicMotion.harmonic_sum is deprecated: use HarmonicMotion.sum",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        return self.sum(cos_amplitude=cos_amplitude, sin_amplitude=sin_amplitude)
 
     def beats(self, *, frequency: Any, amplitude: Any = None) -> Beats:
         """Add a harmonic of a close frequency: see :func:`beats`."""
@@ -471,7 +476,7 @@ class HarmonicSum(Result):
 
 def _sum_problems(motion: HarmonicMotion, settings: Mapping[str, Any]) -> list[Problem]:
     """The added amplitudes in the motion's unit (a plain number fits any)."""
-    return _same_unit(_check_motion(motion), settings)
+    return _same_unit(motion, settings)
 
 
 @analysis(check=_sum_problems)
@@ -502,11 +507,10 @@ def harmonic_sum(
     book rounds intermediate values), i.e. ``cosine_phase`` = -1.301957 rad:
 
     >>> m = HarmonicMotion(cos_amplitude=10, frequency=1)
-    >>> r = m.harmonic_sum(cos_amplitude=15 * math.cos(2), sin_amplitude=-15 * math.sin(2))
+    >>> r = m.sum(cos_amplitude=15 * math.cos(2), sin_amplitude=-15 * math.sin(2))
     >>> round(r.amplitude, 6), round(math.degrees(-r.cosine_phase), 6)
     (14.147648, 74.596627)
     """
-    motion = _check_motion(motion)
     a1, b1, w = motion.cos_amplitude, motion.sin_amplitude, motion.frequency
     cos_amplitude, sin_amplitude = float(cos_amplitude), float(sin_amplitude)
     a, b = a1 + cos_amplitude, b1 + sin_amplitude
@@ -583,7 +587,7 @@ class Beats(Result):
 
 def _beats_problems(motion: HarmonicMotion, settings: Mapping[str, Any]) -> list[Problem]:
     """A second frequency different from the first (else there are no beats)."""
-    w1, w2 = _check_motion(motion).frequency, settings["frequency"]
+    w1, w2 = motion.frequency, settings["frequency"]
     problems = _same_unit(motion, {"amplitude": settings["amplitude"]})
     if math.isclose(w1, w2, rel_tol=1e-12, abs_tol=0.0):
         text = (
@@ -638,7 +642,6 @@ def beats(
     >>> r.beat_frequency_rad_s, round(r.beat_period, 6), r.max_amplitude, r.min_amplitude
     (1.0, 6.283185, 0.02, 0.0)
     """
-    motion = _check_motion(motion)
     w1 = motion.frequency
     w2 = frequency
     x1 = math.hypot(motion.cos_amplitude, motion.sin_amplitude)
