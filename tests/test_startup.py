@@ -113,3 +113,44 @@ def test_every_path_of_the_registry_resolves():
             assert isinstance(function, Analysis), (kind, name)
     for member in ("string", "rod", "shaft", "beam", "mdof"):
         assert set(APPROXIMATE_METHODS) <= set(ANALYSES[member])
+
+
+# -- the sdof package: building a system imports no analysis ------------------------------
+
+BUILD = """
+import json, sys
+import aerovib.sdof
+machine = aerovib.sdof.SDOF(mass="10 kg", stiffness="4 kN/m", damping_ratio=0.05)
+machine.properties()
+built = sorted(sys.modules)
+machine.free(initial_displacement=0.01)
+print(json.dumps([built, sorted(sys.modules)]))
+"""
+
+
+def test_building_an_sdof_imports_no_analysis_module():
+    done = subprocess.run(
+        [sys.executable, "-c", BUILD], capture_output=True, text=True, timeout=120, check=True
+    )
+    built, freed = (set(names) for names in json.loads(done.stdout))
+    own = {m for m in built if m.startswith("aerovib.sdof")}
+    assert own == {"aerovib.sdof", "aerovib.sdof.system"}
+    assert not {m for m in built if m.startswith(("aerovib.numerics", "scipy.signal"))}
+    # a method imports its own analysis only: free vibration, not forcing, shock or fits
+    assert "aerovib.sdof.free" in freed
+    assert not {m for m in freed if m.startswith("aerovib.sdof.")} - {
+        "aerovib.sdof.system",
+        "aerovib.sdof.free",
+    }
+
+
+def test_every_public_name_of_sdof_resolves_lazily():
+    import aerovib.sdof as sdof
+
+    assert "SDOF" in dir(sdof) and "nothing_of_the_kind" not in sdof.__all__
+    for name in sdof.__all__:
+        assert getattr(sdof, name) is not None, name
+    assert sdof.identify.__name__ == "aerovib.sdof.identify"
+    assert sdof.free_vibration is sdof.free.free_vibration
+    with pytest.raises(AttributeError, match="nothing_of_the_kind"):
+        sdof.nothing_of_the_kind  # noqa: B018

@@ -1,62 +1,94 @@
 """Single-degree-of-freedom systems: properties, free and forced vibration, shock,
-measuring instruments, and identification from measured data (``aerovib.sdof.identify``)."""
+measuring instruments, and identification from measured data (``aerovib.sdof.identify``).
 
-from . import identify
-from .forced import (
-    FrequencySweep,
-    HarmonicResponse,
-    frequency_sweep,
-    harmonic_response,
-    magnification_factor,
-    phase_lag,
-    transmissibility,
-)
-from .free import FreeResponse, coulomb_response, free_response, free_vibration
-from .identify import DecayFit, FrfFit
-from .instruments import (
-    InstrumentDesign,
-    InstrumentResponse,
-    design_instrument,
-    instrument_response,
-    optimal_damping_ratio,
-    usable_frequency_ratio,
-)
-from .periodic import FourierSeries, fourier_series, periodic_steady_state, table_fourier_series
-from .shock import ShockSpectrum, shock_spectrum
-from .system import SDOF, SDOFProperties
-from .transient import TimeResponse, forced_response, impulse_response, step_response
+Each public name is imported from its module the first time it is used (PEP 562 module
+``__getattr__``), so that building an :class:`SDOF` or running one analysis does not load the
+others (the identification fits, the shock spectrum, scipy's filters).
+"""
 
-__all__ = [
-    "SDOF",
-    "DecayFit",
-    "FourierSeries",
-    "FreeResponse",
-    "FrequencySweep",
-    "FrfFit",
-    "HarmonicResponse",
-    "InstrumentDesign",
-    "InstrumentResponse",
-    "SDOFProperties",
-    "ShockSpectrum",
-    "TimeResponse",
-    "coulomb_response",
-    "design_instrument",
-    "forced_response",
-    "fourier_series",
-    "free_response",
-    "free_vibration",
-    "frequency_sweep",
-    "harmonic_response",
-    "identify",
-    "impulse_response",
-    "instrument_response",
-    "magnification_factor",
-    "optimal_damping_ratio",
-    "periodic_steady_state",
-    "phase_lag",
-    "shock_spectrum",
-    "step_response",
-    "table_fourier_series",
-    "transmissibility",
-    "usable_frequency_ratio",
-]
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING, Any
+
+_FROM: dict[str, tuple[str, ...]] = {
+    "system": ("SDOF", "SDOFProperties"),
+    "free": ("FreeResponse", "coulomb_response", "free_response", "free_vibration"),
+    "forced": (
+        "FrequencySweep",
+        "HarmonicResponse",
+        "frequency_sweep",
+        "harmonic_response",
+        "magnification_factor",
+        "phase_lag",
+        "transmissibility",
+    ),
+    "transient": ("TimeResponse", "forced_response", "impulse_response", "step_response"),
+    "periodic": (
+        "FourierSeries",
+        "fourier_series",
+        "periodic_steady_state",
+        "table_fourier_series",
+    ),
+    "shock": ("ShockSpectrum", "shock_spectrum"),
+    "instruments": (
+        "InstrumentDesign",
+        "InstrumentResponse",
+        "design_instrument",
+        "instrument_response",
+        "optimal_damping_ratio",
+        "usable_frequency_ratio",
+    ),
+    "identify": ("DecayFit", "FrfFit"),
+}
+_MODULE_OF = {name: module for module, names in _FROM.items() for name in names}
+_SUBMODULES = ("identify",)
+
+__all__ = sorted([*_MODULE_OF, *_SUBMODULES], key=lambda n: (n[0].islower(), n))
+
+if TYPE_CHECKING:  # what IDEs and type checkers see; at run time __getattr__ imports
+    from . import identify
+    from .forced import (
+        FrequencySweep,
+        HarmonicResponse,
+        frequency_sweep,
+        harmonic_response,
+        magnification_factor,
+        phase_lag,
+        transmissibility,
+    )
+    from .free import FreeResponse, coulomb_response, free_response, free_vibration
+    from .identify import DecayFit, FrfFit
+    from .instruments import (
+        InstrumentDesign,
+        InstrumentResponse,
+        design_instrument,
+        instrument_response,
+        optimal_damping_ratio,
+        usable_frequency_ratio,
+    )
+    from .periodic import (
+        FourierSeries,
+        fourier_series,
+        periodic_steady_state,
+        table_fourier_series,
+    )
+    from .shock import ShockSpectrum, shock_spectrum
+    from .system import SDOF, SDOFProperties
+    from .transient import TimeResponse, forced_response, impulse_response, step_response
+
+
+def __getattr__(name: str) -> Any:
+    """``aerovib.sdof.<name>``: import the public name from its module on first use."""
+    if name in _MODULE_OF:
+        found = getattr(importlib.import_module(f"{__name__}.{_MODULE_OF[name]}"), name)
+    elif name in _SUBMODULES:
+        found = importlib.import_module(f"{__name__}.{name}")
+    else:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    globals()[name] = found  # the next look-up is a plain attribute
+    return found
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *__all__})
