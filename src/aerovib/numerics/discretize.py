@@ -204,7 +204,7 @@ def second_order_response(
         problems.append(
             Problem("force", f"must have shape (n_steps,) or ({k.size}, n_steps) (got {f.shape})")
         )
-    elif not np.all(np.isfinite(f)):
+    elif not _all_finite(f):
         problems.append(Problem("force", "must be finite (no NaN or inf)"))
     if not (isinstance(dt, int | float | np.floating) and np.isfinite(dt) and dt > 0):
         problems.append(Problem("dt", f"must be a positive number (got {dt!r})"))
@@ -227,22 +227,46 @@ def second_order_response(
     dt = float(dt)
     phi, p, q = _blocks(k, c, dt, hold)
     n_steps = f.shape[-1]
-    u = f * (dt * dt)  # the input in time units of dt
+    gain = dt * dt  # u = f dt^2 is the input in time units of dt
     y0 = np.stack([initial[0], initial[1] * dt], axis=-1)  # state [q, dq/dtau]
     disp = np.empty((k.size, n_steps))
     vel = np.empty((k.size, n_steps))
     # xi_k = y_k - Q u_k obeys xi_{k+1} = Phi xi_k + R u_k with R = Phi Q + P (plain ZOH form)
     r = np.einsum("nij,nj->ni", phi, q) + p
     for j in range(k.size):
-        uj = u[j] if u.ndim == 2 and u.shape[0] > 1 else u.reshape(-1)
-        xi0 = y0[j] - q[j] * uj[0]
+        fj = np.ascontiguousarray(f[j] if f.ndim == 2 and f.shape[0] > 1 else f.reshape(-1))
+        xi0 = y0[j] - q[j] * (fj[0] * gain)
         if method == "exact":
-            d, v = _recurrence(phi[j], r[j], xi0, uj)
+            # the rows of xi, scaled to q and dq/dt, with the input f itself: no copy of f
+            disp[j], vel[j] = _recurrence(phi[j], r[j] * gain, xi0, fj, (1.0, 1.0 / dt))
         else:
-            d, v = _convolution(k[j] * dt * dt, c[j] * dt, r[j], xi0, uj)
-        disp[j] = d + q[j, 0] * uj
-        vel[j] = (v + q[j, 1] * uj) / dt
+            u = fj * gain
+            d, v = _convolution(k[j] * dt * dt, c[j] * dt, r[j], xi0, u)
+            disp[j], vel[j] = d, v / dt
+        _add_scaled(disp[j], q[j, 0] * gain, fj)  # y = xi + Q u
+        _add_scaled(vel[j], q[j, 1] * dt, fj)
     return disp, vel
+
+
+def _all_finite(a: np.ndarray) -> bool:
+    """No NaN or inf in ``a``: its sum is finite (one pass, no temporary), else checked
+    element by element (a finite sum of huge values may overflow)."""
+    with np.errstate(over="ignore", invalid="ignore"):
+        if math.isfinite(float(np.sum(a))):
+            return True
+    return bool(np.all(np.isfinite(a)))
+
+
+def _add_scaled(y: np.ndarray, alpha: float, x: np.ndarray) -> None:
+    """y += alpha x in place, without a temporary (BLAS daxpy on contiguous rows)."""
+    if alpha == 0.0:
+        return
+    if y.flags.c_contiguous and x.flags.c_contiguous and y.dtype == x.dtype == np.float64:
+        from scipy.linalg.blas import daxpy
+
+        daxpy(x, y, a=alpha)
+    else:
+        y += alpha * x
 
 
 def _blocks(k: np.ndarray, c: np.ndarray, dt: float, hold: Hold):
@@ -271,9 +295,16 @@ def _blas() -> ThreadpoolController:
     return ThreadpoolController()
 
 
-def _recurrence(phi: np.ndarray, r: np.ndarray, xi0: np.ndarray, u: np.ndarray):
-    """xi_{k+1} = phi xi_k + r u_k from xi_0, as two second-order IIR filters (q and q' rows)."""
-    import scipy.signal  # here, not at module level: it costs ~0.4 s on every import aerovib
+def _recurrence(
+    phi: np.ndarray,
+    r: np.ndarray,
+    xi0: np.ndarray,
+    u: np.ndarray,
+    scale: tuple[float, float] = (1.0, 1.0),
+):
+    """xi_{k+1} = phi xi_k + r u_k from xi_0, as two second-order IIR filters (q and q' rows),
+    row i multiplied by ``scale[i]`` (folded into the filter: no pass over the output)."""
+    import scipy.signal  # here, not at module level: it is the dearest import of scipy's
 
     a = np.array([1.0, -(phi[0, 0] + phi[1, 1]), phi[0, 0] * phi[1, 1] - phi[0, 1] * phi[1, 0]])
     xi1 = phi @ xi0
@@ -282,7 +313,7 @@ def _recurrence(phi: np.ndarray, r: np.ndarray, xi0: np.ndarray, u: np.ndarray):
         # row i of adj(zI - phi) r, times z^-2: the input reaches xi_i one step later
         b = np.array([0.0, r[i], phi[i, other] * r[other] - phi[other, other] * r[i]])
         zi = np.array([xi0[i], xi1[i] + a[1] * xi0[i]])  # zero-input part: xi_i(0), xi_i(1)
-        rows.append(scipy.signal.lfilter(b, a, u, zi=zi)[0])
+        rows.append(scipy.signal.lfilter(b * scale[i], a, u, zi=zi * scale[i])[0])
     return rows[0], rows[1]
 
 
@@ -338,9 +369,15 @@ def _candidates(value: np.ndarray, derivative: np.ndarray, dt: float, level: np.
     On [0, 1] the Hermite basis gives |p| <= max(|p0|, |p1|) + 4/27 (|m0| + |m1|), which
     rules out most intervals before any cubic is solved.
     """
-    av, ad = np.abs(value), np.abs(derivative) * dt
-    bound = np.maximum(av[:, :-1], av[:, 1:]) + (4.0 / 27.0) * (ad[:, :-1] + ad[:, 1:])
-    row, i = np.nonzero(bound >= level)
+    # first the samples near the level, by the largest slope of the row (few, for a peak)
+    reach = (8.0 / 27.0) * dt * np.max(np.abs(derivative), axis=1, keepdims=True)
+    near = (value >= level - reach) | (value <= reach - level)
+    near[:, :-1] |= near[:, 1:]  # an interval is near when one of its ends is
+    row, i = np.nonzero(near[:, :-1])
+    av0, av1 = np.abs(value[row, i]), np.abs(value[row, i + 1])
+    ad = (np.abs(derivative[row, i]) + np.abs(derivative[row, i + 1])) * dt
+    keep = np.maximum(av0, av1) + (4.0 / 27.0) * ad >= np.broadcast_to(level, value.shape)[row, i]
+    row, i = row[keep], i[keep]
     cubic = _cubic(
         value[row, i], value[row, i + 1], derivative[row, i] * dt, derivative[row, i + 1] * dt
     )
@@ -449,7 +486,7 @@ def settling_time(
         return sign * (((a * s + b) * s + c) * s + d) - band
 
     lo = float(s_out[j])
-    import scipy.optimize  # only here: importing it costs 0.3 s of every start-up
+    import scipy.optimize  # only here: a start-up that needs no settling time skips it
 
     s = 1.0 if excess(1.0) >= 0 else scipy.optimize.brentq(excess, lo, 1.0, xtol=1e-15)
     return t0 + (int(i[j]) + s) * dt
@@ -535,7 +572,7 @@ def block_diagonalize(a: ArrayLike, bound: float = BLOCK_BOUND) -> Decoupling:
     if a.ndim != 2 or a.shape[0] != a.shape[1] or not np.all(np.isfinite(a)):
         raise ModelError(Problem("a", f"must be a finite square matrix (got shape {a.shape})"))
     # one BLAS thread: the Schur form's QR sweeps gain little from threads and lose badly on
-    # a busy machine (400 x 400: 0.10-0.16 s on one thread, 0.95-2.1 s on two, measured)
+    # a busy machine
     with _blas().limit(limits=1):
         return _block_diagonalize(a, bound)
 

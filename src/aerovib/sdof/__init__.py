@@ -14,15 +14,9 @@ from typing import TYPE_CHECKING, Any
 _FROM: dict[str, tuple[str, ...]] = {
     "system": ("SDOF", "SDOFProperties"),
     "free": ("FreeResponse", "coulomb_response", "free_response", "free_vibration"),
-    "forced": (
-        "FrequencySweep",
-        "HarmonicResponse",
-        "frequency_sweep",
-        "harmonic_response",
-        "magnification_factor",
-        "phase_lag",
-        "transmissibility",
-    ),
+    "steady": ("magnification_factor", "phase_lag", "transmissibility"),
+    "forced": ("HarmonicResponse", "harmonic_response"),
+    "sweep": ("FrequencySweep", "frequency_sweep"),
     "transient": ("TimeResponse", "forced_response", "impulse_response", "step_response"),
     "periodic": (
         "FourierSeries",
@@ -39,26 +33,53 @@ _FROM: dict[str, tuple[str, ...]] = {
         "optimal_damping_ratio",
         "usable_frequency_ratio",
     ),
-    "identify": ("DecayFit", "FrfFit"),
+    "decay_fit": ("DecayFit",),
+    "frf_fit": ("FrfFit",),
 }
 _MODULE_OF = {name: module for module, names in _FROM.items() for name in names}
 _SUBMODULES = ("identify",)
 
-__all__ = sorted([*_MODULE_OF, *_SUBMODULES], key=lambda n: (n[0].islower(), n))
+__all__ = [
+    "SDOF",
+    "DecayFit",
+    "FourierSeries",
+    "FreeResponse",
+    "FrequencySweep",
+    "FrfFit",
+    "HarmonicResponse",
+    "InstrumentDesign",
+    "InstrumentResponse",
+    "SDOFProperties",
+    "ShockSpectrum",
+    "TimeResponse",
+    "coulomb_response",
+    "design_instrument",
+    "forced_response",
+    "fourier_series",
+    "free_response",
+    "free_vibration",
+    "frequency_sweep",
+    "harmonic_response",
+    "identify",
+    "impulse_response",
+    "instrument_response",
+    "magnification_factor",
+    "optimal_damping_ratio",
+    "periodic_steady_state",
+    "phase_lag",
+    "shock_spectrum",
+    "step_response",
+    "table_fourier_series",
+    "transmissibility",
+    "usable_frequency_ratio",
+]
 
 if TYPE_CHECKING:  # what IDEs and type checkers see; at run time __getattr__ imports
     from . import identify
-    from .forced import (
-        FrequencySweep,
-        HarmonicResponse,
-        frequency_sweep,
-        harmonic_response,
-        magnification_factor,
-        phase_lag,
-        transmissibility,
-    )
+    from .decay_fit import DecayFit
+    from .forced import HarmonicResponse, harmonic_response
     from .free import FreeResponse, coulomb_response, free_response, free_vibration
-    from .identify import DecayFit, FrfFit
+    from .frf_fit import FrfFit
     from .instruments import (
         InstrumentDesign,
         InstrumentResponse,
@@ -74,6 +95,8 @@ if TYPE_CHECKING:  # what IDEs and type checkers see; at run time __getattr__ im
         table_fourier_series,
     )
     from .shock import ShockSpectrum, shock_spectrum
+    from .steady import magnification_factor, phase_lag, transmissibility
+    from .sweep import FrequencySweep, frequency_sweep
     from .system import SDOF, SDOFProperties
     from .transient import TimeResponse, forced_response, impulse_response, step_response
 

@@ -43,7 +43,7 @@ from ..errors import ModelError, Problem
 from ..results import Result, new_axes, value
 from ..schema import analysis
 from ..units import quantity
-from .forced import magnification_factor, phase_lag
+from .steady import magnification_factor, phase_lag
 from .system import SDOF, rotational_rows
 
 __all__ = [

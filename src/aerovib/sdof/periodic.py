@@ -455,7 +455,7 @@ def periodic_force(
         time, values = spec["table"]["time"], spec["table"]["value"]
         label = f"a periodic table of {time.size} samples"
     else:
-        from .transient import read_table_file
+        from .signals import read_table_file
 
         time, values = read_table_file(Path(spec["file"]))
         label = f"the period in {Path(spec['file']).name}"

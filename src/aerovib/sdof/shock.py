@@ -35,8 +35,8 @@ from ..numerics.discretize import modal_response, peak
 from ..results import Result, new_axes, value
 from ..schema import analysis
 from ..units import quantity
+from .signals import Excitation, aligned_time_step, excitation, signal
 from .system import SDOF, rotational_rows
-from .transient import Excitation, aligned_time_step, excitation, signal
 
 __all__ = ["ShockSpectrum", "oscillator_maxima", "residual_peak", "shock_spectrum"]
 

@@ -14,31 +14,11 @@ the step peaking at t_p = pi / omega_d with the overshoot e^{-zeta pi / sqrt(1 -
 (:func:`aerovib.sdof.free.free_response`) from the right initial state, so that every damping
 class, zeta = 1 exactly and zeta > 1 included, is exact.
 
-Every other force goes through the one integrator,
-:func:`aerovib.numerics.discretize.modal_response`
-(exact for a force that is piecewise linear between samples). A force is one of
-
-* a pulse, ``{ pulse = "half_sine", amplitude = "1 kN", duration = "10 ms" }``, starting at
-  t = 0; shapes over 0 <= t <= t_d (u = t / t_d)::
-
-      rectangular  ┌──┐     half_sine   ╭─╮     triangular  /\      sawtooth   /|     ramp   /‾‾‾
-                   ┘  └              ─╯   ╰─              _/  \_             _/ |_         _/
-      F0           1                 sin(pi u)            1 - |2u - 1|       u (then 0)   u (then 1)
-
-  The ramp rises over t_d and then holds F0: a step with a finite rise time (Rao section 4.5).
-  The step is chosen so that t_d (and t_d/2) are samples, so the polyline pulses are
-  integrated exactly; the half-sine takes at least 2000 samples (error (pi/n)^2/12 of the
-  response, 2e-7).
-* a table, ``{ table = { time = [...], value = [...] } }``: the polyline through the samples,
-  zero after the last (evenly spaced samples are integrated exactly; uneven ones are
-  resampled linearly to an even step);
-* a CSV file, ``{ file = "force.csv" }``, with a header row naming the columns ``time`` and
-  ``value`` (a path relative to the model file), read as a table;
-* a periodic force, ``{ periodic = { wave = "square", amplitude = "100 N", period = "0.5 s" } }``
-  (``square``, ``triangle``, ``sawtooth``; or ``table`` / ``file`` giving one period), whose
-  steady state is the sum of the harmonic responses (:mod:`aerovib.sdof.periodic`), with
-  ``harmonics = N`` or automatic to ``tolerance`` (relative RMS error of the displacement,
-  default 1e-6).
+Every other force (:mod:`aerovib.sdof.signals`: a pulse, a table, a CSV record or a
+periodic force) goes through the one integrator,
+:func:`aerovib.numerics.discretize.second_order_response` (exact for a force that is
+piecewise linear between samples); a periodic force's steady state is the sum of its
+harmonic responses (:mod:`aerovib.sdof.periodic`).
 
 Peaks and the 2 % settling time are read between samples on the cubic Hermite interpolant of
 the exact samples (:func:`aerovib.numerics.discretize.peak`).
@@ -47,28 +27,29 @@ the exact samples (:func:`aerovib.numerics.discretize.peak`).
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Annotated, Any, Literal
 
 import numpy as np
-import pydantic
-from pydantic import BeforeValidator, Field, ValidationInfo, WithJsonSchema
+from pydantic import Field
 
 from ..budget import require_memory
 from ..errors import ModelError, Problem
 from ..numerics.discretize import peak, second_order_response, settling_time
 from ..results import Result, new_axes, value
-from ..schema import DataFile, analysis, fail, suggest
-from ..units import quantity, to_si
+from ..schema import analysis
+from ..units import quantity
 from .free import _time_to_rest, free_response
-from .periodic import (
-    MAX_HARMONICS,
-    WAVES,
-    SteadyState,
-    periodic_force,
-    periodic_steady_state,
+from .periodic import SteadyState, periodic_force, periodic_steady_state
+from .signals import (
+    PULSES,
+    SMOOTH_PULSE_SAMPLES,  # noqa: F401 (re-exported)
+    Excitation,
+    aligned_time_step,
+    excitation,
+    read_table_file,  # noqa: F401 (re-exported)
+    signal,
 )
 from .system import SDOF, rotational_rows
 
@@ -83,25 +64,11 @@ __all__ = [
     "signal",
     "step_response",
 ]
-
-PULSES: dict[str, Callable[[np.ndarray], np.ndarray]] = {
-    "rectangular": np.ones_like,
-    "half_sine": lambda u: np.sin(np.pi * u),
-    "triangular": lambda u: 1.0 - np.abs(2.0 * u - 1.0),
-    "sawtooth": lambda u: u,
-    "ramp": lambda u: u,
-}
-"""Pulse shapes on 0 <= u = t / t_d <= 1 (times the amplitude)."""
-
 SETTLING_BAND = 0.02
 """The 2 % criterion of the settling time."""
 
 SAMPLES_PER_PERIOD = 50
 """Default time step: a fiftieth of the damped (or natural) period."""
-
-SMOOTH_PULSE_SAMPLES = 2000
-"""At least this many steps across a half-sine pulse (FOH error (pi / n)^2 / 12)."""
-
 MAX_STEPS = 20_000_000
 
 BYTES_PER_SAMPLE = 160
@@ -109,387 +76,10 @@ BYTES_PER_SAMPLE = 160
 recurrence's temporaries (measured: 94 for a force history, 130 for a step)."""
 
 
-# -- force definitions (model-file tables) -------------------------------------------------------
-
-_FORMS = ("pulse", "table", "file", "periodic")
-_FORM_KEYS = {
-    "pulse": ("pulse", "amplitude", "duration"),
-    "table": ("table",),
-    "file": ("file",),
-    "periodic": ("periodic",),
-}
-_PERIODIC_KEYS = ("wave", "table", "file", "amplitude", "period", "mean", "harmonics", "tolerance")
-_FILE_ADAPTER = pydantic.TypeAdapter(DataFile)
-
-
-class _Collect:
-    """Problems found in one force table, each with its sub-key."""
-
-    def __init__(self, info: ValidationInfo):
-        self.items: list[tuple[str, str]] = []
-        self.context = info.context or {}
-
-    def add(self, key: str, message: str) -> None:
-        self.items.append((key, message))
-
-    def quantity(self, value: Any, dimension: str, key: str, rule: str | None = None) -> Any:
-        try:
-            return to_si(value, dimension, rule=rule)
-        except ModelError as error:
-            self.add(key, error.problems[0].message)
-            return None
-
-    def raise_if_any(self) -> None:
-        if self.items:
-            (key, message), rest = self.items[0], self.items[1:]
-            message += "".join(f"; {k}: {m}" for k, m in rest)
-            raise fail(message, key=key)
-
-
-def _series(values: Any, key: str, out: _Collect, dimension: str) -> np.ndarray | None:
-    """A list (or array) of numbers, or of ``"value unit"`` strings, as SI floats."""
-    if isinstance(values, np.ndarray) and values.dtype.kind in "biuf":
-        return values.astype(float).reshape(-1) if values.ndim == 1 else None
-    if not isinstance(values, list | tuple):
-        out.add(key, f"must be a list of numbers (got {values!r})")
-        return None
-    array = np.empty(len(values))
-    for i, v in enumerate(values):
-        if isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v):
-            array[i] = v
-            continue
-        x = out.quantity(v, dimension, f"{key}[{i}]")
-        if x is None:
-            return None
-        array[i] = x
-    return array
-
-
-def _check_samples(time: np.ndarray, values: np.ndarray, where: str, out: _Collect) -> bool:
-    if time.size != values.size:
-        out.add(f"{where}value", f"has {values.size} samples, time has {time.size}")
-        return False
-    if time.size < 2:
-        out.add(f"{where}time", f"needs at least 2 samples (got {time.size})")
-        return False
-    bad = np.flatnonzero(np.diff(time) <= 0)
-    if bad.size:
-        i = int(bad[0]) + 1
-        out.add(
-            f"{where}time",
-            f"must increase from sample to sample (sample {i}: {time[i]:g} after {time[i - 1]:g})",
-        )
-        return False
-    return True
-
-
-def _table(body: Any, key: str, out: _Collect, dimension: str) -> dict[str, np.ndarray] | None:
-    if not isinstance(body, Mapping):
-        out.add(key, f"must be a table with time and value lists (got {body!r})")
-        return None
-    for name in body:
-        if name not in ("time", "value"):
-            out.add(f"{key}.{name}", "unknown key" + suggest(str(name), ["time", "value"]))
-    missing = [name for name in ("time", "value") if name not in body]
-    for name in missing:
-        out.add(f"{key}.{name}", "is required")
-    if missing:
-        return None
-    time = _series(body["time"], f"{key}.time", out, "time")
-    values = _series(body["value"], f"{key}.value", out, dimension)
-    if time is None or values is None or not _check_samples(time, values, f"{key}.", out):
-        return None
-    return {"time": time, "value": values}
-
-
-def read_table_file(path: Path) -> tuple[np.ndarray, np.ndarray]:
-    """The ``time`` and ``value`` columns of a CSV file (header row), checked.
-
-    Raises
-    ------
-    ModelError
-        Naming the file: not a CSV file, a missing column, a cell that is not a finite
-        number, fewer than 2 rows, or times that do not increase.
-    """
-    from ..io.tables import describe_header, read_csv
-
-    try:
-        columns = read_csv(path)
-    except ModelError as error:
-        raise ModelError(f"{path.name}: {error.problems[0].message}") from None
-    missing = [name for name in ("time", "value") if name not in columns]
-    if missing:
-        found = describe_header(list(columns)) or "none"
-        raise ModelError(
-            f"{path.name}: needs the columns time and value (missing {', '.join(missing)}; "
-            f"the header has {found})"
-        )
-    time, values = columns["time"], columns["value"]
-    if time.size < 2:
-        raise ModelError(f"{path.name}: needs at least 2 data rows (got {time.size})")
-    bad = np.flatnonzero(np.diff(time) <= 0)
-    if bad.size:
-        i = int(bad[0]) + 1
-        raise ModelError(
-            f"{path.name}: time must increase from row to row (data row {i + 1}: "
-            f"{time[i]:g} after {time[i - 1]:g})"
-        )
-    return time, values
-
-
-def _file(value: Any, key: str, out: _Collect) -> Path | None:
-    try:
-        path = _FILE_ADAPTER.validate_python(value, context=out.context)
-    except pydantic.ValidationError as error:
-        out.add(key, error.errors()[0]["msg"])
-        return None
-    try:
-        read_table_file(path)  # checked now, so that a bad file fails `aerovib check`
-    except ModelError as error:
-        out.add(key, error.problems[0].message)
-        return None
-    return path
-
-
-def _periodic(body: Any, out: _Collect, dimension: str) -> dict[str, Any] | None:
-    key = "periodic"
-    if not isinstance(body, Mapping):
-        out.add(key, f"must be a table with a wave, table or file (got {body!r})")
-        return None
-    for name in body:
-        if name not in _PERIODIC_KEYS:
-            out.add(f"{key}.{name}", "unknown key" + suggest(str(name), _PERIODIC_KEYS))
-    forms = [name for name in ("wave", "table", "file") if name in body]
-    if len(forms) != 1:
-        given = f" (got {', '.join(forms)})" if forms else ""
-        out.add(key, f"needs exactly one of wave, table or file{given}")
-        return None
-    spec: dict[str, Any] = {}
-    form = forms[0]
-    if form == "wave":
-        if not isinstance(body["wave"], str) or body["wave"] not in WAVES:
-            out.add(f"{key}.wave", f"must be one of {', '.join(WAVES)} (got {body['wave']!r})")
-        spec["wave"] = body["wave"]
-        for name, dim, rule in (("amplitude", dimension, None), ("period", "time", "positive")):
-            if name not in body:
-                out.add(f"{key}.{name}", f"is required with wave = {body['wave']!r}")
-            else:
-                spec[name] = out.quantity(body[name], dim, f"{key}.{name}", rule)
-        spec["mean"] = out.quantity(body.get("mean", 0.0), dimension, f"{key}.mean")
-    else:
-        for name in ("amplitude", "period", "mean"):
-            if name in body:
-                out.add(f"{key}.{name}", f"is not used with {form} (one period is given)")
-        if form == "table":
-            spec["table"] = _table(body["table"], f"{key}.table", out, dimension)
-        else:
-            spec["file"] = _file(body["file"], f"{key}.file", out)
-    harmonics = body.get("harmonics")
-    if harmonics is not None and (
-        isinstance(harmonics, bool)
-        or not isinstance(harmonics, int)
-        or not 1 <= harmonics <= MAX_HARMONICS
-    ):
-        out.add(
-            f"{key}.harmonics", f"must be an integer from 1 to {MAX_HARMONICS} (got {harmonics!r})"
-        )
-    if harmonics is not None and "tolerance" in body:
-        out.add(f"{key}.tolerance", "give harmonics or tolerance, not both")
-    tolerance = out.quantity(body.get("tolerance", 1e-6), "dimensionless", f"{key}.tolerance")
-    if tolerance is not None and not 0 < tolerance < 1:
-        out.add(f"{key}.tolerance", f"must be between 0 and 1 (got {tolerance!r})")
-    spec.update(harmonics=harmonics, tolerance=tolerance)
-    return spec
-
-
-def _parse_signal(
-    value: Any, info: ValidationInfo, dimension: str, rotational: str | None, periodic: bool
-) -> dict[str, Any]:
-    if rotational and (info.context or {}).get("coordinate") == "rotation":
-        dimension = rotational
-    out = _Collect(info)
-    forms = _FORMS if periodic else _FORMS[:3]
-    if not isinstance(value, Mapping):
-        raise fail(f"must be a table with one of {', '.join(forms)} (got {value!r})")
-    given = [name for name in _FORMS if name in value]
-    if len(given) == 1 and given[0] not in forms:
-        raise fail(f"cannot be {given[0]} here; give one of {', '.join(forms)}", key=given[0])
-    if len(given) != 1:
-        what = f" (got {', '.join(given)})" if given else ""
-        raise fail(f"needs exactly one of {', '.join(forms)}{what}")
-    form = given[0]
-    allowed = _FORM_KEYS[form]
-    for name in value:
-        if name not in allowed:
-            out.add(str(name), f"unknown key with {form}" + suggest(str(name), allowed))
-    spec: dict[str, Any] = {}
-    if form == "pulse":
-        shape = value["pulse"]
-        if not isinstance(shape, str) or shape not in PULSES:
-            out.add(
-                "pulse",
-                f"must be one of {', '.join(PULSES)} (got {shape!r})" + suggest(str(shape), PULSES),
-            )
-        spec["pulse"] = shape
-        for name in ("amplitude", "duration"):
-            if name not in value:
-                out.add(name, f"is required with pulse = {shape!r}")
-        if "amplitude" in value:
-            spec["amplitude"] = out.quantity(value["amplitude"], dimension, "amplitude")
-        if "duration" in value:
-            spec["duration"] = out.quantity(value["duration"], "time", "duration", "positive")
-    elif form == "table":
-        spec["table"] = _table(value["table"], "table", out, dimension)
-    elif form == "file":
-        spec["file"] = _file(value["file"], "file", out)
-    else:
-        spec["periodic"] = _periodic(value["periodic"], out, dimension)
-    out.raise_if_any()
-    return spec
-
-
-@dataclass(frozen=True)
-class SignalSpec:
-    """Metadata of a force (or base acceleration) field: the dimension of its values."""
-
-    dimension: str
-    rotational: str | None = None
-    periodic: bool = True
-
-
-def signal(dimension: str, *, rotational: str | None = None, periodic: bool = True) -> Any:
-    """The field type of a force-like setting: a pulse, table, file or periodic table.
-
-    Validates to a plain dict in SI (``{"pulse": "half_sine", "amplitude": 1000.0,
-    "duration": 0.01}``, ``{"file": Path(...)}``, ...), read by :func:`excitation`.
-    """
-
-    def validate(value: Any, info: ValidationInfo) -> dict[str, Any]:
-        return _parse_signal(value, info, dimension, rotational, periodic)
-
-    schema = {"type": "object", "x-forms": list(_FORMS if periodic else _FORMS[:3])}
-    return Annotated[
-        dict,
-        BeforeValidator(validate),
-        WithJsonSchema(schema),
-        SignalSpec(dimension, rotational, periodic),
-    ]
-
-
-# -- force histories ---------------------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class Excitation:
-    """A force history: ``function`` on [start, end], then the constant ``after``.
-
-    Attributes
-    ----------
-    label : str
-        What it is, for titles and tables.
-    start, end : float
-        The span of the record [s].
-    after : float
-        The value after ``end`` (0 for a pulse or a record; the amplitude for a ramp).
-    function : callable
-        Values at times in [start, end] (at a jump, the value inside the span).
-    corners : tuple of float
-        Times that must be samples for the polyline to be exact (the pulse's corners).
-    spacing : float or None
-        The record's own even sample spacing (tables), else None.
-    finest : float or None
-        The smallest sample spacing of a record (tables), else None.
-    smooth : bool
-        Curved between its corners (half-sine): fine sampling needed.
-    peak : float
-        Largest |value|.
-    """
-
-    label: str
-    start: float
-    end: float
-    after: float
-    function: Callable[[np.ndarray], np.ndarray]
-    corners: tuple[float, ...] = ()
-    spacing: float | None = None
-    finest: float | None = None
-    smooth: bool = False
-    peak: float = 0.0
-
-
-def _even_spacing(time: np.ndarray) -> float | None:
-    """The spacing of evenly spaced times (to 1e-6 of a step, as CSV files print), else None."""
-    h = (time[-1] - time[0]) / (time.size - 1)
-    ideal = time[0] + h * np.arange(time.size)
-    return float(h) if np.max(np.abs(time - ideal)) <= 1e-6 * h else None
-
-
-def _table_excitation(time: np.ndarray, values: np.ndarray, label: str) -> Excitation:
-    return Excitation(
-        label=label,
-        start=float(time[0]),
-        end=float(time[-1]),
-        after=0.0,
-        function=lambda t: np.interp(t, time, values),
-        spacing=_even_spacing(time),
-        finest=float(np.min(np.diff(time))),
-        peak=float(np.max(np.abs(values))),
-    )
-
-
-def excitation(spec: Mapping[str, Any], unit: str = "N") -> Excitation:
-    """The force history of a validated (non-periodic) force table (see :func:`signal`).
-
-    ``unit`` is the unit of its values, for the label (``"N"``, ``"N m"``, ``"m/s^2"``).
-    """
-    if "pulse" in spec:
-        shape, amplitude, duration = spec["pulse"], spec["amplitude"], spec["duration"]
-        function = PULSES[shape]
-        corners = (0.0, duration / 2, duration) if shape == "triangular" else (0.0, duration)
-        return Excitation(
-            label=f"a {shape.replace('_', '-')} pulse, {amplitude:.6g} {unit} for {duration:.6g} s",
-            start=0.0,
-            end=duration,
-            after=amplitude if shape == "ramp" else 0.0,
-            function=lambda t: amplitude * function(np.clip(t / duration, 0.0, 1.0)),
-            corners=corners,
-            smooth=shape == "half_sine",
-            peak=abs(amplitude),
-        )
-    if "table" in spec:
-        table = spec["table"]
-        return _table_excitation(
-            table["time"], table["value"], f"a table of {table['time'].size} samples"
-        )
-    if "file" in spec:
-        path = Path(spec["file"])
-        time, values = read_table_file(path)
-        return _table_excitation(time, values, f"the record {path.name} ({time.size} samples)")
-    raise ModelError("a periodic force has no transient history; see forced_response")
-
-
 def _period(system: SDOF) -> float | None:
     """The time scale of the system: damped or natural period, else the time constant."""
     p = system.properties()
     return p.damped_period or p.period or p.time_constant
-
-
-def aligned_time_step(exc: Excitation, wanted: float, smooth_floor: bool = True) -> float:
-    """The largest step <= ``wanted`` that divides the force: its corners (or its own samples)
-    are samples, so that a polyline force is integrated exactly; a half-sine gets at least
-    ``SMOOTH_PULSE_SAMPLES`` steps when ``smooth_floor``."""
-    span = exc.end - exc.start
-    if exc.spacing is not None:  # an even record: a whole number of steps per sample
-        return exc.spacing / max(1, math.ceil(exc.spacing / wanted - 1e-9))
-    if exc.finest is not None:  # an uneven record: resolve its closest samples
-        wanted = min(wanted, exc.finest)
-    n = math.ceil(span / wanted - 1e-9)
-    if exc.corners:
-        if exc.smooth and smooth_floor:
-            n = max(n, SMOOTH_PULSE_SAMPLES)
-        parts = len(exc.corners) - 1  # 2 with a corner at mid-pulse
-        n = parts * math.ceil(n / parts)
-    return span / n  # an uneven record: its ends are samples, the rest is resampled
 
 
 def _steps(duration: float, dt: float, key: str) -> int:
@@ -534,15 +124,17 @@ def _integrate(
     m, c, k = system.m, system.c, system.k
     n_force = _steps(exc.end - exc.start, dt, "time_step")
     n_total = _steps(end - exc.start, dt, "duration")
-    t = exc.start + dt * np.arange(max(n_total, n_force) + 1)
+    t = np.arange(max(n_total, n_force) + 1, dtype=float)
+    t *= dt
+    t += exc.start
     t[n_force] = exc.end
     force = np.empty(t.size)
-    force[: n_force + 1] = exc.function(t[: n_force + 1])
+    force[: n_force + 1] = exc.sampled(t[: n_force + 1], dt)
     force[n_force + 1 :] = exc.after
     x, v = (
         a[0]
         for a in second_order_response(
-            k / m, c / m, force[: n_force + 1] / m, dt, x0, v0, hold, method
+            k / m, c / m, force[: n_force + 1] * (1.0 / m), dt, x0, v0, hold, method
         )
     )
     if n_total > n_force:
