@@ -38,7 +38,7 @@ def run(quick: bool = False) -> list[Row]:
     n = 30_000 if quick else 1_000_000
     duration = 100.0
     system = aerovib.SDOF(mass=1.0, stiffness=400.0, damping_ratio=0.02)
-    m, c, k = system.m, system.c, system.k
+    m, c, k = system.m, system.c, system.stiffness
     t = np.linspace(0.0, duration, n)
     f = force(t)
     reference = exact(m, c, k, t)

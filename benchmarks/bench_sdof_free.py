@@ -10,7 +10,7 @@ import aerovib
 def run(quick: bool = False) -> list[Row]:
     n = 100_000 if quick else 1_000_000
     system = aerovib.SDOF(mass=1.0, stiffness=400.0, damping_ratio=0.02)
-    m, c, k = system.m, system.c, system.k
+    m, c, k = system.m, system.c, system.stiffness
 
     def ours():
         return aerovib.free_vibration(system, initial_displacement=0.01, duration=50.0, points=n)

@@ -196,7 +196,7 @@ def test_rotational_system_units_and_summary():
     shaft = {"torsion_shaft": {"shear_modulus": "80 GPa", "diameter": "10 mm", "length": "1 m"}}
     s = SDOF(coordinate="rotation", inertia="0.05 kg m^2", stiffness=shaft)
     kt = 80e9 * math.pi * 0.01**4 / 32
-    assert s.k == pytest.approx(kt, rel=1e-12)
+    assert s.stiffness == pytest.approx(kt, rel=1e-12)
     r = free_vibration(s, initial_displacement="2 deg")
     assert r.amplitude == pytest.approx(math.radians(2), rel=1e-12)
     assert any(row[1].endswith("rad") for row in r.summary() if row[0] == "amplitude")

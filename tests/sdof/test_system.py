@@ -250,7 +250,7 @@ def test_any_accepted_system_is_consistent(log_m, log_k, log_zeta):
     p = s.properties()
     wn = p.natural_frequency_rad_s
     assert wn is not None and 0 < wn < math.inf
-    assert wn == pytest.approx(math.sqrt(s.k) / math.sqrt(s.m), rel=1e-15, abs=0)
+    assert wn == pytest.approx(math.sqrt(s.stiffness) / math.sqrt(s.m), rel=1e-15, abs=0)
     s1, s2 = p.poles
     assert all(math.isfinite(abs(x)) and x != 0 for x in (s1, s2))
     zeta = p.damping_ratio
@@ -272,3 +272,42 @@ def test_any_accepted_system_is_consistent(log_m, log_k, log_zeta):
     r = free_vibration(s, initial_displacement=1.0, points=11)
     assert all(math.isfinite(x) for x in r.displacement)
     assert r.displacement[0] == 1.0
+
+
+# -- names: one attribute per quantity, one method per analysis kind --------------------------
+
+
+def test_k_is_a_deprecated_alias_of_stiffness():
+    s = SDOF(mass="10 kg", stiffness="4 kN/m", damping_ratio=0.05)
+    with pytest.warns(DeprecationWarning, match="use SDOF.stiffness"):
+        assert s.k == s.stiffness == 4000.0
+    # the derived coefficients are not twins of the inputs: m is the inertia of a rotation,
+    # c comes from the ratio (c = 2 zeta sqrt(k m) = 2 * 0.05 * 200 = 20 N s/m)
+    assert s.damping is None and s.c == pytest.approx(20.0, rel=1e-15)
+    turn = SDOF(coordinate="rotation", inertia=2.0, stiffness=8.0, damping=0.8)
+    assert turn.mass is None and turn.m == 2.0
+    assert turn.damping_ratio is None and turn.zeta == pytest.approx(0.1, rel=1e-15)  # 0.8/(2*4)
+
+
+def test_every_sdof_kind_is_a_method_calling_the_same_function():
+    from aerovib.model.registry import ANALYSES
+
+    meter = SDOF(mass=1, stiffness=16, damping_ratio=0.2)
+    kinds = ANALYSES["sdof"]
+    missing = [kind for kind in kinds if not callable(getattr(SDOF, kind, None))]
+    assert missing == []
+    # the method and the function give the same result (the examples of instruments.py)
+    settings = {"type": "seismometer", "max_error": 0.01, "frequency": 40}
+    assert (
+        meter.instrument(**settings).to_dict() == kinds["instrument"](meter, **settings).to_dict()
+    )
+    design = {"type": "accelerometer", "max_error": "1 %", "frequency_max": "1 kHz"}
+    light = SDOF(mass="10 g", stiffness=1)
+    assert (
+        light.instrument_design(**design).to_dict()
+        == kinds["instrument_design"](light, **design).to_dict()
+    )
+    pulse = {"pulse": "half_sine", "amplitude": 1.0, "duration": 0.01}
+    by_method = meter.shock_spectrum(base_acceleration=pulse, points=5)
+    by_function = kinds["shock_spectrum"](meter, base_acceleration=pulse, points=5)
+    assert by_method.to_dict() == by_function.to_dict()

@@ -169,7 +169,7 @@ UNDAMPED = SDOF(mass=1, stiffness=(2 * math.pi) ** 2)  # T = 1 s
 def test_rectangular_pulse_undamped(td):
     # Rao section 4.5.2: x = F0/k (1 - cos wn t) during, F0/k [cos wn (t - td) - cos wn t] after;
     # x_max = 2 F0/k for td >= T/2, else 2 F0/k sin(pi td / T)
-    k = UNDAMPED.k
+    k = UNDAMPED.stiffness
     r = forced_response(
         UNDAMPED, force={"pulse": "rectangular", "amplitude": 10.0, "duration": td}, duration=3.0
     )
@@ -201,7 +201,7 @@ def test_half_sine_pulse_undamped(td):
     # x = (F0/2k)(sin wn t - wn t cos wn t); after it, free vibration from x(td), x'(td)
     wn, w = 2 * math.pi, math.pi / td
     ratio = w / wn
-    k, f0 = UNDAMPED.k, 3.0
+    k, f0 = UNDAMPED.stiffness, 3.0
     r = forced_response(UNDAMPED, force={"pulse": "half_sine", "amplitude": f0, "duration": td})
     t = r.time
     if ratio == 1:

@@ -39,29 +39,8 @@ round-off does not accumulate from step to step, at O(n log n) cost instead of O
 :func:`peak` and :func:`settling_time` read a sampled response between its samples with the
 cubic Hermite interpolant of the exact (q, q') samples, accurate to O((omega dt)^4).
 
-Coupled first-order systems (:func:`state_space_response`): z' = A z + B u with any real A,
-such as the state form of M x'' + C x' + K x = f under general (non-proportional) damping.
-The same hold and the same Van Loan blocks apply to A itself, but a 2n x 2n recurrence costs
-O(n^2) per step. Instead A is split into small uncoupled blocks by a well-conditioned
-similarity, A = V diag(T_1, ..., T_p) V^{-1} (Bavely & Stewart, *SIAM J. Numer. Anal.* 16,
-1979; Golub & Van Loan, *Matrix Computations*, 4th ed., section 7.6.3, block
-diagonalization): the real Schur form T = Q^T A Q (quasi-triangular: 1 x 1 blocks for real
-eigenvalues, 2 x 2 for complex pairs) is decoupled block by block, solving the Sylvester
-equation T_11 X - X T_22 = -T_12 for the next diagonal block against the rest; when ||X||
-exceeds a bound (eigenvalues that nearly or exactly coincide: a critically damped mode, a
-repeated or defective eigenvalue), the nearest eigenvalue of the rest is moved next to the
-block by a Schur reordering (LAPACK ``dtrexc``) and joins it. So each block is a complex
-pair (a mode), a real pole, or a cluster of close poles; V stays well conditioned
-(||X|| <= 100), and nothing is ever divided by a difference of nearly equal eigenvalues. Each
-block T_i is discretized exactly with its own Van Loan exponential. A complex pair runs as one
-complex first-order filter in its eigenvector basis, with its pole e^{lambda dt} in closed
-form: exact however small omega dt (a second-order filter's coefficient 2 r cos(omega dt)
-keeps omega only to eps / (omega dt)^2, 1e-9 after 1e5 steps of a slow mode). A nearly real
-pair (ill-conditioned eigenvectors) and a cluster are solved by back substitution over their
-1 x 1 and 2 x 2 diagonal parts (e^{T_i dt} is block upper triangular like T_i), each a first-
-or second-order IIR filter: a Jordan block (t e^{lambda t}) is a cascade of two first-order
-filters, exact to round-off. Cost: O(n^3) once, then O(n) per step for the states and one
-matrix product for the outputs.
+Coupled first-order systems z' = A z + B u (the state form of M x'' + C x' + K x = f under
+general damping) are :mod:`aerovib.numerics.statespace`; its names stay importable from here.
 
 >>> q, v = modal_response([10.0], [0.0], np.ones(1001), dt=0.01 * np.pi)  # unit force, 10 rad/s
 >>> round(float(q[0, 10]), 12)   # half a period: x = (1 - cos wt)/w^2 = 2/w^2
@@ -72,7 +51,7 @@ from __future__ import annotations
 
 import functools
 import math
-from typing import Literal, NamedTuple
+from typing import Any, Literal
 
 import numpy as np
 import scipy.linalg
@@ -82,13 +61,10 @@ from threadpoolctl import ThreadpoolController
 from ..errors import ModelError, Problem
 
 __all__ = [
-    "Decoupling",
-    "block_diagonalize",
     "modal_response",
     "peak",
     "second_order_response",
     "settling_time",
-    "state_space_response",
 ]
 
 Hold = Literal["foh", "zoh"]
@@ -492,380 +468,20 @@ def settling_time(
     return t0 + (int(i[j]) + s) * dt
 
 
-# -- coupled first-order systems: z' = A z + B u -----------------------------------------------
-
-BLOCK_BOUND = 100.0
-"""Largest ||X||_F of a decoupling step before the nearest eigenvalue joins the block."""
-
-_ROWS = 64
-"""Block states gathered before one output matrix product."""
-
-
-class Decoupling(NamedTuple):
-    """A = V T V^{-1} with T block diagonal and each block quasi-upper-triangular.
-
-    ``blocks`` lists (first row, size) of the diagonal blocks of T; ``vectors`` is V and
-    ``inverse`` V^{-1}.
-    """
-
-    schur: np.ndarray
-    vectors: np.ndarray
-    inverse: np.ndarray
-    blocks: tuple[tuple[int, int], ...]
-
-    @property
-    def poles(self) -> np.ndarray:
-        """The eigenvalues of A, block by block (complex pairs as computed by the Schur form)."""
-        t = self.schur
-        return np.concatenate(
-            [np.linalg.eigvals(t[p : p + s, p : p + s]) for p, s in self.blocks] or [np.zeros(0)]
-        ).astype(complex)
+_STATESPACE = (
+    "BLOCK_BOUND",
+    "PAIR_CONDITION",
+    "Decoupling",
+    "block_diagonalize",
+    "state_space_response",
+)
 
 
-def _parts(t: np.ndarray, start: int = 0, stop: int | None = None) -> list[tuple[int, int]]:
-    """(first row, size) of the 1 x 1 and 2 x 2 diagonal blocks of a quasi-triangular T."""
-    stop = t.shape[0] if stop is None else stop
-    parts, p = [], start
-    while p < stop:
-        size = 2 if p + 1 < stop and t[p + 1, p] != 0.0 else 1
-        parts.append((p, size))
-        p += size
-    return parts
+def __getattr__(name: str) -> Any:
+    """The coupled first-order integrator's names, from :mod:`aerovib.numerics.statespace`
+    (imported on first use: it imports this module)."""
+    if name in _STATESPACE:
+        from . import statespace
 
-
-def _part_eigenvalues(t: np.ndarray, p: int, size: int) -> np.ndarray:
-    return np.linalg.eigvals(t[p : p + size, p : p + size])
-
-
-def block_diagonalize(a: ArrayLike, bound: float = BLOCK_BOUND) -> Decoupling:
-    r"""A well-conditioned block diagonalization A = V T V^{-1} (Bavely & Stewart, 1979).
-
-    The real Schur form is decoupled one diagonal block at a time by the Sylvester equation
-    T_11 X - X T_22 = -T_12 (LAPACK ``dtrsyl``), V <- V [[I, X], [0, I]]. When ||X||_F >
-    ``bound`` the eigenvalue of the rest nearest to the block's is moved next to it
-    (``dtrexc``) and joins it, so that close or coincident eigenvalues (a defective
-    eigenvalue: a critically damped mode) share one block instead of an ill-conditioned V
-    (Golub & Van Loan, *Matrix Computations*, 4th ed., section 7.6.3).
-
-    Parameters
-    ----------
-    a : array_like, shape (m, m)
-        A real square matrix.
-    bound : float
-        The largest ||X||_F accepted; the condition number of V grows with it.
-
-    Returns
-    -------
-    Decoupling
-        T (block diagonal), V, V^{-1} and the blocks.
-
-    Examples
-    --------
-    A Jordan block stays one block; two distinct eigenvalues split:
-
-    >>> block_diagonalize([[-1.0, 1.0], [0.0, -1.0]]).blocks
-    ((0, 2),)
-    >>> block_diagonalize([[-1.0, 1.0], [0.0, -3.0]]).blocks
-    ((0, 1), (1, 1))
-    """
-    a = np.asarray(a, dtype=float)
-    if a.ndim != 2 or a.shape[0] != a.shape[1] or not np.all(np.isfinite(a)):
-        raise ModelError(Problem("a", f"must be a finite square matrix (got shape {a.shape})"))
-    # one BLAS thread: the Schur form's QR sweeps gain little from threads and lose badly on
-    # a busy machine
-    with _blas().limit(limits=1):
-        return _block_diagonalize(a, bound)
-
-
-def _block_diagonalize(a: np.ndarray, bound: float) -> Decoupling:
-    from scipy.linalg.lapack import dtrexc, dtrsyl
-
-    n = a.shape[0]
-    t, v = scipy.linalg.schur(a, output="real")
-    t, v = np.asfortranarray(t), np.asfortranarray(v)
-    blocks = []
-    p = 0
-    while p < n:
-        size = _parts(t, p, n)[0][1]
-        x = None
-        while p + size < n:
-            c = -t[p : p + size, p + size :]
-            head, tail = t[p : p + size, p : p + size], t[p + size :, p + size :]
-            x, scale, info = dtrsyl(head, tail, c, isgn=-1)  # head X - X tail = scale c
-            if info == 0 and scale > 0:
-                x = x / scale
-                if np.all(np.isfinite(x)) and np.linalg.norm(x) <= bound:
-                    break
-            # the part of the rest nearest (in eigenvalue) to the block joins it
-            own = _part_eigenvalues(t, p, size)
-            rest = _parts(t, p + size, n)
-            gaps = [np.min(np.abs(_part_eigenvalues(t, j, s)[:, None] - own)) for j, s in rest]
-            j, s = rest[int(np.argmin(gaps))]
-            if j > p + size:
-                moved_t, moved_v, info = dtrexc(t, v, j + 1, p + size + 1)
-                if info == 0:
-                    t, v = np.asfortranarray(moved_t), np.asfortranarray(moved_v)
-                else:  # too close to swap: take everything up to that part into the block
-                    s = j + s - (p + size)
-            size = _block_end(t, p + size + s, n) - p
-            x = None
-        if p + size < n and x is not None:
-            v[:, p + size :] += v[:, p : p + size] @ x
-            t[p : p + size, p + size :] = 0.0
-        blocks.append((p, size))
-        p += size
-    inverse = scipy.linalg.lu_solve(scipy.linalg.lu_factor(v), np.eye(n))
-    return Decoupling(np.ascontiguousarray(t), np.ascontiguousarray(v), inverse, tuple(blocks))
-
-
-def _block_end(t: np.ndarray, end: int, n: int) -> int:
-    """``end``, moved past the second row of a 2 x 2 part if it falls inside one."""
-    return end + 1 if 0 < end < n and t[end, end - 1] != 0.0 else end
-
-
-def _cascade(phi: np.ndarray, e: np.ndarray, xi0: np.ndarray, parts: list[tuple[int, int]]):
-    """xi_{k+1} = phi xi_k + e_k from xi_0, phi block upper triangular over ``parts``.
-
-    Back substitution from the last part: each part is a first- or second-order IIR filter
-    driven by its own input and the parts below it, which are already known. The initial
-    state enters as the input one step before the first sample (xi_{-1} = 0).
-    """
-    import scipy.signal
-
-    s, n = e.shape
-    xi = np.empty((s, n))
-    for q, size in reversed(parts):
-        rows, below = slice(q, q + size), slice(q + size, s)
-        f = e[rows] if q + size == s else e[rows] + phi[rows, below] @ xi[below]
-        g = np.empty((size, n))
-        g[:, 0] = xi0[rows]
-        g[:, 1:] = f[:, :-1]
-        if size == 1:
-            xi[q] = scipy.signal.lfilter([1.0], [1.0, -phi[q, q]], g[0])
-            continue
-        # (I - phi z^-1)^-1 = adj(I - phi z^-1) / det(I - phi z^-1)
-        (p11, p12), (p21, p22) = phi[rows, rows]
-        h = g.copy()
-        h[0, 1:] += p12 * g[1, :-1] - p22 * g[0, :-1]
-        h[1, 1:] += p21 * g[0, :-1] - p11 * g[1, :-1]
-        den = [1.0, -(p11 + p22), p11 * p22 - p12 * p21]
-        xi[rows] = scipy.signal.lfilter([1.0], den, h, axis=-1)
-    return xi
-
-
-def state_space_response(
-    a: ArrayLike | Decoupling,
-    b: ArrayLike | None,
-    force: ArrayLike | None,
-    dt: float,
-    initial_state: ArrayLike | None = None,
-    output: ArrayLike | None = None,
-    hold: Hold = "foh",
-    n_steps: int | None = None,
-) -> np.ndarray:
-    r"""Outputs y = C z of z' = A z + B u(t) at t_k = k dt, exactly discretized, for any A.
-
-    The input is held between samples as in :func:`modal_response` (``"foh"``: linear,
-    ``"zoh"``: constant), and the step is exact for such an input, for every A: defective
-    (repeated eigenvalues with one eigenvector: a critically damped mode), singular (rigid
-    body), unstable. A is block-diagonalized once (:func:`block_diagonalize`), each block
-    discretized with Van Loan's exponential [[T_i dt, I, 0], [0, 0, I], [0, 0, 0]] and run
-    as IIR filters (module docstring).
-
-    Parameters
-    ----------
-    a : array_like, shape (m, m), or Decoupling
-        The state matrix A [1/s] (real), or its :func:`block_diagonalize` (to reuse it).
-    b : array_like, shape (m, r), optional
-        The input matrix B; None: no input.
-    force : array_like, shape (r, n_steps), optional
-        u(t_k), one row per input.
-    dt : float
-        Sample interval [s], > 0.
-    initial_state : array_like, shape (m,), optional
-        z(0); default 0.
-    output : array_like, shape (p, m), optional
-        C; default the identity (y = z).
-    hold : {"foh", "zoh"}
-    n_steps : int, optional
-        Number of samples when there is no input (default: the force's).
-
-    Returns
-    -------
-    ndarray, shape (p, n_steps)
-        y(t_k).
-
-    Raises
-    ------
-    ModelError
-        Arrays of the wrong shape or not finite, dt <= 0, an unknown hold.
-
-    Examples
-    --------
-    A critically damped oscillator, x'' + 2 x' + x = 0 from x = 1 (a double pole at -1):
-    x = (1 + t) e^{-t}.
-
-    >>> y = state_space_response([[0.0, 1.0], [-1.0, -2.0]], None, None, 0.5, [1.0, 0.0],
-    ...                          output=[[1.0, 0.0]], n_steps=5)
-    >>> t = 0.5 * np.arange(5)
-    >>> bool(np.max(np.abs(y[0] - (1 + t) * np.exp(-t))) < 1e-15)
-    True
-    """
-    dec = a if isinstance(a, Decoupling) else block_diagonalize(a)
-    m = dec.schur.shape[0]
-    problems = []
-    if b is None or force is None:
-        b, u = np.zeros((m, 0)), np.zeros((0, n_steps if n_steps is not None else 1))
-        if n_steps is None or n_steps < 1:
-            problems.append(Problem("n_steps", "must be a positive integer when there is no input"))
-    else:
-        b, u = np.asarray(b, dtype=float), np.asarray(force, dtype=float)
-        if b.ndim != 2 or b.shape[0] != m or not np.all(np.isfinite(b)):
-            problems.append(Problem("b", f"must be a finite ({m}, inputs) matrix (got {b.shape})"))
-        if u.ndim != 2 or u.shape[0] != b.shape[-1] or u.shape[1] < 1:
-            problems.append(
-                Problem("force", f"must have shape ({b.shape[-1]}, n_steps) (got {u.shape})")
-            )
-        elif not np.all(np.isfinite(u)):
-            problems.append(Problem("force", "must be finite (no NaN or inf)"))
-    z0 = np.zeros(m) if initial_state is None else np.asarray(initial_state, dtype=float)
-    if z0.shape != (m,) or not np.all(np.isfinite(z0)):
-        problems.append(Problem("initial_state", f"must be {m} finite values"))
-    c = np.eye(m) if output is None else np.asarray(output, dtype=float)
-    if c.ndim != 2 or c.shape[1] != m or not np.all(np.isfinite(c)):
-        problems.append(Problem("output", f"must be a finite (outputs, {m}) matrix"))
-    if not (isinstance(dt, int | float | np.floating) and np.isfinite(dt) and dt > 0):
-        problems.append(Problem("dt", f"must be a positive number (got {dt!r})"))
-    if hold not in ("foh", "zoh"):
-        problems.append(Problem("hold", f"must be 'foh' or 'zoh' (got {hold!r})"))
-    if problems:
-        raise ModelError(problems)
-    dt = float(dt)
-    t, steps = dec.schur, u.shape[1]
-    cv = c @ dec.vectors
-    wb = dec.inverse @ b  # the inputs of the blocks, per unit u
-    w0 = dec.inverse @ z0
-    y = np.zeros((c.shape[0], steps))
-    direct = np.zeros((c.shape[0], u.shape[0]))  # sum over blocks of C V Q W B dt
-    by_size: dict[int, list[tuple[int, int]]] = {}
-    for p, s in dec.blocks:
-        by_size.setdefault(s, []).append((p, s))
-    n_in = u.shape[0]
-    largest = max(size for _, size in dec.blocks)
-    states = np.empty((_ROWS + largest, steps))  # block states gathered for one product
-    coefs: list[np.ndarray] = []  # their columns of the output matrix
-    used = 0
-    for s, group in by_size.items():
-        aug = np.zeros((len(group), 3 * s, 3 * s))
-        for i, (p, _) in enumerate(group):
-            aug[i, :s, :s] = t[p : p + s, p : p + s] * dt
-        aug[:, :s, s : 2 * s] = np.eye(s)
-        aug[:, s : 2 * s, 2 * s :] = np.eye(s)
-        with _blas().limit(limits=1):
-            e = scipy.linalg.expm(aug)
-        phis, g0, g1 = e[:, :s, :s], e[:, :s, s : 2 * s], e[:, :s, 2 * s :]
-        # in time units of dt (input dt B u): y_{k+1} = Phi y_k + P v_k + Q v_{k+1}
-        p_mat, q_mat = (g0, np.zeros_like(g0)) if hold == "zoh" else (g0 - g1, g1)
-        r_mat = phis @ q_mat + p_mat  # xi = y - Q v obeys xi_{k+1} = Phi xi_k + R v_k
-        for i, (p, _) in enumerate(group):
-            rows = slice(p, p + s)
-            inp_q = (q_mat[i] @ wb[rows]) * dt
-            inp_r = (r_mat[i] @ wb[rows]) * dt
-            xi0 = w0[rows] - inp_q @ u[:, 0]
-            out = states[used : used + s]
-            parts = [(q - p, size) for q, size in _parts(t, p, p + s)]
-            basis = _complex_pair(t[rows, rows]) if s == 2 and len(parts) == 1 else None
-            if basis is not None:
-                eta, to_block = _pair(*basis, dt, inp_r, u, xi0)
-                out[:] = eta
-                coefs.append(cv[:, rows] @ to_block)
-            else:
-                if len(parts) == 1:
-                    out[:] = _one_part(phis[i], inp_r, u, xi0)
-                else:
-                    out[:] = _cascade(phis[i], inp_r @ u, xi0, parts)
-                coefs.append(cv[:, rows])
-            used += s
-            direct += cv[:, rows] @ inp_q
-            if used >= _ROWS:
-                y += np.hstack(coefs) @ states[:used]
-                coefs, used = [], 0
-    if used:
-        y += np.hstack(coefs) @ states[:used]
-    if n_in:
-        y += direct @ u
-    return y
-
-
-PAIR_CONDITION = 1e3
-"""Largest condition number of a complex pair's eigenvectors for its complex filter."""
-
-
-def _complex_pair(block: np.ndarray) -> tuple[complex, np.ndarray, np.ndarray] | None:
-    """lambda, S = [v, conj v] and S^-1 of a real 2 x 2 block with complex eigenvalues, or
-    None when they are real or S is ill-conditioned (a nearly real pair)."""
-    (a, b), (c, d) = block
-    half = 0.5 * (a - d)
-    disc = half * half + b * c
-    if disc >= 0 or b == 0:
-        return None
-    omega = math.sqrt(-disc)
-    lam = complex(0.5 * (a + d), omega)
-    v = np.array([b, complex(-half, omega)])  # (block - lam I) v = 0
-    v = v / np.linalg.norm(v)
-    basis = np.column_stack([v, v.conj()])
-    if np.linalg.cond(basis) > PAIR_CONDITION:
-        return None
-    return lam, basis, np.linalg.inv(basis)
-
-
-def _pair(
-    lam: complex,
-    basis: np.ndarray,
-    inverse: np.ndarray,
-    dt: float,
-    inp: np.ndarray,
-    u: np.ndarray,
-    xi0: np.ndarray,
-) -> tuple[np.ndarray, np.ndarray]:
-    """A complex pair's xi_{k+1} = Phi xi_k + inp u_k as one complex first-order filter.
-
-    xi = v eta + conj(v eta) = M [Re eta; Im eta] with eta_{k+1} = mu eta_k + (S^-1 inp u_k)_0
-    and mu = e^{lambda dt} in closed form: the pole is exact to round-off however small
-    omega dt (the second-order filter's coefficient 2 r cos(omega dt) loses it as
-    (omega dt)^2), and its rows are returned with M.
-    """
-    import scipy.signal
-
-    left = inverse[0] @ inp  # (n_in,) complex
-    g = np.empty(u.shape[1], dtype=complex)
-    if u.shape[0] == 1:  # one input: a complex scalar times it, in one pass
-        np.multiply(u[0, :-1], left[0], out=g[1:])
-    else:
-        g.real[1:] = left.real @ u[:, :-1]
-        g.imag[1:] = left.imag @ u[:, :-1]
-    g[0] = inverse[0] @ xi0
-    mu = np.exp(lam * dt)
-    eta = scipy.signal.lfilter([1.0], [1.0, -mu], g)
-    v = basis[:, 0]
-    to_block = 2.0 * np.column_stack([v.real, -v.imag])
-    return eta.view(float).reshape(-1, 2).T, to_block  # rows Re eta, Im eta: a view
-
-
-def _one_part(phi: np.ndarray, inp: np.ndarray, u: np.ndarray, xi0: np.ndarray):
-    """:func:`_cascade` for a single 1 x 1 or 2 x 2 part with e = inp @ u: the filter's input
-    is built from u one and two steps late by matrix products."""
-    import scipy.signal
-
-    h = np.empty((phi.shape[0], u.shape[1]))
-    h[:, 0] = xi0
-    h[:, 1:] = inp @ u[:, :-1]
-    if phi.shape[0] == 1:
-        return scipy.signal.lfilter([1.0], [1.0, -phi[0, 0]], h, axis=-1)
-    (p11, p12), (p21, p22) = phi
-    adj = np.array([[-p22, p12], [p21, -p11]])  # adj(I - phi z^-1) = I + adj z^-1
-    if u.shape[1] > 1:
-        h[:, 1] += adj @ xi0
-        h[:, 2:] += (adj @ inp) @ u[:, :-2]
-    den = [1.0, -(p11 + p22), p11 * p22 - p12 * p21]
-    return scipy.signal.lfilter([1.0], den, h, axis=-1)
+        return getattr(statespace, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -334,7 +334,7 @@ def harmonic_response(
     excitation, size = _forcing(_forcing_keys(force_amplitude, base_amplitude, unbalance))
     friction = system.friction
     x0, v0 = initial_displacement, initial_velocity
-    m, c, k = system.m, system.c, system.k
+    m, c, k = system.m, system.c, system.stiffness
     wn, zeta, w = system.natural_frequency_rad_s, system.zeta, frequency
     r = w / wn
     scale = _length_scale(system, excitation, size)

@@ -250,7 +250,7 @@ def _half_cycles(system: SDOF, x0: float, v0: float, duration: float | None) -> 
     ends: about the centre -F sign(x')/k the amplitude drops by at least 2F/k a half cycle
     (Rao section 2.9; positive viscous damping only shortens it), and a half cycle lasts
     pi/omega_d."""
-    wn, friction, k = system.natural_frequency_rad_s, system.friction, system.k
+    wn, friction, k = system.natural_frequency_rad_s, system.friction, system.stiffness
     start = math.hypot(abs(x0) + friction / k, v0 / wn)
     bounds = [start / (2 * friction / k) + 2 if system.c >= 0 else math.inf]
     zeta = system.zeta or 0.0
@@ -321,7 +321,7 @@ def free_vibration(
     >>> round(r.amplitude, 6), r.phase
     (0.01, 0.0)
     """
-    m, c, k, friction = system.m, system.c, system.k, system.friction
+    m, c, k, friction = system.m, system.c, system.stiffness, system.friction
     x0, v0 = initial_displacement, initial_velocity
     props = system.properties()
     coulomb = None

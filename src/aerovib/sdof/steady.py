@@ -372,7 +372,7 @@ def _steady_state(excitation: str, r: Any, zeta: Any, friction: float = 0.0) -> 
 
 def _length_scale(system: SDOF, excitation: str, size: float) -> float:
     """L: F0 / k (force), Y (base) or m0 e / m (unbalance)."""
-    return {"force": size / system.k, "base": size, "unbalance": size / system.m}[excitation]
+    return {"force": size / system.stiffness, "base": size, "unbalance": size / system.m}[excitation]
 
 
 # -- resonance, peaks and half power (Rao sections 3.4, 3.6, 3.7) ---------------------------
@@ -450,9 +450,9 @@ def _forcing_problems(system: SDOF, settings: Mapping[str, Any]) -> list[Problem
         problems.append(
             Problem(keys[1], f"give one forcing only ({' and '.join(keys)} are both given)")
         )
-    if system.k <= 0:
+    if system.stiffness <= 0:
         problems.append(
-            Problem("", f"needs a system with a positive stiffness (got k = {system.k:g})")
+            Problem("", f"needs a system with a positive stiffness (got k = {system.stiffness:g})")
         )
     if system.c < 0:
         problems.append(

@@ -49,7 +49,7 @@ def _sweep_range(system: SDOF, settings: Mapping[str, Any]) -> tuple[float, floa
 def _sweep_problems(system: SDOF, settings: Mapping[str, Any]) -> list[Problem]:
     """The forcing, and a frequency range low < high (low > 0 when log-spaced)."""
     problems = _forcing_problems(system, settings)
-    if system.k <= 0:
+    if system.stiffness <= 0:
         return problems  # no w_n: the default range does not exist
     low, high = _sweep_range(system, settings)
     if settings["spacing"] == "log" and low <= 0:
@@ -251,7 +251,7 @@ def frequency_sweep(
     [5.0, 1.0]
     """
     excitation, size = _forcing(_forcing_keys(force_amplitude, base_amplitude, unbalance))
-    wn, k = system.natural_frequency_rad_s, system.k
+    wn, k = system.natural_frequency_rad_s, system.stiffness
     log = spacing == "log"
     low, high = _sweep_range(
         system, {"spacing": spacing, "frequency_min": frequency_min, "frequency_max": frequency_max}

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import math
 import sys
+import warnings
 from dataclasses import dataclass
 from typing import Any, Literal
 
@@ -115,6 +116,29 @@ class SDOF:
     gravity : float or str [m/s^2], optional
         Gravity along the coordinate, for the static deflection m g / k.
 
+    Attributes
+    ----------
+    mass, inertia, stiffness, damping, damping_ratio, friction_force, ...
+        The model-file keys as given, in SI; a key left out is None (``damping`` when
+        ``damping_ratio`` was given, ``mass`` for a rotation). ``stiffness`` is always given.
+    m : float
+        The coefficient of x'' that the analyses use [kg or kg m^2]: ``mass``, or ``inertia``
+        for a rotation.
+    c : float
+        The viscous damping coefficient [N s/m or N m s/rad]: ``damping``, or
+        2 zeta sqrt(k m) from ``damping_ratio``; 0 without either.
+    zeta : float or None
+        The damping ratio c / c_c: ``damping_ratio``, or computed from ``damping``; None when
+        the stiffness is not positive.
+    friction : float
+        The Coulomb friction force (or torque) [N or N m]; 0 without friction.
+
+    ``k`` is a deprecated alias of ``stiffness`` (the same number under two names).
+
+    Each analysis kind of the model file is a method of the same name, calling the same
+    function: ``free``, ``harmonic``, ``frequency_sweep``, ``step``, ``impulse``,
+    ``forcing``, ``shock_spectrum``, ``instrument``, ``instrument_design``, ``identify``.
+
     Examples
     --------
     >>> s = SDOF(mass="10 kg", stiffness="4 kN/m", damping_ratio=0.05)
@@ -198,7 +222,7 @@ class SDOF:
         than answered with zeros, infinities or a damping class the numbers do not support."""
         given = {
             inertial: self.m,
-            "stiffness": self.k,
+            "stiffness": self.stiffness,
             "friction_force": self.friction_force,
             "friction_torque": self.friction_torque,
         }
@@ -215,21 +239,23 @@ class SDOF:
             return lost
         damper = "damping_ratio" if self.damping_ratio is not None else "damping"
         rescale = "give the model in other units"
-        rate = math.sqrt(abs(self.k)) / math.sqrt(self.m)
-        if self.k and not RATE_MIN <= rate <= RATE_MAX:
-            key = inertial if _magnitude(self.m) > _magnitude(self.k) else "stiffness"
+        rate = math.sqrt(abs(self.stiffness)) / math.sqrt(self.m)
+        if self.stiffness and not RATE_MIN <= rate <= RATE_MAX:
+            key = inertial if _magnitude(self.m) > _magnitude(self.stiffness) else "stiffness"
             return [
                 Problem(
                     key,
                     f"gives sqrt(|k| / m) = {rate:.3g} rad/s (mass {self.m:.3g}, stiffness "
-                    f"{self.k:.3g}), outside {RATE_MIN:g} to {RATE_MAX:g} rad/s where float64 "
-                    f"keeps its squares; {rescale}",
+                    f"{self.stiffness:.3g}), outside {RATE_MIN:g} to {RATE_MAX:g} rad/s where "
+                    f"float64 keeps its squares; {rescale}",
                 )
             ]
-        if self.k > 0 and not math.isfinite(2.0 * math.sqrt(self.k) * math.sqrt(self.m)):
+        if self.stiffness > 0 and not math.isfinite(
+            2.0 * math.sqrt(self.stiffness) * math.sqrt(self.m)
+        ):
             return [
                 Problem(
-                    inertial if _magnitude(self.m) > _magnitude(self.k) else "stiffness",
+                    inertial if _magnitude(self.m) > _magnitude(self.stiffness) else "stiffness",
                     "gives a critical damping 2 sqrt(k m) beyond float64 (1.8e308); " + rescale,
                 )
             ]
@@ -259,11 +285,11 @@ class SDOF:
                 )
             ]
         slow = min(abs(s) for s in self.poles)
-        if sigma and self.k and slow == 0:
+        if sigma and self.stiffness and slow == 0:
             return [
                 Problem(
                     damper,
-                    f"makes the slow pole k / c = {self.k / self.c:.3g} 1/s underflow to 0 "
+                    f"makes the slow pole k / c = {self.stiffness / self.c:.3g} 1/s underflow to 0 "
                     f"(zeta = {self.zeta or 0.0:.3g}); {rescale}",
                 )
             ]
@@ -277,13 +303,15 @@ class SDOF:
 
     @property
     def k(self) -> float:
+        """Deprecated alias of :attr:`stiffness`."""
+        warnings.warn("SDOF.k is deprecated; use SDOF.stiffness", DeprecationWarning, stacklevel=2)
         return self.stiffness
 
     @property
     def c(self) -> float:
         """Viscous damping coefficient (from ``damping_ratio`` when that is given)."""
         if self.damping_ratio is not None:
-            return 2.0 * self.damping_ratio * math.sqrt(self.k) * math.sqrt(self.m)
+            return 2.0 * self.damping_ratio * math.sqrt(self.stiffness) * math.sqrt(self.m)
         return self.damping or 0.0
 
     @property
@@ -298,12 +326,12 @@ class SDOF:
     @property
     def natural_frequency_rad_s(self) -> float | None:
         """omega_n = sqrt(k / m); None when k <= 0 (no oscillation about the equilibrium)."""
-        return math.sqrt(self.k) / math.sqrt(self.m) if self.k > 0 else None
+        return math.sqrt(self.stiffness) / math.sqrt(self.m) if self.stiffness > 0 else None
 
     @property
     def critical_damping(self) -> float | None:
         """c_c = 2 sqrt(k m) = 2 m omega_n."""
-        return 2.0 * math.sqrt(self.k) * math.sqrt(self.m) if self.k > 0 else None
+        return 2.0 * math.sqrt(self.stiffness) * math.sqrt(self.m) if self.stiffness > 0 else None
 
     @property
     def decay_rate(self) -> float:
@@ -317,7 +345,7 @@ class SDOF:
         """Damping ratio c / c_c (the given ratio itself when it was given)."""
         if self.damping_ratio is not None:
             return self.damping_ratio
-        return self.decay_rate / self.natural_frequency_rad_s if self.k > 0 else None
+        return self.decay_rate / self.natural_frequency_rad_s if self.stiffness > 0 else None
 
     @property
     def damping_class(self) -> str:
@@ -338,8 +366,10 @@ class SDOF:
         wn = self.natural_frequency_rad_s
         if self.damping_class == "critically_damped":
             return complex(-wn), complex(-wn)
-        rate = wn if wn is not None else math.sqrt(-self.k) / math.sqrt(self.m)
-        return _roots(self.decay_rate, rate, math.copysign(1.0, self.k) if self.k else 0.0)
+        rate = wn if wn is not None else math.sqrt(-self.stiffness) / math.sqrt(self.m)
+        return _roots(
+            self.decay_rate, rate, math.copysign(1.0, self.stiffness) if self.stiffness else 0.0
+        )
 
     @property
     def stability(self) -> str:
@@ -362,7 +392,7 @@ class SDOF:
         return SDOFProperties(
             coordinate=self.coordinate,
             mass=self.m,
-            stiffness=self.k,
+            stiffness=self.stiffness,
             damping=self.c,
             friction_force=self.friction or None,
             natural_frequency_rad_s=wn,
@@ -381,7 +411,7 @@ class SDOF:
             damping_class=self.damping_class,
             stability=self.stability,
             poles=np.array([s1, s2]),
-            static_deflection=(self.m / self.k) * self.gravity if self.gravity else None,
+            static_deflection=(self.m / self.stiffness) * self.gravity if self.gravity else None,
         )
 
     # -- analyses as methods (thin calls) ---------------------------------------------------
@@ -398,8 +428,8 @@ class SDOF:
         return harmonic_response(self, **settings)
 
     def frequency_sweep(self, **settings: Any) -> Any:
-        """Steady state over frequency; see :func:`aerovib.sdof.forced.frequency_sweep`."""
-        from .forced import frequency_sweep
+        """Steady state over frequency; see :func:`aerovib.sdof.sweep.frequency_sweep`."""
+        from .sweep import frequency_sweep
 
         return frequency_sweep(self, **settings)
 
@@ -420,6 +450,32 @@ class SDOF:
         from .transient import forced_response
 
         return forced_response(self, **settings)
+
+    def shock_spectrum(self, **settings: Any) -> Any:
+        """Shock response spectrum; see :func:`aerovib.sdof.shock.shock_spectrum`."""
+        from .shock import shock_spectrum
+
+        return shock_spectrum(self, **settings)
+
+    def instrument(self, **settings: Any) -> Any:
+        """The system as a measuring instrument; see
+        :func:`aerovib.sdof.instruments.instrument_response`."""
+        from .instruments import instrument_response
+
+        return instrument_response(self, **settings)
+
+    def instrument_design(self, **settings: Any) -> Any:
+        """Design of a measuring instrument; see
+        :func:`aerovib.sdof.instruments.design_instrument`."""
+        from .instruments import design_instrument
+
+        return design_instrument(self, **settings)
+
+    def identify(self, **settings: Any) -> Any:
+        """Identification from measured data; see :func:`aerovib.sdof.identify.identification`."""
+        from .identify import identification
+
+        return identification(self, **settings)
 
 
 @dataclass(frozen=True)

@@ -121,7 +121,7 @@ def _integrate(
     The span of the force and what follows it are two runs of the integrator, the second
     starting from the state the first ends in: a jump at the end of the force is exact.
     """
-    m, c, k = system.m, system.c, system.k
+    m, c, k = system.m, system.c, system.stiffness
     n_force = _steps(exc.end - exc.start, dt, "time_step")
     n_total = _steps(end - exc.start, dt, "duration")
     t = np.arange(max(n_total, n_force) + 1, dtype=float)
@@ -267,7 +267,7 @@ def _final_and_band(system: SDOF, force_after: float, peak_value: float | None):
     """The value x settles to and the 2 % half-band, or (None, None) when it does not settle."""
     if system.stability != "asymptotically_stable":
         return None, None
-    final = force_after / system.k
+    final = force_after / system.stiffness
     band = SETTLING_BAND * (abs(final) if final != 0 else abs(peak_value or 0.0))
     return final, band
 
@@ -309,7 +309,7 @@ def _settling_duration(system: SDOF) -> float:
 
 def _step_problems(system: SDOF, settings: Mapping[str, Any]) -> list[Problem]:
     """A positive stiffness: the response tends to F0 / k."""
-    if system.k <= 0:
+    if system.stiffness <= 0:
         return [Problem("stiffness", "must be positive for a step response (x -> F0/k)")]
     return _sample_problems(system, settings)
 
@@ -354,7 +354,7 @@ def step_response(
     >>> round(r.overshoot, 6), round(r.peak_time, 6)   # e^{-0.1 pi/sqrt(0.99)}, pi/wd
     (0.729248, 0.315742)
     """
-    m, c, k = system.m, system.c, system.k
+    m, c, k = system.m, system.c, system.stiffness
     f0 = force_amplitude
     final = f0 / k
     t = np.linspace(0.0, duration or _settling_duration(system), points)
@@ -430,7 +430,7 @@ def impulse_response(
     >>> round(r.peak_displacement, 6), round(r.peak_time, 6)   # I/(m wn), pi/(2 wn)
     (0.05, 0.15708)
     """
-    m, c, k = system.m, system.c, system.k
+    m, c, k = system.m, system.c, system.stiffness
     v0 = impulse / m
     t = np.linspace(0.0, duration or _settling_duration(system), points)
     x, v = free_response(m, c, k, 0.0, v0, t)
@@ -468,7 +468,7 @@ def _periodic_response(
     duration: float | None,
     time_step: float | None,
 ) -> TimeResponse:
-    m, c, k = system.m, system.c, system.k
+    m, c, k = system.m, system.c, system.stiffness
     full, label, force_of = periodic_force(spec, "N m" if system.coordinate == "rotation" else "N")
     period = full.period
     steady: SteadyState = periodic_steady_state(
@@ -569,7 +569,7 @@ def forced_response(
     >>> from aerovib import SDOF
     >>> s = SDOF(mass=1, stiffness=(2 * np.pi) ** 2)           # T = 1 s, undamped
     >>> r = forced_response(s, force={"pulse": "rectangular", "amplitude": 1, "duration": 0.5})
-    >>> round(r.peak_displacement * s.k, 9)                    # 2 F0/k for t_d >= T/2
+    >>> round(r.peak_displacement * s.stiffness, 9)                    # 2 F0/k for t_d >= T/2
     2.0
     """
     if "periodic" in force:
@@ -598,5 +598,5 @@ def forced_response(
         final_displacement=final,
         overshoot=_overshoot(final, xp),
         settling_time=settling,
-        stiffness=system.k,
+        stiffness=system.stiffness,
     )
