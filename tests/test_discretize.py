@@ -451,7 +451,7 @@ def test_state_space_bad_arguments_name_the_key(kwargs, key):
 
 
 def test_import_does_not_load_scipy_signal():
-    # scipy.signal costs ~0.4 s to import: only the filters that use it load it, not the
+    # scipy.signal is a dear import: only the filters that use it load it, not the
     # integrator's module nor the modules that use it, nor the public API
     import subprocess
     import sys
@@ -463,3 +463,55 @@ def test_import_does_not_load_scipy_signal():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
+
+
+def exhaustive_peak(value, derivative, dt):
+    """The largest |Hermite cubic| over every interval of one row (no screening), by the
+    same cubics as :func:`peak`: the reference its screening must reproduce."""
+    from aerovib.numerics.discretize import _cubic, _extremes
+
+    m = derivative * dt
+    best, s = _extremes(*_cubic(value[:-1], value[1:], m[:-1], m[1:]))
+    size = np.abs(best)
+    k = int(np.flatnonzero(size >= size.max() * (1 - 1e-9))[0])
+    return (k + s[k]) * dt, best[k]
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    st.integers(0, 2**32 - 1),
+    st.floats(0.05, 3.0),
+    st.floats(0.0, 0.5),
+)
+def test_the_screened_peak_search_equals_the_exhaustive_one(seed, w_dt, noise):
+    # a decaying oscillation with noise on its samples: the screening by the largest slope
+    # (an interval beyond reach of the top cannot hold it) must keep the interval that does
+    rng = np.random.default_rng(seed)
+    k = np.arange(400.0)
+    x = np.exp(-0.004 * k) * np.cos(w_dt * k) + noise * rng.standard_normal(k.size)
+    v = -w_dt * np.exp(-0.004 * k) * np.sin(w_dt * k) + noise * rng.standard_normal(k.size)
+    dt = 1.0
+    time, top = peak(x, v, dt)
+    ref_time, ref_top = exhaustive_peak(x, v, dt)
+    assert float(top) == ref_top and float(time) == ref_time
+
+
+def test_a_huge_but_finite_force_is_accepted_and_nan_refused():
+    # the sum of two 1e308 forces overflows; the values are finite all the same
+    q, _ = second_order_response(1.0, 0.0, np.array([1e308, 1e308, 0.0]), 1e-200)
+    assert np.all(np.isfinite(q))
+    with pytest.raises(ModelError, match="finite"):
+        second_order_response(1.0, 0.0, np.array([1.0, np.inf, -np.inf]), 0.1)
+
+
+@pytest.mark.parametrize("method", ["exact", "duhamel"])
+def test_one_mode_alone_equals_it_among_many(method):
+    # a single mode returns its filters' rows as they are; among others it gets the same
+    t = np.linspace(0.0, 2.0, 201)
+    f = np.sin(3.0 * t) + t
+    one = second_order_response(4.0, 0.2, f, t[1], 0.1, -0.3, method=method)
+    many = second_order_response(
+        [4.0, 9.0], [0.2, 0.1], np.stack([f, f]), t[1], 0.1, -0.3, method=method
+    )
+    np.testing.assert_allclose(one[0][0], many[0][0], rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(one[1][0], many[1][0], rtol=1e-12, atol=1e-15)

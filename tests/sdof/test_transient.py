@@ -304,6 +304,33 @@ def test_uneven_table_is_resampled_on_an_even_step():
     assert np.max(np.abs(r.displacement[inside] - expected[inside])) < 1e-3 * 0.25
 
 
+@pytest.mark.parametrize("jitter", [0.0, 1e-7])
+def test_an_even_record_sampled_finer_is_its_polyline(jitter):
+    # an even record on its own grid is read without resampling; at a quarter of its spacing
+    # its samples are the polyline's (np.interp), as for a record whose times carry print
+    # noise (jitter: 1e-7 of a step, inside the 1e-6 that counts as even)
+    rng = np.random.default_rng(7)
+    t = np.linspace(0.0, 0.5, 51)
+    t[1:-1] += jitter * 0.01 * rng.standard_normal(49)
+    v = 100.0 * rng.standard_normal(t.size)
+    table = {"table": {"time": t, "value": v}}
+    own = forced_response(SYSTEM, force=table, time_step=0.01, duration=0.5)
+    np.testing.assert_allclose(own.force, np.interp(own.time, t, v), rtol=0, atol=1e-12)
+    fine = forced_response(SYSTEM, force=table, time_step=0.0025, duration=0.5)
+    assert fine.time.size == 201
+    np.testing.assert_allclose(fine.force, np.interp(fine.time, t, v), rtol=0, atol=1e-12)
+    if jitter:
+        return  # the coarse run then holds the polyline through the ideal times
+    # the polyline is integrated exactly either way: the samples of the fine run that fall
+    # on the coarse grid are the coarse run's
+    np.testing.assert_allclose(
+        fine.displacement[::4],
+        own.displacement,
+        rtol=1e-9,
+        atol=1e-12 * np.abs(own.displacement).max(),
+    )
+
+
 @pytest.mark.parametrize(
     "text, message",
     [

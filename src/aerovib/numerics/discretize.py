@@ -205,22 +205,27 @@ def second_order_response(
     n_steps = f.shape[-1]
     gain = dt * dt  # u = f dt^2 is the input in time units of dt
     y0 = np.stack([initial[0], initial[1] * dt], axis=-1)  # state [q, dq/dtau]
-    disp = np.empty((k.size, n_steps))
-    vel = np.empty((k.size, n_steps))
+    disp = vel = None
     # xi_k = y_k - Q u_k obeys xi_{k+1} = Phi xi_k + R u_k with R = Phi Q + P (plain ZOH form)
     r = np.einsum("nij,nj->ni", phi, q) + p
     for j in range(k.size):
         fj = np.ascontiguousarray(f[j] if f.ndim == 2 and f.shape[0] > 1 else f.reshape(-1))
         xi0 = y0[j] - q[j] * (fj[0] * gain)
+        direct = (q[j, 0] * gain, q[j, 1] * dt)  # y = xi + Q u, in q and dq/dt
         if method == "exact":
-            # the rows of xi, scaled to q and dq/dt, with the input f itself: no copy of f
-            disp[j], vel[j] = _recurrence(phi[j], r[j] * gain, xi0, fj, (1.0, 1.0 / dt))
+            # the rows of q and dq/dt straight from the filters, fed f itself: no pass over f
+            # or the output besides the filters'
+            d, v = _recurrence(phi[j], r[j] * gain, xi0, fj, (1.0, 1.0 / dt), direct)
         else:
-            u = fj * gain
-            d, v = _convolution(k[j] * dt * dt, c[j] * dt, r[j], xi0, u)
-            disp[j], vel[j] = d, v / dt
-        _add_scaled(disp[j], q[j, 0] * gain, fj)  # y = xi + Q u
-        _add_scaled(vel[j], q[j, 1] * dt, fj)
+            d, v = _convolution(k[j] * dt * dt, c[j] * dt, r[j], xi0, fj * gain)
+            d += direct[0] * fj
+            v /= dt
+            v += direct[1] * fj
+        if k.size == 1:
+            return d[None], v[None]
+        if disp is None:
+            disp, vel = np.empty((k.size, n_steps)), np.empty((k.size, n_steps))
+        disp[j], vel[j] = d, v
     return disp, vel
 
 
@@ -231,18 +236,6 @@ def _all_finite(a: np.ndarray) -> bool:
         if math.isfinite(float(np.sum(a))):
             return True
     return bool(np.all(np.isfinite(a)))
-
-
-def _add_scaled(y: np.ndarray, alpha: float, x: np.ndarray) -> None:
-    """y += alpha x in place, without a temporary (BLAS daxpy on contiguous rows)."""
-    if alpha == 0.0:
-        return
-    if y.flags.c_contiguous and x.flags.c_contiguous and y.dtype == x.dtype == np.float64:
-        from scipy.linalg.blas import daxpy
-
-        daxpy(x, y, a=alpha)
-    else:
-        y += alpha * x
 
 
 def _blocks(k: np.ndarray, c: np.ndarray, dt: float, hold: Hold):
@@ -277,9 +270,11 @@ def _recurrence(
     xi0: np.ndarray,
     u: np.ndarray,
     scale: tuple[float, float] = (1.0, 1.0),
+    direct: tuple[float, float] = (0.0, 0.0),
 ):
     """xi_{k+1} = phi xi_k + r u_k from xi_0, as two second-order IIR filters (q and q' rows),
-    row i multiplied by ``scale[i]`` (folded into the filter: no pass over the output)."""
+    row i returned as ``scale[i] xi_i + direct[i] u``: both are folded into the filter's
+    numerator (direct[i] u = direct[i] A(z) u / A(z)), so no pass is made over the output."""
     import scipy.signal  # here, not at module level: it is the dearest import of scipy's
 
     a = np.array([1.0, -(phi[0, 0] + phi[1, 1]), phi[0, 0] * phi[1, 1] - phi[0, 1] * phi[1, 0]])
@@ -289,7 +284,8 @@ def _recurrence(
         # row i of adj(zI - phi) r, times z^-2: the input reaches xi_i one step later
         b = np.array([0.0, r[i], phi[i, other] * r[other] - phi[other, other] * r[i]])
         zi = np.array([xi0[i], xi1[i] + a[1] * xi0[i]])  # zero-input part: xi_i(0), xi_i(1)
-        rows.append(scipy.signal.lfilter(b * scale[i], a, u, zi=zi * scale[i])[0])
+        # the zero-input part depends on A(z) alone: the same zi serves the new numerator
+        rows.append(scipy.signal.lfilter(b * scale[i] + direct[i] * a, a, u, zi=zi * scale[i])[0])
     return rows[0], rows[1]
 
 
@@ -346,7 +342,10 @@ def _candidates(value: np.ndarray, derivative: np.ndarray, dt: float, level: np.
     rules out most intervals before any cubic is solved.
     """
     # first the samples near the level, by the largest slope of the row (few, for a peak)
-    reach = (8.0 / 27.0) * dt * np.max(np.abs(derivative), axis=1, keepdims=True)
+    steepest = np.maximum(
+        np.max(derivative, axis=1, keepdims=True), -np.min(derivative, axis=1, keepdims=True)
+    )
+    reach = (8.0 / 27.0) * dt * steepest
     near = (value >= level - reach) | (value <= reach - level)
     near[:, :-1] |= near[:, 1:]  # an interval is near when one of its ends is
     row, i = np.nonzero(near[:, :-1])
@@ -397,7 +396,7 @@ def peak(
     if n == 1:
         return np.full(shape, t0), value[..., 0]
     rows, slopes = value.reshape(-1, n), derivative.reshape(-1, n)
-    top = np.max(np.abs(rows), axis=1)
+    top = np.maximum(np.max(rows, axis=1), -np.min(rows, axis=1))  # max |x|, no temporary
     row, i, cubic = _candidates(rows, slopes, dt, top[:, None])
     best, s = _extremes(*cubic)
     size = np.abs(best)
