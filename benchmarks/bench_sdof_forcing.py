@@ -4,6 +4,14 @@
 The force is a sum of three sines, so that the true response is known in closed form (each
 harmonic's steady state plus the free response that starts the motion at rest) and every
 method's error is measured against it, not against another method.
+
+Goal: the exact discretization at least 100x faster than RK45, at its accuracy (1.7e-7 of
+the peak) or better. Its time is the table's validation (times increasing, evenly spaced),
+the two second-order filters of the recurrence (``scipy.signal.lfilter``, one per row of the
+state, with the input's direct term folded into their numerators) and the peak search
+between samples (screened by the largest slope); an even record on its own grid is read
+without resampling. ``scipy.signal`` is imported by the filters only, not by ``import
+aerovib``: it is one of scipy's dearest imports (see ``bench_startup.py``).
 """
 
 import numpy as np
