@@ -154,3 +154,35 @@ def test_every_public_name_of_sdof_resolves_lazily():
     assert sdof.free_vibration is sdof.free.free_vibration
     with pytest.raises(AttributeError, match="nothing_of_the_kind"):
         sdof.nothing_of_the_kind  # noqa: B018
+
+
+FORCED = """
+[model]
+title = "machine under a blow"
+reference = "a start-up probe"
+[system]
+kind = "sdof"
+mass = "10 kg"
+stiffness = "4 kN/m"
+damping_ratio = 0.05
+[[analysis]]
+kind = "forcing"
+force = { pulse = "half_sine", amplitude = "1 kN", duration = "10 ms" }
+[[analysis]]
+kind = "shock_spectrum"
+base_acceleration = { pulse = "half_sine", amplitude = 100, duration = "10 ms" }
+[[analysis]]
+kind = "harmonic"
+force_amplitude = 10
+frequency = 5
+"""
+
+
+def test_checking_a_time_integration_loads_no_scipy_solver(tmp_path):
+    # the integrator's module is imported to validate the kinds; scipy's filters, matrix
+    # exponential and root finders only when an analysis runs
+    (tmp_path / "forced.toml").write_text(FORCED)
+    ((code, modules),) = imported_by(tmp_path, ["check", "forced.toml"])
+    assert code == 0 and "aerovib.numerics.discretize" in modules
+    solvers = ("scipy.linalg", "scipy.signal", "scipy.optimize", "threadpoolctl")
+    assert sorted(m for m in modules if m.startswith(solvers)) == []

@@ -54,9 +54,7 @@ import math
 from typing import Any, Literal
 
 import numpy as np
-import scipy.linalg
 from numpy.typing import ArrayLike
-from threadpoolctl import ThreadpoolController
 
 from ..errors import ModelError, Problem
 
@@ -251,6 +249,8 @@ def _blocks(k: np.ndarray, c: np.ndarray, dt: float, hold: Hold):
     m[:, 1, 1] = -c * dt
     m[:, 1, 2] = 1.0
     m[:, 2, 3] = 1.0
+    import scipy.linalg  # here: checking a model that integrates in time does not load it
+
     with _blas().limit(limits=1):  # 4 x 4 blocks: BLAS threads only cost (badly so when busy)
         e = scipy.linalg.expm(m)
     phi, gamma0, gamma1 = e[:, :2, :2], e[:, :2, 2], e[:, :2, 3]
@@ -260,7 +260,10 @@ def _blocks(k: np.ndarray, c: np.ndarray, dt: float, hold: Hold):
 
 
 @functools.cache
-def _blas() -> ThreadpoolController:
+def _blas() -> Any:
+    """The threadpoolctl controller of the BLAS libraries (built once)."""
+    from threadpoolctl import ThreadpoolController
+
     return ThreadpoolController()
 
 

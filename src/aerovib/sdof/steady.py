@@ -1,7 +1,6 @@
 r"""The steady state of an sdof system under harmonic forcing: force, support motion
 and unbalance, with viscous and Coulomb damping; resonance, peaks and half power.
 
-
 Three forcings, written with r = w / w_n and zeta the damping ratio::
 
     force       m x'' + c x' + k x = F0 sin wt                         (F0: force_amplitude)
