@@ -77,7 +77,9 @@ def test_undamped_rectangular_pulse_maximax(td_over_t):
     )
     expected = 2.0 if td_over_t >= 0.5 else 2 * math.sin(math.pi * td_over_t)
     assert r.system_amplification == pytest.approx(expected, rel=REL)
-    assert r.system_max_relative_displacement == pytest.approx(expected * 5 / system.stiffness, rel=REL)
+    assert r.system_max_relative_displacement == pytest.approx(
+        expected * 5 / system.stiffness, rel=REL
+    )
     assert r.max_absolute_acceleration is None and r.excitation == "force"
     # the whole spectrum: 2 sin(pi f td) below f td = 1/2, 2 above
     ftd = r.frequency_hz * td_over_t

@@ -133,7 +133,9 @@ def _instrument_problems(system: SDOF, settings: Mapping[str, Any]) -> list[Prob
     """An instrument with w_n and zeta (k > 0, c >= 0); a recorded amplitude with its frequency."""
     problems = []
     if system.stiffness <= 0:
-        problems.append(Problem("", f"needs a system with a positive stiffness (got {system.stiffness:g})"))
+        problems.append(
+            Problem("", f"needs a system with a positive stiffness (got {system.stiffness:g})")
+        )
     if system.c < 0:
         problems.append(Problem("", f"needs non-negative damping (got c = {system.c:g})"))
     if settings["recorded_amplitude"] is not None and settings["frequency"] is None:

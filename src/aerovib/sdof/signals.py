@@ -60,6 +60,7 @@ PULSES: dict[str, Callable[[np.ndarray], np.ndarray]] = {
     "ramp": lambda u: u,
 }
 """Pulse shapes on 0 <= u = t / t_d <= 1 (times the amplitude)."""
+
 SMOOTH_PULSE_SAMPLES = 2000
 """At least this many steps across a half-sine pulse (FOH error (pi / n)^2 / 12)."""
 

@@ -371,7 +371,8 @@ def _steady_state(excitation: str, r: Any, zeta: Any, friction: float = 0.0) -> 
 
 def _length_scale(system: SDOF, excitation: str, size: float) -> float:
     """L: F0 / k (force), Y (base) or m0 e / m (unbalance)."""
-    return {"force": size / system.stiffness, "base": size, "unbalance": size / system.m}[excitation]
+    scales = {"force": size / system.stiffness, "base": size, "unbalance": size / system.m}
+    return scales[excitation]
 
 
 # -- resonance, peaks and half power (Rao sections 3.4, 3.6, 3.7) ---------------------------

@@ -64,11 +64,13 @@ __all__ = [
     "signal",
     "step_response",
 ]
+
 SETTLING_BAND = 0.02
 """The 2 % criterion of the settling time."""
 
 SAMPLES_PER_PERIOD = 50
 """Default time step: a fiftieth of the damped (or natural) period."""
+
 MAX_STEPS = 20_000_000
 
 BYTES_PER_SAMPLE = 160
