@@ -4,6 +4,14 @@
 The force is a sum of three sines, so that the true response is known in closed form (each
 harmonic's steady state plus the free response that starts the motion at rest) and every
 method's error is measured against it, not against another method.
+
+Goal: the exact discretization at least 100x faster than RK45, at its accuracy (1.7e-7 of
+the peak) or better. Its time is the table's validation (times increasing, evenly spaced),
+the two second-order filters of the recurrence (``scipy.signal.lfilter``, one per row of the
+state, with the input's direct term folded into their numerators) and the peak search
+between samples (screened by the largest slope); an even record on its own grid is read
+without resampling. ``scipy.signal`` is imported by the filters only, not by ``import
+aerovib``: it is one of scipy's dearest imports (see ``bench_startup.py``).
 """
 
 import numpy as np
@@ -38,7 +46,7 @@ def run(quick: bool = False) -> list[Row]:
     n = 30_000 if quick else 1_000_000
     duration = 100.0
     system = aerovib.SDOF(mass=1.0, stiffness=400.0, damping_ratio=0.02)
-    m, c, k = system.m, system.c, system.k
+    m, c, k = system.m, system.c, system.stiffness
     t = np.linspace(0.0, duration, n)
     f = force(t)
     reference = exact(m, c, k, t)

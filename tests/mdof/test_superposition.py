@@ -14,7 +14,7 @@ import scipy.linalg
 
 from aerovib.mdof import MDOF
 from aerovib.mdof.statespace import state_matrices
-from aerovib.numerics.discretize import (
+from aerovib.numerics.statespace import (
     block_diagonalize,
     state_space_convolution,
     state_space_response,

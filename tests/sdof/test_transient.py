@@ -169,7 +169,7 @@ UNDAMPED = SDOF(mass=1, stiffness=(2 * math.pi) ** 2)  # T = 1 s
 def test_rectangular_pulse_undamped(td):
     # Rao section 4.5.2: x = F0/k (1 - cos wn t) during, F0/k [cos wn (t - td) - cos wn t] after;
     # x_max = 2 F0/k for td >= T/2, else 2 F0/k sin(pi td / T)
-    k = UNDAMPED.k
+    k = UNDAMPED.stiffness
     r = forced_response(
         UNDAMPED, force={"pulse": "rectangular", "amplitude": 10.0, "duration": td}, duration=3.0
     )
@@ -201,7 +201,7 @@ def test_half_sine_pulse_undamped(td):
     # x = (F0/2k)(sin wn t - wn t cos wn t); after it, free vibration from x(td), x'(td)
     wn, w = 2 * math.pi, math.pi / td
     ratio = w / wn
-    k, f0 = UNDAMPED.k, 3.0
+    k, f0 = UNDAMPED.stiffness, 3.0
     r = forced_response(UNDAMPED, force={"pulse": "half_sine", "amplitude": f0, "duration": td})
     t = r.time
     if ratio == 1:
@@ -302,6 +302,33 @@ def test_uneven_table_is_resampled_on_an_even_step():
     inside = r.time <= 0.4
     expected = R(r.time) - R(r.time - 0.1)
     assert np.max(np.abs(r.displacement[inside] - expected[inside])) < 1e-3 * 0.25
+
+
+@pytest.mark.parametrize("jitter", [0.0, 1e-7])
+def test_an_even_record_sampled_finer_is_its_polyline(jitter):
+    # an even record on its own grid is read without resampling; at a quarter of its spacing
+    # its samples are the polyline's (np.interp), as for a record whose times carry print
+    # noise (jitter: 1e-7 of a step, inside the 1e-6 that counts as even)
+    rng = np.random.default_rng(7)
+    t = np.linspace(0.0, 0.5, 51)
+    t[1:-1] += jitter * 0.01 * rng.standard_normal(49)
+    v = 100.0 * rng.standard_normal(t.size)
+    table = {"table": {"time": t, "value": v}}
+    own = forced_response(SYSTEM, force=table, time_step=0.01, duration=0.5)
+    np.testing.assert_allclose(own.force, np.interp(own.time, t, v), rtol=0, atol=1e-12)
+    fine = forced_response(SYSTEM, force=table, time_step=0.0025, duration=0.5)
+    assert fine.time.size == 201
+    np.testing.assert_allclose(fine.force, np.interp(fine.time, t, v), rtol=0, atol=1e-12)
+    if jitter:
+        return  # the coarse run then holds the polyline through the ideal times
+    # the polyline is integrated exactly either way: the samples of the fine run that fall
+    # on the coarse grid are the coarse run's
+    np.testing.assert_allclose(
+        fine.displacement[::4],
+        own.displacement,
+        rtol=1e-9,
+        atol=1e-12 * np.abs(own.displacement).max(),
+    )
 
 
 @pytest.mark.parametrize(
