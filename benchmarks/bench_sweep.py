@@ -38,7 +38,7 @@ from run import Row
 
 import aerovib
 from aerovib.aero import TypicalSection, flutter_analysis
-from aerovib.sweep import spec_of
+from aerovib.sweeps import spec_of
 
 FLUTTER = """
 [model]

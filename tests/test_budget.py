@@ -370,7 +370,7 @@ num = 1000
     assert str(info.value).startswith(
         "grid.toml: [sweep]: a sweep of 1,000,000 points would need about 72 MB of memory"
     )
-    from aerovib.sweep import spec_of
+    from aerovib.sweeps import spec_of
 
     spec = spec_of(loads(text, source="grid.toml"))
     assert 64 * spec.size <= peak_bytes(lambda: spec.points) <= 72 * spec.size

@@ -132,7 +132,7 @@ def outcome(text: str, source: str = SOURCE) -> int:
     try:
         model = loads(text, source=source)
         if model.sweep is not None:
-            from aerovib.sweep import spec_of
+            from aerovib.sweeps import spec_of
 
             assert spec_of(model).size >= 0
         return 0

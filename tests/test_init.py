@@ -43,14 +43,13 @@ def test_every_public_name_resolves(name):
 def test_the_names_are_those_of_their_modules():
     from aerovib.model.loader import load
     from aerovib.sdof import SDOF
-    from aerovib.sweep import sweep
+    from aerovib.sweeps import sweep
 
     assert aerovib.SDOF is SDOF and aerovib.load is load
     model = aerovib.loads('[system]\nkind = "sdof"\nmass = 1\nstiffness = 4')
-    result = aerovib.sweep(model, {"system.mass": [1.0]}, backend="serial")  # the function,
-    # or the package, which calls it
+    result = aerovib.sweep(model, {"system.mass": [1.0]}, backend="serial")
     assert result.records[0]["outputs"]["system.natural_frequency_rad_s"] == 2.0  # sqrt(4 / 1)
-    assert callable(sweep)
+    assert aerovib.sweep is sweep
 
 
 def test_star_import_and_unknown_names():

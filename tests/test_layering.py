@@ -41,7 +41,7 @@ LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
         ("harmonic", "elements", "sdof", "mdof", "continuous", "symbolic", "approx", "aero"),
     ),
     ("model", ("model",)),
-    ("front ends", ("report", "sweep", "verification", "cli", "__init__", "__main__")),
+    ("front ends", ("report", "sweeps", "verification", "cli", "__init__", "__main__")),
 )
 LEVEL = {unit: level for level, (_, units) in enumerate(LAYERS) for unit in units}
 

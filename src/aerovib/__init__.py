@@ -71,7 +71,7 @@ _FROM: dict[str, tuple[str, ...]] = {
         "shock_spectrum",
         "step_response",
     ),
-    "sweep": ("sweep",),
+    "sweeps": ("sweep",),
     "symbolic": ("LagrangeSystem",),
     "units": ("to_si", "ureg"),
 }
@@ -195,6 +195,6 @@ if TYPE_CHECKING:  # what type checkers and IDEs see: the names, eagerly
         shock_spectrum,
         step_response,
     )
-    from .sweep import sweep
+    from .sweeps import sweep
     from .symbolic import LagrangeSystem
     from .units import to_si, ureg

@@ -175,7 +175,7 @@ def check(
     n = len(loaded.analyses)
     swept = ""
     if loaded.sweep is not None:
-        from .sweep import spec_of
+        from .sweeps import spec_of
 
         swept = f", a sweep of {spec_of(loaded).size:,} points"
     _echo(f"{model}: ok ({loaded.system_kind} system, {n} analys{'is' if n == 1 else 'es'}{swept})")
@@ -215,9 +215,9 @@ def sweep(
 ) -> None:
     """Run the [sweep] of MODEL: DIR/sweep.jsonl as points finish, then DIR/report.html."""
     from .model.loader import load
-    from .sweep import check_scheduler, default_out, spec_of
-    from .sweep.run import read_records, run_sweep
-    from .sweep.store import stored_format, where
+    from .sweeps import check_scheduler, default_out, spec_of
+    from .sweeps.run import read_records, run_sweep
+    from .sweeps.store import stored_format, where
 
     if workers is not None and workers < 1:
         raise ModelError(Problem("--workers", f"must be at least 1 (got {workers})"), str(model))
@@ -272,8 +272,8 @@ def sweep(
 
 def _check_sweep_folder(out: Path, model: Path, resume: bool, overwrite: bool) -> None:
     """Refuse a sweep folder that cannot be written, or whose records would be lost."""
-    from .sweep.run import DEFINITION
-    from .sweep.store import PARTS, RECORDS, stored_format
+    from .sweeps.run import DEFINITION
+    from .sweeps.store import PARTS, RECORDS, stored_format
 
     for parent in (out, *out.parents):
         if parent.exists() and not parent.is_dir():

@@ -21,8 +21,8 @@ import pytest
 
 import aerovib
 from aerovib import cli
-from aerovib.sweep import read_records, spec_of
-from aerovib.sweep.run import PointContext, evaluate
+from aerovib.sweeps import read_records, spec_of
+from aerovib.sweeps.run import PointContext, evaluate
 
 EXE = Path(sys.executable).with_name("aerovib")
 

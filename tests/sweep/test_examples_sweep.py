@@ -13,8 +13,8 @@ import pytest
 
 import aerovib
 from aerovib.cli import examples_dir
-from aerovib.sweep import spec_of
-from aerovib.sweep.report import correlations
+from aerovib.sweeps import spec_of
+from aerovib.sweeps.report import correlations
 
 
 def example(name):

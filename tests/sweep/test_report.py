@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import aerovib
-from aerovib.sweep.report import correlations, render_sweep_report, sweep_figures, write_report
+from aerovib.sweeps.report import correlations, render_sweep_report, sweep_figures, write_report
 
 MODEL = """
 [model]

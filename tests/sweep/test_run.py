@@ -14,8 +14,8 @@ import pytest
 
 import aerovib
 from aerovib import ModelError
-from aerovib.sweep import read_records
-from aerovib.sweep.run import DEFINITION, RECORDS, extract, substitute
+from aerovib.sweeps import read_records
+from aerovib.sweeps.run import DEFINITION, RECORDS, extract, substitute
 
 SDOF = """
 [model]
@@ -231,7 +231,7 @@ def test_warnings_of_a_point_are_recorded_not_raised():
 
 
 def test_units_parsed_once_give_the_numbers_the_strings_give():
-    from aerovib.sweep.run import PointContext, evaluate, parsed_once
+    from aerovib.sweeps.run import PointContext, evaluate, parsed_once
 
     text = SDOF.replace('frequency = "20 rad/s"', 'frequency = "3 Hz"\nduration = "2 s"')
     model = aerovib.loads(text, source="m.toml")
@@ -260,7 +260,7 @@ class FlakyPool:
         from concurrent.futures import Future
         from concurrent.futures.process import BrokenProcessPool
 
-        from aerovib.sweep.run import run_chunk
+        from aerovib.sweeps.run import run_chunk
 
         self.submits += 1
         future = Future()
@@ -273,7 +273,7 @@ class FlakyPool:
         return future
 
     def collect(self, futures):
-        from aerovib.sweep.run import _outcomes
+        from aerovib.sweeps.run import _outcomes
 
         return _outcomes(futures)
 
@@ -282,7 +282,7 @@ class FlakyPool:
 
 
 def schedule(pool, n):
-    from aerovib.sweep.run import _Bar, _schedule
+    from aerovib.sweeps.run import _Bar, _schedule
 
     records = []
     points = ((i, (10.0 + i,)) for i in range(n))
@@ -294,7 +294,7 @@ def schedule(pool, n):
 def context():
     import tomllib
 
-    from aerovib.sweep.run import PointContext
+    from aerovib.sweeps.run import PointContext
 
     return PointContext(tomllib.loads(SDOF), SDOF, "m.toml", ("system.mass",),
                         ("system.natural_frequency_rad_s",))  # fmt: skip
@@ -309,7 +309,7 @@ def test_a_dead_worker_restarts_the_pool_and_its_points_run_again(context):
 
 def test_workers_that_never_start_or_keep_dying_stop_the_sweep(context):
     from aerovib import AnalysisError
-    from aerovib.sweep.run import MAX_RESTARTS
+    from aerovib.sweeps.run import MAX_RESTARTS
 
     with pytest.raises(AnalysisError, match="guard its top level"):
         schedule(FlakyPool(context, breaks=set(range(1, 100))), 4)

@@ -15,7 +15,7 @@ from scipy.special import ndtr
 
 import aerovib
 from aerovib import ModelError
-from aerovib.sweep import parse_sweep, spec_of
+from aerovib.sweeps import parse_sweep, spec_of
 
 SDOF = {
     "system": {"kind": "sdof", "mass": "10 kg", "stiffness": "4 kN/m"},

@@ -16,9 +16,9 @@ import pytest
 
 import aerovib
 from aerovib import ModelError
-from aerovib.sweep import read_records, read_table
-from aerovib.sweep.run import DEFINITION, PARTS, RECORDS
-from aerovib.sweep.store import ParquetWriter, read_parts, records_to_table, table_to_records
+from aerovib.sweeps import read_records, read_table
+from aerovib.sweeps.run import DEFINITION, PARTS, RECORDS
+from aerovib.sweeps.store import ParquetWriter, read_parts, records_to_table, table_to_records
 
 pa = pytest.importorskip("pyarrow")
 pq = pytest.importorskip("pyarrow.parquet")
@@ -252,7 +252,7 @@ def test_the_command_line_without_pyarrow_says_so_in_one_line(tmp_path):
 
 
 def test_the_report_says_where_the_records_are(both):
-    from aerovib.sweep.report import render_sweep_report
+    from aerovib.sweeps.report import render_sweep_report
 
     a, b, _, _ = both
     assert "errors included, is in records/*.parquet.</footer>" in render_sweep_report(b, [])

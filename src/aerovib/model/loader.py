@@ -2,7 +2,7 @@
 
 A model file has a ``[model]`` table (title), one ``[system]`` table with its ``kind``,
 any number of ``[[analysis]]`` tables, each with a ``kind``, and optionally a ``[sweep]``
-table (a parameter study of the model, see :mod:`aerovib.sweep`). :func:`load` checks
+table (a parameter study of the model, see :mod:`aerovib.sweeps`). :func:`load` checks
 everything and reports every problem at once::
 
     machine.toml: [system].mass: must be positive (got -1 kg)
@@ -61,7 +61,7 @@ class Model:
     analyses: list[AnalysisSpec]
     description: str = ""
     reference: str = ""
-    sweep: dict[str, Any] | None = None  # the [sweep] table as written (aerovib.sweep)
+    sweep: dict[str, Any] | None = None  # the [sweep] table as written (aerovib.sweeps)
     allow_paths: tuple[str, ...] = ()  # folders opened to its data files (aerovib.io.paths)
 
     @property

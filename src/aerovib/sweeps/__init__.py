@@ -7,7 +7,7 @@ model file as a ``[sweep]`` table (see :mod:`aerovib.model.sweep`) and run with
 ``aerovib sweep MODEL.toml``, or from Python::
 
     >>> import aerovib
-    >>> from aerovib.sweep import sweep      # also aerovib.sweep
+    >>> from aerovib.sweeps import sweep      # also aerovib.sweep
     >>> model = aerovib.loads('''
     ... [system]
     ... kind = "sdof"
@@ -20,16 +20,14 @@ model file as a ``[sweep]`` table (see :mod:`aerovib.model.sweep`) and run with
     [20.0, 10.0]
 
 The backends (``serial``, ``processes``, ``dask``) give the same numbers to the bit; see
-:mod:`aerovib.sweep.run` for how the points are scheduled and resumed,
-:mod:`aerovib.sweep.store` for how they are recorded (JSON Lines or Parquet) and
-:mod:`aerovib.sweep.report` for the report.
+:mod:`aerovib.sweeps.run` for how the points are scheduled and resumed,
+:mod:`aerovib.sweeps.store` for how they are recorded (JSON Lines or Parquet) and
+:mod:`aerovib.sweeps.report` for the report.
 """
 
 from __future__ import annotations
 
 import os
-import sys
-import types
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -202,14 +200,3 @@ def check_scheduler(address: str, *, timeout: float = 5.0, source: str | None = 
 def default_out(model_path: str | os.PathLike[str]) -> Path:
     """Where ``aerovib sweep MODEL`` writes by default: ``out/<model-stem>/sweep``."""
     return Path("out") / Path(model_path).stem / "sweep"
-
-
-class _CallableModule(types.ModuleType):
-    """``aerovib.sweep(...)`` runs a sweep even where the name holds this package, not the
-    function (a tool that imports the package by path rebinds ``aerovib.sweep`` to it)."""
-
-    def __call__(self, *args: Any, **kwargs: Any) -> SweepResult:
-        return sweep(*args, **kwargs)
-
-
-sys.modules[__name__].__class__ = _CallableModule

@@ -2,7 +2,7 @@
 (lazy) registry, then freezes what it has imported.
 
 :func:`gc.freeze` moves every object the forkserver holds (the modules it preloaded, see
-:data:`aerovib.sweep.run.PRELOAD`) to the permanent generation, which the collector never
+:data:`aerovib.sweeps.run.PRELOAD`) to the permanent generation, which the collector never
 scans. Without it the first full collection in each worker forked from the server walks all
 those objects, writing to their pages: about 10,000 copy-on-write page faults and 0.25 s per
 worker before its first chunk is done. Python's documentation of ``gc.freeze`` recommends

@@ -18,7 +18,7 @@ Chunks are sized as the sweep goes, to about :data:`TARGET_SECONDS` of work each
 on Dask, whose messages cost some milliseconds per chunk), so that a sweep of cheap points
 is not swamped by messages and one of costly points still reports often. Records are
 written as chunks arrive, one record per point, each batch atomically (see
-:mod:`aerovib.sweep.store`): ``DIR/sweep.jsonl`` (JSON Lines, the default) or
+:mod:`aerovib.sweeps.store`): ``DIR/sweep.jsonl`` (JSON Lines, the default) or
 ``DIR/records/part-*.parquet`` (``format = "parquet"``). A sweep stopped by Ctrl-C, a crash
 or a killed worker loses no finished point. ``resume`` reads the records back (dropping a
 partial last line), checks that they belong to the same sweep (the fingerprint in
@@ -74,10 +74,10 @@ TARGET_SECONDS = 0.25
 DASK_TARGET_SECONDS = 1.0
 """Work per chunk on Dask: a chunk costs it some milliseconds of messages and scheduling
 (about 7 ms here, 4 of them CPU time of this process), against about 1 ms on processes."""
-PRELOAD = ("aerovib.sweep.run", "aerovib.model.registry", "threadpoolctl")
+PRELOAD = ("aerovib.sweeps.run", "aerovib.model.registry", "threadpoolctl")
 """What the forkserver imports once before it forks workers: the registry imports every
 analysis (numpy, scipy, sympy, pint, pydantic: about 2 s), which no worker then repeats.
-The last module it imports, :mod:`aerovib.sweep._preloaded`, freezes them for the garbage
+The last module it imports, :mod:`aerovib.sweeps._preloaded`, freezes them for the garbage
 collector (``gc.freeze``), so that the workers do not copy them page by page."""
 MAX_CHUNK = 5000
 MAX_RESTARTS = 3
@@ -291,7 +291,7 @@ def _forkserver(*extra: str) -> Any:
         return None  # pragma: no cover - Windows
     mp = multiprocessing.get_context("forkserver")
     # no effect once the server runs; the freezing module last, after every import
-    mp.set_forkserver_preload([*PRELOAD, *extra, "aerovib.sweep._preloaded"])
+    mp.set_forkserver_preload([*PRELOAD, *extra, "aerovib.sweeps._preloaded"])
     return mp
 
 
