@@ -285,3 +285,30 @@ def test_figures_none_writes_no_figures(model, tmp_path, monkeypatch, capsys):
     out = tmp_path / "out" / "machine"
     assert not (out / "figures").exists() and "<svg" not in (out / "report.html").read_text()
     assert json.loads((out / "results.json").read_text())["analyses"][0]["kind"] == "free"
+
+
+@pytest.mark.parametrize(
+    "plain, parsed",
+    [
+        (["check", "m.toml"], ["check", "--", "m.toml"]),
+        (["check", "m.toml", "--allow-path", "data"], ["check", "m.toml", "--allow-path=data"]),
+        (["check", "--max-memory", "1KB", "bad.toml"], ["check", "--max-memory=1KB", "bad.toml"]),
+        (["check", "nowhere.toml"], ["check", "nowhere.toml", "--allow-path=."]),
+    ],
+)
+def test_check_without_typer_answers_as_typer_does(tmp_path, monkeypatch, capsys, plain, parsed):
+    """``aerovib check`` in its plain form skips the command-line parser (aerovib.cli); the
+    same command line written so that only typer reads it (``--``, ``--opt=value``) gives the
+    same output and exit code."""
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setenv("AEROVIB_MAX_MEMORY", str(2**40))  # --max-memory sets it: undone after
+    (tmp_path / "data").mkdir()
+    (tmp_path / "m.toml").write_text(MODEL)
+    (tmp_path / "bad.toml").write_text(MODEL.replace('"10 kg"', '"-1 kg"'))
+    import aerovib.cli
+
+    with monkeypatch.context() as patch:  # which path each line takes
+        patch.setattr(aerovib.cli, "check_model", lambda *given: None)
+        assert aerovib.cli._plain_check(plain) and not aerovib.cli._plain_check(parsed)
+    (code_a, out_a), (code_b, out_b) = (run_main(monkeypatch, capsys, *a) for a in (plain, parsed))
+    assert code_a == code_b and (out_a.out, out_a.err) == (out_b.out, out_b.err)

@@ -84,6 +84,8 @@ def test_check_and_run_of_an_sdof_model_import_no_heavy_module(tmp_path):
     assert checked[0] == 0 and ran[0] == 0 and other[0] == 0
     assert "aerovib.sdof" in checked[1]  # the probe sees what the command imported
     assert heavy(checked[1]) == []
+    # the plain 'check' line runs without the command-line framework (aerovib.cli)
+    assert not {"typer", "rich", "click", "matplotlib"} & {m.split(".")[0] for m in checked[1]}
     assert heavy(ran[1]) == []
     assert (tmp_path / "out" / "results.json").exists()
     # then an aeroelastic model in the same process: its kind's modules come on first use
@@ -113,3 +115,31 @@ def test_every_path_of_the_registry_resolves():
             assert isinstance(function, Analysis), (kind, name)
     for member in ("string", "rod", "shaft", "beam", "mdof"):
         assert set(APPROXIMATE_METHODS) <= set(ANALYSES[member])
+
+
+def test_the_unit_registry_is_cached_and_a_broken_cache_is_rebuilt(tmp_path):
+    """pint parses its definitions once per machine (aerovib's cache folder); a cache file
+    cut short (another process writing it) is removed and the registry built without it.
+    pint is imported without its dask support (aerovib makes no dask arrays of units)."""
+    probe = (
+        "import sys; from aerovib.units import to_si\n"
+        "print(to_si('4 kN/m', 'stiffness'), to_si('10 Hz', 'frequency'), 'dask' in sys.modules)"
+    )
+    env = {**os.environ, "XDG_CACHE_HOME": str(tmp_path)}
+
+    def convert() -> str:
+        done = subprocess.run(
+            [sys.executable, "-W", "error", "-c", probe], capture_output=True, text=True, env=env
+        )
+        assert done.returncode == 0, done.stderr
+        return done.stdout.split()
+
+    expected = ["4000.0", repr(2 * 3.141592653589793 * 10), "False"]  # 10 Hz = 20 pi rad/s
+    assert convert() == expected
+    cached = sorted((tmp_path / "aerovib").rglob("*.pickle"))
+    assert cached
+    for path in cached:
+        path.write_bytes(path.read_bytes()[:20])
+    assert convert() == expected  # the broken cache is read, refused and removed
+    assert not any((tmp_path / "aerovib").rglob("*.pickle"))
+    assert convert() == expected and any((tmp_path / "aerovib").rglob("*.pickle"))

@@ -34,6 +34,7 @@ import functools
 import math
 import numbers
 import re
+import shutil
 import sys
 import threading
 import warnings
@@ -79,14 +80,45 @@ _REGISTRY_LOCK = threading.Lock()
 
 @functools.cache
 def _build_registry() -> pint.UnitRegistry:
-    import pint
-
-    reg = pint.UnitRegistry()
+    pint = _import_pint()
+    reg = _cached_registry(pint)
     try:
         reg.get_name("rev")
     except pint.UndefinedUnitError:
         reg.define("@alias revolution = rev")
     return reg
+
+
+def _import_pint() -> Any:
+    """pint, imported without its optional dask support when dask is not loaded yet: aerovib
+    makes no dask arrays of quantities, and ``pint.compat`` would import ``dask.base``."""
+    if "pint" in sys.modules or "dask" in sys.modules:
+        import pint
+
+        return pint
+    sys.modules["dask"] = None  # type: ignore[assignment]  # find_spec("dask") -> None
+    try:
+        import pint
+    finally:
+        del sys.modules["dask"]
+    return pint
+
+
+def _cached_registry(pint: Any) -> pint.UnitRegistry:
+    """A new registry, its definitions file parsed once per machine: pint's own disk cache, in
+    aerovib's cache folder. A cache that cannot be made or read (a read-only home, a file
+    half written by another process) is removed and the registry built without it."""
+    folder = None
+    try:
+        import platformdirs  # a dependency of pint
+
+        cache = platformdirs.user_cache_path("aerovib", appauthor=False)
+        folder = cache / f"pint-{pint.__version__}"
+        return pint.UnitRegistry(cache_folder=folder)
+    except Exception:
+        if folder is not None:
+            shutil.rmtree(folder, ignore_errors=True)
+        return pint.UnitRegistry()
 
 
 ureg: pint.UnitRegistry  # annotation only: the module __getattr__ builds it when first used

@@ -1,44 +1,34 @@
-"""The ``aerovib`` command: run, check, sweep and list model files.
+"""The commands of ``aerovib`` and their options, declared with typer (see :mod:`aerovib.cli`
+for the exit codes and for ``check``'s path without typer).
 
-Exit codes: 0 success; 2 invalid input (the message names the file, the key and the rule;
-also a wrong place for the outputs, such as a file where the output folder goes); 3 an
-analysis found no answer; 1 an output folder the machine cannot write (a full disk, no
-permission), said in one line, and bugs (with a traceback); 130 a sweep interrupted
-(Ctrl-C, SIGTERM).
-
-Everything printed that can come from the user (titles, keys, paths, values in messages)
-goes through :func:`terminal_text`: control characters are shown escaped (an ``ESC``
-sequence in a title cannot retitle, clear or recolour the terminal), and rich prints it as
-plain text (``title = "[/]"`` is shown, not parsed as markup).
+rich is imported when something is first shown (a status line, a table), not with the
+commands.
 """
 
 from __future__ import annotations
 
-import re
+import functools
 import shlex
 import shutil
 import signal
 import sys
 import tomllib
-import traceback
 from pathlib import Path
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
-from rich.console import Console
-from rich.table import Table
-from rich.text import Text
 
-from . import __version__
-from .errors import AnalysisError, ModelError, OutputError, Problem
+from ..errors import AnalysisError, ModelError, OutputError, Problem
+from . import check_model, echo, examples_dir, set_limits, terminal_text
 
 try:  # typer >= 0.17 carries its own copy of click
     from typer._click.exceptions import UsageError
 except ImportError:  # pragma: no cover - older typer on click
     from click.exceptions import UsageError
 
-EXIT_BAD_INPUT = 2
-EXIT_ANALYSIS_FAILED = 3
+if TYPE_CHECKING:
+    from rich.console import Console
+    from rich.text import Text
 
 app = typer.Typer(
     add_completion=False,
@@ -46,33 +36,27 @@ app = typer.Typer(
     pretty_exceptions_enable=False,
     help="aerovib: mechanical vibration and aeroelasticity from model files.",
 )
-console = Console()
-
-_CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f-\x9f\u202a-\u202e\u2066-\u2069]")
 
 
-def terminal_text(value: object) -> str:
-    """``value`` as text safe for a terminal: control characters (C0 but newline and tab,
-    DEL, C1, and the bidirectional overrides that reorder what is shown) as escapes.
+@functools.cache
+def console() -> Console:
+    """The terminal, through rich (imported on first use)."""
+    from rich.console import Console
 
-    >>> terminal_text("a\\x1b]0;owned\\x07b\\tc")
-    'a\\\\x1b]0;owned\\\\x07b\\tc'
-    """
-    return _CONTROL.sub(_escape, str(value))
-
-
-def _escape(match: re.Match[str]) -> str:
-    code = ord(match.group())
-    return f"\\x{code:02x}" if code < 0x100 else f"\\u{code:04x}"
+    return Console()
 
 
 def _plain(value: object, style: str = "") -> Text:
     """User text for rich: escaped control characters, no markup."""
+    from rich.text import Text
+
     return Text(terminal_text(value), style=style)
 
 
-def _echo(value: object, err: bool = False) -> None:
-    typer.echo(terminal_text(value), err=err)
+def _table(title: object = None, *columns: str, **options: Any) -> Any:
+    from rich.table import Table
+
+    return Table(*columns, title=None if title is None else _plain(title), **options)
 
 
 AllowOption = Annotated[
@@ -86,7 +70,9 @@ AllowOption = Annotated[
 
 def _version(flag: bool) -> None:
     if flag:
-        typer.echo(f"aerovib {__version__}")
+        from .. import __version__
+
+        echo(f"aerovib {__version__}")
         raise typer.Exit()
 
 
@@ -117,14 +103,6 @@ MemoryOption = Annotated[
 ]
 
 
-def _limits(max_memory: str | None, progress: bool = True) -> None:
-    from . import budget
-
-    if max_memory is not None:
-        budget.set_max_memory(max_memory)
-    budget.set_progress(progress, console if progress else None)
-
-
 @app.command()
 def run(
     model: Annotated[Path, typer.Argument(help="The model file (TOML).")],
@@ -137,12 +115,12 @@ def run(
     max_memory: MemoryOption = None,
 ) -> None:
     """Run every analysis of MODEL; write results.json, report.html and figures/."""
-    from .model.loader import load
-    from .model.loader import run as run_model
-    from .report.output import check_out_dir, write_json_only, write_outputs
+    from ..model.loader import load
+    from ..model.loader import run as run_model
+    from ..report.output import check_out_dir, write_json_only, write_outputs
 
     _check_choice(figures, "--figures", ("both", "svg", "png", "none"), model)
-    _limits(max_memory, progress=not json)
+    set_limits(max_memory, None if json else console())
     loaded = load(model, allow_paths=allow_path or ())
     out_dir = out if out is not None else Path("out") / model.stem
     if json:
@@ -150,15 +128,15 @@ def run(
         sys.stdout.write(write_json_only(result, out_dir) + "\n")
         return
     check_out_dir(out_dir)  # a wrong place is said before the analyses run
-    with console.status(_plain(f"running {len(loaded.analyses)} analyses of {model}")):
+    with console().status(_plain(f"running {len(loaded.analyses)} analyses of {model}")):
         result = run_model(loaded)
-    with console.status("writing the report"):
+    with console().status("writing the report"):
         written = write_outputs(result, out_dir, figure_formats=figures)
     _print_summary(result)
     _wrote(out_dir / "report.html", f" and {len(written) - 1} more files")
     if loaded.sweep is not None:
         text = f"this model defines a [sweep]: run it with 'aerovib sweep {model}'"
-        console.print(_plain(text))
+        console().print(_plain(text))
 
 
 @app.command()
@@ -168,17 +146,7 @@ def check(
     max_memory: MemoryOption = None,
 ) -> None:
     """Validate MODEL without running it: every key, and each analysis's rules across keys."""
-    from .model.loader import load
-
-    _limits(max_memory, progress=False)
-    loaded = load(model, allow_paths=allow_path or ())
-    n = len(loaded.analyses)
-    swept = ""
-    if loaded.sweep is not None:
-        from .sweeps import spec_of
-
-        swept = f", a sweep of {spec_of(loaded).size:,} points"
-    _echo(f"{model}: ok ({loaded.system_kind} system, {n} analys{'is' if n == 1 else 'es'}{swept})")
+    check_model(model, allow_path, max_memory)
 
 
 @app.command()
@@ -214,14 +182,14 @@ def sweep(
     max_memory: MemoryOption = None,
 ) -> None:
     """Run the [sweep] of MODEL: DIR/sweep.jsonl as points finish, then DIR/report.html."""
-    from .model.loader import load
-    from .sweeps import check_scheduler, default_out, spec_of
-    from .sweeps.run import read_records, run_sweep
-    from .sweeps.store import stored_format, where
+    from ..model.loader import load
+    from ..sweeps import check_scheduler, default_out, spec_of
+    from ..sweeps.run import read_records, run_sweep
+    from ..sweeps.store import stored_format, where
 
     if workers is not None and workers < 1:
         raise ModelError(Problem("--workers", f"must be at least 1 (got {workers})"), str(model))
-    _limits(max_memory, progress=False)  # the sweep's own bar shows the progress
+    set_limits(max_memory)  # the sweep's own bar shows the progress
     loaded = load(model, allow_paths=allow_path or ())
     if loaded.sweep is None:
         text = "is required by 'aerovib sweep': a table with [[sweep.parameter]] tables"
@@ -253,18 +221,18 @@ def sweep(
         for folder in allow_path or ():
             again += ["--allow-path", str(folder)]
         again.append("--resume")
-        _echo(
+        echo(
             f"interrupted: {done:,} of {spec.size:,} points are in {stored}; "
             f"'{shlex.join(again)}' computes the rest",
             err=True,
         )
         raise typer.Exit(130) from None
-    with console.status("writing the report"):
+    with console().status("writing the report"):
         result.write_report(out_dir)
-    table = Table(title=_plain(f"sweep of {loaded.title}"), show_header=False)
+    table = _table(f"sweep of {loaded.title}", show_header=False)
     for key, text, _ in result.summary():
         table.add_row(_plain(key), _plain(text))
-    console.print(table)
+    console().print(table)
     _wrote(out_dir / "report.html", f" and {where(out_dir, result.format)}")
     if result.succeeded == 0:
         raise AnalysisError(f"every point failed; the first: {result.failed[0]['error']}")
@@ -272,8 +240,8 @@ def sweep(
 
 def _check_sweep_folder(out: Path, model: Path, resume: bool, overwrite: bool) -> None:
     """Refuse a sweep folder that cannot be written, or whose records would be lost."""
-    from .sweeps.run import DEFINITION
-    from .sweeps.store import PARTS, RECORDS, stored_format
+    from ..sweeps.run import DEFINITION
+    from ..sweeps.store import PARTS, RECORDS, stored_format
 
     for parent in (out, *out.parents):
         if parent.exists() and not parent.is_dir():
@@ -305,7 +273,9 @@ def _check_choice(value: str, option: str, choices: tuple[str, ...], source: Pat
 
 
 def _wrote(path: Path, rest: str) -> None:
-    console.print(Text.assemble(("wrote", "green"), " ", _plain(path), _plain(rest)))
+    from rich.text import Text
+
+    console().print(Text.assemble(("wrote", "green"), " ", _plain(path), _plain(rest)))
 
 
 @app.command()
@@ -317,15 +287,15 @@ def examples(
     folder = examples_dir()
     files = sorted(folder.glob("*.toml"))
     if name is None:
-        table = Table("example", "title", box=None, header_style="bold")
+        table = _table(None, "example", "title", box=None, header_style="bold")
         for f in files:
             table.add_row(_plain(f.stem), _plain(_title(f)))
-        console.print(table)
+        console().print(table)
         return
     stem = name.removesuffix(".toml")
     names = [f.stem for f in files]
     if stem not in names:  # only a shipped example: never a path out of the folder
-        from .schema import suggest
+        from ..schema import suggest
 
         raise ModelError(f"no example named {name!r}{suggest(stem, names)}; see 'aerovib examples'")
     source = folder / f"{stem}.toml"
@@ -335,7 +305,7 @@ def examples(
     if data.is_dir() and not data.is_symlink():  # data files it reads, in a folder of its name
         copied.append(shutil.copytree(data, dest / stem, dirs_exist_ok=True))
     for path in copied:
-        _echo(f"copied {path}")
+        echo(f"copied {path}")
 
 
 identify_app = typer.Typer(
@@ -389,8 +359,8 @@ def identify_frf(
 def _identify(
     type: str, data: Path, out: Path | None, json: bool, figures: str, **settings: object
 ) -> None:
-    from .model.identification import identification_run
-    from .report.output import check_out_dir, write_json_only, write_outputs
+    from ..model.identification import identification_run
+    from ..report.output import check_out_dir, write_json_only, write_outputs
 
     _check_choice(figures, "--figures", ("both", "svg", "png", "none"), data)
     out_dir = out if out is not None else Path("out") / data.stem
@@ -400,16 +370,10 @@ def _identify(
     if json:
         sys.stdout.write(write_json_only(result, out_dir) + "\n")
         return
-    with console.status("writing the report"):
+    with console().status("writing the report"):
         written = write_outputs(result, out_dir, figure_formats=figures)
     _print_summary(result)
     _wrote(out_dir / "report.html", f" and {len(written) - 1} more files")
-
-
-def examples_dir() -> Path:
-    """Where the examples are: inside the installed package, or the source tree's examples/."""
-    packaged = Path(__file__).parent / "_examples"
-    return packaged if packaged.is_dir() else Path(__file__).resolve().parents[2] / "examples"
 
 
 def _title(path: Path) -> str:
@@ -423,50 +387,31 @@ def _title(path: Path) -> str:
 
 def _print_summary(result: Any) -> None:
     title = f"{result.model.title}: {result.model.system_kind}"
-    table = Table(title=_plain(title), show_header=False)
+    table = _table(title, show_header=False)
     for key, text, _ in result.properties.summary():
         table.add_row(_plain(key), _plain(text))
-    console.print(table)
+    console().print(table)
     for i, a in enumerate(result.analyses):
         rows = a.result.summary()
         if rows:
-            t = Table(title=_plain(f"analysis {i}: {a.kind}"), show_header=False)
+            t = _table(f"analysis {i}: {a.kind}", show_header=False)
             for key, text, _ in rows:
                 t.add_row(_plain(key), _plain(text))
-            console.print(t)
+            console().print(t)
 
 
-def main() -> None:
-    """Entry point: run the app and map errors to exit codes (no traceback for bad input).
+def run_app() -> int:
+    """Parse the command line with typer and run the command: its exit code. A command line
+    typer refuses raises :class:`~aerovib.cli.CommandLineError` (one line naming the command
+    and ``--help``); Ctrl-C at a prompt raises KeyboardInterrupt."""
+    from . import CommandLineError
 
-    Usage errors (a missing argument, an unknown option, a value of the wrong type) are the
-    command-line parser's own: one line and a pointer to ``--help``, exit 2, like a bad
-    model file.
-    """
     try:
         code = app(prog_name="aerovib", standalone_mode=False)  # typer.Exit's code, or None
     except UsageError as error:
         where = error.ctx.command_path if error.ctx is not None else "aerovib"
-        _echo(f"{where}: {error.format_message()} (see '{where} --help')", err=True)
-        sys.exit(EXIT_BAD_INPUT)
-    except ModelError as error:
-        _echo(error, err=True)
-        sys.exit(EXIT_BAD_INPUT)
-    except OutputError as error:
-        _echo(error, err=True)
-        sys.exit(error.exit_code)
-    except AnalysisError as error:
-        _echo(f"analysis failed: {error}", err=True)
-        sys.exit(EXIT_ANALYSIS_FAILED)
-    except (KeyboardInterrupt, typer.Abort):
-        _echo("interrupted", err=True)
-        sys.exit(130)
-    except Exception as error:
-        traceback.print_exc()
-        _echo(f"aerovib {__version__}: internal error (a bug, please report it): {error}", err=True)
-        sys.exit(1)
-    sys.exit(code if isinstance(code, int) else 0)
-
-
-if __name__ == "__main__":  # pragma: no cover
-    main()
+        text = f"{where}: {error.format_message()} (see '{where} --help')"
+        raise CommandLineError(text) from None
+    except typer.Abort:
+        raise KeyboardInterrupt from None
+    return code if isinstance(code, int) else 0

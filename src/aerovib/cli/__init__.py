@@ -1,0 +1,151 @@
+"""The ``aerovib`` command: run, check, sweep and list model files.
+
+Exit codes: 0 success; 2 invalid input (the message names the file, the key and the rule;
+also a wrong place for the outputs, such as a file where the output folder goes); 3 an
+analysis found no answer; 1 an output folder the machine cannot write (a full disk, no
+permission), said in one line, and bugs (with a traceback); 130 a sweep interrupted
+(Ctrl-C, SIGTERM).
+
+Everything printed that can come from the user (titles, keys, paths, values in messages)
+goes through :func:`terminal_text`: control characters are shown escaped (an ``ESC``
+sequence in a title cannot retitle, clear or recolour the terminal), and rich prints it as
+plain text (``title = "[/]"`` is shown, not parsed as markup).
+
+The commands and their options are declared with typer in :mod:`aerovib.cli.commands`.
+``aerovib check MODEL`` in its plain form (the model file, ``--allow-path DIR``,
+``--max-memory SIZE``) runs without it: checking a model imports neither typer nor rich.
+Any other command line, ``--help`` included, goes to typer.
+"""
+
+from __future__ import annotations
+
+import re
+import sys
+from pathlib import Path
+
+from .. import __version__
+from ..errors import AnalysisError, ModelError, OutputError
+
+__all__ = ["EXIT_ANALYSIS_FAILED", "EXIT_BAD_INPUT", "check_model", "examples_dir", "main"]
+
+EXIT_BAD_INPUT = 2
+EXIT_ANALYSIS_FAILED = 3
+
+_CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f-\x9f\u202a-\u202e\u2066-\u2069]")
+
+
+class CommandLineError(Exception):
+    """A command line the parser refuses (a missing argument, an unknown option): exit 2."""
+
+
+def terminal_text(value: object) -> str:
+    """``value`` as text safe for a terminal: control characters (C0 but newline and tab,
+    DEL, C1, and the bidirectional overrides that reorder what is shown) as escapes.
+
+    >>> terminal_text("a\\x1b]0;owned\\x07b\\tc")
+    'a\\\\x1b]0;owned\\\\x07b\\tc'
+    """
+    return _CONTROL.sub(_escape, str(value))
+
+
+def _escape(match: re.Match[str]) -> str:
+    code = ord(match.group())
+    return f"\\x{code:02x}" if code < 0x100 else f"\\u{code:04x}"
+
+
+def echo(value: object, err: bool = False) -> None:
+    """Print user text, escaped (:func:`terminal_text`), on stdout or stderr."""
+    print(terminal_text(value), file=sys.stderr if err else sys.stdout, flush=True)
+
+
+def examples_dir() -> Path:
+    """Where the examples are: inside the installed package, or the source tree's examples/."""
+    package = Path(__file__).resolve().parents[1]
+    packaged = package / "_examples"
+    return packaged if packaged.is_dir() else package.parents[1] / "examples"
+
+
+def set_limits(max_memory: str | None, console: object | None = None) -> None:
+    """The memory limit of the analyses, and their progress shown on ``console`` (None: no
+    progress shown)."""
+    from .. import budget
+
+    if max_memory is not None:
+        budget.set_max_memory(max_memory)
+    budget.set_progress(console is not None, console)
+
+
+def check_model(model: Path, allow_path: list[Path] | None, max_memory: str | None) -> None:
+    """``aerovib check``: validate MODEL without running it, and say so in one line."""
+    from ..model.loader import load
+
+    set_limits(max_memory)
+    loaded = load(model, allow_paths=allow_path or ())
+    n = len(loaded.analyses)
+    swept = ""
+    if loaded.sweep is not None:
+        from ..sweeps import spec_of
+
+        swept = f", a sweep of {spec_of(loaded).size:,} points"
+    echo(f"{model}: ok ({loaded.system_kind} system, {n} analys{'is' if n == 1 else 'es'}{swept})")
+
+
+def _plain_check(argv: list[str]) -> bool:
+    """Run ``check MODEL [--allow-path DIR]... [--max-memory SIZE]`` without typer; False
+    (nothing done) for any other command line, which typer then parses and answers."""
+    if not argv or argv[0] != "check":
+        return False
+    model, allowed, memory = None, [], None
+    tokens = iter(argv[1:])
+    for token in tokens:
+        if token in ("--allow-path", "--max-memory"):
+            value = next(tokens, None)
+            if value is None or value.startswith("-") or (token == "--max-memory" and memory):
+                return False
+            if token == "--allow-path":
+                allowed.append(Path(value))
+            else:
+                memory = value
+        elif token.startswith("-") or model is not None:
+            return False
+        else:
+            model = Path(token)
+    if model is None:
+        return False
+    check_model(model, allowed, memory)
+    return True
+
+
+def main() -> None:
+    """Entry point: run the command and map errors to exit codes (no traceback for bad input).
+
+    Usage errors (a missing argument, an unknown option, a value of the wrong type) are the
+    command-line parser's own: one line and a pointer to ``--help``, exit 2, like a bad
+    model file.
+    """
+    try:
+        if _plain_check(sys.argv[1:]):
+            code = 0
+        else:
+            from .commands import run_app
+
+            code = run_app()
+    except (CommandLineError, ModelError) as error:
+        echo(error, err=True)
+        sys.exit(EXIT_BAD_INPUT)
+    except OutputError as error:
+        echo(error, err=True)
+        sys.exit(error.exit_code)
+    except AnalysisError as error:
+        echo(f"analysis failed: {error}", err=True)
+        sys.exit(EXIT_ANALYSIS_FAILED)
+    except KeyboardInterrupt:
+        echo("interrupted", err=True)
+        sys.exit(130)
+    except Exception as error:
+        import traceback
+
+        traceback.print_exc()
+        echo(f"aerovib {__version__}: internal error (a bug, please report it): {error}", err=True)
+        sys.exit(1)
+    sys.exit(code)
