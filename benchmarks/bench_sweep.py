@@ -1,14 +1,21 @@
 """Sweeps at scale: serial against local processes and a two-worker Dask LocalCluster.
 
-Two studies, each run on the three backends in this one run:
+Two studies, the shipped examples, each run on the three backends in this one run:
 
-- a flutter map of the typical section (Hodges & Pierce's, p-k with Theodorsen's function):
-  300 points over x_theta and mu (20 with ``--quick``), about 0.1 s each: the parallel
-  backends should approach the number of workers;
-- a Monte Carlo of an sdof system with a lognormal stiffness: 10,000 samples (1,000 with
-  ``--quick``) of about 0.1 ms each, where the per-point overhead (loading and validating
-  each point's model, writing its record) and the start-up of the workers are what is
-  measured.
+- ``examples/typical_section_flutter_map.toml``, a flutter map of the typical section
+  (Hodges & Pierce's, p-k with Theodorsen's function): 117 points over x_theta and mu (20
+  with ``--quick``), about 0.1 s each: the parallel backends should approach the number of
+  workers;
+- ``examples/monte_carlo_natural_frequency.toml``, a Monte Carlo of an sdof system with a
+  lognormal stiffness: 10,000 samples (1,000 with ``--quick``) of about 0.1 ms each, where
+  the per-point overhead (loading and validating each point's model, writing its record)
+  and the start-up of the workers are what is measured.
+
+Goals on 2 cores: ``processes`` at least 1.7x faster than ``serial`` on both, Dask's time
+at most 1.2x that of ``processes``; each row says whether it met its goal. Every sweep row
+also gives the CPU time its points took in the workers (per point and in all,
+``SweepResult.cpu_time``): on a loaded machine the wall-clock speed-ups are noisy, the CPU
+time per point much less so.
 
 Each parallel row is timed against the serial sweep (speed-up) and checked against it record
 by record (bit-identical); its note gives the start-up of that backend (a two-point sweep
@@ -33,6 +40,7 @@ import os
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 from run import Row
 
@@ -40,54 +48,26 @@ import aerovib
 from aerovib.aero import TypicalSection, flutter_analysis
 from aerovib.sweeps import spec_of
 
-FLUTTER = """
-[model]
-title = "flutter map"
-[system]
-kind = "typical_section"
-semichord = "0.5 m"
-a = -0.2
-x_theta = 0.1
-mu = 20
-r2 = 0.24
-sigma = 0.4
-omega_theta = "10 Hz"
-[[analysis]]
-kind = "flutter"
-speed_max = "250 m/s"
-[sweep]
-outputs = ["analysis.0.flutter_speed", "analysis.0.flutter_frequency_hz"]
-[[sweep.parameter]]
-path = "system.x_theta"
-start = 0.0
-stop = 0.3
-num = {n_x}
-[[sweep.parameter]]
-path = "system.mu"
-start = 5
-stop = 80
-num = {n_mu}
-spacing = "log"
-"""
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+FLUTTER = EXAMPLES / "typical_section_flutter_map.toml"  # 13 x 9 = 117 points
+MONTE_CARLO = EXAMPLES / "monte_carlo_natural_frequency.toml"  # 10,000 samples
+QUICK = {  # the same studies, smaller: 4 x 5 = 20 points, 1,000 samples
+    FLUTTER: (("num = 13", "num = 4"), ("num = 9", "num = 5")),
+    MONTE_CARLO: (("samples = 10000", "samples = 1000"),),
+}
+GOALS = {"processes": 1.7}
+"""The least speed-up of ``processes`` over ``serial`` on 2 cores; Dask within 20 % of
+``processes`` (its time at most 1.2 times theirs)."""
 
-MONTE_CARLO = """
-[model]
-title = "natural frequency, uncertain stiffness"
-[system]
-kind = "sdof"
-mass = "10 kg"
-stiffness = "4 kN/m"
-damping_ratio = 0.02
-[sweep]
-design = "latin_hypercube"
-samples = {n}
-outputs = ["system.natural_frequency_rad_s", "system.damped_frequency_hz"]
-[[sweep.parameter]]
-path = "system.stiffness"
-distribution = "lognormal"
-mean = "4 kN/m"
-cov = 0.1
-"""
+
+def study_model(path: Path, quick: bool) -> tuple[str, object]:
+    """The example's text (reduced with ``quick``) and its model."""
+    text = path.read_text(encoding="utf-8")
+    for old, new in QUICK[path] if quick else ():
+        assert old in text, (path, old)
+        text = text.replace(old, new)
+    return text, aerovib.loads(text, source=path.name)
+
 
 WORKERS = 2
 PARALLEL = ("processes", "dask")
@@ -139,7 +119,7 @@ def sdof_loop(points):
     out = []
     for (k,) in points:
         p = aerovib.SDOF(mass=10.0, stiffness=k, damping_ratio=0.02).properties()
-        out.append((p.natural_frequency_rad_s, p.damped_frequency_hz))
+        out.append((p.natural_frequency_rad_s, p.natural_frequency_hz, p.static_deflection))
     return out
 
 
@@ -147,6 +127,12 @@ def timed(function):
     start = time.perf_counter()
     value = function()
     return time.perf_counter() - start, value
+
+
+def cpu(result) -> str:
+    """The CPU time the points took in the workers, per point and in all."""
+    per_point = result.cpu_time / max(result.computed, 1) * 1e3
+    return f"CPU {per_point:.3g} ms/point, {result.cpu_time:.3g} s in all"
 
 
 def load() -> str:
@@ -243,7 +229,7 @@ def study(name, model, loop, baseline_share=1.0):
             t_serial,
             "plain loop calling the analysis",
             t_loop,
-            f"{overhead:+.0f} us/point for loading, validating, recording; {note}",
+            f"{overhead:+.0f} us/point for loading, validating, recording; {cpu(serial)}; {note}",
         ),
         Row(
             f"{name}: the machine's ceiling, plain loop in {WORKERS} interpreters at once",
@@ -253,6 +239,7 @@ def study(name, model, loop, baseline_share=1.0):
             f"the most {WORKERS} workers can give here now; {note_ceiling}",
         ),
     ]
+    seconds = {"serial": t_serial}
     for backend in PARALLEL:
         # the start-up of a fresh pool or cluster (this process's forkserver is warm)
         t_start, _ = timed(lambda b=backend: two_points(model, spec, b))
@@ -260,26 +247,33 @@ def study(name, model, loop, baseline_share=1.0):
         t, result = timed(lambda b=backend: aerovib.sweep(model, backend=b, workers=WORKERS))
         same = result.records == serial.records
         beyond = (WORKERS * (t - t_start) - t_serial) / n * 1e6
+        seconds[backend] = t
+        if backend == "processes":
+            goal = GOALS["processes"]
+            verdict = f"goal >= {goal:g}x: {'met' if t_serial / t >= goal else 'NOT met'}"
+        else:
+            ratio = t / seconds["processes"]
+            verdict = f"{ratio:.2f}x the time of processes (goal <= 1.2x): " + (
+                "met" if ratio <= 1.2 else "NOT met"
+            )
         rows.append(
             Row(
                 f"{name}: {backend}, {WORKERS} workers",
                 t,
                 "the serial sweep",
                 t_serial,
-                f"{'bit-identical' if same else 'DIFFERENT'} to serial; "
+                f"{verdict}; {'bit-identical' if same else 'DIFFERENT'} to serial; "
                 f"{t_serial / t / best:.0%} of the ceiling's speed-up; start-up {t_start:.2f} s; "
-                f"{beyond:+.0f} us/point beyond it; {note}",
+                f"{beyond:+.0f} us/point beyond it; {cpu(result)}; {note}",
             )
         )
     return rows
 
 
 def run(quick: bool = False) -> list[Row]:
-    n_x, n_mu = (4, 5) if quick else (20, 15)  # 20 or 300 points
-    flutter = aerovib.loads(FLUTTER.format(n_x=n_x, n_mu=n_mu), source="flutter_map.toml")
-    samples = 1000 if quick else 10_000
-    mc = aerovib.loads(MONTE_CARLO.format(n=samples), source="monte_carlo.toml")
-    rows = [] if quick else cold_start_rows(MONTE_CARLO.format(n=2).split("[sweep]")[0])
+    _, flutter = study_model(FLUTTER, quick)
+    mc_text, mc = study_model(MONTE_CARLO, quick)
+    rows = [] if quick else cold_start_rows(mc_text.split("[sweep]")[0])
     two_points(mc, spec_of(mc), "processes")  # this process's forkserver imports aerovib now
     rows += study("flutter map", flutter, flutter_loop, baseline_share=1.0 if quick else 0.2)
     rows += study("sdof Monte Carlo", mc, sdof_loop)

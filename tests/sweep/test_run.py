@@ -113,6 +113,8 @@ def test_processes_give_the_same_records_to_the_bit(section, serial):
     r = aerovib.sweep(section, backend="processes", workers=2)
     assert r.backend == "processes" and r.workers == 2
     assert r.records == serial.records  # every float identical
+    # the workers' CPU time comes back with the chunks; each point costs some (p-k flutter)
+    assert 0 < serial.cpu_time and 0 < r.cpu_time <= r.workers * r.elapsed
 
 
 def test_a_dask_local_cluster_gives_the_same_records_to_the_bit(section, serial, tmp_path):

@@ -193,11 +193,12 @@ def extract(result: Any, path: str) -> Any:
 
 def run_chunk(
     context: PointContext, chunk: Sequence[tuple[int, Sequence[Any]]]
-) -> tuple[list[dict[str, Any]], float]:
-    """The records of a chunk of ``(index, values)`` points and the seconds they took."""
-    start = time.perf_counter()
+) -> tuple[list[dict[str, Any]], float, float]:
+    """The records of a chunk of ``(index, values)`` points, the seconds they took and the
+    CPU seconds of the thread that computed them (BLAS runs in it: one thread)."""
+    start, cpu = time.perf_counter(), time.thread_time()
     records = [evaluate(context, i, v) for i, v in chunk]
-    return records, time.perf_counter() - start
+    return records, time.perf_counter() - start, time.thread_time() - cpu
 
 
 _LIMITED = False
@@ -238,14 +239,14 @@ def _exit_with_parent(parent_alive: Any) -> None:
 
 def _run_in_worker(
     chunk: Sequence[tuple[int, Sequence[Any]]],
-) -> tuple[list[dict[str, Any]], float]:
+) -> tuple[list[dict[str, Any]], float, float]:
     assert _CONTEXT is not None, "the worker was not initialized"
     return run_chunk(_CONTEXT, chunk)
 
 
 def _run_dask_chunk(
     context: PointContext, chunk: Sequence[tuple[int, Sequence[Any]]]
-) -> tuple[list[dict[str, Any]], float]:
+) -> tuple[list[dict[str, Any]], float, float]:
     _one_blas_thread()
     return run_chunk(context, chunk)
 
@@ -585,6 +586,8 @@ class SweepResult(Result):
     failed_points: int = value("", "points recorded as failed (with their error)")
     computed: int = value("", "points computed in this run (the rest were resumed)")
     elapsed: float = value("s", "wall time of this run")
+    cpu_time: float = value("s", "CPU time of the points computed in this run, summed over "
+                            "the workers", table=False)  # fmt: skip
     out: Path | None = value("", "the folder of sweep.json and the records", table=False)
     format: str | None = value("", "how the records in out are stored: jsonl or parquet",
                                table=False)  # fmt: skip
@@ -741,7 +744,7 @@ def run_sweep(
 
     records = list(done)
     bar = _Bar(spec.size, len(finished), sum(r["status"] != "ok" for r in done), progress)
-    pool, workers = None, pool_workers(spec)
+    pool, workers, cpu = None, pool_workers(spec), 0.0
     try:
         with bar:
             if missing:
@@ -749,7 +752,7 @@ def run_sweep(
                 workers = pool.workers
                 blas = _single_blas_thread() if spec.backend == "serial" else _nothing()
                 with blas:
-                    _schedule(pool, todo, missing, records, store, bar)
+                    cpu = _schedule(pool, todo, missing, records, store, bar)
         if store is not None and len(records) == spec.size:
             store.finish(records)  # every point is in: the store may tidy up (merge parts)
     except BaseException:
@@ -776,6 +779,7 @@ def run_sweep(
         failed_points=len(records) - ok,
         computed=len(records) - len(done),
         elapsed=time.perf_counter() - started,
+        cpu_time=cpu,
         out=folder,
         format=form,
     )
@@ -796,13 +800,13 @@ def _schedule(
     records: list[dict[str, Any]],
     store: Any,
     bar: _Bar,
-) -> None:
+) -> float:
     """Keep two chunks per worker in flight, each sized to about ``pool.target`` seconds of
     work (:data:`TARGET_SECONDS`, :data:`DASK_TARGET_SECONDS`); write each batch to
-    ``store`` as it arrives."""
+    ``store`` as it arrives. Returns the CPU seconds the chunks took in the workers."""
     window = 1 if pool.name == "serial" else 2 * pool.workers
     in_flight: dict[Any, list] = {}
-    size, per_point, left, restarts, since_start = 1, None, missing, 0, 0
+    size, per_point, left, restarts, since_start, cpu = 1, None, missing, 0, 0, 0.0
 
     def take(n: int) -> list:
         return [point for _, point in zip(range(n), todo, strict=False)]
@@ -812,7 +816,7 @@ def _schedule(
             left -= len(chunk)
             in_flight[pool.submit(chunk)] = chunk
         if not in_flight:
-            return
+            return cpu
         lost: list = []
         for future, result, error in pool.collect(in_flight):
             chunk = in_flight.pop(future)
@@ -825,8 +829,9 @@ def _schedule(
                     f"({type(error).__name__}: {error}); the finished points are recorded "
                     "and resume computes the rest"
                 ) from error
-            batch, seconds = result
+            batch, seconds, chunk_cpu = result
             since_start += 1
+            cpu += chunk_cpu
             if store is not None:
                 store.append(batch)
             records.extend(batch)
