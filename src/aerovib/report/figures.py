@@ -5,6 +5,12 @@ Every plot a result offers (``Result.figures()``, ``{name: plot(ax)}``) is drawn
 GUI backend and no global figure list. The SVG is deterministic (fixed hash salt, no date)
 and draws its text as paths, so the report page needs no fonts; the PNG is 120 dpi.
 
+A line of more points than the figure has pixel columns (the mode shapes of a 1e6-DOF
+chain) is drawn as its envelope (:func:`envelope`): in each pixel column, the points where
+the curve is lowest and highest, in their order along it, and its first and last points.
+Each column's vertical span is drawn as before, every extreme exactly, and the SVG stays
+small.
+
 A plot that raises does not stop the report: its :class:`Figure` records the failure in
 one line, and the report shows that line where the figure would have been.
 
@@ -34,6 +40,7 @@ __all__ = [
     "FORMATS",
     "SYSTEM",
     "Figure",
+    "envelope",
     "failures",
     "figure_path",
     "render",
@@ -48,6 +55,9 @@ FIGSIZE = (6.4, 4.0)
 
 FORMATS = ("svg", "png")
 """What a figure is saved as by default: inline SVG for the page, PNG for figures/."""
+
+COLUMNS = round(FIGSIZE[0] * DPI)
+"""Pixel columns of a figure's PNG: a line of more points is drawn as its envelope."""
 
 SYSTEM = "system"
 """Key of the system's figures in the mapping returned by :func:`render_figures`."""
@@ -135,6 +145,7 @@ def render(
                 fig = MplFigure(figsize=FIGSIZE, dpi=DPI)
                 ax = fig.add_subplot()
                 plotter(ax)
+                _thin_lines(fig)
                 fig.tight_layout()
                 svg = _svg(fig) if "svg" in formats else None
                 png = _png(fig) if "png" in formats else None
@@ -203,6 +214,55 @@ def _render_result(result: Any, label: str, formats: tuple[str, ...]) -> list[Fi
         render(plotter, f"{label}: {name.replace('_', ' ')}", name, formats)
         for name, plotter in plots.items()
     ]
+
+
+def envelope(x: Any, y: Any, columns: int = COLUMNS) -> tuple[Any, Any]:
+    """The points of a curve that its min/max envelope over ``columns`` columns keeps.
+
+    The x range is cut into ``columns`` equal columns; in each, the points where ``y`` is
+    lowest and highest are kept, in their order along the curve, with the curve's first and
+    last points. Drawn at one column per pixel, the kept points trace what all of them
+    would: each column's vertical span exactly. ``x`` must be monotonic (a curve over
+    position, time or frequency) and ``y`` finite; otherwise, or when there are at most
+    ``2 * columns + 2`` points, the curve is returned whole.
+
+    >>> import numpy as np
+    >>> x = np.linspace(0, 1, 10_001); y = np.sin(40 * x)
+    >>> ex, ey = envelope(x, y, 100)
+    >>> len(ex) <= 202, bool(ey.max() == y.max() and ey.min() == y.min()), (ex[0], ex[-1])
+    (True, True, (np.float64(0.0), np.float64(1.0)))
+    """
+    import numpy as np
+
+    x, y = np.asarray(x), np.asarray(y)
+    n = len(x)
+    if n <= 2 * columns + 2 or x.ndim != 1 or y.shape != x.shape:
+        return x, y
+    xf, yf = x.astype(float, copy=False), y.astype(float, copy=False)
+    if not (np.all(np.isfinite(xf)) and np.all(np.isfinite(yf))):
+        return x, y
+    step = np.diff(xf)
+    if not (np.all(step >= 0) or np.all(step <= 0)) or xf[0] == xf[-1]:
+        return x, y
+    low, span = min(xf[0], xf[-1]), abs(xf[-1] - xf[0])
+    column = np.minimum(((xf - low) / span * columns).astype(np.int64), columns - 1)
+    order = np.lexsort((yf, column))  # by column, then by y: a column's lowest, its highest
+    starts = np.flatnonzero(np.r_[True, column[order][1:] != column[order][:-1]])
+    ends = np.r_[starts[1:], n] - 1
+    keep = np.unique(np.r_[0, n - 1, order[starts], order[ends]])
+    return x[keep], y[keep]
+
+
+def _thin_lines(fig: Any) -> None:
+    """Each drawn line of more points than the figure has pixel columns, as its envelope
+    (markers are left whole: each is a point to see)."""
+    for ax in fig.axes:
+        for line in ax.get_lines():
+            if line.get_marker() not in ("", "None", None, " "):
+                continue
+            x, y = line.get_xdata(orig=False), line.get_ydata(orig=False)
+            if len(x) > 2 * COLUMNS + 2:
+                line.set_data(*envelope(x, y))
 
 
 def _svg(fig: Any) -> str:

@@ -1,0 +1,59 @@
+"""Lines of big models are drawn as their min/max envelope per pixel column (report.figures)."""
+
+import numpy as np
+import pytest
+
+from aerovib.report.figures import COLUMNS, envelope, render
+
+
+def column_extremes(x, y, columns):
+    """Per column of the x range, the lowest and highest y (a plain loop: the reference)."""
+    low, span = x.min(), x.max() - x.min()
+    column = np.minimum(((x - low) / span * columns).astype(int), columns - 1)
+    return {c: (y[column == c].min(), y[column == c].max()) for c in np.unique(column)}
+
+
+@pytest.mark.parametrize("decreasing", [False, True])
+def test_the_envelope_keeps_each_columns_extremes_exactly(decreasing):
+    rng = np.random.default_rng(7)
+    n, columns = 200_000, 300
+    x = np.sort(rng.uniform(0, 5, n))
+    y = np.cumsum(rng.standard_normal(n))  # a random walk: extremes anywhere
+    if decreasing:
+        x, y = x[::-1].copy(), y[::-1].copy()
+    ex, ey = envelope(x, y, columns)
+    assert len(ex) <= 2 * columns + 2
+    assert (ex[0], ey[0], ex[-1], ey[-1]) == (x[0], y[0], x[-1], y[-1])
+    # only points of the curve, in its order
+    where = np.searchsorted(x, ex) if not decreasing else n - 1 - np.searchsorted(x[::-1], ex)
+    assert np.array_equal(x[where], ex) and np.array_equal(y[where], ey)
+    assert np.all(np.diff(where) > 0)
+    kept = column_extremes(ex, ey, columns)
+    assert kept == column_extremes(x, y, columns)  # every column's span, to the bit
+
+
+def test_curves_it_cannot_thin_are_kept_whole():
+    x = np.linspace(0, 1, 5_000)
+    short = envelope(x[:100], x[:100], 100)
+    assert len(short[0]) == 100
+    loop = np.cos(40 * x), np.sin(40 * x)  # a phase plane: x goes back and forth
+    assert len(envelope(*loop, 100)[0]) == 5_000
+    gap = np.where(x > 0.5, np.nan, x)
+    assert len(envelope(x, gap, 100)[0]) == 5_000
+
+
+def test_a_million_point_line_is_drawn_small():
+    x = np.linspace(0, 1, 1_000_000)
+    y = np.sin(2 * np.pi * 3 * x) + 1e-3 * np.cos(2 * np.pi * 4000 * x)
+    seen = {}
+
+    def plot(ax):
+        ax.plot(x, y)
+        ax.plot([0.5], [0.5], "x")  # a marker is left alone
+        seen["ax"] = ax
+
+    figure = render(plot, "big")
+    assert figure.ok and len(figure.svg) < 300_000
+    line, marker = seen["ax"].get_lines()
+    assert len(line.get_xdata()) <= 2 * COLUMNS + 2 and len(marker.get_xdata()) == 1
+    assert line.get_ydata().max() == y.max() and line.get_ydata().min() == y.min()
