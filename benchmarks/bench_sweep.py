@@ -33,6 +33,14 @@ scipy, sympy, pint, pydantic), the Dask LocalCluster starts a scheduler and fork
 workers from that same server. Later sweeps in one process reuse the forkserver, so the
 study rows start warm. Every note carries the 1-minute load average of the machine when the
 row started: other work on the machine slows the parallel rows first.
+
+Figures measured once on 2 cores, moved here from comments in ``aerovib.sweeps``: a chunk
+costs Dask about 7 ms of messages and scheduling (4 ms of them CPU time of the sweep's
+process), against about 1 ms on processes, hence its larger chunks; the forkserver's
+preload (the registry importing every analysis) takes about 2 s, and each spawned Dask worker
+would pay about 3 s of imports before its first chunk; without ``gc.freeze`` in the
+forkserver, each worker's first full collection makes about 10,000 copy-on-write page faults
+and takes about 0.25 s.
 """
 
 import math

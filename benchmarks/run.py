@@ -3,6 +3,11 @@
 Each module has ``run(quick: bool) -> list[Row]``; a row times aerovib and its baseline in the
 same run and reports the ratio and the accuracy. ``python benchmarks/run.py [--quick] [NAME ...]``.
 Benchmarks are not tests: nothing here asserts a time.
+
+``--quick`` runs every benchmark at reduced sizes (each module's own ``quick`` sizes, every row
+still measured). The whole run should take under 10 minutes on 2 quiet cores, ``--quick``
+under 2 minutes (:data:`BUDGET`); the last lines give each benchmark's wall time, its CPU
+time and the total against that budget.
 """
 
 from __future__ import annotations
@@ -16,6 +21,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
+BUDGET = {False: 600.0, True: 120.0}
+"""The wall time [s] a whole ``make bench`` (False) and ``--quick`` (True) should take."""
 
 
 @dataclass
@@ -53,10 +60,11 @@ def main(argv: list[str] | None = None) -> int:
     from rich.table import Table
     from threadpoolctl import threadpool_info
 
-    console = Console()
+    console = Console(width=None if sys.stdout.isatty() else 160)
     blas = {(i["internal_api"], i.get("num_threads")) for i in threadpool_info()}
     console.print(f"BLAS: {sorted(blas)}")
     table = Table("task", "aerovib [s]", "baseline", "baseline [s]", "speed-up", "accuracy")
+    spent: dict[str, tuple[float, float]] = {}
     for path in sorted(HERE.glob("bench_*.py")):
         name = path.stem.removeprefix("bench_")
         if args.names and name not in args.names:
@@ -65,7 +73,9 @@ def main(argv: list[str] | None = None) -> int:
         module = importlib.util.module_from_spec(spec)
         spec.loader.exec_module(module)
         with console.status(f"benchmark {name}"):
+            start, cpu = time.perf_counter(), _cpu_seconds()
             rows = module.run(quick=args.quick)
+            spent[name] = (time.perf_counter() - start, _cpu_seconds() - cpu)
         for r in rows:
             table.add_row(
                 r.task,
@@ -76,7 +86,21 @@ def main(argv: list[str] | None = None) -> int:
                 r.accuracy,
             )
     console.print(table)
+    for name, (wall, cpu) in spent.items():
+        console.print(f"{name}: {wall:.1f} s wall, {cpu:.1f} s CPU (this process and its children)")
+    total, budget = sum(wall for wall, _ in spent.values()), BUDGET[args.quick]
+    verdict = "within" if total <= budget else "OVER"
+    console.print(f"total {total:.1f} s wall: {verdict} the {budget:.0f} s budget")
     return 0
+
+
+def _cpu_seconds() -> float:
+    """CPU time [s] of this process and of its finished children (the benchmarks' processes)."""
+    import resource
+
+    own = resource.getrusage(resource.RUSAGE_SELF)
+    children = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
 
 
 if __name__ == "__main__":

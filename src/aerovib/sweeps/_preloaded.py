@@ -4,9 +4,9 @@
 :func:`gc.freeze` moves every object the forkserver holds (the modules it preloaded, see
 :data:`aerovib.sweeps.run.PRELOAD`) to the permanent generation, which the collector never
 scans. Without it the first full collection in each worker forked from the server walks all
-those objects, writing to their pages: about 10,000 copy-on-write page faults and 0.25 s per
-worker before its first chunk is done. Python's documentation of ``gc.freeze`` recommends
-exactly this before ``fork()``. Only the forkserver imports this module.
+those objects, writing to their pages: copy-on-write page faults in every worker before its
+first chunk is done (benchmarks/bench_sweep.py). Python's documentation of ``gc.freeze``
+recommends exactly this before ``fork()``. Only the forkserver imports this module.
 """
 
 import gc

@@ -72,11 +72,11 @@ DEFINITION = "sweep.json"
 TARGET_SECONDS = 0.25
 """Work per chunk the scheduler aims for (serial and processes)."""
 DASK_TARGET_SECONDS = 1.0
-"""Work per chunk on Dask: a chunk costs it some milliseconds of messages and scheduling
-(about 7 ms here, 4 of them CPU time of this process), against about 1 ms on processes."""
+"""Work per chunk on Dask: a chunk costs it several times more in messages and scheduling
+than on processes (benchmarks/bench_sweep.py gives the figures)."""
 PRELOAD = ("aerovib.sweeps.run", "aerovib.model.registry", "threadpoolctl")
 """What the forkserver imports once before it forks workers: the registry imports every
-analysis (numpy, scipy, sympy, pint, pydantic: about 2 s), which no worker then repeats.
+analysis (numpy, scipy, sympy, pint, pydantic), which no worker then repeats.
 The last module it imports, :mod:`aerovib.sweeps._preloaded`, freezes them for the garbage
 collector (``gc.freeze``), so that the workers do not copy them page by page."""
 MAX_CHUNK = 5000
@@ -383,7 +383,7 @@ class _Dask:
         self.cluster = None
         if scheduler is None:
             # workers forked from a server that has imported aerovib and distributed once
-            # (spawned ones import both, about 3 s each, before their first chunk), and
+            # (spawned ones import both before their first chunk), and
             # without the sampling profiler, which takes the GIL every 10 ms for a
             # dashboard that is not shown
             settings: dict[str, Any] = {"distributed.worker.profile.enabled": False}
