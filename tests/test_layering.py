@@ -10,7 +10,7 @@ The layers, lowest first (docs/architecture.md draws them):
 5. ``physics``: one package per part of the subject (sdof, mdof, continuous, symbolic, approx,
    aero) and the shared physics modules (harmonic motion, equivalent elements).
 6. ``model``: the model-file format: registry, loader, the reference generator.
-7. ``front ends``: report, sweep, the verification manual, the CLI and the package's lazy top
+7. ``front ends``: report, sweeps, the verification manual, the CLI and the package's lazy top
    level.
 
 A module may import from its own layer and from any layer below it, never from one above.

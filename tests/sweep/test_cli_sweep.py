@@ -22,7 +22,7 @@ import pytest
 import aerovib
 from aerovib import cli
 from aerovib.sweeps import read_records, spec_of
-from aerovib.sweeps.run import PointContext, evaluate
+from aerovib.sweeps.point import PointContext, evaluate
 
 EXE = Path(sys.executable).with_name("aerovib")
 

@@ -15,7 +15,8 @@ import pytest
 import aerovib
 from aerovib import ModelError
 from aerovib.sweeps import read_records
-from aerovib.sweeps.run import DEFINITION, RECORDS, extract, substitute
+from aerovib.sweeps.point import extract, substitute
+from aerovib.sweeps.run import DEFINITION, RECORDS
 
 SDOF = """
 [model]
@@ -233,7 +234,7 @@ def test_warnings_of_a_point_are_recorded_not_raised():
 
 
 def test_units_parsed_once_give_the_numbers_the_strings_give():
-    from aerovib.sweeps.run import PointContext, evaluate, parsed_once
+    from aerovib.sweeps.point import PointContext, evaluate, parsed_once
 
     text = SDOF.replace('frequency = "20 rad/s"', 'frequency = "3 Hz"\nduration = "2 s"')
     model = aerovib.loads(text, source="m.toml")
@@ -262,7 +263,7 @@ class FlakyPool:
         from concurrent.futures import Future
         from concurrent.futures.process import BrokenProcessPool
 
-        from aerovib.sweeps.run import run_chunk
+        from aerovib.sweeps.point import run_chunk
 
         self.submits += 1
         future = Future()
@@ -275,7 +276,7 @@ class FlakyPool:
         return future
 
     def collect(self, futures):
-        from aerovib.sweeps.run import _outcomes
+        from aerovib.sweeps.backends import _outcomes
 
         return _outcomes(futures)
 
@@ -296,7 +297,7 @@ def schedule(pool, n):
 def context():
     import tomllib
 
-    from aerovib.sweeps.run import PointContext
+    from aerovib.sweeps.point import PointContext
 
     return PointContext(tomllib.loads(SDOF), SDOF, "m.toml", ("system.mass",),
                         ("system.natural_frequency_rad_s",))  # fmt: skip

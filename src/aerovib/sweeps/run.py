@@ -2,19 +2,20 @@
 
 A point goes through the normal loader (so every rule of a model file applies to it) and
 :func:`aerovib.model.loader.run`; a point whose input is invalid or whose analysis fails is
-recorded with its error, and the sweep goes on. Points run in chunks on one of three
-backends, which give the same numbers to the bit (each point is computed alone, with one
-BLAS thread, from the same inputs):
+recorded with its error, and the sweep goes on (:mod:`aerovib.sweeps.point`). Points run in
+chunks on one of three backends (:mod:`aerovib.sweeps.backends`), which give the same
+numbers to the bit (each point is computed alone, with one BLAS thread, from the same
+inputs):
 
 - ``serial``: in this process;
 - ``processes`` (the default): a :class:`concurrent.futures.ProcessPoolExecutor` on all
   local cores, its workers forked from a forkserver that has imported aerovib once
-  (:data:`PRELOAD`), so that no worker pays for the imports again;
+  (:data:`~aerovib.sweeps.backends.PRELOAD`), so that no worker pays for the imports again;
 - ``dask``: a :mod:`dask.distributed` cluster, a ``LocalCluster`` started here (its workers
   forked from the same forkserver, without Dask's sampling profiler) or an existing one at a
   scheduler address; results stream back as they finish (``as_completed``).
 
-Chunks are sized as the sweep goes, to about :data:`TARGET_SECONDS` of work each (a second
+Chunks are sized as the sweep goes, to about a quarter of a second of work each (a second
 on Dask, whose messages cost some milliseconds per chunk), so that a sweep of cheap points
 is not swamped by messages and one of costly points still reports often. Records are
 written as chunks arrive, one record per point, each batch atomically (see
@@ -32,15 +33,10 @@ A record::
 
 from __future__ import annotations
 
-import concurrent.futures
 import json
 import math
-import multiprocessing
 import os
-import signal
-import threading
 import time
-import warnings
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
@@ -51,10 +47,12 @@ import numpy as np
 
 from .. import __version__
 from ..errors import AnalysisError, ModelError, Problem
-from ..model.loader import Model, from_data, run
-from ..model.sweep import REDUCTIONS, SweepSpec
+from ..model.loader import Model
+from ..model.sweep import SweepSpec
 from ..report.output import atomic_write
 from ..results import Result, jsonable, value
+from .backends import _nothing, _pool, _single_blas_thread
+from .point import PointContext, evaluate, parsed_once
 from .store import PARTS, RECORDS, clear, pyarrow_modules, read_records, stored_format, writer
 
 __all__ = [
@@ -69,385 +67,9 @@ __all__ = [
 ]
 
 DEFINITION = "sweep.json"
-TARGET_SECONDS = 0.25
-"""Work per chunk the scheduler aims for (serial and processes)."""
-DASK_TARGET_SECONDS = 1.0
-"""Work per chunk on Dask: a chunk costs it several times more in messages and scheduling
-than on processes (benchmarks/bench_sweep.py gives the figures)."""
-PRELOAD = ("aerovib.sweeps.run", "aerovib.model.registry", "threadpoolctl")
-"""What the forkserver imports once before it forks workers: the registry imports every
-analysis (numpy, scipy, sympy, pint, pydantic), which no worker then repeats.
-The last module it imports, :mod:`aerovib.sweeps._preloaded`, freezes them for the garbage
-collector (``gc.freeze``), so that the workers do not copy them page by page."""
 MAX_CHUNK = 5000
 MAX_RESTARTS = 3
 """How often a process pool whose worker died is started again before the sweep stops."""
-_MAX_ERROR = 500
-
-
-@dataclass(frozen=True)
-class PointContext:
-    """What computing a point needs: the model's tables, the parameter and output paths."""
-
-    data: dict[str, Any]
-    text: str
-    source: str
-    paths: tuple[str, ...]
-    outputs: tuple[str, ...]
-    allow_paths: tuple[str, ...] = ()  # folders opened to its data files (--allow-path)
-
-
-# -- one point ----------------------------------------------------------------------------
-def evaluate(context: PointContext, index: int, values: Sequence[Any]) -> dict[str, Any]:
-    """The record of one point: its model loaded and run, its outputs read.
-
-    Parameters
-    ----------
-    context : PointContext
-        The model and the paths.
-    index : int
-        The point's index (its place in the sweep).
-    values : sequence
-        The parameter values, SI, in the order of ``context.paths``.
-
-    Returns
-    -------
-    dict
-        ``index``, ``parameters``, ``outputs``, ``status`` (``ok`` or ``failed``), ``error``
-        and, when the point warned, ``warnings``.
-    """
-    record: dict[str, Any] = {
-        "index": index,
-        "parameters": {p: jsonable(v) for p, v in zip(context.paths, values, strict=True)},
-        "outputs": dict.fromkeys(context.outputs),
-        "status": "ok",
-        "error": None,
-    }
-    # the lock: warnings.catch_warnings changes process-wide state (threaded Dask workers)
-    with _ONE_POINT_AT_A_TIME, warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        try:
-            data = context.data
-            for path, v in zip(context.paths, values, strict=True):
-                data = substitute(data, path.split("."), v)
-            model = from_data(data, context.text, context.source, allow_paths=context.allow_paths)
-            result = run(model)
-            record["outputs"] = {p: extract(result, p) for p in context.outputs}
-        except (ModelError, AnalysisError) as error:
-            record |= {"status": "failed", "error": _one_line(str(error))}
-        except Exception as error:  # a bug met at this point: recorded, the sweep goes on
-            text = f"internal error (a bug, please report it): {type(error).__name__}: {error}"
-            record |= {"status": "failed", "error": _one_line(text)}
-    notes = list(dict.fromkeys(_one_line(str(w.message)) for w in caught))
-    if notes:
-        record["warnings"] = notes
-    return record
-
-
-def substitute(data: Any, keys: Sequence[str], new: Any) -> Any:
-    """A copy of ``data`` with ``new`` at the key path ``keys`` (only the path is copied).
-
-    >>> substitute({"system": {"mass": 1, "stiffness": 2}}, ["system", "mass"], 3.0)
-    {'system': {'mass': 3.0, 'stiffness': 2}}
-    >>> substitute({"analysis": [{"kind": "free"}]}, ["analysis", "0", "duration"], 2.0)
-    {'analysis': [{'kind': 'free', 'duration': 2.0}]}
-    """
-    head, rest = keys[0], keys[1:]
-    if isinstance(data, list):
-        copy, slot = list(data), int(head)
-        copy[slot] = substitute(data[slot], rest, new) if rest else new
-    else:
-        copy, slot = dict(data), head
-        copy[slot] = substitute(data[slot], rest, new) if rest else new
-    return copy
-
-
-def extract(result: Any, path: str) -> Any:
-    """The JSON-ready value at an output path of a run (None where it does not exist).
-
-    ``system.<key>`` reads the system's properties, ``analysis.<i>.<key>`` a result; then
-    list indices, table keys, and a last ``max``, ``min`` or ``mean`` over an array.
-    """
-    keys = path.split(".")
-    if keys[0] == "system":
-        node, rest = result.properties, keys[1:]
-    else:
-        node, rest = result.analyses[int(keys[1])].result, keys[2:]
-    for depth, key in enumerate(rest):
-        if node is None:
-            return None
-        if depth == len(rest) - 1 and key in REDUCTIONS and not isinstance(node, Result | Mapping):
-            numbers = np.asarray(node, dtype=float)
-            return jsonable(REDUCTIONS[key](numbers)) if numbers.size else None
-        if isinstance(node, Result) and hasattr(node, key):
-            node = getattr(node, key)
-        elif isinstance(node, Mapping):
-            node = node.get(key)
-        elif isinstance(node, list | tuple | np.ndarray) and key.lstrip("-").isdigit():
-            i = int(key)
-            node = node[i] if -len(node) <= i < len(node) else None
-        else:
-            raise ModelError(f"output {path!r}: {key!r} is not a key or index of its value")
-    return jsonable(node)
-
-
-def run_chunk(
-    context: PointContext, chunk: Sequence[tuple[int, Sequence[Any]]]
-) -> tuple[list[dict[str, Any]], float, float]:
-    """The records of a chunk of ``(index, values)`` points, the seconds they took and the
-    CPU seconds of the thread that computed them (BLAS runs in it: one thread)."""
-    start, cpu = time.perf_counter(), time.thread_time()
-    records = [evaluate(context, i, v) for i, v in chunk]
-    return records, time.perf_counter() - start, time.thread_time() - cpu
-
-
-_LIMITED = False
-_CONTEXT: PointContext | None = None
-_ONE_POINT_AT_A_TIME = threading.Lock()
-
-
-def _one_blas_thread() -> None:
-    """One BLAS thread in this process from now on (the same numbers on every backend)."""
-    global _LIMITED
-    if not _LIMITED:
-        from threadpoolctl import threadpool_limits
-
-        threadpool_limits(limits=1)
-        _LIMITED = True
-
-
-def _init_worker(context: PointContext, parent_alive: Any) -> None:
-    global _CONTEXT
-    _CONTEXT = context
-    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle
-    threading.Thread(target=_exit_with_parent, args=(parent_alive,), daemon=True).start()
-    _one_blas_thread()
-
-
-def _exit_with_parent(parent_alive: Any) -> None:
-    """Wait until the sweep's process is gone (its end of the pipe closed), then exit.
-
-    A killed sweep (SIGKILL, a crash) runs no clean-up; without this its workers would wait
-    for chunks forever.
-    """
-    try:
-        parent_alive.recv()
-    except (EOFError, OSError):
-        pass
-    os._exit(1)
-
-
-def _run_in_worker(
-    chunk: Sequence[tuple[int, Sequence[Any]]],
-) -> tuple[list[dict[str, Any]], float, float]:
-    assert _CONTEXT is not None, "the worker was not initialized"
-    return run_chunk(_CONTEXT, chunk)
-
-
-def _run_dask_chunk(
-    context: PointContext, chunk: Sequence[tuple[int, Sequence[Any]]]
-) -> tuple[list[dict[str, Any]], float, float]:
-    _one_blas_thread()
-    return run_chunk(context, chunk)
-
-
-def _one_line(text: str) -> str:
-    line = "; ".join(part.strip() for part in text.splitlines() if part.strip())
-    return line if len(line) <= _MAX_ERROR else line[: _MAX_ERROR - 1] + "…"
-
-
-def parsed_once(data: Mapping[str, Any], model: Model) -> dict[str, Any]:
-    """The model's tables with each top-level ``"value unit"`` replaced by its SI number.
-
-    The loader has turned them into SI floats already (``model.system``, the settings of
-    ``model.analyses``); giving the points those numbers spares every point the parsing of
-    the same units again, and changes nothing else: the numbers are the ones the strings
-    gave. Nested values, text and element forms stay as they are.
-    """
-
-    def numbers(table: Mapping[str, Any], validated: Callable[[str], Any]) -> dict[str, Any]:
-        out = dict(table)
-        for key, raw in table.items():
-            new = validated(key) if isinstance(raw, str) and key != "kind" else None
-            if isinstance(new, float):
-                out[key] = new
-        return out
-
-    out = dict(data)
-    if isinstance(data.get("system"), Mapping) and model.system is not None:
-        out["system"] = numbers(data["system"], lambda k: getattr(model.system, k, None))
-    tables = data.get("analysis")
-    if isinstance(tables, list) and len(tables) == len(model.analyses):
-        out["analysis"] = [
-            numbers(t, spec.settings.get) for t, spec in zip(tables, model.analyses, strict=True)
-        ]
-    return out
-
-
-# -- backends -----------------------------------------------------------------------------
-def _forkserver(*extra: str) -> Any:
-    """The forkserver context, its server importing :data:`PRELOAD` (and ``extra``) once
-    when it starts; None where there is no forkserver (Windows)."""
-    if "forkserver" not in multiprocessing.get_all_start_methods():
-        return None  # pragma: no cover - Windows
-    mp = multiprocessing.get_context("forkserver")
-    # no effect once the server runs; the freezing module last, after every import
-    mp.set_forkserver_preload([*PRELOAD, *extra, "aerovib.sweeps._preloaded"])
-    return mp
-
-
-def _outcomes(done: Any) -> list[tuple[Any, Any, BaseException | None]]:
-    """``(future, result, error)`` of finished concurrent.futures futures."""
-    out = []
-    for future in done:
-        error = future.exception()
-        out.append((future, None if error is not None else future.result(), error))
-    return out
-
-
-class _Serial:
-    """Points computed here, one chunk at a time."""
-
-    name, target = "serial", TARGET_SECONDS
-
-    def __init__(self, context: PointContext) -> None:
-        self.context, self.workers = context, 1
-
-    def submit(self, chunk: list) -> concurrent.futures.Future:
-        future: concurrent.futures.Future = concurrent.futures.Future()
-        future.set_result(run_chunk(self.context, chunk))
-        return future
-
-    def collect(self, futures: Any) -> list[tuple[Any, Any, BaseException | None]]:
-        return _outcomes(futures)
-
-    def restart(self) -> None:  # pragma: no cover - nothing can break
-        pass
-
-    def close(self, cancel: bool = False) -> None:
-        pass
-
-
-class _Processes:
-    """A process pool on the local cores (forkserver where there is one, else spawn)."""
-
-    name, target = "processes", TARGET_SECONDS
-
-    def __init__(self, context: PointContext, workers: int) -> None:
-        self.context, self.workers = context, workers
-        self.executor = self._start()
-
-    def _start(self) -> concurrent.futures.ProcessPoolExecutor:
-        mp = _forkserver() or multiprocessing.get_context("spawn")
-        # the workers hold the reading end: it closes for them when this process ends
-        self._alive, keep = multiprocessing.Pipe(duplex=False)
-        self._keep = keep
-        return concurrent.futures.ProcessPoolExecutor(
-            self.workers,
-            mp_context=mp,
-            initializer=_init_worker,
-            initargs=(self.context, self._alive),
-        )
-
-    def submit(self, chunk: list) -> concurrent.futures.Future:
-        return self.executor.submit(_run_in_worker, chunk)
-
-    def collect(self, futures: Any) -> list[tuple[Any, Any, BaseException | None]]:
-        done, _ = concurrent.futures.wait(futures, return_when=concurrent.futures.FIRST_COMPLETED)
-        return _outcomes(done)
-
-    def restart(self) -> None:
-        self.close(cancel=True)
-        self.executor = self._start()
-
-    def close(self, cancel: bool = False) -> None:
-        if cancel:  # stop now: the points in flight are not finished, none is lost
-            for process in list(getattr(self.executor, "_processes", {}).values()):
-                process.terminate()
-        self.executor.shutdown(wait=True, cancel_futures=cancel)
-        self._alive.close()
-        self._keep.close()
-
-
-class _Dask:
-    """A dask.distributed cluster: a LocalCluster started here, or one at an address."""
-
-    name, target = "dask", DASK_TARGET_SECONDS
-
-    def __init__(self, context: PointContext, workers: int, scheduler: str | None) -> None:
-        import logging
-
-        import dask
-        from dask.distributed import Client, LocalCluster, as_completed
-
-        self.cluster = None
-        if scheduler is None:
-            # workers forked from a server that has imported aerovib and distributed once
-            # (spawned ones import both before their first chunk), and
-            # without the sampling profiler, which takes the GIL every 10 ms for a
-            # dashboard that is not shown
-            settings: dict[str, Any] = {"distributed.worker.profile.enabled": False}
-            if _forkserver("distributed") is not None:
-                from multiprocessing import forkserver
-
-                forkserver.ensure_running()  # with this preload, whoever asks next
-                settings["distributed.worker.multiprocessing-method"] = "forkserver"
-            with dask.config.set(settings):
-                self.cluster = LocalCluster(
-                    n_workers=workers,
-                    threads_per_worker=1,
-                    processes=True,
-                    dashboard_address=None,
-                    silence_logs=logging.ERROR,
-                )
-            self.client = Client(self.cluster)
-        else:
-            try:
-                self.client = Client(scheduler, timeout="10s")
-            except (OSError, TimeoutError, ValueError) as error:
-                problem = Problem("scheduler", f"cannot reach {scheduler!r} ({error})")
-                raise ModelError(problem) from None
-        self.workers = max(1, len(self.client.scheduler_info().get("workers", {})) or workers)
-        self.context = self.client.scatter(context, broadcast=True, hash=False)
-        # results come back with their futures as they finish: one message, not a round
-        # trip per chunk to ask for it
-        self.finished = as_completed(with_results=True, raise_errors=False)
-
-    def submit(self, chunk: list) -> Any:
-        future = self.client.submit(_run_dask_chunk, self.context, chunk, pure=False)
-        self.finished.add(future)
-        return future
-
-    def collect(self, futures: Any) -> list[tuple[Any, Any, BaseException | None]]:
-        from concurrent.futures import CancelledError
-
-        out = []
-        for future, result in self.finished.next_batch(block=True):
-            if future.status == "error":
-                out.append((future, None, future.exception()))
-            elif future.status == "cancelled":
-                out.append((future, None, CancelledError(f"chunk {future.key} was cancelled")))
-            else:
-                out.append((future, result, None))
-        return out
-
-    def restart(self) -> None:  # pragma: no cover - dask reschedules lost tasks itself
-        pass
-
-    def close(self, cancel: bool = False) -> None:
-        self.client.close()
-        if self.cluster is not None:
-            self.cluster.close()
-
-
-def _pool(backend: str, context: PointContext, workers: int | None, scheduler: str | None) -> Any:
-    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
-    n = workers or cores or 1
-    if backend == "serial":
-        return _Serial(context)
-    if backend == "processes":
-        return _Processes(context, n)
-    return _Dask(context, n, scheduler)
 
 
 # -- records on disk ----------------------------------------------------------------------
@@ -802,7 +424,7 @@ def _schedule(
     bar: _Bar,
 ) -> float:
     """Keep two chunks per worker in flight, each sized to about ``pool.target`` seconds of
-    work (:data:`TARGET_SECONDS`, :data:`DASK_TARGET_SECONDS`); write each batch to
+    work (``TARGET_SECONDS``, ``DASK_TARGET_SECONDS`` of the backends); write each batch to
     ``store`` as it arrives. Returns the CPU seconds the chunks took in the workers."""
     window = 1 if pool.name == "serial" else 2 * pool.workers
     in_flight: dict[Any, list] = {}
@@ -865,20 +487,6 @@ NO_START = (
     "A Python script that runs a sweep on processes must guard its top level with "
     "`if __name__ == '__main__':`, since each worker imports it again; or use backend = 'serial'"
 )
-
-
-class _nothing:
-    def __enter__(self) -> None:
-        return None
-
-    def __exit__(self, *exc: object) -> None:
-        return None
-
-
-def _single_blas_thread() -> Any:
-    from threadpoolctl import threadpool_limits
-
-    return threadpool_limits(limits=1)
 
 
 @dataclass
