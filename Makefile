@@ -7,7 +7,7 @@ CHROMIUM := /usr/bin/chromium
 # every optional extra of pyproject.toml (dev, parquet, ...), read from the file itself
 EXTRAS   := $(shell $(PYTHON) -c "import tomllib; print(','.join(tomllib.load(open('pyproject.toml', 'rb'))['project'].get('optional-dependencies', {})))")
 
-.PHONY: install browser demo test bench verify lint format docs clean
+.PHONY: install browser demo test bench bench-quick verify lint format docs clean
 
 install: $(STAMP)
 
@@ -34,8 +34,13 @@ demo: install
 test: install browser
 	$(BIN)/python -m pytest -q -n auto --dist loadgroup --durations=15
 
+# every benchmark against its baseline (under 10 min on 2 quiet cores); bench-quick runs each
+# at reduced sizes (under 2 min)
 bench: install
 	$(BIN)/python benchmarks/run.py
+
+bench-quick: install
+	$(BIN)/python benchmarks/run.py --quick
 
 verify: install
 	$(BIN)/python -m aerovib.verification --write docs/verification.md
