@@ -34,7 +34,7 @@ from .figures import SYSTEM, Figure, figure_path
 if TYPE_CHECKING:
     from ..model.loader import RunResult
 
-__all__ = ["render_report"]
+__all__ = ["page", "render_report"]
 
 MISSING = "—"
 """Shown for a value that does not exist for this case (``None``, ``null`` in JSON)."""
@@ -191,16 +191,7 @@ def render_report(
         "the full results, arrays included, are in results.json.</footer>"
     )
 
-    body = "\n".join(p for p in parts if p)
-    return (
-        "<!DOCTYPE html>\n"
-        '<html lang="en">\n<head>\n<meta charset="utf-8">\n'
-        f'<meta http-equiv="Content-Security-Policy" content="{_CSP}">\n'
-        '<meta name="viewport" content="width=device-width, initial-scale=1">\n'
-        f'<meta name="generator" content="aerovib {_text(__version__)}">\n'
-        f"<title>{_text(model.title)} — aerovib report</title>\n"
-        f"<style>{CSS}</style>\n</head>\n<body>\n{body}\n</body>\n</html>\n"
-    )
+    return page(_text(model.title), parts)
 
 
 class _Counter:
@@ -212,6 +203,21 @@ class _Counter:
     def next(self) -> int:
         self.n += 1
         return self.n
+
+
+def page(title: str, parts: Iterable[str]) -> str:
+    """A whole report page: the head (the content policy, the style) and ``parts`` as its
+    body, the empty ones left out. ``title`` is HTML already (escaped by the caller)."""
+    body = "\n".join(p for p in parts if p)
+    return (
+        "<!DOCTYPE html>\n"
+        '<html lang="en">\n<head>\n<meta charset="utf-8">\n'
+        f'<meta http-equiv="Content-Security-Policy" content="{_CSP}">\n'
+        '<meta name="viewport" content="width=device-width, initial-scale=1">\n'
+        f'<meta name="generator" content="aerovib {_text(__version__)}">\n'
+        f"<title>{title} — aerovib report</title>\n"
+        f"<style>{CSS}</style>\n</head>\n<body>\n{body}\n</body>\n</html>\n"
+    )
 
 
 def _text(value: Any) -> str:
