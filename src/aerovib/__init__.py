@@ -81,7 +81,7 @@ _FROM: dict[str, tuple[str, ...]] = {
     "mdof": ("MDOF", "to_statespace"),
     "model.loader": ("RunResult", "load", "loads", "run"),
     "sdof": ("SDOF",),
-    "sweep": ("sweep",),
+    "sweeps": ("sweep",),
     "symbolic": ("LagrangeSystem",),
     "units": ("to_si", "ureg"),
 }
@@ -238,6 +238,6 @@ if TYPE_CHECKING:  # what type checkers and IDEs see: the names, eagerly
     from .numerics import eigen
     from .numerics.discretize import modal_response
     from .sdof import SDOF
-    from .sweep import sweep
+    from .sweeps import sweep
     from .symbolic import LagrangeSystem
     from .units import to_si, ureg
