@@ -25,7 +25,7 @@ from run import Row, best_of
 from scipy.special import hankel2
 
 from aerovib.aero import Wing
-from aerovib.aero.flutter import pk_sweep
+from aerovib.aero.sweeps import pk_sweep
 from aerovib.continuous.bending_torsion import GAUSS_POINTS, _element_rows
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "aero"))

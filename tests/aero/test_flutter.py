@@ -29,10 +29,10 @@ from aerovib.aero import (
     AeroelasticSystem,
     FlutterConvergenceWarning,
     TypicalSection,
-    flutter_analysis,
     pk_sweep,
     solve_flutter,
 )
+from aerovib.aero.flutter import flutter
 
 HP = {
     "semichord": 1,
@@ -79,7 +79,7 @@ def steady_flutter_ratio(a, x, mu, r2, sigma):
 
 
 def test_steady_p_method_closed_form_hodges_pierce():
-    r = flutter_analysis(TypicalSection(**HP), method="p", aerodynamics="steady", speed_max=3)
+    r = flutter(TypicalSection(**HP), method="p", aerodynamics="steady", speed_max=3)
     expected = steady_flutter_ratio(-0.2, 0.1, 20, 0.24, 0.4)
     assert expected == pytest.approx(1.8425, abs=5e-5)
     assert r.flutter_speed_ratio == pytest.approx(expected, rel=1e-6)
@@ -103,7 +103,7 @@ def test_steady_p_method_closed_form_everywhere(a, x, mu, r2, sigma):
     v_d = math.sqrt(mu * r2 / (1 + 2 * a))
     assume(v_f is not None and v_f < 0.95 * v_d)
     s = TypicalSection(semichord=0.5, a=a, x_theta=x, mu=mu, r2=r2, sigma=sigma, omega_theta=20)
-    r = flutter_analysis(s, method="p", aerodynamics="steady", speed_max=1.3 * v_f * 10, points=60)
+    r = flutter(s, method="p", aerodynamics="steady", speed_max=1.3 * v_f * 10, points=60)
     assert r.flutter_speed_ratio == pytest.approx(v_f, rel=1e-6)
     assert r.flutter_speed == pytest.approx(v_f * 10, rel=1e-6)
 
@@ -115,8 +115,7 @@ def test_p_k_and_k_agree_at_the_flutter_point(aerodynamics, methods):
     # at g = 0 all three solve the same harmonic problem (k needs forces that depend on k)
     s = TypicalSection(**HP)
     out = {
-        m: flutter_analysis(s, method=m, aerodynamics=aerodynamics, speed_max=3.2)
-        for m in ["p", *methods]
+        m: flutter(s, method=m, aerodynamics=aerodynamics, speed_max=3.2) for m in ["p", *methods]
     }
     for m in methods:
         assert out[m].flutter_speed == pytest.approx(out["p"].flutter_speed, rel=1e-6)
@@ -127,8 +126,8 @@ def test_p_k_and_k_agree_at_the_flutter_point(aerodynamics, methods):
 
 def test_k_and_p_k_agree_with_theodorsen():
     s = TypicalSection(**HP)
-    pk = flutter_analysis(s, speed_max=3.2, tolerance=1e-12)
-    k = flutter_analysis(s, method="k", speed_max=3.2, points=150)
+    pk = flutter(s, speed_max=3.2, tolerance=1e-12)
+    k = flutter(s, method="k", speed_max=3.2, points=150)
     assert k.flutter_speed == pytest.approx(pk.flutter_speed, rel=1e-6)
     assert k.flutter_frequency_rad_s == pytest.approx(pk.flutter_frequency_rad_s, rel=1e-6)
     assert k.reduced_frequency == pytest.approx(pk.reduced_frequency, rel=1e-6)
@@ -138,8 +137,8 @@ def test_k_and_p_k_agree_with_theodorsen():
 def test_hodges_pierce_p_k_flutter_speed():
     # H&P ch. 5: U_F / (b omega_theta) ~ 2.17, omega_F / omega_theta ~ 0.65 (from their figure).
     # Exact Theodorsen gives 2.1839 here; R.T. Jones's approximation 2.1704.
-    exact = flutter_analysis(TypicalSection(**HP), speed_max=3.2)
-    jones = flutter_analysis(TypicalSection(**HP), speed_max=3.2, theodorsen_function="rt_jones")
+    exact = flutter(TypicalSection(**HP), speed_max=3.2)
+    jones = flutter(TypicalSection(**HP), speed_max=3.2, theodorsen_function="rt_jones")
     assert exact.flutter_speed_ratio == pytest.approx(2.17, rel=0.01)
     assert jones.flutter_speed_ratio == pytest.approx(2.17, abs=0.005)
     assert exact.flutter_frequency_ratio == pytest.approx(0.65, abs=0.005)
@@ -149,18 +148,18 @@ def test_hodges_pierce_p_k_flutter_speed():
 def test_lee_price_wong_linear_flutter_speed():
     # Lee, Price & Wong (1999): U* = 6.2851 with R.T. Jones's Wagner approximation
     s = TypicalSection(semichord=1, a=-0.5, x_theta=0.25, mu=100, r2=0.25, sigma=0.2, omega_theta=1)
-    r = flutter_analysis(s, speed_max=8, theodorsen_function="rt_jones")
+    r = flutter(s, speed_max=8, theodorsen_function="rt_jones")
     assert r.flutter_speed_ratio == pytest.approx(6.2851, abs=5e-5)
     assert r.divergence_speed is None  # a = -1/2: the elastic axis at the aerodynamic centre
 
 
 def test_hump_mode_and_several_crossings():
     s = hump_section()
-    pk = flutter_analysis(s, speed_max=6, points=241)
-    k = flutter_analysis(s, method="k", speed_max=6, points=241)
+    pk = flutter(s, speed_max=6, points=241)
+    k = flutter(s, method="k", speed_max=6, points=241)
     assert pk.mode_names == ["plunge", "flap", "pitch"]
-    flutter = [(c["direction"], c["mode_name"]) for c in pk.crossings if c["type"] == "flutter"]
-    assert flutter == [("unstable", "pitch"), ("stable", "pitch"), ("unstable", "flap")]
+    onsets = [(c["direction"], c["mode_name"]) for c in pk.crossings if c["type"] == "flutter"]
+    assert onsets == [("unstable", "pitch"), ("stable", "pitch"), ("unstable", "flap")]
     assert pk.hump_modes == [2]
     assert pk.flutter_mode_name == "pitch"
     assert [c["type"] for c in pk.crossings][-1] == "divergence"
@@ -177,7 +176,7 @@ def test_modes_are_tracked_through_a_frequency_crossing():
     # a = -0.3, x_theta = 0, steady: the equations are triangular, so the roots are exactly
     # omega_h and omega_theta sqrt(1 - q/q_D): the pitch branch crosses below the plunge one
     s = TypicalSection(semichord=1, a=-0.3, x_theta=0.0, mu=20, r2=0.25, sigma=0.5, omega_theta=1)
-    r = flutter_analysis(s, method="p", aerodynamics="steady", speed_max=2.9, points=300)
+    r = flutter(s, method="p", aerodynamics="steady", speed_max=2.9, points=300)
     q_d = 0.5 * 1.225 * (20 * 0.25 / 0.4)
     pitch = np.sqrt(1 - 0.5 * 1.225 * np.asarray(r.speeds) ** 2 / q_d)
     freqs = np.asarray(r.frequencies_rad_s)
@@ -218,7 +217,7 @@ def test_any_coordinates_give_the_same_flutter():
 
 
 def test_unstable_from_the_first_speed_is_reported_there():
-    r = flutter_analysis(TypicalSection(**HP), speed_min=2.5, speed_max=3, points=11)
+    r = flutter(TypicalSection(**HP), speed_min=2.5, speed_max=3, points=11)
     first = r.crossings[0]
     assert first["at_speed_min"] and first["mode_name"] == "pitch"
     assert r.flutter_speed == 2.5 and r.flutter_mode == 1
@@ -226,14 +225,14 @@ def test_unstable_from_the_first_speed_is_reported_there():
 
 def test_unconverged_points_warn():
     with pytest.warns(FlutterConvergenceWarning, match="did not converge"):
-        r = flutter_analysis(TypicalSection(**HP), speed_max=3, points=21, max_iterations=1)
+        r = flutter(TypicalSection(**HP), speed_max=3, points=21, max_iterations=1)
     assert r.unconverged_points > 0
 
 
 def test_structural_damping_enters_p_k():
     damped = TypicalSection(**HP, pitch_damping_ratio=0.02, plunge_damping_ratio=0.02)
-    r = flutter_analysis(damped, speed_max=3.2, points=11)
-    free = flutter_analysis(TypicalSection(**HP), speed_max=3.2, points=11)
+    r = flutter(damped, speed_max=3.2, points=11)
+    free = flutter(TypicalSection(**HP), speed_max=3.2, points=11)
     assert r.flutter_speed > free.flutter_speed
     g0 = np.asarray(r.damping)[:, 0]  # at U = 0: g = -2 zeta of each (nearly uncoupled) mode
     assert np.all(g0 < 0)
@@ -262,7 +261,7 @@ def test_structural_damping_enters_p_k():
 )
 def test_bad_settings_name_the_key(settings, extra, pattern):
     with pytest.raises(ModelError, match=pattern):
-        flutter_analysis(TypicalSection(**HP, **extra), **settings)
+        flutter(TypicalSection(**HP, **extra), **settings)
 
 
 MODEL = """
@@ -315,7 +314,7 @@ def test_model_file_errors_name_the_key():
 
 
 def test_plots():
-    r = flutter_analysis(TypicalSection(**HP), speed_max=3, points=31)
+    r = flutter(TypicalSection(**HP), speed_max=3, points=31)
     figs = r.figures()
     assert set(figs) == {"v_g", "v_f", "root_locus", "flutter_mode"}
     for plot in figs.values():
@@ -323,7 +322,7 @@ def test_plots():
         assert ax.get_lines() or ax.patches
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        k = flutter_analysis(TypicalSection(**HP), method="k", speed_max=3, points=31)
+        k = flutter(TypicalSection(**HP), method="k", speed_max=3, points=31)
     assert set(k.figures()) == {"v_g", "v_f", "flutter_mode"}
     assert k.plot().get_lines()
 
@@ -349,7 +348,7 @@ def test_structural_damping_in_the_k_method_is_the_v_g_crossing_at_g(g):
     import scipy.optimize
 
     s = TypicalSection(**HP)
-    damped = flutter_analysis(s, method="k", speed_max=3.2, points=150, structural_damping=g)
+    damped = flutter(s, method="k", speed_max=3.2, points=150, structural_damping=g)
     system = s.aeroelastic_system()
     k_f = scipy.optimize.brentq(
         lambda k: _vg_flutter_mode_g(system, k)[0] - g, 0.2, 0.5, xtol=1e-15, rtol=1e-15
@@ -358,7 +357,7 @@ def test_structural_damping_in_the_k_method_is_the_v_g_crossing_at_g(g):
     assert damped.reduced_frequency == pytest.approx(k_f, rel=1e-9)
     assert damped.flutter_speed == pytest.approx(omega * system.semichord / k_f, rel=1e-9)
     assert damped.flutter_frequency_rad_s == pytest.approx(omega, rel=1e-9)
-    free = flutter_analysis(s, method="k", speed_max=3.2, points=150)
+    free = flutter(s, method="k", speed_max=3.2, points=150)
     assert damped.flutter_speed > free.flutter_speed  # g stabilizes this flutter
 
 
@@ -371,7 +370,7 @@ def test_structural_damping_in_p_k_against_the_complex_stiffness_determinant(g):
     import scipy.optimize
 
     s = TypicalSection(**HP)
-    r = flutter_analysis(s, speed_max=3.2, structural_damping=g)
+    r = flutter(s, speed_max=3.2, structural_damping=g)
     system = s.aeroelastic_system()
     m, k_mat = system.mass, system.stiffness
     g_j = np.broadcast_to(np.asarray(g, dtype=float), (2,))
@@ -395,18 +394,16 @@ def test_structural_damping_in_p_k_against_the_complex_stiffness_determinant(g):
     )
     assert r.flutter_speed == pytest.approx(u, rel=1e-8)
     assert r.flutter_frequency_rad_s == pytest.approx(omega, rel=1e-8)
-    k = flutter_analysis(s, method="k", speed_max=3.2, points=150, structural_damping=g)
+    k = flutter(s, method="k", speed_max=3.2, points=150, structural_damping=g)
     assert k.flutter_speed == pytest.approx(u, rel=1e-8)
 
 
 def test_structural_damping_settings_and_the_wing():
     with pytest.raises(ModelError, match=r"^method: 'p' takes no structural_damping"):
-        flutter_analysis(
-            TypicalSection(**HP), method="p", aerodynamics="steady", structural_damping=0.02
-        )
+        flutter(TypicalSection(**HP), method="p", aerodynamics="steady", structural_damping=0.02)
     with pytest.raises(ModelError, match=r"^structural_damping: must be one number or one per"):
-        flutter_analysis(TypicalSection(**HP), structural_damping=[0.01, 0.02, 0.03])
-    from aerovib.aero.wing import Wing, wing_flutter
+        flutter(TypicalSection(**HP), structural_damping=[0.01, 0.02, 0.03])
+    from aerovib.aero import Wing
 
     goland = {
         "semispan": 6.096,
@@ -419,11 +416,11 @@ def test_structural_damping_settings_and_the_wing():
         "center_of_gravity": 0.43,
         "modes": [2, 2],
     }
-    pk = wing_flutter(Wing(**goland), speed_max=200, points=41, structural_damping=0.03)
-    k = wing_flutter(
+    pk = flutter(Wing(**goland), speed_max=200, points=41, structural_damping=0.03)
+    k = flutter(
         Wing(**goland), method="k", speed_max=200, convergence=False, structural_damping=0.03
     )
-    free = wing_flutter(Wing(**goland), speed_max=200, points=41, convergence=False)
+    free = flutter(Wing(**goland), speed_max=200, points=41, convergence=False)
     assert k.flutter_speed == pytest.approx(pk.flutter_speed, rel=1e-7)
     assert pk.flutter_speed > free.flutter_speed
 
@@ -431,7 +428,7 @@ def test_structural_damping_settings_and_the_wing():
 def test_k_method_curves_stay_inside_the_requested_speeds():
     # the V-g curves of every mode end at speed_max (they ran to U/(b w_ref) = 320 on a wing
     # whose speed_max was 4.6 b w_ref)
-    from aerovib.aero.wing import Wing, wing_flutter
+    from aerovib.aero import Wing
 
     wing = Wing(
         semispan=6.096,
@@ -443,7 +440,7 @@ def test_k_method_curves_stay_inside_the_requested_speeds():
         elastic_axis=0.33,
         center_of_gravity=0.43,
     )
-    r = wing_flutter(wing, method="k", speed_max=200.0, convergence=False)
+    r = flutter(wing, method="k", speed_max=200.0, convergence=False)
     speeds = np.asarray(r.speeds, dtype=float)
     assert np.nanmax(speeds) <= 200.0 and np.nanmin(speeds) >= 0.0
     assert np.all(np.isfinite(speeds).sum(axis=1) > 0)  # every mode has points inside
@@ -454,12 +451,12 @@ def test_newton_flutter_point_is_the_p_k_crossing():
     # flutter_point solves [K + iG - w^2 M - q Q(k)] x = 0 by Newton's method in (x, U, w):
     # from a guess 2 % off it lands on the p-k sweep's crossing (H&P's typical section,
     # Theodorsen), also with structural damping and viscous damping ratios
-    from aerovib.aero.flutter import flutter_point
-    from aerovib.aero.section import with_structural_damping
+    from aerovib.aero.aerodynamics import with_structural_damping
+    from aerovib.aero.sweeps import flutter_point
 
     for keys, g in (({}, 0.0), ({"pitch_damping_ratio": 0.01}, 0.02)):
         s = TypicalSection(**HP, **keys)
-        pk = flutter_analysis(s, speed_max=3.2, tolerance=1e-12, structural_damping=g)
+        pk = flutter(s, speed_max=3.2, tolerance=1e-12, structural_damping=g)
         system = with_structural_damping(s.aeroelastic_system(), g)
         u, w, x = flutter_point(
             system,
@@ -476,7 +473,7 @@ def test_newton_flutter_point_is_the_p_k_crossing():
 def test_structural_damping_and_accuracy_from_a_model_file():
     text = MODEL.replace("points = 41", "points = 41\nstructural_damping = [0.01, 0.03]")
     r = run(loads(text, source="hp.toml"))
-    direct = flutter_analysis(
+    direct = flutter(
         TypicalSection(
             semichord=0.5,
             a=-0.2,

@@ -25,22 +25,18 @@ import scipy.linalg
 import scipy.special
 
 from aerovib import AnalysisError, ModelError, loads, run
-from aerovib.aero import TypicalSection
-from aerovib.aero.gust import (
+from aerovib.aero import TypicalSection, Wing
+from aerovib.aero.random import buffet, gust
+from aerovib.aero.spectra import (
     VON_KARMAN_A,
     dryden_psd,
     frequency_quadrature,
     gust_psd,
     rice_exceedance,
     sears_function,
-    section_buffet,
-    section_gust,
     spectral_moments,
     von_karman_psd,
-    wing_buffet,
-    wing_gust,
 )
-from aerovib.aero.wing import Wing
 from aerovib.cli import examples_dir
 
 HP = {"semichord": 0.5, "a": -0.2, "x_theta": 0.1, "mu": 20, "r2": 0.24, "sigma": 0.4}
@@ -163,7 +159,7 @@ def lyapunov_gust_rms(aero, gust_vector, speed, sigma, length):
 def test_typical_section_gust_response_against_the_lyapunov_solution():
     section = TypicalSection(**HP, omega_theta="10 Hz")
     speed, sigma, length = 20.0, 1.5, 50.0
-    r = section_gust(
+    r = gust(
         section,
         speed=speed,
         intensity=sigma,
@@ -182,7 +178,7 @@ def test_typical_section_gust_response_against_the_lyapunov_solution():
 def test_wing_gust_response_against_the_lyapunov_solution():
     wing = Wing(**GOLAND, modes=(3, 2), damping_ratio=0.02)
     speed, sigma, length = 80.0, 2.0, 300.0
-    r = wing_gust(
+    r = gust(
         wing,
         speed=speed,
         intensity=sigma,
@@ -192,8 +188,8 @@ def test_wing_gust_response_against_the_lyapunov_solution():
         aerodynamics="quasi_steady",
     )
     aero = wing.aeroelastic_system(model="quasi_steady")
-    gust = wing.gust_force(np.array([0.0]), "quasi_steady")[0].real
-    _, p = lyapunov_gust_rms(aero, gust, speed, sigma, length)
+    force = wing.gust_force(np.array([0.0]), "quasi_steady")[0].real
+    _, p = lyapunov_gust_rms(aero, force, speed, sigma, length)
     for name in ("tip_displacement", "tip_twist"):  # the root loads: force summation, below
         row = wing.outputs()[name][0]
         assert r.rms[name] == pytest.approx(math.sqrt(row @ p[:5, :5] @ row), rel=1e-8)
@@ -201,23 +197,23 @@ def test_wing_gust_response_against_the_lyapunov_solution():
     assert r.rms_root_moment == r.rms["root_moment"]
     # rigid-wing check of the gust force: uniform lift 2 pi c q w/U on the bending modes
     # int_0^L phi_i dy = 2 sigma_i / beta_i (tip-normalized cantilever modes)
-    from aerovib.aero.wing import bending_shapes
+    from aerovib.aero.wing_structure import bending_shapes
 
     y, wy = np.polynomial.legendre.leggauss(40)
     y = (y + 1) * 3.048
     phi, _ = bending_shapes(3, 6.096, y)
     expected = -2 * math.pi * 1.8288 * (3.048 * wy) @ phi
-    assert gust[:3] == pytest.approx(expected, rel=1e-10)
+    assert force[:3] == pytest.approx(expected, rel=1e-10)
 
 
 def test_unsteady_gust_response_quadrature_converges():
     # the exact Sears function and Theodorsen: refining the panels changes nothing
     section = TypicalSection(**HP, omega_theta="10 Hz", plunge_damping_ratio=0.01)
-    r = section_gust(section, speed=50.0)
+    r = gust(section, speed=50.0)
     assert r.input_rms == pytest.approx(1.0, rel=1e-10)
     assert r.rms_plunge > 0 and r.rms_pitch > 0
     # gust response is linear in the intensity
-    r3 = section_gust(section, speed=50.0, intensity="3 m/s")
+    r3 = gust(section, speed=50.0, intensity="3 m/s")
     assert r3.rms_pitch == pytest.approx(3 * r.rms_pitch, rel=1e-12)
     # and the von Karman's default scale is 2500 ft
     assert r.scale_length == pytest.approx(2500 * 0.3048, rel=1e-12)
@@ -226,28 +222,28 @@ def test_unsteady_gust_response_quadrature_converges():
 def test_gust_above_flutter_is_an_analysis_error():
     section = TypicalSection(**HP, omega_theta="10 Hz")
     with pytest.raises(AnalysisError, match="unstable at 80 m/s"):
-        section_gust(section, speed=80.0)
+        gust(section, speed=80.0)
 
 
 def test_buffet_band_limited_table():
     wing = Wing(**GOLAND, modes=(2, 2), damping_ratio=0.02)
     f = [5.0, 40.0, 100.0]
     p = [50.0, 50.0, 0.0]
-    r = wing_buffet(wing, speed=60.0, frequencies=f, psd=p)
+    r = buffet(wing, speed=60.0, frequencies=f, psd=p)
     # the piecewise-linear table integrates exactly: 50 x 35 + 25 x 60
     assert r.input_rms == pytest.approx(math.sqrt(50 * 35 + 25 * 60), rel=1e-12)
     # per Hz: the same table divided by 2 pi
-    hz = wing_buffet(
+    hz = buffet(
         wing, speed=60.0, frequencies=f, psd=[v * 2 * math.pi for v in p], psd_unit="Pa^2/Hz"
     )
     assert hz.rms == pytest.approx(r.rms, rel=1e-12)
     # brute force: a fine trapezoid over the band of |H|^2 Phi
-    from aerovib.aero.gust import _frf, _wing_plant
+    from aerovib.aero.random import _frf
 
-    plant = _wing_plant(wing, "unsteady", True)
+    system = wing.aeroelastic_system(model="unsteady", apparent_mass=True)
     omega = np.linspace(5.0, 100.0, 40001)
     force = np.broadcast_to(wing.buffet_force(0.5), (omega.size, 4))
-    x = _frf(plant.system, 60.0, omega, force)
+    x = _frf(system, 60.0, omega, force)
     row = wing.outputs()["tip_displacement"][0]
     psd = np.abs(x @ row) ** 2 * np.interp(omega, f, p)
     assert r.rms_tip_displacement == pytest.approx(
@@ -257,17 +253,17 @@ def test_buffet_band_limited_table():
 
 def test_section_buffet_and_errors():
     section = TypicalSection(**HP, omega_theta="10 Hz")
-    r = section_buffet(section, speed=20.0, frequencies=["1 Hz", "20 Hz"], psd=[10.0, 10.0])
+    r = buffet(section, speed=20.0, frequencies=["1 Hz", "20 Hz"], psd=[10.0, 10.0])
     assert r.input_rms == pytest.approx(math.sqrt(10 * 19 * 2 * math.pi), rel=1e-12)
     assert r.rms_plunge > 0
     with pytest.raises(ModelError, match="frequencies: must be at least two increasing"):
-        section_buffet(section, speed=20.0, frequencies=[2.0, 1.0], psd=[1.0, 1.0])
+        buffet(section, speed=20.0, frequencies=[2.0, 1.0], psd=[1.0, 1.0])
     with pytest.raises(ModelError, match="psd: must have one value per frequency"):
-        section_buffet(section, speed=20.0, frequencies=[1.0, 2.0], psd=[1.0])
+        buffet(section, speed=20.0, frequencies=[1.0, 2.0], psd=[1.0])
     with pytest.raises(ModelError, match="speed: must be positive"):
-        section_gust(section, speed=-1)
+        gust(section, speed=-1)
     with pytest.raises(ModelError, match="spectrum: must be one of"):
-        section_gust(section, speed=10, spectrum="kaimal")
+        gust(section, speed=10, spectrum="kaimal")
 
 
 def test_gust_example_and_model_file():
@@ -323,17 +319,25 @@ def test_wing_root_loads_by_force_summation_converge_with_their_estimates():
     # elements. 3+3 assumed modes are within 1e-4 on every load and within their estimates
     # (2 |RMS(6+6) - RMS(3+3)|); the mode-displacement GJ theta'(0) of the same 3+3 modes
     # is percents low (it converges like 1/n: 2.6 % at 6+6, 0.66 % at 24+24)
-    import dataclasses
+    from aerovib.aero.random import _gust
 
-    from aerovib.aero.gust import _gust, _wing_plant
+    class ModeDisplacement:  # the wing with its loads from the modes' EI w'', GJ theta'
+        def __init__(self, wing):
+            self.wing = wing
 
-    def plain(wing, **change):
-        plant = dataclasses.replace(_wing_plant(wing, "unsteady", True), **change)
-        return _gust(plant, 100.0, "von_karman", 1.0, None, "exact")
+        def __getattr__(self, name):
+            return getattr(self.wing, name)
+
+        def response_outputs(self):
+            return self.wing.outputs()
+
+    def plain(wing, modal=False):
+        model = ModeDisplacement(wing) if modal else wing
+        return _gust(model, 100.0, "von_karman", 1.0, None, "exact", "unsteady", True)
 
     reference = plain(Wing(**GOLAND, structure="finite_elements", modes=16, damping_ratio=0.02))
     wing = Wing(**GOLAND, modes=(3, 3), damping_ratio=0.02)
-    r = wing_gust(wing, speed=100.0)
+    r = gust(wing, speed=100.0)
     assert r.estimate_modes == 12
     for name in ("tip_displacement", "tip_twist", "root_shear", "root_moment", "root_torque"):
         error = abs(r.rms[name] - reference.rms[name])
@@ -341,7 +345,7 @@ def test_wing_root_loads_by_force_summation_converge_with_their_estimates():
         if name.startswith("root"):
             assert error < 1e-4 * reference.rms[name]
     assert r.rms_root_shear == r.rms["root_shear"]
-    modal = plain(wing, outputs=wing.outputs(), loads=None)  # EI w''(0), GJ theta'(0)
+    modal = plain(wing, modal=True)  # EI w''(0), GJ theta'(0)
     assert modal.rms["root_torque"] < 0.98 * reference.rms["root_torque"]
 
 
@@ -353,22 +357,21 @@ def test_wing_gust_meets_an_accuracy_by_doubling_the_modes():
     # RMS is within its estimate of it, and within the accuracy asked
     import dataclasses
 
-    from aerovib.aero.gust import _gust, _wing_plant
+    from aerovib.aero.random import _gust
 
     reference_wing = Wing(**GOLAND, structure="finite_elements", modes=16, damping_ratio=0.02)
-    plant = _wing_plant(reference_wing, "unsteady", True)
-    reference = _gust(plant, 100.0, "von_karman", 1.0, None, "exact")
+    reference = _gust(reference_wing, 100.0, "von_karman", 1.0, None, "exact", "unsteady", True)
     coarse = Wing(**GOLAND, modes=(1, 1), damping_ratio=0.02)
-    plain = wing_gust(coarse, speed=100.0)
+    plain = gust(coarse, speed=100.0)
     assert plain.accuracy is None and plain.accuracy_met is None
     assert plain.rms_error_estimates["tip_twist"] > 1e-2 * plain.rms["tip_twist"]
-    r = wing_gust(coarse, speed=100.0, accuracy=1e-2)
+    r = gust(coarse, speed=100.0, accuracy=1e-2)
     assert r.accuracy == 1e-2 and r.accuracy_met is True and r.estimate_modes == 8
     for name, rms in r.rms.items():
         error = abs(rms - reference.rms[name])
         assert error <= r.rms_error_estimates[name] <= 1e-2 * rms
     # buffet takes the same target
     f, p = [0.0, 50.0, 100.0], [100.0, 100.0, 0.0]
-    b = wing_buffet(dataclasses.replace(coarse), speed=60.0, frequencies=f, psd=p, accuracy=1e-2)
+    b = buffet(dataclasses.replace(coarse), speed=60.0, frequencies=f, psd=p, accuracy=1e-2)
     assert b.accuracy_met is True
     assert all(e <= 1e-2 * b.rms[n] for n, e in b.rms_error_estimates.items())

@@ -23,8 +23,8 @@ import scipy.integrate
 import scipy.linalg
 
 from aerovib import ModelError, loads, run
-from aerovib.aero import AeroelasticSystem, TypicalSection, solve_flutter
-from aerovib.aero.flutter import Aerodynamics
+from aerovib.aero import AeroelasticSystem, TypicalSection, Wing, solve_flutter
+from aerovib.aero.aerodynamics import Aerodynamics
 from aerovib.aero.servo import (
     Controller,
     Gains,
@@ -36,7 +36,6 @@ from aerovib.aero.servo import (
     state_space,
     to_statespace,
 )
-from aerovib.aero.wing import Wing
 from aerovib.cli import examples_dir
 
 HP = {"semichord": 0.5, "a": -0.2, "x_theta": 0.1, "mu": 20, "r2": 0.24, "sigma": 0.4}

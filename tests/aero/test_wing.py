@@ -30,10 +30,11 @@ import scipy.linalg
 import scipy.optimize
 
 from aerovib import ModelError, loads, run
-from aerovib.aero import AeroelasticSystem, TypicalSection, solve_flutter
-from aerovib.aero.flutter import Aerodynamics
+from aerovib.aero import AeroelasticSystem, TypicalSection, Wing, solve_flutter
+from aerovib.aero.aerodynamics import Aerodynamics
+from aerovib.aero.flutter import flutter
+from aerovib.aero.static import divergence, reversal
 from aerovib.aero.theodorsen import FlapGeometry
-from aerovib.aero.wing import Wing, wing_divergence, wing_flutter, wing_reversal
 from aerovib.cli import examples_dir
 
 GOLAND = {
@@ -59,7 +60,7 @@ def closed_form_divergence(gj, e, c, a0, length):
 )
 def test_uniform_wing_divergence_closed_form(changes, a0):
     wing = Wing(**(GOLAND | changes))
-    r = wing_divergence(wing)
+    r = divergence(wing)
     e = (wing.elastic_axis - 0.25) * wing.chord
     q_d = closed_form_divergence(wing.torsional_stiffness, e, wing.chord, a0, wing.semispan)
     assert r.divergence_dynamic_pressure == pytest.approx(q_d, rel=1e-10)
@@ -74,7 +75,7 @@ def test_uniform_wing_divergence_closed_form(changes, a0):
 
 def test_goland_divergence_speed():
     # Patil et al. (2001): 252 m/s
-    r = wing_divergence(Wing(**GOLAND))
+    r = divergence(Wing(**GOLAND))
     assert r.divergence_speed == pytest.approx(252.0, rel=2e-3)
 
 
@@ -123,7 +124,7 @@ def test_coupled_frequencies_converge_to_the_exact_solution():
 
 def single_mode_integrals(length):
     """A = int phi^2, B = int psi^2, C = int phi psi, and the stiffness integrals, by quad."""
-    from aerovib.aero.wing import bending_shapes, torsion_shapes
+    from aerovib.aero.wing_structure import bending_shapes, torsion_shapes
 
     y = np.linspace(0, length, 20001)
     phi, phi2 = bending_shapes(1, length, y)
@@ -178,7 +179,7 @@ def test_single_mode_wing_is_the_typical_section_weighted_by_the_mode_integrals(
     )
     speeds = np.linspace(0, 200, 201)
     reference = solve_flutter(weighted, speeds=speeds)
-    result = wing_flutter(wing, speed_max=200, convergence=False)
+    result = flutter(wing, speed_max=200, convergence=False)
     # the model's own sweep (flutter_speed itself is refined on more modes)
     assert result.modal_flutter_speed == pytest.approx(reference.flutter_speed, rel=1e-8)
     crossing = next(c for c in result.crossings if c["type"] == "flutter")
@@ -214,7 +215,7 @@ def test_goland_wing_flutter_against_published_values(goland_example):
     assert max(np.abs(w).max() / r.semichord, np.abs(t).max()) == pytest.approx(1.0, rel=1e-12)
     assert abs(w[0]) < 1e-12 and abs(t[0]) < 1e-12  # clamped root
     # the k method finds the same point (g = 0 there)
-    k = wing_flutter(Wing(**GOLAND), method="k", speed_max=200, convergence=False)
+    k = flutter(Wing(**GOLAND), method="k", speed_max=200, convergence=False)
     assert k.flutter_speed == pytest.approx(r.flutter_speed, rel=1e-6)
     assert k.flutter_frequency_rad_s == pytest.approx(r.flutter_frequency_rad_s, rel=1e-6)
 
@@ -260,7 +261,7 @@ def aileron_reversal_exact(y1, y2, chord_fraction):
 def test_aileron_reversal_against_the_exact_solution(start, end):
     exact = aileron_reversal_exact(start * 6.096, end * 6.096, 0.2)
     wing = Wing(**GOLAND, modes=(1, 24), aileron_start=start, aileron_end=end, aileron_chord=0.2)
-    r = wing_reversal(wing)
+    r = reversal(wing)
     assert r.reversal_dynamic_pressure == pytest.approx(exact, rel=1e-7)
     # the effectiveness falls from 1 through 0 at q_R
     assert r.aileron_effectiveness[0] == 1.0
@@ -366,10 +367,10 @@ kind = "reversal"
 
 def test_wing_methods_are_the_analyses():
     wing = Wing(**GOLAND, modes=(2, 2), aileron_start=0.6, aileron_end=0.9, aileron_chord=0.2)
-    assert wing.divergence().divergence_speed == wing_divergence(wing).divergence_speed
-    assert wing.reversal().reversal_speed == wing_reversal(wing).reversal_speed
+    assert wing.divergence().divergence_speed == divergence(wing).divergence_speed
+    assert wing.reversal().reversal_speed == reversal(wing).reversal_speed
     a = wing.flutter(speed_max=200, convergence=False).flutter_speed
-    assert a == wing_flutter(wing, speed_max=200, convergence=False).flutter_speed
+    assert a == flutter(wing, speed_max=200, convergence=False).flutter_speed
 
 
 @pytest.mark.parametrize(
@@ -409,19 +410,19 @@ def test_bad_input_names_the_key_and_the_rule(changes, key, message):
 def test_analysis_errors():
     wing = Wing(**GOLAND, damping_ratio=0.01)
     with pytest.raises(ModelError, match="aileron_start: is required for the reversal"):
-        wing_reversal(wing)
+        reversal(wing)
     with pytest.raises(ModelError, match="method: 'k' takes no structural damping_ratio"):
-        wing_flutter(wing, method="k")
+        flutter(wing, method="k")
     with pytest.raises(ModelError, match="method: 'p' needs aerodynamics"):
-        wing_flutter(wing, method="p")
+        flutter(wing, method="p")
     with pytest.raises(ModelError, match="speed_max: must exceed speed_min"):
-        wing_flutter(wing, speed_min=100, speed_max=50)
+        flutter(wing, speed_min=100, speed_max=50)
 
 
 def test_many_modes_track_by_the_hungarian_method():
     # beyond 7 modes the flutter solver assigns roots by the Hungarian method instead of
     # enumerating permutations: both maximize the summed MAC
-    from aerovib.aero.flutter import _assign, _injective_maps
+    from aerovib.aero.sweeps import _assign, _injective_maps
 
     rng = np.random.default_rng(3)
     for n, c in ((3, 3), (4, 6), (5, 5)):
@@ -432,7 +433,7 @@ def test_many_modes_track_by_the_hungarian_method():
         by_hungarian = _assign(mac, None, valid)
         assert np.array_equal(by_enumeration, by_hungarian)
     assert _injective_maps(8, 8) is None
-    r = wing_flutter(Wing(**GOLAND, modes=(4, 4)), speed_max=200, convergence=False)
+    r = flutter(Wing(**GOLAND, modes=(4, 4)), speed_max=200, convergence=False)
     assert r.flutter_speed == pytest.approx(136.9504, abs=5e-4)
 
 
@@ -443,7 +444,7 @@ def test_a_heavily_damped_root_without_a_p_k_match_is_aperiodic(semispan):
     # k = 0.17, only grazes zero): the p-k equation has no oscillatory solution there. The
     # fixed-point iteration crawls through that bottleneck; the bracketing search must report
     # the root as aperiodic instead of a convergence failure, whatever the round-off.
-    from aerovib.aero.flutter import _eig_candidates, _pk_state
+    from aerovib.aero.sweeps import _eig_candidates, _pk_state
 
     wing = Wing(
         **(GOLAND | {"semispan": semispan, "inertia_per_length": None}),
@@ -453,7 +454,7 @@ def test_a_heavily_damped_root_without_a_p_k_match_is_aperiodic(semispan):
         aileron_end=1.0,
         aileron_chord=0.25,
     )
-    r = wing_flutter(wing, speed_max=200, points=41)  # warnings are errors here
+    r = flutter(wing, speed_max=200, points=41)  # warnings are errors here
     assert r.unconverged_points == 0
     assert r.modal_flutter_speed == pytest.approx(136.80739223, rel=1e-9)  # 2+2 modes
     i = int(np.argmin(np.abs(r.speeds - 170.0)))
@@ -502,7 +503,7 @@ def test_tip_loss_divergence_is_refined_to_its_accuracy(structure):
     # within the accuracy asked, and the estimate bounds the true error
     exact = tip_loss_divergence_exact()
     assert exact == pytest.approx(59875.958, abs=2e-3)
-    r = wing_divergence(Wing(**GOLAND, tip_loss=True, structure=structure))
+    r = divergence(Wing(**GOLAND, tip_loss=True, structure=structure))
     error = abs(r.divergence_dynamic_pressure - exact)
     assert error <= r.divergence_dynamic_pressure_error_estimate
     assert r.accuracy_met and r.divergence_dynamic_pressure_error_estimate <= 1e-6 * exact
@@ -511,7 +512,7 @@ def test_tip_loss_divergence_is_refined_to_its_accuracy(structure):
     if structure == "assumed_modes":
         assert r.model_divergence_dynamic_pressure == pytest.approx(59884.89, abs=0.01)
         assert [c["torsion_modes"] for c in r.refinement] == [3, 6, 12, 24]
-    tight = wing_divergence(Wing(**GOLAND, tip_loss=True, structure=structure), accuracy=1e-9)
+    tight = divergence(Wing(**GOLAND, tip_loss=True, structure=structure), accuracy=1e-9)
     assert abs(tight.divergence_dynamic_pressure - exact) <= max(
         tight.divergence_dynamic_pressure_error_estimate, 1e-12 * exact
     )

@@ -26,7 +26,9 @@ import scipy.linalg
 import scipy.optimize
 
 from aerovib import ModelError, loads, run
-from aerovib.aero.wing import Wing, wing_divergence, wing_flutter
+from aerovib.aero import Wing
+from aerovib.aero.flutter import flutter
+from aerovib.aero.static import divergence, reversal
 from aerovib.continuous.bending_torsion import bending_torsion_model, mesh_nodes
 
 GOLAND = {
@@ -182,8 +184,8 @@ def test_point_mass_matches_between_the_two_structures_and_the_exact_solution():
 
 
 def test_uniform_goland_wing_flutter_is_the_same_with_finite_elements():
-    ritz = wing_flutter(Wing(**GOLAND), speed_max=200)
-    fe = wing_flutter(Wing(**GOLAND, structure="finite_elements"), speed_max=200)
+    ritz = flutter(Wing(**GOLAND), speed_max=200)
+    fe = flutter(Wing(**GOLAND, structure="finite_elements"), speed_max=200)
     assert fe.structure == "finite_elements"
     assert fe.flutter_speed == pytest.approx(ritz.flutter_speed, rel=1e-5)  # 136.95 m/s
     assert fe.flutter_frequency_rad_s == pytest.approx(ritz.flutter_frequency_rad_s, rel=1e-5)
@@ -201,7 +203,7 @@ def test_stepped_wing_flutter_and_divergence_converge_with_the_mesh():
         Wing(**STEPPED, structure="finite_elements", modes=6, elements=n, point_masses=[STORE])
         for n in (20, 40)
     ]
-    speeds = [wing_flutter(w, speed_max=400, convergence=False).flutter_speed for w in runs]
+    speeds = [flutter(w, speed_max=400, convergence=False).flutter_speed for w in runs]
     assert speeds[0] is not None and speeds[1] == pytest.approx(speeds[0], rel=1e-5)
     q = [w.divergence_dynamic_pressure() for w in runs]
     assert q[1] == pytest.approx(q[0], rel=1e-6)
@@ -238,7 +240,7 @@ def test_stepped_torsional_stiffness_divergence():
     errors = []
     for n in (10, 20):
         wing = Wing(**rest, structure="finite_elements", elements=n, stations=stations)
-        r = wing_divergence(wing)
+        r = divergence(wing)
         errors.append(r.divergence_dynamic_pressure / q_exact - 1)
     assert 0 < errors[1] < 1e-7
     assert math.log2(errors[0] / errors[1]) == pytest.approx(4.0, abs=0.3)
@@ -386,10 +388,10 @@ def test_flutter_error_estimates_bound_the_exact_strip_theory_error():
     # refined flutter speed's error estimate must bound its true error, where the old
     # convergence_change (between the two largest mode sets) understated the model's own
     masses = [(6.096, 40.0, 0.2, 1.0)]
-    assumed = wing_flutter(
+    assumed = flutter(
         Wing(**GOLAND, modes=(8, 8), point_masses=[GOLAND_STORE]), speed_max=300.0, points=61
     )
-    fe = wing_flutter(
+    fe = flutter(
         Wing(**GOLAND, structure="finite_elements", modes=10, point_masses=[GOLAND_STORE]),
         speed_max=300.0,
         points=61,
@@ -446,15 +448,15 @@ def test_hale_wing_of_patil_hodges_and_cesnik(shipped_example):
     beam = math.sqrt(2e4 / (0.75 * 16**4))
     torsion = math.pi / 32 * math.sqrt(1e4 / 0.1)
     assert w[:3] == pytest.approx([1.8751040687**2 * beam, 4.6940911330**2 * beam, torsion], 1e-9)
-    flutter, divergence = (a.result for a in r.analyses)
-    assert flutter.flutter_speed == pytest.approx(32.21, rel=0.01)
-    assert flutter.flutter_frequency_rad_s == pytest.approx(22.61, rel=0.012)
+    onset, diverged = (a.result for a in r.analyses)
+    assert onset.flutter_speed == pytest.approx(32.21, rel=0.01)
+    assert onset.flutter_frequency_rad_s == pytest.approx(22.61, rel=0.012)
     q_d = math.pi**2 * 1e4 / (4 * 0.25 * 1.0 * 2 * math.pi * 16**2)
-    assert divergence.divergence_speed == pytest.approx(math.sqrt(2 * q_d / 0.0889), rel=1e-9)
-    assert divergence.divergence_speed == pytest.approx(37.29, rel=0.005)
+    assert diverged.divergence_speed == pytest.approx(math.sqrt(2 * q_d / 0.0889), rel=1e-9)
+    assert diverged.divergence_speed == pytest.approx(37.29, rel=0.005)
     hale = dataclasses.replace(r.model.system, structure="finite_elements", modes=8)
-    fe = wing_flutter(hale, speed_max=45, convergence=False)
-    assert fe.flutter_speed == pytest.approx(flutter.flutter_speed, rel=1e-5)
+    fe = flutter(hale, speed_max=45, convergence=False)
+    assert fe.flutter_speed == pytest.approx(onset.flutter_speed, rel=1e-5)
 
 
 @pytest.mark.parametrize(
@@ -492,10 +494,10 @@ def test_gust_response_is_the_same_with_either_structure():
     # the two structural models converge to the same values (both Ritz bases of one beam).
     # (6, 5) assumed modes reach gust reduced frequencies past 1e9 in the integral's tail,
     # where C(k) takes its asymptotic form (tests/aero/test_theodorsen.py).
-    from aerovib.aero.gust import wing_gust
+    from aerovib.aero.random import gust
 
     results = [
-        wing_gust(Wing(**GOLAND, damping_ratio=0.02, **st), speed=100, scale_length=762)
+        gust(Wing(**GOLAND, damping_ratio=0.02, **st), speed=100, scale_length=762)
         for st in ({"modes": (6, 5)}, {"structure": "finite_elements", "modes": 10})
     ]
     tip = [r.rms_tip_displacement for r in results]
@@ -510,17 +512,17 @@ def test_fine_meshes_take_the_sparse_static_path(monkeypatch):
     # closed form q_D = pi^2 GJ / (4 e c a0 L^2) (H&P chapter 3). Unrefined, QZ and ARPACK
     # differ by 2.2e-8 on this stiff pencil; Newton's method on (K - q A0) x = 0 takes both
     # to round-off (5e-13 apart), and the mesh's own error is 2e-11 against the closed form
-    import aerovib.aero.wing as wing_module
+    import aerovib.aero.roots as roots_module
 
     keys = GOLAND | {"aileron_start": 0.6, "aileron_end": 0.9, "aileron_chord": 0.2}
     wing = Wing(**keys, structure="finite_elements", elements=150)  # 603 DOFs
-    assert wing.static.n > wing_module.STATIC_DENSE
-    sparse = wing_divergence(wing), wing_module.wing_reversal(wing)
+    assert wing.static.n > roots_module.DENSE
+    sparse = divergence(wing), reversal(wing)
     q_closed = math.pi**2 * 0.987e6 / (4 * 0.08 * 1.8288**2 * 2 * math.pi * 6.096**2)
     assert sparse[0].divergence_dynamic_pressure == pytest.approx(q_closed, rel=1e-9)
-    monkeypatch.setattr(wing_module, "STATIC_DENSE", 10_000)
+    monkeypatch.setattr(roots_module, "DENSE", 10_000)
     dense_wing = Wing(**keys, structure="finite_elements", elements=150)
-    dense = wing_divergence(dense_wing), wing_module.wing_reversal(dense_wing)
+    dense = divergence(dense_wing), reversal(dense_wing)
     assert dense[0].divergence_dynamic_pressure == pytest.approx(q_closed, rel=1e-9)
     assert sparse[0].divergence_dynamic_pressure == pytest.approx(
         dense[0].divergence_dynamic_pressure, rel=1e-10
@@ -597,8 +599,8 @@ def test_flutter_reports_the_divergence_of_every_dof():
     # DOF of the mesh), not from its 6 truncated modes (which gave 252.342 m/s); reference the
     # closed form q_D = pi^2 GJ / (4 e c a0 L^2) (H&P chapter 3), U_D = 252.27796 m/s
     wing = Wing(**GOLAND, structure="finite_elements")
-    r = wing_flutter(wing, speed_max=300.0, points=61, convergence=False)
+    r = flutter(wing, speed_max=300.0, points=61, convergence=False)
     q_closed = math.pi**2 * 0.987e6 / (4 * 0.08 * 1.8288**2 * 2 * math.pi * 6.096**2)
     assert r.divergence_speed == pytest.approx(math.sqrt(2 * q_closed / 1.225), rel=1e-8)
-    assert r.divergence_speed == wing_divergence(wing).divergence_speed
+    assert r.divergence_speed == divergence(wing).divergence_speed
     assert [c["type"] for c in r.crossings] == ["flutter", "divergence"]

@@ -1,69 +1,89 @@
-"""Aeroelasticity: Theodorsen's function, the typical section and the cantilever wing;
-divergence, reversal, flutter, gust response and buffeting, aeroservoelasticity.
+"""Aeroelasticity by phenomenon: divergence and reversal (:mod:`.static`), flutter
+(:mod:`.flutter`), gust and buffet responses (:mod:`.random`), aeroservoelasticity
+(:mod:`.servo`), each one function serving every model.
 
-One flutter solver (:func:`aerovib.aero.flutter.solve_flutter`: p, k and p-k methods on a
-generalized aerodynamic matrix Q(k)) serves every model; the typical section
-(:class:`TypicalSection`) builds its Q(k) from Theodorsen's theory, the wing (:class:`Wing`)
-by strip theory over its assumed modes.
+The models implement one contract, :class:`AeroelasticModel` (:mod:`.model`): the typical
+section (:class:`TypicalSection`, Theodorsen's Q(k)) and the cantilever wing (:class:`Wing`,
+strip theory over its assumed or finite-element modes). The flutter sweeps (p, k, p-k) are in
+:mod:`.sweeps`, the one plant they work on in :mod:`.aerodynamics`, the roots of
+det(A - q B) = 0 in :mod:`.roots`.
 """
 
-from .flutter import (
-    Aerodynamics,
-    AeroelasticSystem,
-    FlutterConvergenceWarning,
-    FlutterResult,
-    divergence_pressures,
-    k_sweep,
-    p_sweep,
-    pk_sweep,
-    solve_flutter,
-)
-from .gust import (
-    dryden_psd,
-    sears_function,
-    section_buffet,
-    section_gust,
-    von_karman_psd,
-    wing_buffet,
-    wing_gust,
-)
-from .section import SectionProperties, TypicalSection, flutter_analysis
+from typing import Any
+
+from .aerodynamics import Aerodynamics, AeroelasticSystem
+from .flutter import FlutterConvergenceWarning, FlutterResult, solve_flutter
+from .model import AeroelasticModel, StaticModel, default_speed_max
+from .random import BuffetResponse, GustResponse, buffet
+from .roots import positive_roots
+from .section import SectionProperties, TypicalSection
 from .servo import roger_fit, servo_analysis, simulate_analysis
-from .static import DivergenceResult, ReversalResult, divergence, reversal
+from .spectra import dryden_psd, sears_function, von_karman_psd
+from .static import (
+    DivergenceResult,
+    ReversalResult,
+    WingDivergenceResult,
+    WingReversalResult,
+    divergence,
+    reversal,
+)
+from .sweeps import k_sweep, p_sweep, pk_sweep
 from .theodorsen import FlapGeometry, theodorsen
-from .wing import Wing, wing_divergence, wing_flutter, wing_reversal
+from .wing import ConcentratedMass, Wing
+from .wing_results import WingFlutterResult, WingProperties
 
 __all__ = [
     "Aerodynamics",
+    "AeroelasticModel",
     "AeroelasticSystem",
+    "BuffetResponse",
+    "ConcentratedMass",
     "DivergenceResult",
     "FlapGeometry",
     "FlutterConvergenceWarning",
     "FlutterResult",
+    "GustResponse",
     "ReversalResult",
     "SectionProperties",
+    "StaticModel",
     "TypicalSection",
     "Wing",
+    "WingDivergenceResult",
+    "WingFlutterResult",
+    "WingProperties",
+    "WingReversalResult",
+    "buffet",
+    "default_speed_max",
     "divergence",
-    "divergence_pressures",
     "dryden_psd",
-    "flutter_analysis",
     "k_sweep",
     "p_sweep",
     "pk_sweep",
+    "positive_roots",
     "reversal",
     "roger_fit",
     "sears_function",
-    "section_buffet",
-    "section_gust",
     "servo_analysis",
     "simulate_analysis",
     "solve_flutter",
     "theodorsen",
     "von_karman_psd",
-    "wing_buffet",
-    "wing_divergence",
-    "wing_flutter",
-    "wing_gust",
-    "wing_reversal",
 ]
+
+_DEPRECATED = {
+    "flutter_analysis": "aerovib.aero.flutter:flutter",
+    "wing_flutter": "aerovib.aero.flutter:flutter",
+    "wing_divergence": "aerovib.aero.static:divergence",
+    "wing_reversal": "aerovib.aero.static:reversal",
+    "section_gust": "aerovib.aero.random:gust",
+    "wing_gust": "aerovib.aero.random:gust",
+    "section_buffet": "aerovib.aero.random:buffet",
+    "wing_buffet": "aerovib.aero.random:buffet",
+    "divergence_pressures": "aerovib.aero.roots:positive_roots",
+}
+
+
+def __getattr__(name: str) -> Any:
+    from ._deprecated import moved
+
+    return moved(__name__, name, _DEPRECATED)

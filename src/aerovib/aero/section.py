@@ -47,8 +47,8 @@ chapter 5); ``quasi_steady``: C = 1; ``unsteady``: Theodorsen's C(k) (or an appr
 
 from __future__ import annotations
 
-import dataclasses
 import math
+import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Annotated, Any, Literal
@@ -58,24 +58,17 @@ from pydantic import Field
 
 from ..errors import ModelError, Problem
 from ..results import Result, new_axes, value
-from ..schema import analysis, system
+from ..schema import system
 from ..units import quantity
-from .flutter import (
-    Aerodynamics,
-    AeroelasticSystem,
-    FlutterResult,
-    hysteretic_damping,
-    k_grid,
-    solve_flutter,
-)
+from .aerodynamics import Aerodynamics, AeroelasticSystem
+from .model import StaticModel
+from .spectra import sears_function
 from .theodorsen import FlapGeometry, theodorsen
 
 __all__ = [
     "SectionProperties",
     "TypicalSection",
     "aerodynamic_terms",
-    "flutter_analysis",
-    "flutter_setting_problems",
 ]
 
 CONVENTIONS = (
@@ -193,7 +186,7 @@ class TypicalSection:
             for key in required:
                 if getattr(self, key) is None:
                     problems.append(Problem(key, f"is required with the {form} inputs"))
-        if not problems and self.r2_value <= self.x_theta_value**2:
+        if not problems and self.gyration_ratio <= self.center_of_gravity_offset**2:
             key = "inertia" if dim else "r2"
             problems.append(
                 Problem(
@@ -229,22 +222,25 @@ class TypicalSection:
         return self.mu * math.pi * self.air_density * self.b**2
 
     @property
-    def x_theta_value(self) -> float:
+    def center_of_gravity_offset(self) -> float:
+        """x_theta: the centre of gravity aft of the elastic axis, in semichords."""
         if self.mass is not None:
             return (self.static_moment or 0.0) / (self.mass * self.b)
         return self.x_theta or 0.0
 
     @property
-    def r2_value(self) -> float:
+    def gyration_ratio(self) -> float:
+        """r^2 = I_theta / (m b^2), the radius of gyration squared in semichords squared."""
         return self.inertia / (self.mass * self.b**2) if self.mass is not None else self.r2
 
     @property
-    def mu_value(self) -> float:
+    def mass_ratio(self) -> float:
+        """mu = m / (pi rho b^2)."""
         return self.m / (math.pi * self.air_density * self.b**2)
 
     @property
     def i_theta(self) -> float:
-        return self.m * self.b**2 * self.r2_value
+        return self.m * self.b**2 * self.gyration_ratio
 
     @property
     def k_theta(self) -> float:
@@ -259,7 +255,8 @@ class TypicalSection:
         return self.m * (self.sigma * self.omega_theta) ** 2
 
     @property
-    def omega_theta_value(self) -> float:
+    def pitch_frequency(self) -> float:
+        """omega_theta = sqrt(k_theta / I_theta) [rad/s], the uncoupled pitch frequency."""
         return math.sqrt(self.k_theta / self.i_theta)
 
     @property
@@ -287,7 +284,7 @@ class TypicalSection:
     @property
     def mass_matrix(self) -> np.ndarray:
         m, b = self.m, self.b
-        s_t = m * b * self.x_theta_value
+        s_t = m * b * self.center_of_gravity_offset
         mat = np.array([[m, s_t], [s_t, self.i_theta]])
         if not self.flexible_flap:
             return mat
@@ -321,13 +318,15 @@ class TypicalSection:
         apparent_mass: bool = True,
         theodorsen_function: Literal["exact", "rt_jones", "wp_jones"] = "exact",
         coordinates: int | None = None,
+        control: bool = False,
     ) -> Aerodynamics:
-        """Q(k) on the section's coordinates (or the first ``coordinates`` of h, theta, beta)."""
+        """Q(k) on the section's coordinates (or the first ``coordinates`` of h, theta, beta);
+        ``control``: plus the column of the flap angle (a rigid flap driven as an input)."""
         t = self.aerodynamic_terms(apparent_mass)
         n = coordinates or len(self.coordinates)
-        sl = slice(0, n)
-        n0, n1, n2 = (t[key][sl, sl] for key in ("n0", "n1", "n2"))
-        r, w0, w1 = t["r"][sl], t["w0"][sl], t["w1"][sl]
+        rows, cols = slice(0, n), slice(0, n + 1 if control else n)
+        n0, n1, n2 = (t[key][rows, cols] for key in ("n0", "n1", "n2"))
+        r, w0, w1 = t["r"][rows], t["w0"][cols], t["w1"][cols]
         a0 = n0 + np.outer(r, w0)
         if model == "steady":
             return Aerodynamics.from_polynomial(a0, np.zeros_like(a0), np.zeros_like(a0), "steady")
@@ -356,9 +355,124 @@ class TypicalSection:
             air_density=self.air_density,
             coordinates=self.coordinates,
             scales=self.scales,
-            reference_frequency=self.omega_theta_value,
-            mode_names=tuple(self._mode_names()),
+            reference_frequency=self.pitch_frequency,
+            mode_names=tuple(self.mode_names()),
         )
+
+    # -- the model contract (aerovib.aero.model.AeroelasticModel) ------------------------
+    @property
+    def reference_semichord(self) -> float:
+        """b [m], the length of k = omega b / U."""
+        return self.b
+
+    @property
+    def reference_frequency(self) -> float:
+        """omega_theta [rad/s], the unit of the frequency ratios."""
+        return self.pitch_frequency
+
+    @property
+    def static(self) -> StaticModel:
+        """Steady thin-airfoil aerodynamics on (h, theta[, beta]) (:mod:`aerovib.aero.static`):
+        A0 = Q(0), a rigid flap's column, or a flexible flap's hinge spring."""
+        full = self.aerodynamics("steady", coordinates=3).polynomial[0]
+        n = len(self.coordinates)
+        pitch = np.eye(n)[1]  # a unit rigid angle of attack acts like pitch
+        lift = np.append(-full[0, :n], 0.0 if self.flexible_flap else -full[0, 2])
+        spring = None
+        if self.flexible_flap:  # the command acts through the hinge spring k_beta
+            spring = self.stiffness_matrix[2, 2] * np.eye(3)[2]
+        a0 = full[:n, :n]
+        return StaticModel(
+            stiffness=self.stiffness_matrix,
+            a0=a0,
+            a0_control=np.zeros(n) if self.flexible_flap else full[:n, 2],
+            lift=lift,
+            forces_per_angle=a0 @ pitch,
+            lift_per_angle=float(-a0[0] @ pitch),
+            pitch=pitch,
+            control_spring=spring,
+        )
+
+    def refined_divergence(self, accuracy: float = 1e-6) -> None:
+        """None: the section's own divergence pressure is exact (no truncation to refine)."""
+        return None
+
+    def gust_force(self, k: np.ndarray, sears: str = "exact") -> np.ndarray:
+        """Gust forces per unit q and unit w_g / U (m, n): the circulatory lift vector r times
+        the Sears function, phase at the leading edge (:func:`.spectra.sears_function`)."""
+        r = self.aerodynamic_terms()["r"][: len(self.coordinates)]
+        return sears_function(np.asarray(k, dtype=float), sears, "leading_edge")[:, None] * r
+
+    def buffet_force(self, center_of_pressure: float = 0.5) -> np.ndarray:
+        """Forces of a unit pressure on the chord acting at ``center_of_pressure`` (fraction of
+        chord from the LE): (-L, M_EA) = (-2b, 2b (x_ea - x_cp) 2b); no hinge moment."""
+        b = self.b
+        arm = ((self.a + 1) / 2 - center_of_pressure) * 2 * b
+        f = np.zeros(len(self.coordinates))
+        f[:2] = [-2 * b, 2 * b * arm]
+        return f
+
+    def outputs(self, position: float | None = None) -> dict[str, tuple[np.ndarray, str]]:
+        """Each coordinate: plunge [m], pitch [rad] (and flap [rad])."""
+        units = {"plunge": "m", "pitch": "rad", "flap": "rad"}
+        n = len(self.coordinates)
+        return {name: (np.eye(n)[i], units[name]) for i, name in enumerate(self.coordinates)}
+
+    def response_outputs(self) -> dict[str, tuple[np.ndarray, str]]:
+        """The outputs of a random response: each coordinate (:meth:`outputs`)."""
+        return self.outputs()
+
+    def refine_response(self, analyse: Any, accuracy: float | None = None) -> Any:
+        """``analyse(self)``: the section has no modal truncation to estimate."""
+        return analyse(self)
+
+    def sensor(self, position: float = 1.0) -> np.ndarray:
+        """Plunge and pitch, the measured (h, theta)."""
+        return np.eye(len(self.coordinates))[:2]
+
+    def disturbance(self, displacement: float, angle: float) -> np.ndarray:
+        """An initial plunge and pitch."""
+        x = np.zeros(len(self.coordinates))
+        x[0], x[1] = displacement, angle
+        return x
+
+    @property
+    def has_control_surface(self) -> bool:
+        """A flap (``flap_hinge``)."""
+        return self.flap_hinge is not None
+
+    def control_problems(self) -> list[Problem]:
+        """An actuator drives a rigid flap: a hinge spring is not taken."""
+        if self.flexible_flap:
+            return [Problem("flap_stiffness", "must be absent: the flap is driven by the actuator")]
+        return []
+
+    @property
+    def viscous_damping(self) -> str | None:
+        """The structural damping ratios of the springs, when any is given."""
+        return "structural damping ratios" if np.any(self.damping_matrix) else None
+
+    def refine_flutter(self, result: Any, system: Any, settings: Mapping[str, Any]) -> Any:
+        """The result as it is: the section has no modal truncation."""
+        return result
+
+    def analysis_problems(self, kind: str, settings: Mapping[str, Any]) -> list[Problem]:
+        """Keys only a wing takes; a flap for reversal; a flap inertia for flutter with a
+        flexible flap."""
+        problems = [
+            Problem(key, "is a wing's key (refinement of a truncated model), not a section's")
+            for key in ("accuracy", "convergence")
+            if settings.get(key) is not None
+        ]
+        if kind == "reversal" and self.flap is None:
+            problems.append(Problem("flap_hinge", "is required for the reversal analysis"))
+        if kind == "flutter" and self.flexible_flap and self.flap_inertia is None:
+            problems.append(
+                Problem(
+                    "flap_inertia", "is required for flutter with a flexible flap (flap_stiffness)"
+                )
+            )
+        return problems
 
     def _modes(self) -> tuple[np.ndarray, np.ndarray]:
         import scipy.linalg
@@ -366,7 +480,7 @@ class TypicalSection:
         w2, phi = scipy.linalg.eigh(self.stiffness_matrix, self.mass_matrix)
         return np.sqrt(w2), phi
 
-    def _mode_names(self) -> list[str]:
+    def mode_names(self) -> list[str]:
         """Each in-vacuo mode named by the spring it strains most (k_i phi_i^2)."""
         _, phi = self._modes()
         energy = np.diag(self.stiffness_matrix)[:, None] * phi**2
@@ -379,7 +493,7 @@ class TypicalSection:
     @property
     def reference_speed(self) -> float:
         """b omega_theta [m/s], the unit of the speed ratios."""
-        return self.b * self.omega_theta_value
+        return self.b * self.pitch_frequency
 
     def properties(self) -> SectionProperties:
         """Both forms of the inputs, the in-vacuo modes and the steady divergence speed."""
@@ -389,21 +503,21 @@ class TypicalSection:
         return SectionProperties(
             semichord=self.b,
             a=self.a,
-            x_theta=self.x_theta_value,
-            mu=self.mu_value,
-            r2=self.r2_value,
-            sigma=self.omega_h / self.omega_theta_value,
-            omega_theta_rad_s=self.omega_theta_value,
+            x_theta=self.center_of_gravity_offset,
+            mu=self.mass_ratio,
+            r2=self.gyration_ratio,
+            sigma=self.omega_h / self.pitch_frequency,
+            omega_theta_rad_s=self.pitch_frequency,
             omega_h_rad_s=self.omega_h,
             air_density=self.air_density,
             mass=self.m,
-            static_moment=self.m * self.b * self.x_theta_value,
+            static_moment=self.m * self.b * self.center_of_gravity_offset,
             inertia=self.i_theta,
             plunge_stiffness=self.k_h,
             pitch_stiffness=self.k_theta,
             reference_speed=self.reference_speed,
             coordinates=list(self.coordinates),
-            mode_names=self._mode_names(),
+            mode_names=self.mode_names(),
             natural_frequencies_rad_s=w,
             natural_frequencies_hz=w / (2 * math.pi),
             mode_shapes=(phi / np.max(np.abs(phi / self.scales[:, None]), axis=0)).T,
@@ -416,14 +530,10 @@ class TypicalSection:
             flap_moment_slope=flap.cm_beta if flap else None,
             conventions=CONVENTIONS,
             elastic_axis=self.a,
-            center_of_gravity=self.a + self.x_theta_value,
+            center_of_gravity=self.a + self.center_of_gravity_offset,
         )
 
-    # -- analyses as methods ----------------------------------------------------------------
-    def flutter(self, **settings: Any) -> FlutterResult:
-        """Flutter; see :func:`aerovib.aero.section.flutter_analysis`."""
-        return flutter_analysis(self, **settings)
-
+    # -- analyses as methods (the model-file kinds) ----------------------------------------
     def divergence(self, **settings: Any) -> Any:
         """Static divergence; see :func:`aerovib.aero.static.divergence`."""
         from .static import divergence
@@ -435,6 +545,66 @@ class TypicalSection:
         from .static import reversal
 
         return reversal(self, **settings)
+
+    def flutter(self, **settings: Any) -> Any:
+        """Flutter; see :func:`aerovib.aero.flutter.flutter`."""
+        from .flutter import flutter
+
+        return flutter(self, **settings)
+
+    def gust(self, **settings: Any) -> Any:
+        """Continuous turbulence; see :func:`aerovib.aero.random.gust`."""
+        from .random import gust
+
+        return gust(self, **settings)
+
+    def buffet(self, **settings: Any) -> Any:
+        """Buffeting; see :func:`aerovib.aero.random.buffet`."""
+        from .random import buffet
+
+        return buffet(self, **settings)
+
+    def servo(self, **settings: Any) -> Any:
+        """Flutter suppression; see :func:`aerovib.aero.servo.servo_analysis`."""
+        from .servo import servo_analysis
+
+        return servo_analysis(self, **settings)
+
+    def simulate(self, **settings: Any) -> Any:
+        """Time response; see :func:`aerovib.aero.servo.simulate_analysis`."""
+        from .servo import simulate_analysis
+
+        return simulate_analysis(self, **settings)
+
+    # -- deprecated names -------------------------------------------------------------------
+    @property
+    def x_theta_value(self) -> float:
+        """Deprecated: :attr:`center_of_gravity_offset`."""
+        return _deprecated(self, "x_theta_value", "center_of_gravity_offset")
+
+    @property
+    def r2_value(self) -> float:
+        """Deprecated: :attr:`gyration_ratio`."""
+        return _deprecated(self, "r2_value", "gyration_ratio")
+
+    @property
+    def mu_value(self) -> float:
+        """Deprecated: :attr:`mass_ratio`."""
+        return _deprecated(self, "mu_value", "mass_ratio")
+
+    @property
+    def omega_theta_value(self) -> float:
+        """Deprecated: :attr:`pitch_frequency`."""
+        return _deprecated(self, "omega_theta_value", "pitch_frequency")
+
+
+def _deprecated(section: TypicalSection, old: str, new: str) -> Any:
+    warnings.warn(
+        f"TypicalSection.{old} is deprecated: use TypicalSection.{new}",
+        DeprecationWarning,
+        stacklevel=3,
+    )
+    return getattr(section, new)
 
 
 def aerodynamic_terms(
@@ -499,10 +669,7 @@ _NO_FLAP = _NoFlap()
 
 
 def _steady_divergence(section: TypicalSection) -> float | None:
-    from .flutter import divergence_pressures
-
-    a0 = section.aerodynamics("steady").polynomial[0]
-    q = divergence_pressures(section.stiffness_matrix, a0)
+    q, _ = section.static.divergence()
     return float(q[0]) if q.size else None
 
 
@@ -575,154 +742,16 @@ class SectionProperties(Result):
         return ax
 
 
-def _default_speed_max(section: TypicalSection) -> float:
-    return 3.0 * section.reference_speed * math.sqrt(section.mu_value * section.r2_value)
+def __getattr__(name: str) -> Any:
+    from ._deprecated import moved
 
-
-StructuralDamping = (
-    quantity("dimensionless", "nonnegative") | list[quantity("dimensionless", "nonnegative")]
-)
-"""``structural_damping``: g of every mode, or one g per in-vacuo mode."""
-
-
-def with_structural_damping(system: AeroelasticSystem, g: float | list[float]):
-    """``system`` with the hysteretic damping G of g (:func:`.flutter.hysteretic_damping`)."""
-    hysteretic = hysteretic_damping(system.mass, system.stiffness, g)
-    return system if hysteretic is None else dataclasses.replace(system, hysteretic=hysteretic)
-
-
-def flutter_setting_problems(
-    settings: Mapping[str, Any],
-    speed_max: float,
-    damping: str | None = None,
-    modes: int | None = None,
-) -> list[Problem]:
-    """The cross-key rules of a flutter analysis's settings, for any system (model.schema).
-
-    ``method = "p"`` needs aerodynamics without C(k) (steady or quasi-steady), ``"k"`` forces
-    that depend on k, and no structural damping (``damping`` names the system's, when it has
-    some); ``speed_max`` (the one used: given, or the system's default) exceeds
-    ``speed_min``; ``structural_damping`` is one number or one per mode (``modes``), and
-    not with ``"p"``.
-    """
-    method, aerodynamics = settings["method"], settings["aerodynamics"]
-    problems = []
-    if method == "p" and aerodynamics == "unsteady":
-        problems.append(
-            Problem("method", "'p' needs aerodynamics = 'steady' or 'quasi_steady' (use 'pk')")
-        )
-    if method == "k" and aerodynamics == "steady":
-        problems.append(
-            Problem("method", "'k' needs forces that depend on k ('quasi_steady', 'unsteady')")
-        )
-    if method == "k" and damping is not None:
-        problems.append(Problem("method", f"'k' takes no {damping} (use 'pk')"))
-    g = np.atleast_1d(np.asarray(settings.get("structural_damping", 0.0), dtype=float))
-    if method == "p" and np.any(g):
-        problems.append(Problem("method", "'p' takes no structural_damping (use 'pk' or 'k')"))
-    if modes is not None and g.size not in (1, modes):
-        problems.append(
-            Problem(
-                "structural_damping",
-                f"must be one number or one per mode ({modes} modes, got {g.size})",
-            )
-        )
-    low = settings["speed_min"]
-    if speed_max <= low:
-        problems.append(Problem("speed_max", f"must exceed speed_min ({low:g} m/s)"))
-    return problems
-
-
-def _speed_max(section: TypicalSection, speed_max: float | None) -> float:
-    """The end of the sweep: given, or 3 b omega_theta sqrt(mu r2)."""
-    return speed_max if speed_max is not None else _default_speed_max(section)
-
-
-def _flutter_problems(system: TypicalSection, settings: Mapping[str, Any]) -> list[Problem]:
-    """The flutter settings (:func:`flutter_setting_problems`), and a flap inertia for a
-    flexible flap."""
-    damping = "structural damping ratios" if np.any(system.damping_matrix) else None
-    top = _speed_max(system, settings["speed_max"])
-    problems = flutter_setting_problems(settings, top, damping, len(system.coordinates))
-    if system.flexible_flap and system.flap_inertia is None:
-        problems.append(
-            Problem("flap_inertia", "is required for flutter with a flexible flap (flap_stiffness)")
-        )
-    return problems
-
-
-@analysis(check=_flutter_problems)
-def flutter_analysis(
-    system: TypicalSection,
-    *,
-    method: Literal["p", "k", "pk"] = "pk",
-    aerodynamics: Literal["steady", "quasi_steady", "unsteady"] = "unsteady",
-    apparent_mass: bool = True,
-    theodorsen_function: Literal["exact", "rt_jones", "wp_jones"] = "exact",
-    speed_min: quantity("velocity", "nonnegative") = 0.0,
-    speed_max: quantity("velocity", "positive") | None = None,
-    points: Annotated[int, Field(ge=2, le=1_000_000)] = 201,
-    tolerance: Annotated[float, Field(gt=0, lt=0.1)] = 1e-10,
-    max_iterations: Annotated[int, Field(ge=1, le=10_000)] = 100,
-    structural_damping: StructuralDamping = 0.0,
-) -> FlutterResult:
-    """Flutter (and divergence) of a typical section by the p, k or p-k method.
-
-    Parameters
-    ----------
-    system : TypicalSection
-    method : {"pk", "p", "k"}
-        ``p``: exact eigenvalues with steady or quasi-steady aerodynamics; ``k``: V-g with
-        artificial structural damping (no viscous damping; not with steady aerodynamics,
-        whose forces do not depend on k, so that g = 0 says nothing); ``pk``: iteration on
-        k per speed and mode (any aerodynamics).
-    aerodynamics : {"unsteady", "quasi_steady", "steady"}
-        Theodorsen's C(k); C = 1; or the steady lift 2 pi rho U^2 b theta.
-    apparent_mass : bool
-        Keep the apparent-mass (acceleration) terms (quasi-steady and unsteady).
-    theodorsen_function : {"exact", "rt_jones", "wp_jones"}
-        C(k) exact, or R.T. Jones's or W.P. Jones's approximation.
-    speed_min : float or str [m/s]
-        Lowest speed of the sweep (default 0).
-    speed_max : float or str [m/s], optional
-        Highest speed (default 3 b omega_theta sqrt(mu r2)).
-    points : int
-        Speeds in the sweep (k method: reduced frequencies).
-    tolerance : float
-        p-k convergence in k (relative).
-    max_iterations : int
-        p-k iterations per point.
-    structural_damping : float or list of float
-        Structural (hysteretic) damping g: one for every mode (the stiffness K (1 + i g)), or
-        one per in-vacuo mode, lowest first. The k method takes K + iG as it is; the p-k
-        method the equivalent viscous damping G / omega (H&P chapter 5); not with ``p``.
-
-    Returns
-    -------
-    FlutterResult
-        ``flutter_speed``, ``flutter_speed_ratio``, ``flutter_frequency_rad_s``,
-        ``reduced_frequency``, ``crossings``, ``hump_modes``, ``divergence_speed``, and the
-        V-g / V-f curves (``speeds``, ``damping``, ``frequencies_rad_s``, one list per mode).
-
-    Examples
-    --------
-    >>> s = TypicalSection(semichord=1, a=-0.2, x_theta=0.1, mu=20, r2=0.24, sigma=0.4,
-    ...                    omega_theta=1)
-    >>> r = flutter_analysis(s, method="p", aerodynamics="steady", speed_max=3)
-    >>> round(r.flutter_speed_ratio, 4), round(r.divergence_speed_ratio, 4)
-    (1.8425, 2.8284)
-    """
-    top = _speed_max(system, speed_max)
-    aero = system.aeroelastic_system(
-        model=aerodynamics, apparent_mass=apparent_mass, theodorsen_function=theodorsen_function
-    )
-    aero = with_structural_damping(aero, structural_damping)
-    speeds = np.linspace(speed_min, top, points)
-    return solve_flutter(
-        aero,
-        method=method,
-        speeds=speeds,
-        reduced_frequencies=k_grid(aero, speed_min, top, points) if method == "k" else None,
-        tolerance=tolerance,
-        max_iterations=max_iterations,
+    return moved(
+        __name__,
+        name,
+        {
+            "flutter_analysis": "aerovib.aero.flutter:flutter",
+            "flutter_setting_problems": "aerovib.aero.flutter:flutter_setting_problems",
+            "with_structural_damping": "aerovib.aero.aerodynamics:with_structural_damping",
+            "StructuralDamping": "aerovib.aero.aerodynamics:StructuralDamping",
+        },
     )

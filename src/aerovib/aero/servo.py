@@ -63,9 +63,11 @@ from ..mdof.statespace import StateSpace
 from ..results import Result, new_axes, value
 from ..schema import CONFIG, analysis
 from ..units import quantity
-from .flutter import AeroelasticSystem, FlutterResult, solve_flutter
-from .gust import KUSSNER, sears_function
+from .aerodynamics import AeroelasticSystem
+from .flutter import FlutterResult, solve_flutter
+from .model import default_speed_max
 from .section import TypicalSection
+from .spectra import KUSSNER
 from .wing import Wing
 
 __all__ = [
@@ -184,30 +186,54 @@ ControllerTable = Annotated[Controller, AfterValidator(_table)]
 # -- the plant ------------------------------------------------------------------------------
 @dataclass(frozen=True, eq=False)
 class ControlPlant:
-    """An aeroelastic model with a control surface, in its own coordinates x (n).
+    """A model's aeroelastic system with its control surface, in its own coordinates x (n).
 
-    ``aerodynamics(k)`` is Q (m, n, n + 1), the last column the control angle;
-    ``gust(k)`` the gust forces (m, n) per unit dynamic pressure and unit w_g / U;
-    ``sensor`` (2, n) gives h and theta at the sensor; ``outputs`` name -> (row, unit).
+    ``system`` is the model's :class:`AeroelasticSystem` (M, C, K, Q(k), b, rho: the p-k
+    reference of the fit); ``aerodynamics(k)`` is Q (m, n, n + 1), the last column the
+    control angle; ``gust(k)`` the gust forces (m, n) per unit dynamic pressure and unit
+    w_g / U; ``sensor`` (2, n) gives h and theta at the sensor; ``outputs`` name -> (row,
+    unit).
     """
 
-    mass: np.ndarray
-    stiffness: np.ndarray
-    damping: np.ndarray
+    system: AeroelasticSystem
     aerodynamics: Callable[[np.ndarray], np.ndarray]
     gust: Callable[[np.ndarray], np.ndarray]
-    semichord: float
-    air_density: float
-    coordinates: tuple[str, ...]
     sensor: np.ndarray
     outputs: dict
-    flutter_system: AeroelasticSystem
     default_speed_max: float
     has_control: bool = True
 
     @property
+    def mass(self) -> np.ndarray:
+        return self.system.mass
+
+    @property
+    def stiffness(self) -> np.ndarray:
+        return self.system.stiffness
+
+    @property
+    def damping(self) -> np.ndarray:
+        return self.system.damping_matrix
+
+    @property
+    def semichord(self) -> float:
+        return self.system.semichord
+
+    @property
+    def air_density(self) -> float:
+        return self.system.air_density
+
+    @property
+    def coordinates(self) -> tuple[str, ...]:
+        return self.system.coordinates
+
+    @property
+    def flutter_system(self) -> AeroelasticSystem:
+        return self.system
+
+    @property
     def n(self) -> int:
-        return self.mass.shape[0]
+        return self.system.n
 
 
 def control_plant(
@@ -215,63 +241,25 @@ def control_plant(
     sensor_position: float = 1.0,
     theodorsen_function: Literal["exact", "rt_jones", "wp_jones"] = "exact",
 ) -> ControlPlant:
-    """The control plant of a typical section (rigid flap) or a wing (aileron).
+    """The control plant of any aeroelastic model (a section's rigid flap, a wing's aileron).
 
     Without a control surface the control column of Q is zero (open loop only).
     ``sensor_position``: where along the span (fraction) a wing's h and theta are measured;
     ``theodorsen_function``: C(k) exact or one of its rational approximations.
     """
-    if isinstance(system, Wing):
-        full = system.aerodynamics(control=True, theodorsen_function=theodorsen_function)
-        rows = system.outputs(sensor_position)
-        sensor = np.stack([rows["tip_displacement"][0], rows["tip_twist"][0]])
-        return ControlPlant(
-            mass=system.mass_matrix,
-            stiffness=system.stiffness_matrix,
-            damping=system.damping_matrix,
-            aerodynamics=full.matrix,
-            gust=lambda k: system.gust_force(k, "kussner"),
-            semichord=system.reference_semichord,
-            air_density=system.air_density,
-            coordinates=system.coordinates,
-            sensor=sensor,
-            outputs=system.outputs(),
-            flutter_system=system.aeroelastic_system(theodorsen_function=theodorsen_function),
-            default_speed_max=_flutter_speed_max(system),
-            has_control=_has_control(system),
-        )
-    problems = _surface_problems(system)
+    problems = system.control_problems()
     if problems:
         raise ModelError(problems)
-    full = system.aerodynamics("unsteady", coordinates=3, theodorsen_function=theodorsen_function)
-    r = system.aerodynamic_terms()["r"][:2]
+    full = system.aerodynamics(control=True, theodorsen_function=theodorsen_function)
     return ControlPlant(
-        mass=system.mass_matrix,
-        stiffness=system.stiffness_matrix,
-        damping=system.damping_matrix,
-        aerodynamics=lambda k: full.matrix(k)[:, :2, :],
-        gust=lambda k: sears_function(k, "kussner", "leading_edge")[:, None] * r,
-        semichord=system.b,
-        air_density=system.air_density,
-        coordinates=system.coordinates,
-        sensor=np.eye(2),
-        outputs={"plunge": (np.array([1.0, 0.0]), "m"), "pitch": (np.array([0.0, 1.0]), "rad")},
-        flutter_system=system.aeroelastic_system(theodorsen_function=theodorsen_function),
-        default_speed_max=_flutter_speed_max(system),
-        has_control=_has_control(system),
+        system=system.aeroelastic_system(theodorsen_function=theodorsen_function),
+        aerodynamics=full.matrix,
+        gust=lambda k: system.gust_force(k, "kussner"),
+        sensor=system.sensor(sensor_position),
+        outputs=system.outputs(),
+        default_speed_max=default_speed_max(system),
+        has_control=system.has_control_surface,
     )
-
-
-def _has_control(system: TypicalSection | Wing) -> bool:
-    """A control surface: a wing's aileron, a section's flap."""
-    return system.has_aileron if isinstance(system, Wing) else system.flap_hinge is not None
-
-
-def _surface_problems(system: TypicalSection | Wing) -> list[Problem]:
-    """A section's flap is rigid: the actuator drives it."""
-    if isinstance(system, TypicalSection) and system.flexible_flap:
-        return [Problem("flap_stiffness", "must be absent: the flap is driven by the actuator")]
-    return []
 
 
 def _law_problems(has_control: bool, gains: Any, controller: Any) -> list[Problem]:
@@ -289,20 +277,12 @@ def _check_control(plant: ControlPlant, gains: Any, controller: Any) -> None:
         raise ModelError(problems)
 
 
-def _flutter_speed_max(system: TypicalSection | Wing) -> float:
-    """The flutter analysis's default end of the sweep, for a section or a wing."""
-    if isinstance(system, Wing):
-        from .wing import _default_speed_max as default
-    else:
-        from .section import _default_speed_max as default
-    return default(system)
-
-
 def _control_problems(system: TypicalSection | Wing, settings: Mapping[str, Any]) -> list[Problem]:
-    """The cross-key rules of the servo and simulate analyses (see model.schema): a rigid flap,
-    a control surface for a feedback law."""
-    problems = _surface_problems(system)
-    return problems + _law_problems(_has_control(system), settings["gains"], settings["controller"])
+    """The cross-key rules of the servo and simulate analyses (see model.schema): a surface an
+    actuator can drive (the model's rule), a control surface for a feedback law."""
+    problems = system.control_problems()
+    has = system.has_control_surface
+    return problems + _law_problems(has, settings["gains"], settings["controller"])
 
 
 def _servo_problems(system: TypicalSection | Wing, settings: Mapping[str, Any]) -> list[Problem]:
@@ -312,7 +292,7 @@ def _servo_problems(system: TypicalSection | Wing, settings: Mapping[str, Any]) 
     if problems:
         return problems
     top = settings["speed_max"]
-    top = top if top is not None else _flutter_speed_max(system)
+    top = top if top is not None else default_speed_max(system)
     low = settings["speed_min"] if settings["speed_min"] is not None else top / 100
     if top <= low:
         problems.append(Problem("speed_max", f"must exceed speed_min ({low:g} m/s)"))
@@ -1044,10 +1024,7 @@ def simulate_analysis(
     u = np.stack([np.zeros(points), w], axis=1)
     x0 = np.zeros(ss.A.shape[0])
     n = plant.n
-    if isinstance(system, Wing):
-        x0[:n] = system.disturbance(initial_displacement, initial_angle)
-    else:
-        x0[0], x0[1] = initial_displacement, initial_angle
+    x0[:n] = system.disturbance(initial_displacement, initial_angle)
     x = simulate(ss, u, float(t[1] - t[0]), x0)
     y = x @ ss.C.T
     names = list(plant.outputs)

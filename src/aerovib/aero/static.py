@@ -1,4 +1,4 @@
-r"""Static aeroelasticity of the typical section: divergence, control reversal, effectiveness.
+r"""Static aeroelasticity of every model: divergence, control reversal, effectiveness.
 
 Steady thin-airfoil aerodynamics, f = q A0 x (A0 = Q(0) of :mod:`aerovib.aero.section`),
 against the springs K::
@@ -27,6 +27,13 @@ pencil [[K - q A0, e_beta], [l^T, 0]], found in the same way as divergence.
 
 Collar's triangle: both are static, aerodynamic and elastic forces only (no inertia);
 flutter joins the inertial forces to them.
+
+The same two functions serve every model (:class:`aerovib.aero.model.AeroelasticModel`)
+through its static model (:class:`aerovib.aero.model.StaticModel`): the typical section's
+(h, theta[, beta]) with the closed forms above, and the wing's assumed modes or every DOF of
+its finite-element mesh, where the output of aileron reversal is the rolling moment about
+the root (H&P chapter 3, with strip theory) and the uniform wing's closed form is
+q_D = pi^2 GJ / (4 e c a0 L^2), e = (x_ea - 1/4) c.
 """
 
 from __future__ import annotations
@@ -37,22 +44,24 @@ from dataclasses import dataclass
 from typing import Annotated, Any
 
 import numpy as np
-import scipy.linalg
 from pydantic import Field
 
 from ..errors import Problem
 from ..results import Result, new_axes, value
 from ..schema import analysis
 from ..units import quantity
-from .flutter import divergence_pressures
+from .model import static_speeds
 from .section import TypicalSection
+from .wing import Wing
 
 __all__ = [
     "DivergenceResult",
     "ReversalResult",
+    "StaticResult",
+    "WingDivergenceResult",
+    "WingReversalResult",
     "divergence",
     "reversal",
-    "reversal_pressures",
 ]
 
 DIVERGENCE_NOTE = (
@@ -67,56 +76,40 @@ REVERSAL_NOTE = (
     "the section nose down, taking lift away; the effectiveness falls with q, is 0 at q_R and "
     "negative beyond (the control acts the wrong way)"
 )
+WING_DIVERGENCE_NOTE = (
+    "static (Collar's triangle: aerodynamic and elastic forces, no inertia): the lift "
+    "at the quarter chord, ahead of the elastic axis, twists the wing nose up and adds "
+    "lift; at q_D the torsional stiffness no longer holds it"
+)
+WING_REVERSAL_NOTE = (
+    "static (Collar's triangle: aerodynamic and elastic forces, no inertia): the "
+    "aileron's lift comes with a nose-down moment that twists the wing nose down and "
+    "takes lift away; the rolling power falls with q, is 0 at q_R and reversed beyond"
+)
 
 
-def reversal_pressures(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Positive real finite q with det(A - q B) = 0, ascending (a bordered pencil)."""
-    lam = scipy.linalg.eigvals(a, b)
-    lam = lam[np.isfinite(lam)]
-    real = lam[(np.abs(lam.imag) <= 1e-9 * np.abs(lam)) & (lam.real > 0)].real
-    return np.sort(real)
-
-
-def _solve(stack: np.ndarray, rhs: np.ndarray) -> np.ndarray:
-    """Stacked solves, with NaN where a matrix is singular (at a divergence pressure)."""
-    try:
-        return np.linalg.solve(stack, rhs[..., None])[..., 0]
-    except np.linalg.LinAlgError:
-        out = np.full(rhs.shape, np.nan)
-        for i in range(stack.shape[0]):
-            try:
-                out[i] = np.linalg.solve(stack[i], rhs[i])
-            except np.linalg.LinAlgError:
-                pass
-        return out
-
-
-def _speeds(section: TypicalSection, top: float | None, pressures: list, points: int):
-    if top is None:
-        known = [math.sqrt(2 * q / section.air_density) for q in pressures if q]
-        top = 1.5 * max(known) if known else 3.0 * section.reference_speed
-    speeds = np.linspace(0.0, top, points)
-    return speeds, 0.5 * section.air_density * speeds**2
-
-
-def _speed(section: TypicalSection, q: float | None) -> float | None:
-    return math.sqrt(2 * q / section.air_density) if q is not None else None
-
-
+# -- results ------------------------------------------------------------------------------
 @dataclass(frozen=True)
-class DivergenceResult(Result):
-    """Static divergence of a typical section (docs/model-reference.md, ``divergence``)."""
+class StaticResult(Result):
+    """The keys that every static result shares: the critical pressures and the curves."""
 
     divergence_speed: float | None = value("m/s", "U_D (null: no divergence)")
     divergence_dynamic_pressure: float | None = value("Pa", "q_D")
-    divergence_speed_ratio: float | None = value("", "U_D / (b omega_theta)")
-    phenomenon: str = value("", "which forces, and which way it goes")
+    reference_speed: float = value("m/s", "b_ref omega_ref, the unit of the speed ratios")
     speeds: np.ndarray = value("m/s", "speeds of the curves")
     dynamic_pressures: np.ndarray = value("Pa", "rho U^2 / 2")
-    lift_effectiveness: np.ndarray = value("", "elastic lift / rigid lift at an angle alpha_0")
+    lift_effectiveness: np.ndarray = value("", "elastic lift / rigid lift")
+    phenomenon: str = value("", "which forces, and which way it goes")
+
+
+@dataclass(frozen=True)
+class DivergenceResult(StaticResult):
+    """Static divergence of a typical section (docs/model-reference.md, ``divergence``)."""
+
+    divergence_speed_ratio: float | None = value("", "U_D / (b omega_theta)")
     twist_per_angle: np.ndarray = value("", "elastic twist theta / alpha_0")
     lift_per_angle: np.ndarray = value("N/(m rad)", "elastic lift per unit span / alpha_0")
-    reference_speed: float = value("m/s", "b omega_theta", table=False)
+    phenomenon: str = value("", "which forces, and which way it goes", default=DIVERGENCE_NOTE)
 
     def figures(self) -> dict[str, Any]:
         return {"lift_effectiveness": self.plot, "twist": self.plot_twist}
@@ -145,25 +138,19 @@ class DivergenceResult(Result):
 
 
 @dataclass(frozen=True)
-class ReversalResult(Result):
+class ReversalResult(StaticResult):
     """Control reversal of a typical section with a flap (docs/model-reference.md, ``reversal``)."""
 
     reversal_speed: float | None = value("m/s", "U_R (null: none)")
     reversal_dynamic_pressure: float | None = value("Pa", "q_R")
     reversal_speed_ratio: float | None = value("", "U_R / (b omega_theta)")
-    divergence_speed: float | None = value("m/s", "U_D of the same section")
-    divergence_dynamic_pressure: float | None = value("Pa", "q_D")
     flap_lift_slope: float = value("1/rad", "c_l_beta = 2 T10")
     flap_moment_slope: float = value("1/rad", "c_m_beta about the quarter chord")
     flexible_flap: bool = value("", "a hinge spring between command and flap")
-    phenomenon: str = value("", "which forces, and which way it goes")
-    speeds: np.ndarray = value("m/s", "speeds of the curves")
-    dynamic_pressures: np.ndarray = value("Pa", "rho U^2 / 2")
-    lift_effectiveness: np.ndarray = value("", "aileron effectiveness: L / L_rigid per flap angle")
     twist_per_flap_angle: np.ndarray = value("", "elastic twist theta / beta_c")
     flap_angle_per_command: np.ndarray = value("", "beta / beta_c (1: rigid flap)")
     lift_per_flap_angle: np.ndarray = value("N/(m rad)", "lift per unit span / beta_c")
-    reference_speed: float = value("m/s", "b omega_theta", table=False)
+    phenomenon: str = value("", "which forces, and which way it goes", default=REVERSAL_NOTE)
 
     def plot(self, ax: Any = None) -> Any:
         """Aileron effectiveness against speed ratio, with U_R and U_D."""
@@ -192,26 +179,166 @@ def _plot_curve(result, y, label, ax, marks, limits):
     return ax
 
 
-@analysis
+@dataclass(frozen=True)
+class WingDivergenceResult(StaticResult):
+    """Static divergence of a wing (docs/model-reference.md, ``divergence``)."""
+
+    divergence_speed_ratio: float | None = value("", "U_D / (b_ref omega_ref)")
+    divergence_dynamic_pressure_error_estimate: float | None = value(
+        "Pa", "bound on the error of q_D against converged strip theory (Richardson)"
+    )
+    divergence_speed_error_estimate: float | None = value("m/s", "the same for U_D")
+    model_divergence_dynamic_pressure: float | None = value(
+        "Pa", "q_D of the model's own static coordinates (the curves)"
+    )
+    divergence_dynamic_pressure_extrapolated: float | None = value(
+        "Pa", "Richardson extrapolation of the refinement"
+    )
+    convergence_rate: float | None = value("", "observed rate per halving of the refinement")
+    accuracy: float | None = value("", "relative accuracy asked of q_D")
+    accuracy_met: bool | None = value("", "the error estimate <= accuracy q_D")
+    refinement: list = value(
+        "", "q_D on each finer static model (modes doubled, or elements halved)", default=None
+    )
+    closed_form_dynamic_pressure: float | None = value(
+        "Pa", "pi^2 GJ / (4 e c a0 L^2) (uniform wing)"
+    )
+    tip_twist_per_angle: np.ndarray = value("", "elastic tip twist / alpha_0")
+    positions: np.ndarray = value("m", "spanwise positions of the divergence shape")
+    divergence_twist: np.ndarray | None = value("", "twist shape at divergence, tip = 1")
+    phenomenon: str = value("", "which forces, and which way it goes", default=WING_DIVERGENCE_NOTE)
+
+    def figures(self) -> dict[str, Any]:
+        figs = {"lift_effectiveness": self.plot}
+        if self.divergence_twist is not None:
+            figs["divergence_shape"] = self.plot_shape
+        return figs
+
+    def plot(self, ax: Any = None) -> Any:
+        """Lift effectiveness against speed, with U_D."""
+        ax = new_axes(ax)
+        ax.plot(self.speeds, _finite(self.lift_effectiveness), "C0")
+        _mark(ax, [("U_D", self.divergence_speed)], self.speeds[-1], 5.4)
+        ax.axhline(0, color="0.5", lw=0.8)
+        ax.set_ylim(-2, 6)
+        ax.set_xlabel("U [m/s]")
+        ax.set_ylabel("lift effectiveness L / L_rigid")
+        ax.set_title("Wing divergence")
+        return ax
+
+    def plot_shape(self, ax: Any = None) -> Any:
+        """The twist along the span at divergence."""
+        ax = new_axes(ax)
+        ax.plot(self.positions, self.divergence_twist, "C3")
+        ax.set_xlabel("span y [m]")
+        ax.set_ylabel("θ / θ_tip")
+        ax.set_title("Divergence shape")
+        return ax
+
+
+@dataclass(frozen=True)
+class WingReversalResult(StaticResult):
+    """Aileron reversal of a wing (docs/model-reference.md, ``reversal``)."""
+
+    reversal_speed: float | None = value("m/s", "U_R: rolling moment of the aileron = 0")
+    reversal_dynamic_pressure: float | None = value("Pa", "q_R")
+    reversal_speed_ratio: float | None = value("", "U_R / (b_ref omega_ref)")
+    lift_reversal_speed: float | None = value("m/s", "where the aileron's total lift = 0")
+    aileron_start: float = value("", "span fraction")
+    aileron_end: float = value("", "span fraction")
+    aileron_chord: float = value("", "fraction of chord")
+    aileron_effectiveness: np.ndarray = value("", "rolling moment / rigid rolling moment")
+    rolling_moment_per_angle: np.ndarray = value("N m/rad", "root rolling moment / beta")
+    phenomenon: str = value("", "which forces, and which way it goes", default=WING_REVERSAL_NOTE)
+
+    def plot(self, ax: Any = None) -> Any:
+        """Aileron (rolling) and lift effectiveness against speed, with U_R and U_D."""
+        ax = new_axes(ax)
+        ax.plot(self.speeds, _finite(self.aileron_effectiveness), "C0", label="rolling moment")
+        ax.plot(self.speeds, _finite(self.lift_effectiveness), "C1--", label="lift")
+        _mark(
+            ax,
+            [("U_R", self.reversal_speed), ("U_D", self.divergence_speed)],
+            self.speeds[-1],
+            2.7,
+        )
+        ax.axhline(0, color="0.5", lw=0.8)
+        ax.set_ylim(-3, 3)
+        ax.set_xlabel("U [m/s]")
+        ax.set_ylabel("effectiveness (elastic / rigid)")
+        ax.set_title("Aileron effectiveness")
+        ax.legend(loc="best")
+        return ax
+
+
+def _finite(y: np.ndarray, limit: float = 50.0) -> np.ndarray:
+    """The curve with its values beyond +-limit (near divergence) left out of the plot."""
+    y = np.asarray(y, dtype=float)
+    return np.where(np.abs(y) <= limit, y, np.nan)
+
+
+def _mark(ax: Any, marks: list, top: float, y: float) -> None:
+    for name, speed in marks:
+        if speed is not None and speed <= top:
+            ax.axvline(speed, ls="--", color="C3", lw=1)
+            ax.text(speed, y, f" {name}", color="C3")
+
+
+def _finite(y: np.ndarray, limit: float = 50.0) -> np.ndarray:
+    """The curve with its values beyond +-limit (near divergence) left out of the plot."""
+    y = np.asarray(y, dtype=float)
+    return np.where(np.abs(y) <= limit, y, np.nan)
+
+
+def _mark(ax: Any, marks: list, top: float, y: float) -> None:
+    for name, speed in marks:
+        if speed is not None and speed <= top:
+            ax.axvline(speed, ls="--", color="C3", lw=1)
+            ax.text(speed, y, f" {name}", color="C3")
+
+
+# -- analyses -----------------------------------------------------------------------------
+def _speed(model: TypicalSection | Wing, q: float | None) -> float | None:
+    return math.sqrt(2 * q / model.air_density) if q else None
+
+
+def _divergence_problems(
+    system: TypicalSection | Wing, settings: Mapping[str, Any]
+) -> list[Problem]:
+    return system.analysis_problems("divergence", settings)
+
+
+@analysis(check=_divergence_problems)
 def divergence(
-    system: TypicalSection,
+    system: TypicalSection | Wing,
     *,
     speed_max: quantity("velocity", "positive") | None = None,
     points: Annotated[int, Field(ge=2, le=1_000_000)] = 201,
-) -> DivergenceResult:
+    accuracy: Annotated[float, Field(gt=0, lt=0.1)] | None = None,
+) -> StaticResult:
     """Static divergence: det(K - q A0) = 0, and the elastic twist and lift against speed.
 
     Parameters
     ----------
-    system : TypicalSection
+    system : TypicalSection or Wing
     speed_max : float or str [m/s], optional
-        End of the curves (default 1.5 U_D, or 3 b omega_theta without divergence).
+        End of the curves (default 1.5 U_D, or :func:`aerovib.aero.model.default_speed_max`
+        without divergence).
     points : int
         Points of the curves.
+    accuracy : float, optional
+        Wing: relative accuracy wanted on q_D (default 1e-6): the static model is refined
+        (assumed modes doubled, up to 40 of each kind; finite elements: the element length
+        halved) until the Richardson error estimate is within it
+        (:func:`aerovib.aero.refinement.refine_divergence`).
 
     Returns
     -------
-    DivergenceResult
+    DivergenceResult or WingDivergenceResult
+        ``divergence_speed``, ``divergence_dynamic_pressure``, ``divergence_speed_ratio``,
+        the lift effectiveness and twist curves; a wing's also the error estimate of q_D,
+        the closed form of the uniform wing and the divergence shape along the span (the
+        curves on the model's own static coordinates).
 
     Examples
     --------
@@ -220,56 +347,86 @@ def divergence(
     >>> round(divergence(s).divergence_speed_ratio, 6)   # sqrt(20 * 0.24 / 0.6)
     2.828427
     """
-    k = system.stiffness_matrix
-    a0 = system.aerodynamics("steady").polynomial[0]
-    qs = divergence_pressures(k, a0)
-    q_d = float(qs[0]) if qs.size else None
-    speeds, q = _speeds(system, speed_max, [q_d], points)
-    n = k.shape[0]
-    e = np.zeros(n)
-    e[1] = 1.0  # a unit rigid angle of attack acts like pitch
-    stack = k - q[:, None, None] * a0
-    x = _solve(stack, q[:, None] * (a0 @ e))
-    lift_row = -a0[0]  # the first generalized force is -L
-    lift = q * ((x + e) @ lift_row)
-    rigid = lift_row @ e
+    model = system.static
+    qs, vectors = model.divergence()
+    refined = system.refined_divergence(accuracy)
+    q_d = None
+    if qs.size:
+        q_d = refined.value if refined is not None else float(qs[0])
+    speeds, q = static_speeds(system, speed_max, [q_d], points)
+    x = model.solve(q, q[:, None] * model.forces_per_angle)  # a unit rigid angle of attack
+    lift = q * (x @ model.lift[:-1] + model.lift_per_angle)
     with np.errstate(invalid="ignore", divide="ignore"):
-        eff = np.where(q > 0, lift / (q * rigid), 1.0)
+        eff = np.where(q > 0, lift / (q * model.lift_per_angle), 1.0)
     u_d = _speed(system, q_d)
-    return DivergenceResult(
-        divergence_speed=u_d,
-        divergence_dynamic_pressure=q_d,
-        divergence_speed_ratio=u_d / system.reference_speed if u_d else None,
-        phenomenon=DIVERGENCE_NOTE,
-        speeds=speeds,
-        dynamic_pressures=q,
-        lift_effectiveness=eff,
-        twist_per_angle=x[:, 1],
-        lift_per_angle=lift,
-        reference_speed=system.reference_speed,
+    u_ref = system.reference_speed
+    common = {
+        "divergence_speed": u_d,
+        "divergence_dynamic_pressure": q_d,
+        "divergence_speed_ratio": u_d / u_ref if u_d else None,
+        "reference_speed": u_ref,
+        "speeds": speeds,
+        "dynamic_pressures": q,
+        "lift_effectiveness": eff,
+    }
+    if model.twist is None:  # a section: the pitch and the lift per unit span
+        return DivergenceResult(**common, twist_per_angle=x @ model.pitch, lift_per_angle=lift)
+    y = np.linspace(0.0, system.semispan, 41)
+    shape = None
+    if qs.size:
+        twist = model.twist(vectors[:, 0], y)
+        shape = twist / twist[-1] if twist[-1] != 0 else twist / np.max(np.abs(twist))
+    estimate = refined.error_estimate if refined else None
+    return WingDivergenceResult(
+        **common,
+        divergence_dynamic_pressure_error_estimate=estimate,
+        divergence_speed_error_estimate=u_d * estimate / (2 * q_d) if refined else None,
+        model_divergence_dynamic_pressure=float(qs[0]) if qs.size else None,
+        divergence_dynamic_pressure_extrapolated=refined.extrapolated if refined else None,
+        convergence_rate=refined.rate if refined else None,
+        accuracy=refined_accuracy(accuracy),
+        accuracy_met=bool(estimate <= refined_accuracy(accuracy) * q_d) if refined else None,
+        refinement=refined.levels if refined else [],
+        closed_form_dynamic_pressure=system.closed_form_divergence(),
+        tip_twist_per_angle=x @ model.pitch,
+        positions=y,
+        divergence_twist=shape,
     )
 
 
-def _reversal_problems(system: TypicalSection, settings: Mapping[str, Any]) -> list[Problem]:
-    """A flap, whose lift is reversed."""
-    if system.flap is None:
-        return [Problem("flap_hinge", "is required for the reversal analysis")]
-    return []
+def refined_accuracy(accuracy: float | None) -> float:
+    """``accuracy``, or the default 1e-6 of the refinement."""
+    from .refinement import ACCURACY
+
+    return ACCURACY if accuracy is None else accuracy
+
+
+def _reversal_problems(system: TypicalSection | Wing, settings: Mapping[str, Any]) -> list[Problem]:
+    """A control surface, whose effect is reversed (the model's rule)."""
+    return system.analysis_problems("reversal", settings)
 
 
 @analysis(check=_reversal_problems)
 def reversal(
-    system: TypicalSection,
+    system: TypicalSection | Wing,
     *,
     speed_max: quantity("velocity", "positive") | None = None,
     points: Annotated[int, Field(ge=2, le=1_000_000)] = 201,
-) -> ReversalResult:
-    """Control reversal: the speed at which a flap's lift is cancelled by the twist it causes.
+) -> StaticResult:
+    """Control reversal: the speed at which a control surface's effect is cancelled by the
+    twist it causes.
+
+    The command c gives forces q A0_c c (a rigid surface) or K_c c (through a hinge spring)
+    on the static coordinates; the structure twists, (K - q A0) x = q A0_c c + K_c c, and the
+    output row . [x, c] (a section: the lift; a wing: the rolling moment about the root)
+    vanishes at q_R, a root of the bordered pencil [[K, -K_c], [row]] - q [[A0, A0_c],
+    [0, 0]] (H&P chapter 3; Theodorsen's steady flap derivatives at each strip of a wing).
 
     Parameters
     ----------
-    system : TypicalSection
-        With ``flap_hinge`` (and ``flap_stiffness`` for a spring-restrained flap).
+    system : TypicalSection or Wing
+        A section with ``flap_hinge`` (and ``flap_stiffness`` for a spring-restrained flap),
+        or a wing with ``aileron_start``, ``aileron_end`` and ``aileron_chord``.
     speed_max : float or str [m/s], optional
         End of the curves (default 1.5 times the larger of U_R and U_D).
     points : int
@@ -277,7 +434,9 @@ def reversal(
 
     Returns
     -------
-    ReversalResult
+    ReversalResult or WingReversalResult
+        ``reversal_speed``, ``reversal_dynamic_pressure`` and the effectiveness curves
+        (a wing: ``aileron_effectiveness`` of the rolling moment and ``lift_effectiveness``).
 
     Examples
     --------
@@ -288,55 +447,69 @@ def reversal(
     >>> round(r.reversal_speed_ratio, 6)
     2.545065
     """
-    full = system.aerodynamics("steady", coordinates=3).polynomial[0]
-    lift_row = -full[0]
-    if system.flexible_flap:
-        k = system.stiffness_matrix
-        n = 3
-        big_a = np.zeros((4, 4))
-        big_a[:3, :3], big_a[:3, 3], big_a[3, :3] = k, np.eye(3)[2], lift_row
-        big_b = np.zeros((4, 4))
-        big_b[:3, :3] = full
+    model = system.static
+    row = model.lift if model.roll is None else model.roll
+    q_r = model.reversal(row)
+    refined = system.refined_divergence(None)
+    if refined is not None:
+        q_d = refined.value
     else:
-        k = system.stiffness_matrix
-        n = 2
-        big_a = np.zeros((3, 3))
-        big_a[:2, :2], big_a[2, :2], big_a[2, 2] = k, lift_row[:2], lift_row[2]
-        big_b = np.zeros((3, 3))
-        big_b[:2, :2], big_b[:2, 2] = full[:2, :2], full[:2, 2]
-    qr = reversal_pressures(big_a, big_b)
-    qd = divergence_pressures(k, full[:n, :n])
-    q_r = float(qr[0]) if qr.size else None
-    q_d = float(qd[0]) if qd.size else None
-    speeds, q = _speeds(system, speed_max, [q_r, q_d], points)
-    stack = k - q[:, None, None] * full[:n, :n]
-    if system.flexible_flap:  # (K - q A0) x = k_beta beta_c e_beta, beta_c = 1
-        x = _solve(stack, np.broadcast_to(k[2, 2] * np.eye(3)[2], (q.size, 3)))
-        beta = x[:, 2]
-        lift = q * (x @ lift_row)
-    else:  # beta = beta_c = 1: (K - q A_xx) x = q A_xbeta
-        x = _solve(stack, q[:, None] * full[:2, 2])
-        beta = np.ones(q.size)
-        lift = q * (x @ lift_row[:2] + lift_row[2])
+        qd = model.divergence()[0]
+        q_d = float(qd[0]) if qd.size else None
+    speeds, q = static_speeds(system, speed_max, [q_r, q_d], points)
+    x = model.control_response(q)
+    lift = q * (x @ model.lift[:-1] + model.lift[-1])
+    u_r = _speed(system, q_r)
+    u_ref = system.reference_speed
+    common = {
+        "reversal_speed": u_r,
+        "reversal_dynamic_pressure": q_r,
+        "reversal_speed_ratio": u_r / u_ref if u_r else None,
+        "divergence_speed": _speed(system, q_d),
+        "divergence_dynamic_pressure": q_d,
+        "reference_speed": u_ref,
+        "speeds": speeds,
+        "dynamic_pressures": q,
+    }
+    if model.roll is None:  # a section's flap: the lift, per unit span
+        rigid = _flap_lift(system)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            eff = np.where(q > 0, lift / (q * rigid), 1.0)
+        flap = system.flap
+        beta = x[:, 2] if system.flexible_flap else np.ones(q.size)
+        return ReversalResult(
+            **common,
+            lift_effectiveness=eff,
+            flap_lift_slope=flap.cl_beta,
+            flap_moment_slope=flap.cm_beta,
+            flexible_flap=system.flexible_flap,
+            twist_per_flap_angle=x[:, 1],
+            flap_angle_per_command=beta,
+            lift_per_flap_angle=lift,
+        )
+    roll = q * (x @ model.roll[:-1] + model.roll[-1])
+    q_l = model.reversal(model.lift)
     with np.errstate(invalid="ignore", divide="ignore"):
-        eff = np.where(q > 0, lift / (q * lift_row[2]), 1.0)
-    u_r, u_d = _speed(system, q_r), _speed(system, q_d)
-    flap = system.flap
-    return ReversalResult(
-        reversal_speed=u_r,
-        reversal_dynamic_pressure=q_r,
-        reversal_speed_ratio=u_r / system.reference_speed if u_r else None,
-        divergence_speed=u_d,
-        divergence_dynamic_pressure=q_d,
-        flap_lift_slope=flap.cl_beta,
-        flap_moment_slope=flap.cm_beta,
-        flexible_flap=system.flexible_flap,
-        phenomenon=REVERSAL_NOTE,
-        speeds=speeds,
-        dynamic_pressures=q,
-        lift_effectiveness=eff,
-        twist_per_flap_angle=x[:, 1],
-        flap_angle_per_command=beta,
-        lift_per_flap_angle=lift,
-        reference_speed=system.reference_speed,
+        eff = np.where(q > 0, roll / (q * model.roll[-1]), 1.0)
+        lift_eff = np.where(q > 0, lift / (q * model.lift[-1]), 1.0)
+    return WingReversalResult(
+        **common,
+        lift_effectiveness=lift_eff,
+        lift_reversal_speed=_speed(system, q_l),
+        aileron_start=system.aileron_start,
+        aileron_end=system.aileron_end,
+        aileron_chord=system.aileron_chord,
+        aileron_effectiveness=eff,
+        rolling_moment_per_angle=roll,
     )
+
+
+def _flap_lift(section: TypicalSection) -> float:
+    """The rigid lift per unit q of a unit flap angle: -A0[0, beta]."""
+    return float(-section.aerodynamics("steady", coordinates=3).polynomial[0][0, 2])
+
+
+def __getattr__(name: str) -> Any:
+    from ._deprecated import moved
+
+    return moved(__name__, name, {"reversal_pressures": "aerovib.aero.roots:positive_roots"})

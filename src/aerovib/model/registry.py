@@ -122,22 +122,22 @@ ANALYSES: dict[str, LazyTable] = {
     ),
     "typical_section": LazyTable(
         {
-            "divergence": "aerovib.aero:divergence",
-            "reversal": "aerovib.aero:reversal",
-            "flutter": "aerovib.aero:flutter_analysis",
-            "gust": "aerovib.aero.gust:section_gust",
-            "buffet": "aerovib.aero.gust:section_buffet",
+            "divergence": "aerovib.aero.static:divergence",
+            "reversal": "aerovib.aero.static:reversal",
+            "flutter": "aerovib.aero.flutter:flutter",
+            "gust": "aerovib.aero.random:gust",
+            "buffet": "aerovib.aero.random:buffet",
             "servo": "aerovib.aero.servo:servo_analysis",
             "simulate": "aerovib.aero.servo:simulate_analysis",
         }
     ),
     "wing": LazyTable(
         {
-            "divergence": "aerovib.aero.wing:wing_divergence",
-            "reversal": "aerovib.aero.wing:wing_reversal",
-            "flutter": "aerovib.aero.wing:wing_flutter",
-            "gust": "aerovib.aero.gust:wing_gust",
-            "buffet": "aerovib.aero.gust:wing_buffet",
+            "divergence": "aerovib.aero.static:divergence",
+            "reversal": "aerovib.aero.static:reversal",
+            "flutter": "aerovib.aero.flutter:flutter",
+            "gust": "aerovib.aero.random:gust",
+            "buffet": "aerovib.aero.random:buffet",
             "servo": "aerovib.aero.servo:servo_analysis",
             "simulate": "aerovib.aero.servo:simulate_analysis",
         }

@@ -1,0 +1,215 @@
+"""The results of the wing's own analyses: its properties and its flutter (the span shape,
+the convergence with the modes and the refinement to an accuracy)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..results import Result, new_axes, value
+from .flutter import FlutterResult
+
+__all__ = ["WingFlutterResult", "WingProperties"]
+
+
+@dataclass(frozen=True)
+class WingProperties(Result):
+    """The properties of a cantilever wing (docs/model-reference.md, ``wing``)."""
+
+    semispan: float = value("m", "L")
+    reference_semichord: float = value("m", "b_ref, the mean semichord (k = omega b_ref / U)")
+    aspect_ratio: float = value("", "(2L)^2 / wing area of both halves")
+    mass: float = value("kg", "mass of the semispan, point masses included")
+    structure: str = value("", "assumed_modes or finite_elements")
+    elements: int | None = value("", "finite elements along the span (null: assumed modes)")
+    bending_modes: int = value("", "assumed bending modes (FE: coupled modes named bending)")
+    torsion_modes: int = value("", "assumed torsion modes (FE: coupled modes named torsion)")
+    coordinates: list = value("", "the assumed-mode coordinates, in order")
+    mode_names: list = value("", "coupled modes by their larger strain energy")
+    natural_frequencies_rad_s: np.ndarray = value("rad/s", "coupled in-vacuo frequencies")
+    natural_frequencies_hz: np.ndarray = value("Hz", "coupled in-vacuo frequencies")
+    reference_frequency_rad_s: float = value("rad/s", "omega_ref: the first torsion mode")
+    uncoupled_bending_frequency_rad_s: float | None = value(
+        "rad/s", "1.8751^2 sqrt(EI / (m L^4)) (uniform wing)"
+    )
+    uncoupled_torsion_frequency_rad_s: float | None = value(
+        "rad/s", "(pi / 2L) sqrt(GJ / I_EA) (uniform wing)"
+    )
+    divergence_speed: float | None = value("m/s", "U_D, steady strip theory")
+    divergence_dynamic_pressure: float | None = value("Pa", "q_D = det(K - q A0) = 0")
+    closed_form_divergence_dynamic_pressure: float | None = value(
+        "Pa", "pi^2 GJ / (4 e c a0 L^2) (uniform wing)"
+    )
+    positions: np.ndarray = value("m", "spanwise positions of the mode shapes")
+    mode_shapes: np.ndarray = value(
+        "", "per mode [w(y) [m], theta(y) [rad]] at positions, max(|w|/b_ref, |theta|) = 1"
+    )
+    conventions: str = value("", "sign conventions")
+    chord_at_positions: np.ndarray = value("m", "chord along the span", table=False)
+    elastic_axis_at_positions: np.ndarray = value("", "x_ea along the span", table=False)
+    center_of_gravity_at_positions: np.ndarray = value("", "x_cg along the span", table=False)
+    aileron: list | None = value("", "aileron start, end (span fractions), chord fraction")
+    point_masses: list | None = value(
+        "", "point masses: [position [m], mass [kg], offset aft of the elastic axis [m]]"
+    )
+
+    def figures(self) -> dict[str, Any]:
+        return {"planform": self.plot, "modes": self.plot_modes}
+
+    def plot(self, ax: Any = None) -> Any:
+        """The planform: leading and trailing edges, elastic axis, centre of gravity, aileron."""
+        ax = new_axes(ax)
+        y, c = self.positions, self.chord_at_positions
+        ax.plot(y, np.zeros_like(y), "k", lw=2, label="leading edge")
+        ax.plot(y, -c, "k", lw=2)
+        ax.plot(y, -self.elastic_axis_at_positions * c, "C0--", label="elastic axis")
+        ax.plot(y, -self.center_of_gravity_at_positions * c, "C3:", label="centre of gravity")
+        if self.aileron is not None:
+            start, end, fraction = self.aileron
+            ys = np.linspace(start, end, 20) * self.semispan
+            cs = np.interp(ys, y, c)
+            ax.fill_between(ys, -cs, -(1 - fraction) * cs, color="C1", alpha=0.4, label="aileron")
+        for j, (y_p, mass, offset) in enumerate(self.point_masses or []):
+            x_p = -(np.interp(y_p, y, self.elastic_axis_at_positions * c) + offset)
+            label = "point masses" if j == 0 else None
+            ax.plot(
+                y_p, x_p, "ks", ms=4 + 4 * math.sqrt(mass / max(self.mass, 1e-300)), label=label
+            )
+        ax.axvline(0, color="0.3", lw=4)
+        ax.set_aspect("equal")
+        ax.set_xlabel("span y [m]")
+        ax.set_ylabel("chordwise [m]")
+        ax.set_title("Wing planform (root clamped at y = 0)")
+        ax.legend(loc="lower right", fontsize="small")
+        return ax
+
+    def plot_modes(self, ax: Any = None) -> Any:
+        """The lowest four coupled modes: w / b_ref (solid) and theta (dashed) along the span."""
+        ax = new_axes(ax)
+        shapes = np.asarray(self.mode_shapes)
+        for j in range(min(4, shapes.shape[0])):
+            color = f"C{j}"
+            label = f"{self.mode_names[j]}, {self.natural_frequencies_rad_s[j]:.4g} rad/s"
+            ax.plot(self.positions, shapes[j, 0] / self.reference_semichord, color, label=label)
+            ax.plot(self.positions, shapes[j, 1], color, ls="--")
+        ax.axhline(0, color="0.5", lw=0.8)
+        ax.set_xlabel("span y [m]")
+        ax.set_ylabel("w / b_ref (solid), θ [rad] (dashed)")
+        ax.set_title("Coupled in-vacuo modes")
+        ax.legend(loc="best", fontsize="small")
+        return ax
+
+
+@dataclass(frozen=True)
+class WingFlutterResult(FlutterResult):
+    """Flutter of a wing: the flutter result, the flutter mode along the span, convergence."""
+
+    structure: str = value("", "assumed_modes or finite_elements", default="assumed_modes")
+    bending_modes: int = value(
+        "", "assumed bending modes (FE: coupled modes named bending)", default=0
+    )
+    torsion_modes: int = value(
+        "", "assumed torsion modes (FE: coupled modes named torsion)", default=0
+    )
+    positions: np.ndarray | None = value("m", "spanwise positions of the flutter mode")
+    flutter_deflection: np.ndarray | None = value(
+        "m", "complex w(y) of the flutter mode (max(|w|/b_ref, |theta|) = 1)"
+    )
+    flutter_twist: np.ndarray | None = value("rad", "complex theta(y) of the flutter mode")
+    convergence: list = value(
+        "",
+        "flutter speed and frequency with fewer modes: [bending, torsion] assumed modes, or "
+        "the lowest coupled FE modes (``modes``)",
+        default=None,
+    )
+    convergence_change: float | None = value(
+        "", "relative change of U_F from the previous mode set to the full one"
+    )
+    modal_flutter_speed: float | None = value(
+        "m/s", "U_F of the sweep on the model's own modes (the curves and crossings)"
+    )
+    flutter_speed_error_estimate: float | None = value(
+        "m/s", "bound on the error of flutter_speed against converged strip theory (Richardson)"
+    )
+    flutter_speed_extrapolated: float | None = value(
+        "m/s", "Richardson extrapolation of the refinement (the error estimate is 2x its step)"
+    )
+    convergence_rate: float | None = value(
+        "", "observed rate of the refinement, per halving (assumed: modes; FE: 2 assumed)"
+    )
+    accuracy: float | None = value("", "relative accuracy asked of flutter_speed")
+    accuracy_met: bool | None = value("", "flutter_speed_error_estimate <= accuracy U_F")
+    refinement: list = value(
+        "",
+        "the flutter point on each finer model: assumed modes doubled, or every DOF of "
+        "meshes with the element length halved",
+        default=None,
+    )
+    divergence_speed_error_estimate: float | None = value(
+        "m/s", "bound on the error of divergence_speed (refined static models)"
+    )
+
+    def summary(self) -> list[tuple[str, str, str]]:
+        rows = super().summary()
+        for c in self.convergence or []:
+            speed = c["flutter_speed"]
+            text = "none" if speed is None else f"{speed:.6g} m/s"
+            if c["flutter_frequency_rad_s"] is not None:
+                text += f", {c['flutter_frequency_rad_s']:.6g} rad/s"
+            rows.append((f"modes {self._label(c)}", text, "convergence"))
+        for c in self.refinement or []:
+            where = (
+                f"{c['elements']} elements, every DOF"
+                if "elements" in c
+                else f"{c['bending_modes']}+{c['torsion_modes']} modes"
+            )
+            rows.append((f"refined, {where}", f"{c['flutter_speed']:.9g} m/s", "refinement"))
+        return rows
+
+    def _label(self, row: dict[str, Any]) -> str:
+        if self.structure == "assumed_modes":
+            return f"{row['bending_modes']}+{row['torsion_modes']}"
+        return str(row["modes"])
+
+    def figures(self) -> dict[str, Any]:
+        figs = super().figures()
+        figs.pop("flutter_mode", None)  # the modal coordinates: the span plot says more
+        if self.flutter_deflection is not None:
+            figs["flutter_mode_span"] = self.plot_span_mode
+        if self.convergence and len(self.convergence) > 1:
+            figs["convergence"] = self.plot_convergence
+        return figs
+
+    def plot_span_mode(self, ax: Any = None) -> Any:
+        """The flutter mode along the span: amplitude of w / b_ref and theta, with phases."""
+        ax = new_axes(ax)
+        w = np.asarray(self.flutter_deflection) / self.semichord
+        t = np.asarray(self.flutter_twist)
+        ax.plot(self.positions, np.abs(w), "C0", label="|w| / b_ref")
+        ax.plot(self.positions, np.abs(t), "C3", label="|θ| [rad]")
+        tip_phase = math.degrees(np.angle(t[-1] / w[-1])) if abs(w[-1]) > 0 else float("nan")
+        ax.set_xlabel("span y [m]")
+        ax.set_ylabel("amplitude (scaled)")
+        ax.set_title(f"Flutter mode along the span (phase of θ to w at the tip: {tip_phase:.0f}°)")
+        ax.legend(loc="best")
+        return ax
+
+    def plot_convergence(self, ax: Any = None) -> Any:
+        """Flutter speed against the number of assumed modes."""
+        ax = new_axes(ax)
+        rows = [c for c in self.convergence if c["flutter_speed"] is not None]
+        n = [c["modes"] for c in rows]
+        ax.plot(n, [c["flutter_speed"] for c in rows], "o-")
+        for c, x in zip(rows, n, strict=True):
+            ax.annotate(self._label(c), (x, c["flutter_speed"]))
+        ax.set_xlabel(
+            "assumed modes (bending + torsion)"
+            if self.structure == "assumed_modes"
+            else "coupled finite-element modes"
+        )
+        ax.set_ylabel("flutter speed [m/s]")
+        ax.set_title("Convergence of the flutter speed")
+        return ax
