@@ -129,6 +129,12 @@ def _aerovib() -> Any:
     return aerovib
 
 
+def _flutter_function() -> Any:
+    from .aero.flutter import flutter
+
+    return flutter
+
+
 def _sdof(**kwargs: Any) -> Any:
     return _aerovib().SDOF(**kwargs)
 
@@ -226,7 +232,7 @@ def _section(**changes: Any) -> Any:
 
 
 def _flutter(**settings: Any) -> float:
-    return _aerovib().flutter_analysis(_section(), speed_max=3.2, **settings).flutter_speed_ratio
+    return _flutter_function()(_section(), speed_max=3.2, **settings).flutter_speed_ratio
 
 
 def _reversal_closed_form() -> float:
@@ -933,7 +939,7 @@ def _wing(**changes: Any) -> Any:
 
 
 def _wing_divergence(**changes: Any) -> float:
-    from .aero import wing_divergence
+    from .aero.static import divergence as wing_divergence
 
     return wing_divergence(_wing(**changes)).divergence_dynamic_pressure
 
@@ -946,7 +952,7 @@ def _wing_divergence_closed_form(elastic_axis: float = 0.33, a0: float = 2 * mat
 
 
 def _goland_speed() -> float:
-    from .aero import wing_divergence
+    from .aero.static import divergence as wing_divergence
 
     return wing_divergence(_wing()).divergence_speed
 
@@ -963,11 +969,11 @@ def _coupled_wing() -> np.ndarray:
 
 @cache
 def _goland_flutter() -> Any:
-    return _aerovib().wing_flutter(_wing(modes=(4, 3)), speed_max="200 m/s", convergence=False)
+    return _flutter_function()(_wing(modes=(4, 3)), speed_max="200 m/s", convergence=False)
 
 
 def _aileron_reversal() -> float:
-    from .aero import wing_reversal
+    from .aero.static import reversal as wing_reversal
 
     wing = _wing(modes=(2, 24), aileron_start=0.6, aileron_end=0.9, aileron_chord=0.2)
     return wing_reversal(wing, speed_max="300 m/s").reversal_dynamic_pressure
@@ -1031,11 +1037,11 @@ _HALE = {
 
 @cache
 def _hale_flutter() -> Any:
-    return _aerovib().wing_flutter(_aerovib().Wing(**_HALE), speed_max=45, convergence=False)
+    return _flutter_function()(_aerovib().Wing(**_HALE), speed_max=45, convergence=False)
 
 
 def _hale_divergence() -> float:
-    from .aero import wing_divergence
+    from .aero.static import divergence as wing_divergence
 
     return wing_divergence(_aerovib().Wing(**_HALE)).divergence_speed
 
@@ -1054,7 +1060,7 @@ STRIP_EXACT = (
 def _store_flutter(structure: str) -> Any:
     modes = 10 if structure == "finite_elements" else (8, 8)
     wing = _wing(structure=structure, modes=modes, point_masses=[_STORE])
-    return _aerovib().wing_flutter(wing, speed_max="300 m/s", points=61, convergence=False)
+    return _flutter_function()(wing, speed_max="300 m/s", points=61, convergence=False)
 
 
 @cache
@@ -1062,7 +1068,7 @@ def _tip_store_example_flutter() -> Any:
     from .cli import examples_dir
 
     wing = _aerovib().load(examples_dir() / "wing_tip_store.toml").system
-    return _aerovib().wing_flutter(wing, speed_max="400 m/s", points=81, convergence=False)
+    return _flutter_function()(wing, speed_max="400 m/s", points=81, convergence=False)
 
 
 def _tip_loss_divergence_exact() -> float:
@@ -1089,9 +1095,13 @@ def _tip_loss_divergence_exact() -> float:
 
 # -- gusts ----------------------------------------------------------------------------------
 def _gust() -> Any:
-    from .aero import gust
+    from types import SimpleNamespace
 
-    return gust
+    from .aero import random, spectra
+
+    return SimpleNamespace(
+        **{k: getattr(spectra, k) for k in spectra.__all__}, buffet=random.buffet
+    )
 
 
 def _spectrum_variance(spectrum: str) -> float:
@@ -1136,7 +1146,7 @@ def _white_noise() -> tuple[float, float]:
 
 def _buffet_table() -> float:
     wing = _wing(modes=(2, 2), damping_ratio=0.02)
-    r = _gust().wing_buffet(wing, speed=60.0, frequencies=[5.0, 40.0, 100.0], psd=[50, 50, 0])
+    r = _gust().buffet(wing, speed=60.0, frequencies=[5.0, 40.0, 100.0], psd=[50, 50, 0])
     return r.input_rms
 
 
@@ -3347,7 +3357,7 @@ CASES: tuple[Case, ...] = (
         "the same flutter point: omega_F / omega_theta",
         f"{HP}, chapter 5 (about 0.65, read from the figure)",
         0.65,
-        lambda: _aerovib().flutter_analysis(_section(), speed_max=3.2).flutter_frequency_ratio,
+        lambda: _flutter_function()(_section(), speed_max=3.2).flutter_frequency_ratio,
         0.005 / 0.65,
         value="exact",
         method="p-k iteration to 1e-10, crossing by Brent's method",
@@ -3359,13 +3369,11 @@ CASES: tuple[Case, ...] = (
         "Lee, Price & Wong, Prog. Aerospace Sci. 35 (1999) 205-334",
         6.2851,
         lambda: (
-            _aerovib()
-            .flutter_analysis(
+            _flutter_function()(
                 _section(a=-0.5, x_theta=0.25, mu=100, r2=0.25, sigma=0.2),
                 speed_max=8,
                 theodorsen_function="rt_jones",
-            )
-            .flutter_speed_ratio
+            ).flutter_speed_ratio
         ),
         5e-5 / 6.2851,
         value="exact",

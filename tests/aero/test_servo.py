@@ -16,6 +16,8 @@ References:
 """
 
 import math
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -25,31 +27,23 @@ import scipy.linalg
 from aerovib import ModelError, loads, run
 from aerovib.aero import AeroelasticSystem, TypicalSection, Wing, solve_flutter
 from aerovib.aero.aerodynamics import Aerodynamics
-from aerovib.aero.servo import (
+from aerovib.aero.control import (
     Controller,
     Gains,
     control_plant,
     roger_fit,
-    servo_analysis,
     simulate,
-    simulate_analysis,
     state_space,
     to_statespace,
 )
+from aerovib.aero.servo import servo_analysis, simulate_analysis
 from aerovib.cli import examples_dir
+
+sys.path.insert(0, str(Path(__file__).parent))
+from shipped import GOLAND
 
 HP = {"semichord": 0.5, "a": -0.2, "x_theta": 0.1, "mu": 20, "r2": 0.24, "sigma": 0.4}
 U_REF = 0.5 * 2 * math.pi * 10
-GOLAND = {
-    "semispan": 6.096,
-    "chord": 1.8288,
-    "mass_per_length": 35.71,
-    "inertia_per_length": 8.64,
-    "bending_stiffness": 9.77e6,
-    "torsional_stiffness": 0.987e6,
-    "elastic_axis": 0.33,
-    "center_of_gravity": 0.43,
-}
 
 
 def section(**extra):

@@ -22,6 +22,8 @@ References:
 
 import json
 import math
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -37,16 +39,9 @@ from aerovib.aero.static import divergence, reversal
 from aerovib.aero.theodorsen import FlapGeometry
 from aerovib.cli import examples_dir
 
-GOLAND = {
-    "semispan": 6.096,
-    "chord": 1.8288,
-    "mass_per_length": 35.71,
-    "inertia_per_length": 8.64,
-    "bending_stiffness": 9.77e6,
-    "torsional_stiffness": 0.987e6,
-    "elastic_axis": 0.33,
-    "center_of_gravity": 0.43,
-}
+sys.path.insert(0, str(Path(__file__).parent))
+from shipped import GOLAND
+
 BETA_L = [1.8751040687119611, 4.694091132974175, 7.854757438237613, 10.995540734875467]
 
 

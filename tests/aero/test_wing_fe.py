@@ -19,6 +19,8 @@ jumps, on the root's (M, V, T) columns.
 
 import dataclasses
 import math
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -31,16 +33,9 @@ from aerovib.aero.flutter import flutter
 from aerovib.aero.static import divergence, reversal
 from aerovib.continuous.bending_torsion import bending_torsion_model, mesh_nodes
 
-GOLAND = {
-    "semispan": 6.096,
-    "chord": 1.8288,
-    "mass_per_length": 35.71,
-    "inertia_per_length": 8.64,
-    "bending_stiffness": 9.77e6,
-    "torsional_stiffness": 0.987e6,
-    "elastic_axis": 0.33,
-    "center_of_gravity": 0.43,
-}
+sys.path.insert(0, str(Path(__file__).parent))
+from shipped import GOLAND
+
 S_GOLAND = 35.71 * 0.1 * 1.8288  # m d, d = (0.43 - 0.33) c
 
 

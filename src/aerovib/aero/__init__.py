@@ -12,12 +12,14 @@ det(A - q B) = 0 in :mod:`.roots`.
 from typing import Any
 
 from .aerodynamics import Aerodynamics, AeroelasticSystem
+from .control import roger_fit
 from .flutter import FlutterConvergenceWarning, FlutterResult, solve_flutter
 from .model import AeroelasticModel, StaticModel, default_speed_max
+from .properties import SectionProperties, WingProperties
 from .random import BuffetResponse, GustResponse, buffet
 from .roots import positive_roots
-from .section import SectionProperties, TypicalSection
-from .servo import roger_fit, servo_analysis, simulate_analysis
+from .section import TypicalSection
+from .servo import servo_analysis, simulate_analysis
 from .spectra import dryden_psd, sears_function, von_karman_psd
 from .static import (
     DivergenceResult,
@@ -30,7 +32,7 @@ from .static import (
 from .sweeps import k_sweep, p_sweep, pk_sweep
 from .theodorsen import FlapGeometry, theodorsen
 from .wing import ConcentratedMass, Wing
-from .wing_results import WingFlutterResult, WingProperties
+from .wing_results import WingFlutterResult
 
 __all__ = [
     "Aerodynamics",

@@ -21,7 +21,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Annotated, Any, Literal
+from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 import numpy as np
 import scipy.optimize
@@ -31,8 +31,9 @@ from ..errors import Problem
 from ..results import Result, new_axes, value
 from ..schema import analysis
 from ..units import quantity
+from . import aerodynamics as _aerodynamics
 from . import sweeps as _sweeps
-from .aerodynamics import AeroelasticSystem, StructuralDamping, k_grid, with_structural_damping
+from .aerodynamics import StructuralDamping, with_structural_damping
 from .model import default_speed_max
 from .roots import positive_roots
 from .section import TypicalSection
@@ -49,6 +50,9 @@ from .sweeps import (
     _take,
 )
 from .wing import Wing
+
+if TYPE_CHECKING:
+    from .aerodynamics import AeroelasticSystem
 
 __all__ = [
     "FlutterConvergenceWarning",
@@ -357,7 +361,7 @@ def solve_flutter(
         sweep = _sweeps.p_sweep(system, speeds)
     elif method == "k":
         if reduced_frequencies is None:
-            reduced_frequencies = k_grid(system, speeds[0], speeds[-1], 400)
+            reduced_frequencies = _aerodynamics.k_grid(system, speeds[0], speeds[-1], 400)
         sweep = _sweeps.k_sweep(system, np.sort(np.asarray(reduced_frequencies, dtype=float))[::-1])
     else:
         raise ValueError(f"unknown method {method!r}")
@@ -652,11 +656,12 @@ def flutter(
     refined = system.refined_divergence(accuracy)
     if refined is not None and divergence.size:
         divergence = np.concatenate([[refined.value], divergence[1:]])
+    k = _aerodynamics.k_grid(aero, speed_min, top, points) if method == "k" else None
     result = solve_flutter(
         aero,
         method=method,
         speeds=np.linspace(speed_min, top, points),
-        reduced_frequencies=k_grid(aero, speed_min, top, points) if method == "k" else None,
+        reduced_frequencies=k,
         tolerance=tolerance,
         max_iterations=max_iterations,
         divergence=divergence,

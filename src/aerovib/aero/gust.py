@@ -5,18 +5,8 @@ from __future__ import annotations
 
 from typing import Any
 
-_SPECTRA = (
-    "KUSSNER",
-    "SCALE_LENGTH",
-    "VON_KARMAN_A",
-    "dryden_psd",
-    "frequency_quadrature",
-    "gust_psd",
-    "rice_exceedance",
-    "sears_function",
-    "spectral_moments",
-    "von_karman_psd",
-)
+from .spectra import __all__ as _SPECTRA
+
 _NAMES = {name: f"aerovib.aero.spectra:{name}" for name in _SPECTRA} | {
     "GustResponse": "aerovib.aero.random:GustResponse",
     "BuffetResponse": "aerovib.aero.random:BuffetResponse",

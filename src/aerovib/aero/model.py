@@ -33,7 +33,13 @@ if TYPE_CHECKING:
     from ..errors import Problem
     from .aerodynamics import Aerodynamics, AeroelasticSystem
 
-__all__ = ["AeroelasticModel", "StaticModel", "default_speed_max", "static_speeds"]
+__all__ = [
+    "AeroelasticModel",
+    "AnalysisMethods",
+    "StaticModel",
+    "default_speed_max",
+    "static_speeds",
+]
 
 
 class AeroelasticModel(Protocol):
@@ -267,3 +273,50 @@ class StaticModel:
         if self.control_spring is not None:
             rhs = rhs + self.control_spring
         return self.solve(q, rhs)
+
+
+class AnalysisMethods:
+    """The model-file kinds as methods of every aeroelastic model: ``system.<kind>(**keys)``
+    calls the one function of the kind's phenomenon module on the system."""
+
+    def divergence(self, **settings: Any) -> Any:
+        """Static divergence; see :func:`aerovib.aero.static.divergence`."""
+        from .static import divergence
+
+        return divergence(self, **settings)
+
+    def reversal(self, **settings: Any) -> Any:
+        """Control reversal; see :func:`aerovib.aero.static.reversal`."""
+        from .static import reversal
+
+        return reversal(self, **settings)
+
+    def flutter(self, **settings: Any) -> Any:
+        """Flutter; see :func:`aerovib.aero.flutter.flutter`."""
+        from .flutter import flutter
+
+        return flutter(self, **settings)
+
+    def gust(self, **settings: Any) -> Any:
+        """Continuous turbulence; see :func:`aerovib.aero.random.gust`."""
+        from .random import gust
+
+        return gust(self, **settings)
+
+    def buffet(self, **settings: Any) -> Any:
+        """Buffeting; see :func:`aerovib.aero.random.buffet`."""
+        from .random import buffet
+
+        return buffet(self, **settings)
+
+    def servo(self, **settings: Any) -> Any:
+        """Flutter suppression; see :func:`aerovib.aero.servo.servo_analysis`."""
+        from .servo import servo_analysis
+
+        return servo_analysis(self, **settings)
+
+    def simulate(self, **settings: Any) -> Any:
+        """Time response; see :func:`aerovib.aero.servo.simulate_analysis`."""
+        from .servo import simulate_analysis
+
+        return simulate_analysis(self, **settings)

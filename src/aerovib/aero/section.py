@@ -50,18 +50,18 @@ from __future__ import annotations
 import math
 import warnings
 from collections.abc import Mapping
-from dataclasses import dataclass
+from types import MappingProxyType
 from typing import Annotated, Any, Literal
 
 import numpy as np
 from pydantic import Field
 
 from ..errors import ModelError, Problem
-from ..results import Result, new_axes, value
 from ..schema import system
 from ..units import quantity
 from .aerodynamics import Aerodynamics, AeroelasticSystem
-from .model import StaticModel
+from .model import AnalysisMethods, StaticModel
+from .properties import SectionProperties
 from .spectra import sears_function
 from .theodorsen import FlapGeometry, theodorsen
 
@@ -83,7 +83,7 @@ FLAP = ("flap_stiffness", "flap_inertia", "flap_static_moment")
 
 
 @system
-class TypicalSection:
+class TypicalSection(AnalysisMethods):
     """A typical section: an airfoil on plunge and pitch springs, with an optional flap.
 
     Give either the nondimensional inputs (``mu``, ``r2``, ``sigma``, ``omega_theta``,
@@ -143,6 +143,12 @@ class TypicalSection:
     """
 
     kind = "typical_section"
+    result_types = MappingProxyType(  # the result class of a kind that serves several models
+        {
+            "divergence": "aerovib.aero.static:DivergenceResult",
+            "reversal": "aerovib.aero.static:ReversalResult",
+        }
+    )
 
     semichord: quantity("length", "positive")
     a: Annotated[float, Field(ge=-1, le=1)] = 0.0
@@ -533,49 +539,6 @@ class TypicalSection:
             center_of_gravity=self.a + self.center_of_gravity_offset,
         )
 
-    # -- analyses as methods (the model-file kinds) ----------------------------------------
-    def divergence(self, **settings: Any) -> Any:
-        """Static divergence; see :func:`aerovib.aero.static.divergence`."""
-        from .static import divergence
-
-        return divergence(self, **settings)
-
-    def reversal(self, **settings: Any) -> Any:
-        """Control reversal; see :func:`aerovib.aero.static.reversal`."""
-        from .static import reversal
-
-        return reversal(self, **settings)
-
-    def flutter(self, **settings: Any) -> Any:
-        """Flutter; see :func:`aerovib.aero.flutter.flutter`."""
-        from .flutter import flutter
-
-        return flutter(self, **settings)
-
-    def gust(self, **settings: Any) -> Any:
-        """Continuous turbulence; see :func:`aerovib.aero.random.gust`."""
-        from .random import gust
-
-        return gust(self, **settings)
-
-    def buffet(self, **settings: Any) -> Any:
-        """Buffeting; see :func:`aerovib.aero.random.buffet`."""
-        from .random import buffet
-
-        return buffet(self, **settings)
-
-    def servo(self, **settings: Any) -> Any:
-        """Flutter suppression; see :func:`aerovib.aero.servo.servo_analysis`."""
-        from .servo import servo_analysis
-
-        return servo_analysis(self, **settings)
-
-    def simulate(self, **settings: Any) -> Any:
-        """Time response; see :func:`aerovib.aero.servo.simulate_analysis`."""
-        from .servo import simulate_analysis
-
-        return simulate_analysis(self, **settings)
-
     # -- deprecated names -------------------------------------------------------------------
     @property
     def x_theta_value(self) -> float:
@@ -671,75 +634,6 @@ _NO_FLAP = _NoFlap()
 def _steady_divergence(section: TypicalSection) -> float | None:
     q, _ = section.static.divergence()
     return float(q[0]) if q.size else None
-
-
-@dataclass(frozen=True)
-class SectionProperties(Result):
-    """The properties of a typical section, in both forms (docs/model-reference.md)."""
-
-    semichord: float = value("m", "b")
-    a: float = value("", "elastic axis aft of mid-chord, in semichords")
-    x_theta: float = value("", "centre of gravity aft of the elastic axis, in semichords")
-    mu: float = value("", "mass ratio m / (pi rho b^2)")
-    r2: float = value("", "I_theta / (m b^2)")
-    sigma: float = value("", "omega_h / omega_theta")
-    omega_theta_rad_s: float = value("rad/s", "uncoupled pitch frequency")
-    omega_h_rad_s: float = value("rad/s", "uncoupled plunge frequency")
-    air_density: float = value("kg/m^3", "rho")
-    mass: float = value("kg/m", "m, per unit span")
-    static_moment: float = value("kg", "S_theta = m b x_theta, per unit span")
-    inertia: float = value("kg m", "I_theta about the elastic axis, per unit span")
-    plunge_stiffness: float = value("N/m^2", "k_h per unit span")
-    pitch_stiffness: float = value("N/rad", "k_theta per unit span")
-    reference_speed: float = value("m/s", "b omega_theta")
-    coordinates: list = value("", "the coordinates, in order")
-    mode_names: list = value("", "in-vacuo modes by their largest coordinate")
-    natural_frequencies_rad_s: np.ndarray = value("rad/s", "coupled in-vacuo frequencies")
-    natural_frequencies_hz: np.ndarray = value("Hz", "coupled in-vacuo frequencies")
-    mode_shapes: np.ndarray = value("", "in-vacuo modes, one list per mode (h [m], theta ...)")
-    divergence_speed: float | None = value("m/s", "steady-aerodynamics divergence speed")
-    divergence_speed_ratio: float | None = value("", "U_D / (b omega_theta)")
-    flap_hinge: float | None = value("", "c, hinge aft of mid-chord in semichords")
-    flap_lift_slope: float | None = value("1/rad", "c_l_beta = 2 T10 (thin airfoil)")
-    flap_moment_slope: float | None = value("1/rad", "c_m_beta about the quarter chord")
-    conventions: str = value("", "sign conventions")
-    elastic_axis: float = value("", "x of the elastic axis / b", table=False)
-    center_of_gravity: float = value("", "x of the centre of gravity / b", table=False)
-
-    def plot(self, ax: Any = None) -> Any:
-        """The section: chord, elastic axis, centre of gravity, aerodynamic centre, hinge."""
-        ax = new_axes(ax)
-        b = 1.0
-        ax.plot([-b, b], [0, 0], color="k", lw=3)
-        marks = [
-            (-0.5, "AC", "^", "C2"),
-            (self.elastic_axis, "EA", "o", "C0"),
-            (self.center_of_gravity, "CG", "s", "C3"),
-        ]
-        if self.flap_hinge is not None:
-            marks.append((self.flap_hinge, "hinge", "D", "C1"))
-        for x, label, marker, color in marks:
-            ax.plot([x], [0], marker, color=color, ms=9, label=f"{label} (x/b = {x:g})")
-        ea = self.elastic_axis
-        ax.annotate("", (ea, -0.35), (ea, -0.05), arrowprops={"arrowstyle": "->"})
-        ax.text(ea + 0.03, -0.3, "h (down)")
-        ax.annotate("", (-0.5, 0.4), (-0.5, 0.05), arrowprops={"arrowstyle": "->"})
-        ax.text(-0.47, 0.35, "L (up)")
-        ax.annotate(  # nose up: the side ahead of the elastic axis moves up (clockwise)
-            "",
-            (ea - 0.12, 0.16),
-            (ea - 0.16, -0.08),
-            arrowprops={"arrowstyle": "->", "connectionstyle": "arc3,rad=-0.5"},
-        )
-        ax.text(ea - 0.08, 0.2, "θ (nose up)")
-        ax.annotate("U", (-1.05, 0.15), (-1.4, 0.15), va="center", arrowprops={"arrowstyle": "->"})
-        ax.set_xlim(-1.5, 1.2)
-        ax.set_ylim(-0.5, 0.5)
-        ax.set_xlabel("x / b (aft of mid-chord)")
-        ax.set_yticks([])
-        ax.set_title("Typical section and sign conventions")
-        ax.legend(loc="lower right", fontsize="small")
-        return ax
 
 
 def __getattr__(name: str) -> Any:

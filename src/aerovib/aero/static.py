@@ -55,7 +55,9 @@ from .section import TypicalSection
 from .wing import Wing
 
 __all__ = [
+    "DivergenceBase",
     "DivergenceResult",
+    "ReversalBase",
     "ReversalResult",
     "StaticResult",
     "WingDivergenceResult",
@@ -103,10 +105,25 @@ class StaticResult(Result):
 
 
 @dataclass(frozen=True)
-class DivergenceResult(StaticResult):
+class DivergenceBase(StaticResult):
+    """The keys every divergence result has."""
+
+    divergence_speed_ratio: float | None = value("", "U_D / reference_speed")
+
+
+@dataclass(frozen=True)
+class ReversalBase(StaticResult):
+    """The keys every reversal result has."""
+
+    reversal_speed: float | None = value("m/s", "U_R: the control's output = 0 (null: none)")
+    reversal_dynamic_pressure: float | None = value("Pa", "q_R")
+    reversal_speed_ratio: float | None = value("", "U_R / reference_speed")
+
+
+@dataclass(frozen=True)
+class DivergenceResult(DivergenceBase):
     """Static divergence of a typical section (docs/model-reference.md, ``divergence``)."""
 
-    divergence_speed_ratio: float | None = value("", "U_D / (b omega_theta)")
     twist_per_angle: np.ndarray = value("", "elastic twist theta / alpha_0")
     lift_per_angle: np.ndarray = value("N/(m rad)", "elastic lift per unit span / alpha_0")
     phenomenon: str = value("", "which forces, and which way it goes", default=DIVERGENCE_NOTE)
@@ -138,12 +155,9 @@ class DivergenceResult(StaticResult):
 
 
 @dataclass(frozen=True)
-class ReversalResult(StaticResult):
+class ReversalResult(ReversalBase):
     """Control reversal of a typical section with a flap (docs/model-reference.md, ``reversal``)."""
 
-    reversal_speed: float | None = value("m/s", "U_R (null: none)")
-    reversal_dynamic_pressure: float | None = value("Pa", "q_R")
-    reversal_speed_ratio: float | None = value("", "U_R / (b omega_theta)")
     flap_lift_slope: float = value("1/rad", "c_l_beta = 2 T10")
     flap_moment_slope: float = value("1/rad", "c_m_beta about the quarter chord")
     flexible_flap: bool = value("", "a hinge spring between command and flap")
@@ -180,10 +194,9 @@ def _plot_curve(result, y, label, ax, marks, limits):
 
 
 @dataclass(frozen=True)
-class WingDivergenceResult(StaticResult):
+class WingDivergenceResult(DivergenceBase):
     """Static divergence of a wing (docs/model-reference.md, ``divergence``)."""
 
-    divergence_speed_ratio: float | None = value("", "U_D / (b_ref omega_ref)")
     divergence_dynamic_pressure_error_estimate: float | None = value(
         "Pa", "bound on the error of q_D against converged strip theory (Richardson)"
     )
@@ -237,12 +250,9 @@ class WingDivergenceResult(StaticResult):
 
 
 @dataclass(frozen=True)
-class WingReversalResult(StaticResult):
+class WingReversalResult(ReversalBase):
     """Aileron reversal of a wing (docs/model-reference.md, ``reversal``)."""
 
-    reversal_speed: float | None = value("m/s", "U_R: rolling moment of the aileron = 0")
-    reversal_dynamic_pressure: float | None = value("Pa", "q_R")
-    reversal_speed_ratio: float | None = value("", "U_R / (b_ref omega_ref)")
     lift_reversal_speed: float | None = value("m/s", "where the aileron's total lift = 0")
     aileron_start: float = value("", "span fraction")
     aileron_end: float = value("", "span fraction")

@@ -77,6 +77,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from functools import cached_property
+from types import MappingProxyType
 from typing import Annotated, Any, Literal
 
 import numpy as np
@@ -88,7 +89,8 @@ from ..errors import ModelError, Problem
 from ..schema import system
 from ..units import quantity
 from .aerodynamics import Aerodynamics, AeroelasticSystem
-from .model import StaticModel
+from .model import AnalysisMethods, StaticModel
+from .properties import WingProperties, wing_properties
 from .strips import (
     StripAerodynamics,
     buffet_strips,
@@ -101,10 +103,8 @@ from .strips import (
 from .wing_mesh import fe_projection, fe_static, full_system
 from .wing_structure import (
     ASSUMED_MODES,
-    BETA_1,
     FE_ELEMENTS,
     FE_MODES,
-    SPANWISE,
     AssumedModes,
     Basis,
     ConcentratedMass,
@@ -118,6 +118,7 @@ from .wing_structure import (
     _mode_names,
     _reference_frequency,
     _stiffness,
+    wing_problems,
 )
 
 __all__ = ["ConcentratedMass", "Stations", "Wing"]
@@ -125,18 +126,9 @@ __all__ = ["ConcentratedMass", "Stations", "Wing"]
 GAUSS_POINTS = 10
 """Gauss-Legendre points per spanwise panel."""
 
-ACCURACY = 1e-6
-"""Default relative accuracy of the flutter and divergence results (``accuracy``)."""
-
-CONVENTIONS = (
-    "y from the root (0) to the tip (L); w bending deflection down, theta twist nose up, "
-    "lift up, aileron angle trailing edge down; x_ea, x_cg fractions of chord from the "
-    "leading edge"
-)
-
 
 @system
-class Wing:
+class Wing(AnalysisMethods):
     """A straight cantilever wing in bending and torsion, with strip-theory aerodynamics.
 
     Parameters
@@ -200,6 +192,13 @@ class Wing:
     """
 
     kind = "wing"
+    result_types = MappingProxyType(  # the result class of a kind that serves several models
+        {
+            "divergence": "aerovib.aero.static:WingDivergenceResult",
+            "reversal": "aerovib.aero.static:WingReversalResult",
+            "flutter": "aerovib.aero.wing_results:WingFlutterResult",
+        }
+    )
 
     semispan: quantity("length", "positive")
     chord: quantity("length", "positive") | None = None
@@ -224,67 +223,7 @@ class Wing:
     stations: Stations | None = None
 
     def __post_init__(self) -> None:
-        problems = []
-        st = self.stations
-        for key in SPANWISE:
-            here = getattr(self, key) is not None and not (
-                key == "lift_curve_slope" and self.lift_curve_slope == 2 * math.pi
-            )
-            there = st is not None and getattr(st, key) is not None
-            if here and there:
-                problems.append(Problem(key, "give it uniform or in stations, not both"))
-        for key in ("chord", "mass_per_length", "bending_stiffness", "torsional_stiffness"):
-            if getattr(self, key) is None and (st is None or getattr(st, key) is None):
-                problems.append(Problem(key, "is required (uniform or in stations)"))
-        for key in ("elastic_axis", "center_of_gravity"):
-            if getattr(self, key) is None and (st is None or getattr(st, key) is None):
-                problems.append(Problem(key, "is required (fraction of chord from the LE)"))
-        given = [
-            k
-            for k in ("inertia_per_length", "inertia_per_length_cg")
-            if getattr(self, k) is not None or (st is not None and getattr(st, k) is not None)
-        ]
-        if not given:
-            problems.append(Problem("inertia_per_length", "is required (or inertia_per_length_cg)"))
-        elif len(given) == 2:
-            problems.append(
-                Problem("inertia_per_length_cg", "give inertia_per_length or this, not both")
-            )
-        if self.finite_elements and isinstance(self.modes, tuple):
-            problems.append(
-                Problem("modes", "with finite_elements give the number of coupled modes (an int)")
-            )
-        if not self.finite_elements and isinstance(self.modes, int):
-            problems.append(
-                Problem("modes", "with assumed_modes give [bending, torsion] (two integers)")
-            )
-        if not self.finite_elements and self.elements is not None:
-            problems.append(Problem("elements", "needs structure = 'finite_elements'"))
-        ail = [self.aileron_start, self.aileron_end, self.aileron_chord]
-        if any(v is not None for v in ail) and any(v is None for v in ail):
-            missing = [
-                k
-                for k, v in zip(("aileron_start", "aileron_end", "aileron_chord"), ail, strict=True)
-                if v is None
-            ]
-            problems.append(Problem(missing[0], "is required with the other aileron keys"))
-        elif self.aileron_start is not None and self.aileron_end <= self.aileron_start:
-            problems.append(
-                Problem("aileron_end", f"must exceed aileron_start ({self.aileron_start:g})")
-            )
-        if self.finite_elements and not problems and self.n > 4 * self.mesh_elements:
-            problems.append(
-                Problem("modes", f"must not exceed the model's {4 * self.mesh_elements} DOFs")
-            )
-        if not problems:
-            xi, _ = self._quadrature
-            if np.any(self.section(xi * self.semispan)["inertia_cg"] <= 0):
-                problems.append(
-                    Problem(
-                        given[0],
-                        "must exceed m d^2 (a positive inertia about the centre of gravity)",
-                    )
-                )
+        problems = wing_problems(self)
         if problems:
             raise ModelError(problems)
 
@@ -703,70 +642,10 @@ class Wing:
             / (4 * e * self.chord * self.lift_curve_slope * self.semispan**2)
         )
 
-    def properties(self) -> Any:
-        """The coupled in-vacuo modes, the reference quantities and the divergence speed."""
-        w, phi = self._vacuum
-        b = self.reference_semichord
-        y = np.linspace(0.0, self.semispan, 41)
-        if self.stations is not None and self.stations.interpolation == "step":
-            steps = np.asarray(self.stations.position[1:]) * self.semispan  # drawn upright
-            y = np.unique(np.concatenate([y, steps, steps * (1 - 1e-9)]))
-        bend, twist = self.shapes(phi.T, y)
-        size = np.maximum(np.max(np.abs(bend), axis=1) / b, np.max(np.abs(twist), axis=1))
-        sign = np.sign(bend[:, -1] + b * twist[:, -1])
-        sign[sign == 0] = 1.0
-        bend, twist = (bend.T * sign / size).T, (twist.T * sign / size).T
-        q_d = self.divergence_dynamic_pressure()
-        s = self.strips
-        uniform = self.uniform
-        from .wing_results import WingProperties
-
-        return WingProperties(
-            semispan=self.semispan,
-            reference_semichord=b,
-            aspect_ratio=float(4 * self.semispan**2 / (s.weight @ s.chord) / 2),
-            mass=float(s.weight @ s.mass) + sum(p.mass for p in self.point_masses or ()),
-            structure=self.structure,
-            elements=self.mesh_elements,
-            bending_modes=self.bending_modes,
-            torsion_modes=self.torsion_modes,
-            coordinates=list(self.coordinates),
-            mode_names=self.mode_names(),
-            natural_frequencies_rad_s=w,
-            natural_frequencies_hz=w / (2 * math.pi),
-            reference_frequency_rad_s=self.reference_frequency,
-            uncoupled_bending_frequency_rad_s=(
-                BETA_1**2
-                * math.sqrt(self.bending_stiffness / self.mass_per_length)
-                / self.semispan**2
-                if uniform
-                else None
-            ),
-            uncoupled_torsion_frequency_rad_s=(
-                math.pi / (2 * self.semispan) * math.sqrt(self.torsional_stiffness / s.inertia[0])
-                if uniform
-                else None
-            ),
-            divergence_speed=math.sqrt(2 * q_d / self.air_density) if q_d else None,
-            divergence_dynamic_pressure=q_d,
-            closed_form_divergence_dynamic_pressure=self.closed_form_divergence(),
-            positions=y,
-            mode_shapes=np.stack([bend, twist], axis=1),
-            conventions=CONVENTIONS,
-            chord_at_positions=self._spanwise("chord", y / self.semispan),
-            elastic_axis_at_positions=self._spanwise("elastic_axis", y / self.semispan),
-            center_of_gravity_at_positions=self._spanwise("center_of_gravity", y / self.semispan),
-            aileron=(
-                [self.aileron_start, self.aileron_end, self.aileron_chord]
-                if self.has_aileron
-                else None
-            ),
-            point_masses=(
-                [[p.position * self.semispan, p.mass, p.offset] for p in self.point_masses]
-                if self.point_masses
-                else None
-            ),
-        )
+    def properties(self) -> WingProperties:
+        """The coupled in-vacuo modes, the reference quantities and the divergence speed
+        (:func:`.properties.wing_properties`)."""
+        return wing_properties(self)
 
     # -- the model contract (aerovib.aero.model.AeroelasticModel) ------------------------
     @property
@@ -843,49 +722,6 @@ class Wing:
             return [Problem("aileron_start", "is required for the reversal analysis")]
         return []
 
-    # -- analyses as methods (the model-file kinds) ----------------------------------------
-    def divergence(self, **settings: Any) -> Any:
-        """Static divergence; see :func:`aerovib.aero.static.divergence`."""
-        from .static import divergence
-
-        return divergence(self, **settings)
-
-    def reversal(self, **settings: Any) -> Any:
-        """Aileron reversal; see :func:`aerovib.aero.static.reversal`."""
-        from .static import reversal
-
-        return reversal(self, **settings)
-
-    def flutter(self, **settings: Any) -> Any:
-        """Flutter; see :func:`aerovib.aero.flutter.flutter`."""
-        from .flutter import flutter
-
-        return flutter(self, **settings)
-
-    def gust(self, **settings: Any) -> Any:
-        """Continuous turbulence; see :func:`aerovib.aero.random.gust`."""
-        from .random import gust
-
-        return gust(self, **settings)
-
-    def buffet(self, **settings: Any) -> Any:
-        """Buffeting; see :func:`aerovib.aero.random.buffet`."""
-        from .random import buffet
-
-        return buffet(self, **settings)
-
-    def servo(self, **settings: Any) -> Any:
-        """Flutter suppression; see :func:`aerovib.aero.servo.servo_analysis`."""
-        from .servo import servo_analysis
-
-        return servo_analysis(self, **settings)
-
-    def simulate(self, **settings: Any) -> Any:
-        """Time response; see :func:`aerovib.aero.servo.simulate_analysis`."""
-        from .servo import simulate_analysis
-
-        return simulate_analysis(self, **settings)
-
 
 def __getattr__(name: str) -> Any:
     from ._deprecated import moved
@@ -901,7 +737,7 @@ def __getattr__(name: str) -> Any:
             "WingDivergenceResult": "aerovib.aero.static:WingDivergenceResult",
             "WingReversalResult": "aerovib.aero.static:WingReversalResult",
             "WingFlutterResult": "aerovib.aero.wing_results:WingFlutterResult",
-            "WingProperties": "aerovib.aero.wing_results:WingProperties",
+            "WingProperties": "aerovib.aero.properties:WingProperties",
             "StaticModel": "aerovib.aero.model:StaticModel",
             "Refinement": "aerovib.aero.refinement:Refinement",
             "refine_flutter": "aerovib.aero.refinement:refine_flutter",

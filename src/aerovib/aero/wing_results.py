@@ -9,98 +9,10 @@ from typing import Any
 
 import numpy as np
 
-from ..results import Result, new_axes, value
+from ..results import new_axes, value
 from .flutter import FlutterResult
 
-__all__ = ["WingFlutterResult", "WingProperties"]
-
-
-@dataclass(frozen=True)
-class WingProperties(Result):
-    """The properties of a cantilever wing (docs/model-reference.md, ``wing``)."""
-
-    semispan: float = value("m", "L")
-    reference_semichord: float = value("m", "b_ref, the mean semichord (k = omega b_ref / U)")
-    aspect_ratio: float = value("", "(2L)^2 / wing area of both halves")
-    mass: float = value("kg", "mass of the semispan, point masses included")
-    structure: str = value("", "assumed_modes or finite_elements")
-    elements: int | None = value("", "finite elements along the span (null: assumed modes)")
-    bending_modes: int = value("", "assumed bending modes (FE: coupled modes named bending)")
-    torsion_modes: int = value("", "assumed torsion modes (FE: coupled modes named torsion)")
-    coordinates: list = value("", "the assumed-mode coordinates, in order")
-    mode_names: list = value("", "coupled modes by their larger strain energy")
-    natural_frequencies_rad_s: np.ndarray = value("rad/s", "coupled in-vacuo frequencies")
-    natural_frequencies_hz: np.ndarray = value("Hz", "coupled in-vacuo frequencies")
-    reference_frequency_rad_s: float = value("rad/s", "omega_ref: the first torsion mode")
-    uncoupled_bending_frequency_rad_s: float | None = value(
-        "rad/s", "1.8751^2 sqrt(EI / (m L^4)) (uniform wing)"
-    )
-    uncoupled_torsion_frequency_rad_s: float | None = value(
-        "rad/s", "(pi / 2L) sqrt(GJ / I_EA) (uniform wing)"
-    )
-    divergence_speed: float | None = value("m/s", "U_D, steady strip theory")
-    divergence_dynamic_pressure: float | None = value("Pa", "q_D = det(K - q A0) = 0")
-    closed_form_divergence_dynamic_pressure: float | None = value(
-        "Pa", "pi^2 GJ / (4 e c a0 L^2) (uniform wing)"
-    )
-    positions: np.ndarray = value("m", "spanwise positions of the mode shapes")
-    mode_shapes: np.ndarray = value(
-        "", "per mode [w(y) [m], theta(y) [rad]] at positions, max(|w|/b_ref, |theta|) = 1"
-    )
-    conventions: str = value("", "sign conventions")
-    chord_at_positions: np.ndarray = value("m", "chord along the span", table=False)
-    elastic_axis_at_positions: np.ndarray = value("", "x_ea along the span", table=False)
-    center_of_gravity_at_positions: np.ndarray = value("", "x_cg along the span", table=False)
-    aileron: list | None = value("", "aileron start, end (span fractions), chord fraction")
-    point_masses: list | None = value(
-        "", "point masses: [position [m], mass [kg], offset aft of the elastic axis [m]]"
-    )
-
-    def figures(self) -> dict[str, Any]:
-        return {"planform": self.plot, "modes": self.plot_modes}
-
-    def plot(self, ax: Any = None) -> Any:
-        """The planform: leading and trailing edges, elastic axis, centre of gravity, aileron."""
-        ax = new_axes(ax)
-        y, c = self.positions, self.chord_at_positions
-        ax.plot(y, np.zeros_like(y), "k", lw=2, label="leading edge")
-        ax.plot(y, -c, "k", lw=2)
-        ax.plot(y, -self.elastic_axis_at_positions * c, "C0--", label="elastic axis")
-        ax.plot(y, -self.center_of_gravity_at_positions * c, "C3:", label="centre of gravity")
-        if self.aileron is not None:
-            start, end, fraction = self.aileron
-            ys = np.linspace(start, end, 20) * self.semispan
-            cs = np.interp(ys, y, c)
-            ax.fill_between(ys, -cs, -(1 - fraction) * cs, color="C1", alpha=0.4, label="aileron")
-        for j, (y_p, mass, offset) in enumerate(self.point_masses or []):
-            x_p = -(np.interp(y_p, y, self.elastic_axis_at_positions * c) + offset)
-            label = "point masses" if j == 0 else None
-            ax.plot(
-                y_p, x_p, "ks", ms=4 + 4 * math.sqrt(mass / max(self.mass, 1e-300)), label=label
-            )
-        ax.axvline(0, color="0.3", lw=4)
-        ax.set_aspect("equal")
-        ax.set_xlabel("span y [m]")
-        ax.set_ylabel("chordwise [m]")
-        ax.set_title("Wing planform (root clamped at y = 0)")
-        ax.legend(loc="lower right", fontsize="small")
-        return ax
-
-    def plot_modes(self, ax: Any = None) -> Any:
-        """The lowest four coupled modes: w / b_ref (solid) and theta (dashed) along the span."""
-        ax = new_axes(ax)
-        shapes = np.asarray(self.mode_shapes)
-        for j in range(min(4, shapes.shape[0])):
-            color = f"C{j}"
-            label = f"{self.mode_names[j]}, {self.natural_frequencies_rad_s[j]:.4g} rad/s"
-            ax.plot(self.positions, shapes[j, 0] / self.reference_semichord, color, label=label)
-            ax.plot(self.positions, shapes[j, 1], color, ls="--")
-        ax.axhline(0, color="0.5", lw=0.8)
-        ax.set_xlabel("span y [m]")
-        ax.set_ylabel("w / b_ref (solid), θ [rad] (dashed)")
-        ax.set_title("Coupled in-vacuo modes")
-        ax.legend(loc="best", fontsize="small")
-        return ax
+__all__ = ["WingFlutterResult"]
 
 
 @dataclass(frozen=True)

@@ -42,6 +42,12 @@ __all__ = [
     "torsion_shapes",
 ]
 
+CONVENTIONS = (
+    "y from the root (0) to the tip (L); w bending deflection down, theta twist nose up, "
+    "lift up, aileron angle trailing edge down; x_ea, x_cg fractions of chord from the "
+    "leading edge"
+)
+
 SPANWISE = (
     "chord",
     "mass_per_length",
@@ -339,3 +345,71 @@ class WingStrips:
     w2: np.ndarray
     theta: np.ndarray
     theta1: np.ndarray
+
+
+def wing_problems(wing: Any) -> list[Problem]:
+    """The wing's cross-key rules: each key uniform or in stations, the required ones, the
+    modes of the structure, the aileron keys together, a positive inertia about the centre
+    of gravity."""
+    problems = []
+    st = wing.stations
+    for key in SPANWISE:
+        here = getattr(wing, key) is not None and not (
+            key == "lift_curve_slope" and wing.lift_curve_slope == 2 * math.pi
+        )
+        there = st is not None and getattr(st, key) is not None
+        if here and there:
+            problems.append(Problem(key, "give it uniform or in stations, not both"))
+    for key in ("chord", "mass_per_length", "bending_stiffness", "torsional_stiffness"):
+        if getattr(wing, key) is None and (st is None or getattr(st, key) is None):
+            problems.append(Problem(key, "is required (uniform or in stations)"))
+    for key in ("elastic_axis", "center_of_gravity"):
+        if getattr(wing, key) is None and (st is None or getattr(st, key) is None):
+            problems.append(Problem(key, "is required (fraction of chord from the LE)"))
+    given = [
+        k
+        for k in ("inertia_per_length", "inertia_per_length_cg")
+        if getattr(wing, k) is not None or (st is not None and getattr(st, k) is not None)
+    ]
+    if not given:
+        problems.append(Problem("inertia_per_length", "is required (or inertia_per_length_cg)"))
+    elif len(given) == 2:
+        problems.append(
+            Problem("inertia_per_length_cg", "give inertia_per_length or this, not both")
+        )
+    if wing.finite_elements and isinstance(wing.modes, tuple):
+        problems.append(
+            Problem("modes", "with finite_elements give the number of coupled modes (an int)")
+        )
+    if not wing.finite_elements and isinstance(wing.modes, int):
+        problems.append(
+            Problem("modes", "with assumed_modes give [bending, torsion] (two integers)")
+        )
+    if not wing.finite_elements and wing.elements is not None:
+        problems.append(Problem("elements", "needs structure = 'finite_elements'"))
+    ail = [wing.aileron_start, wing.aileron_end, wing.aileron_chord]
+    if any(v is not None for v in ail) and any(v is None for v in ail):
+        missing = [
+            k
+            for k, v in zip(("aileron_start", "aileron_end", "aileron_chord"), ail, strict=True)
+            if v is None
+        ]
+        problems.append(Problem(missing[0], "is required with the other aileron keys"))
+    elif wing.aileron_start is not None and wing.aileron_end <= wing.aileron_start:
+        problems.append(
+            Problem("aileron_end", f"must exceed aileron_start ({wing.aileron_start:g})")
+        )
+    if wing.finite_elements and not problems and wing.n > 4 * wing.mesh_elements:
+        problems.append(
+            Problem("modes", f"must not exceed the model's {4 * wing.mesh_elements} DOFs")
+        )
+    if not problems:
+        xi, _ = wing._quadrature
+        if np.any(wing.section(xi * wing.semispan)["inertia_cg"] <= 0):
+            problems.append(
+                Problem(
+                    given[0],
+                    "must exceed m d^2 (a positive inertia about the centre of gravity)",
+                )
+            )
+    return problems

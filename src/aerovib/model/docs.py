@@ -6,6 +6,7 @@ checks that the committed file equals what this module generates.
 
 from __future__ import annotations
 
+import importlib
 import inspect
 import re
 import types
@@ -165,6 +166,9 @@ def generate() -> str:
                 described = _describe_type(hint)
                 out.append(f"| `{key}` | {described} | {_default(default)} | {docs.get(key, '')} |")
             returns = typing.get_type_hints(function.function).get("return")
+            if name in getattr(cls, "result_types", {}):  # one function, a result per system
+                module, attribute = cls.result_types[name].split(":")
+                returns = getattr(importlib.import_module(module), attribute)
             if returns is not None:
                 out += ["", *_result_table(returns)]
         out.append("")
