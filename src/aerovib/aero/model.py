@@ -35,7 +35,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "AeroelasticModel",
-    "AnalysisMethods",
+    "ModelMethods",
     "StaticModel",
     "default_speed_max",
     "static_speeds",
@@ -275,9 +275,28 @@ class StaticModel:
         return self.solve(q, rhs)
 
 
-class AnalysisMethods:
-    """The model-file kinds as methods of every aeroelastic model: ``system.<kind>(**keys)``
-    calls the one function of the kind's phenomenon module on the system."""
+class ModelMethods:
+    """What every aeroelastic model derives the same way from its other members: its
+    aeroelastic system, and the model-file kinds as methods (``system.<kind>(**keys)`` calls
+    the one function of the kind's phenomenon module on the system)."""
+
+    def aeroelastic_system(self, **aerodynamics: Any) -> AeroelasticSystem:
+        """The model for the flutter and response solvers (:func:`.flutter.solve_flutter`):
+        its structure and Q(k) (``aerodynamics``: the options of :meth:`aerodynamics`)."""
+        from .aerodynamics import AeroelasticSystem
+
+        return AeroelasticSystem(
+            mass=self.mass_matrix,
+            stiffness=self.stiffness_matrix,
+            damping=self.damping_matrix,
+            aerodynamics=self.aerodynamics(**aerodynamics),
+            semichord=self.reference_semichord,
+            air_density=self.air_density,
+            coordinates=self.coordinates,
+            scales=self.scales,
+            reference_frequency=self.reference_frequency,
+            mode_names=tuple(self.mode_names()),
+        )
 
     def divergence(self, **settings: Any) -> Any:
         """Static divergence; see :func:`aerovib.aero.static.divergence`."""

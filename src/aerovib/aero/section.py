@@ -59,8 +59,8 @@ from pydantic import Field
 from ..errors import ModelError, Problem
 from ..schema import system
 from ..units import quantity
-from .aerodynamics import Aerodynamics, AeroelasticSystem
-from .model import AnalysisMethods, StaticModel
+from .aerodynamics import Aerodynamics
+from .model import ModelMethods, StaticModel
 from .properties import SectionProperties
 from .spectra import sears_function
 from .theodorsen import FlapGeometry, theodorsen
@@ -83,7 +83,7 @@ FLAP = ("flap_stiffness", "flap_inertia", "flap_static_moment")
 
 
 @system
-class TypicalSection(AnalysisMethods):
+class TypicalSection(ModelMethods):
     """A typical section: an airfoil on plunge and pitch springs, with an optional flap.
 
     Give either the nondimensional inputs (``mu``, ``r2``, ``sigma``, ``omega_theta``,
@@ -349,21 +349,6 @@ class TypicalSection(AnalysisMethods):
         names = {"exact": "Theodorsen", "rt_jones": "R.T. Jones", "wp_jones": "W.P. Jones"}
         label = names[theodorsen_function] + ("" if apparent_mass else ", no apparent mass")
         return Aerodynamics(matrix, None, label, apparent_mass=n2)
-
-    def aeroelastic_system(self, **aerodynamics: Any) -> AeroelasticSystem:
-        """The section for :func:`aerovib.aero.flutter.solve_flutter`."""
-        return AeroelasticSystem(
-            mass=self.mass_matrix,
-            stiffness=self.stiffness_matrix,
-            damping=self.damping_matrix,
-            aerodynamics=self.aerodynamics(**aerodynamics),
-            semichord=self.b,
-            air_density=self.air_density,
-            coordinates=self.coordinates,
-            scales=self.scales,
-            reference_frequency=self.pitch_frequency,
-            mode_names=tuple(self.mode_names()),
-        )
 
     # -- the model contract (aerovib.aero.model.AeroelasticModel) ------------------------
     @property

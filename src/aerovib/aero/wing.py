@@ -88,8 +88,8 @@ from ..continuous.bending_torsion import PointInertia, bending_torsion_model, me
 from ..errors import ModelError, Problem
 from ..schema import system
 from ..units import quantity
-from .aerodynamics import Aerodynamics, AeroelasticSystem
-from .model import AnalysisMethods, StaticModel
+from .aerodynamics import Aerodynamics
+from .model import ModelMethods, StaticModel
 from .properties import WingProperties, wing_properties
 from .strips import (
     StripAerodynamics,
@@ -128,7 +128,7 @@ GAUSS_POINTS = 10
 
 
 @system
-class Wing(AnalysisMethods):
+class Wing(ModelMethods):
     """A straight cantilever wing in bending and torsion, with strip-theory aerodynamics.
 
     Parameters
@@ -499,21 +499,6 @@ class Wing(AnalysisMethods):
     ) -> Aerodynamics:
         """Q(k) on the assumed-mode coordinates (``control``: plus the aileron column)."""
         return self._aero.aerodynamics(model, apparent_mass, theodorsen_function, control)
-
-    def aeroelastic_system(self, **aerodynamics: Any) -> AeroelasticSystem:
-        """The wing for :func:`aerovib.aero.flutter.solve_flutter`."""
-        return AeroelasticSystem(
-            mass=self.mass_matrix,
-            stiffness=self.stiffness_matrix,
-            damping=self.damping_matrix,
-            aerodynamics=self.aerodynamics(**aerodynamics),
-            semichord=self.reference_semichord,
-            air_density=self.air_density,
-            coordinates=self.coordinates,
-            scales=self.scales,
-            reference_frequency=self.reference_frequency,
-            mode_names=tuple(self.mode_names()),
-        )
 
     def gust_force(self, k: np.ndarray, sears: str = "exact") -> np.ndarray:
         """Generalized gust forces per unit dynamic pressure and unit w_g / U, (m, n).
