@@ -15,7 +15,7 @@ A_1, A_2, A_{2+l} by least squares on the real and imaginary parts over a grid o
 column by column, each k weighted by 1 / ||Q_j(k)|| (a relative fit of column j); the fit
 error reported is the largest max_k ||Q_j,fit(k) - Q_j(k)|| / ||Q_j(k)|| over the columns.
 The gust forces (each strip's lift with Sears & Sparks' approximation of Kussner's function,
-:func:`aerovib.aero.gust.sears_function`, phase at the leading edge) are fitted in the same
+:func:`aerovib.aero.spectra.sears_function`, phase at the leading edge) are fitted in the same
 way, G(p) ~ G_0 + sum_j G_j p / (p + delta_j), with its lags delta = 0.13, 1: exact for a
 uniform chord.
 

@@ -65,7 +65,7 @@ det(K - q A0) = 0, for the uniform wing the closed form
 rolling moment about the root of the lift due to a rigid aileron deflection vanishes, a
 generalized eigenvalue of the bordered pencil as in :mod:`aerovib.aero.static`. With finite
 elements both use every DOF of the mesh, not the truncated modes (:class:`StaticModel`:
-sparse beyond :data:`STATIC_DENSE` DOFs, ARPACK on K^-1 A0 and a sparse LU per q).
+sparse beyond :data:`aerovib.aero.roots.DENSE` DOFs, ARPACK on K^-1 A0 and a sparse LU per q).
 
 **Flutter**: the one flutter solver, :func:`aerovib.aero.flutter.solve_flutter`, on M, K and
 Q(k); the same Ritz basis with fewer modes (assumed: 1+1, 2+2, ...; FE: the lowest 2, 3, ...)
