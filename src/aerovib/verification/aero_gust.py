@@ -16,9 +16,14 @@ __all__ = ["CASES"]
 
 
 def _gust() -> Any:
-    from ..aero import gust
+    """The gust and buffet functions: the spectra and the one ``buffet`` of every model."""
+    from types import SimpleNamespace
 
-    return gust
+    from ..aero import random, spectra
+
+    return SimpleNamespace(
+        **{k: getattr(spectra, k) for k in spectra.__all__}, buffet=random.buffet
+    )
 
 
 def _spectrum_variance(spectrum: str) -> float:
@@ -63,7 +68,7 @@ def _white_noise() -> tuple[float, float]:
 
 def _buffet_table() -> float:
     wing = goland_wing(modes=(2, 2), damping_ratio=0.02)
-    r = _gust().wing_buffet(wing, speed=60.0, frequencies=[5.0, 40.0, 100.0], psd=[50, 50, 0])
+    r = _gust().buffet(wing, speed=60.0, frequencies=[5.0, 40.0, 100.0], psd=[50, 50, 0])
     return r.input_rms
 
 

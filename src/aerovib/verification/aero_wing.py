@@ -21,7 +21,7 @@ __all__ = ["CASES", "STRIP_EXACT"]
 
 
 def _wing_divergence(**changes: Any) -> float:
-    from ..aero import wing_divergence
+    from ..aero.static import divergence as wing_divergence
 
     return wing_divergence(goland_wing(**changes)).divergence_dynamic_pressure
 
@@ -34,7 +34,7 @@ def _wing_divergence_closed_form(elastic_axis: float = 0.33, a0: float = 2 * mat
 
 
 def _goland_speed() -> float:
-    from ..aero import wing_divergence
+    from ..aero.static import divergence as wing_divergence
 
     return wing_divergence(goland_wing()).divergence_speed
 
@@ -55,7 +55,7 @@ def _goland_flutter() -> Any:
 
 
 def _aileron_reversal() -> float:
-    from ..aero import wing_reversal
+    from ..aero.static import reversal as wing_reversal
 
     wing = example_system("wing_aileron_reversal")  # Goland's, 2 + 24 modes, aileron 60-90 %
     return wing_reversal(wing, speed_max="300 m/s").reversal_dynamic_pressure
@@ -117,7 +117,7 @@ def _hale_flutter() -> Any:
 
 
 def _hale_divergence() -> float:
-    from ..aero import wing_divergence
+    from ..aero.static import divergence as wing_divergence
 
     return wing_divergence(_hale()).divergence_speed
 
