@@ -189,7 +189,7 @@ def test_docs_names_table_is_generated(tmp_path):
     rows = table.splitlines()[2:]
     functions = {(kind, t.path(kind)) for t in ANALYSES.values() for kind in t}
     assert len(rows) == len(functions)
-    assert "| `flutter` | `Wing` | `aerovib.aero.wing.wing_flutter` |" in table
+    assert "| `flutter` | `TypicalSection`, `Wing` | `aerovib.aero.flutter.flutter` |" in table
     assert "| `servo` | `TypicalSection`, `Wing` | `aerovib.aero.servo.servo_analysis` |" in table
     copy = tmp_path / "names.md"
     copy.write_text(text.replace(between, "\nold table\n"))

@@ -31,13 +31,31 @@ from typing import TYPE_CHECKING, Any
 __version__ = "0.1.0"
 
 _SUBMODULES = {
-    "approx": "approx",
-    "continuous": "continuous",
+    **{
+        name: name
+        for name in (
+            "aero",
+            "approx",
+            "budget",
+            "continuous",
+            "elements",
+            "errors",
+            "harmonic_motion",
+            "io",
+            "mdof",
+            "model",
+            "numerics",
+            "results",
+            "schema",
+            "sdof",
+            "sweeps",
+            "symbolic",
+            "units",
+        )
+    },
     "eigen": "numerics.eigen",
-    "elements": "elements",
-    "numerics": "numerics",
-    "units": "units",
 }
+"""The subpackages reached as attributes (``aerovib.sdof.SDOF`` after ``import aerovib``)."""
 KINDS = (
     "free",
     "harmonic",

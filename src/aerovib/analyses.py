@@ -17,7 +17,7 @@ so that ``aerovib.flutter(section)``, ``aerovib.flutter(wing)``, ``section.flutt
     TypeError: aerovib.flutter takes a TypicalSection or a Wing, not an SDOF
 
 The implementation functions inside the packages keep their descriptive names
-(``aerovib.sdof.free_vibration``, ``aerovib.aero.wing_flutter``); docs/names.md tabulates kind,
+(``aerovib.sdof.free_vibration``, ``aerovib.aero.flutter.flutter``); docs/names.md tabulates kind,
 systems, function and method (:func:`names_table` writes it).
 
 Building these functions reads the registry's import paths only: nothing of the physics is
@@ -127,7 +127,7 @@ def _instances(system: Any, kinds: list[str]) -> list[tuple[int, str]]:
 
 
 def implementation(analysis: str, system: Any) -> Callable[..., Any]:
-    """The function of kind ``analysis`` for ``system``'s kind (``aerovib.aero.wing_flutter``
+    """The function of kind ``analysis`` for ``system``'s kind (``aerovib.aero.flutter.flutter``
     for ``("flutter", wing)``), from the registry; ``TypeError`` when it has no such kind."""
     return ANALYSES[system_kind(analysis, system)][analysis]
 
