@@ -65,8 +65,9 @@ __all__ = [
 
 
 def registry() -> pint.UnitRegistry:
-    """The one unit registry of aerovib, built on first use (importing pint and building
-    its registry costs about a second; a model of plain numbers never pays it).
+    """The one unit registry of aerovib, built on first use: importing pint and building its
+    registry is the largest start-up cost (``benchmarks/bench_startup.py``), which a model of
+    plain numbers never pays.
 
     ``aerovib.units.ureg`` is the same object. pint spells a revolution ``revolution`` or
     ``turn``; ``rev`` is added, so that ``"1750 rev/min"`` reads as ``"1750 rpm"`` does.
