@@ -2,7 +2,7 @@
 
 The layers, lowest first (docs/architecture.md draws them):
 
-1. ``base``: errors, units, budget: what everything else speaks in.
+1. ``base``: errors, units, budget, lazy (PEP 562 attributes): what everything else speaks in.
 2. ``io``: files to arrays and back (matrices, CSV tables, safe paths); nothing of the physics.
 3. ``vocabulary``: results and the schema (``@system``, ``@analysis``, ``fail``): how a system,
    an analysis and a result are declared.
@@ -32,7 +32,7 @@ import pytest
 PACKAGE = Path(__file__).resolve().parents[1] / "src" / "aerovib"
 
 LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
-    ("base", ("errors", "units", "budget")),
+    ("base", ("errors", "units", "budget", "lazy")),
     ("io", ("io",)),
     ("vocabulary", ("results", "schema", "plotting")),
     ("numerics", ("numerics",)),

@@ -86,6 +86,6 @@ _DEPRECATED = {
 
 
 def __getattr__(name: str) -> Any:
-    from ._deprecated import moved
+    from ..lazy import moved
 
     return moved(__name__, name, _DEPRECATED)

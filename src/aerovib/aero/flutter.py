@@ -691,7 +691,7 @@ def divergence_pressures(stiffness: np.ndarray, a0: np.ndarray) -> np.ndarray:
 
 
 def __getattr__(name: str) -> Any:
-    from ._deprecated import moved
+    from ..lazy import moved
 
     sweeps = ("K_FLOOR", "RootSweep", "flutter_point", "k_sweep", "p_sweep", "pk_sweep")
     aerodynamics = ("Aerodynamics", "AeroelasticSystem", "hysteretic_damping", "k_grid")

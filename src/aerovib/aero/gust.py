@@ -18,6 +18,6 @@ _NAMES = {name: f"aerovib.aero.spectra:{name}" for name in _SPECTRA} | {
 
 
 def __getattr__(name: str) -> Any:
-    from ._deprecated import moved
+    from ..lazy import moved
 
     return moved(__name__, name, _NAMES)

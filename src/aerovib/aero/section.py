@@ -622,7 +622,7 @@ def _steady_divergence(section: TypicalSection) -> float | None:
 
 
 def __getattr__(name: str) -> Any:
-    from ._deprecated import moved
+    from ..lazy import moved
 
     return moved(
         __name__,

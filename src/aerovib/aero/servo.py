@@ -501,7 +501,7 @@ def simulate_analysis(
 
 
 def __getattr__(name: str) -> Any:
-    from ._deprecated import moved
+    from ..lazy import moved
 
     names = ("FIT_POINTS", "RogerApproximation", "to_statespace")
     return moved(__name__, name, {n: f"aerovib.aero.control:{n}" for n in names})

@@ -520,6 +520,6 @@ def _flap_lift(section: TypicalSection) -> float:
 
 
 def __getattr__(name: str) -> Any:
-    from ._deprecated import moved
+    from ..lazy import moved
 
     return moved(__name__, name, {"reversal_pressures": "aerovib.aero.roots:positive_roots"})

@@ -709,7 +709,7 @@ class Wing(ModelMethods):
 
 
 def __getattr__(name: str) -> Any:
-    from ._deprecated import moved
+    from ..lazy import moved
 
     return moved(
         __name__,

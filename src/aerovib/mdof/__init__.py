@@ -17,8 +17,9 @@ system loads no analysis module.
 
 from __future__ import annotations
 
-import importlib
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
+
+from ..lazy import lazy_attributes
 
 _FROM: dict[str, tuple[str, ...]] = {
     "absorber": (
@@ -87,21 +88,14 @@ __all__ = [
 ]
 
 
-def __getattr__(name: str) -> Any:
-    module = _MODULE_OF.get(name)
-    if module is None and name in ("HarmonicResponse", "TimeResponse"):
-        from .response import deprecated
-
-        return deprecated(name, __name__)
-    if module is None:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    found = getattr(importlib.import_module(f".{module}", __name__), name)
-    globals()[name] = found
-    return found
-
-
-def __dir__() -> list[str]:
-    return sorted({*globals(), *__all__})
+__getattr__, __dir__ = lazy_attributes(
+    globals(),
+    {name: f"{__name__}.{module}" for name, module in _MODULE_OF.items()},
+    deprecated={
+        "HarmonicResponse": "aerovib.mdof:MDOFHarmonicResponse",
+        "TimeResponse": "aerovib.mdof:MDOFTimeResponse",
+    },
+)
 
 
 if TYPE_CHECKING:

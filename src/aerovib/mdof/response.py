@@ -62,9 +62,9 @@ equations when the damping is proportional (Phi^T C Phi diagonal, c_r = 2 zeta_r
 
 from __future__ import annotations
 
-import warnings
 from typing import Any
 
+from ..lazy import moved
 from .basis import COVER as COVER
 from .basis import DENSE_MODES as DENSE_MODES
 from .basis import MODAL_MAX as MODAL_MAX
@@ -129,24 +129,14 @@ __all__ = [
     "truncation_bound",
 ]
 
-DEPRECATED = {"HarmonicResponse": "MDOFHarmonicResponse", "TimeResponse": "MDOFTimeResponse"}
-"""Old names of the mdof result classes (they shared their names with the sdof ones), kept for
-one release: ``aerovib.mdof.response.HarmonicResponse`` warns and gives the new class."""
-
-
-def deprecated(name: str, where: str) -> Any:
-    """The class an old name stands for, with a DeprecationWarning naming the new one."""
-    new = DEPRECATED[name]
-    warnings.warn(
-        f"{where}.{name} is deprecated: use aerovib.mdof.{new} (the sdof classes keep the "
-        f"name {name})",
-        DeprecationWarning,
-        stacklevel=3,
-    )
-    return globals()[new]
+DEPRECATED = {
+    "HarmonicResponse": "aerovib.mdof:MDOFHarmonicResponse",
+    "TimeResponse": "aerovib.mdof:MDOFTimeResponse",
+}
+"""Old names of the mdof result classes (they shared their names with the sdof ones, which
+keep them), kept for one release: ``aerovib.mdof.response.HarmonicResponse`` warns and gives
+the new class."""
 
 
 def __getattr__(name: str) -> Any:
-    if name in DEPRECATED:
-        return deprecated(name, __name__)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    return moved(__name__, name, DEPRECATED)

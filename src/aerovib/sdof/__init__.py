@@ -8,8 +8,9 @@ others (the identification fits, the shock spectrum, scipy's filters).
 
 from __future__ import annotations
 
-import importlib
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
+
+from ..lazy import lazy_attributes
 
 _FROM: dict[str, tuple[str, ...]] = {
     "system": ("SDOF", "SDOFProperties"),
@@ -101,17 +102,10 @@ if TYPE_CHECKING:  # what IDEs and type checkers see; at run time __getattr__ im
     from .transient import TimeResponse, forced_response, impulse_response, step_response
 
 
-def __getattr__(name: str) -> Any:
-    """``aerovib.sdof.<name>``: import the public name from its module on first use."""
-    if name in _MODULE_OF:
-        found = getattr(importlib.import_module(f"{__name__}.{_MODULE_OF[name]}"), name)
-    elif name in _SUBMODULES:
-        found = importlib.import_module(f"{__name__}.{name}")
-    else:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    globals()[name] = found  # the next look-up is a plain attribute
-    return found
-
-
-def __dir__() -> list[str]:
-    return sorted({*globals(), *__all__})
+__getattr__, __dir__ = lazy_attributes(
+    globals(),
+    {
+        **{name: f"{__name__}.{module}" for name, module in _MODULE_OF.items()},
+        **{name: f"{__name__}.{name}:" for name in _SUBMODULES},
+    },
+)

@@ -23,7 +23,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from .lazy import lazy_attributes
+from ..lazy import lazy_attributes
 
 if TYPE_CHECKING:
     from ..units import to_base_si
