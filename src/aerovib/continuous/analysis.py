@@ -39,7 +39,15 @@ from ..errors import AnalysisError, ModelError, Problem
 from ..results import Result, new_axes, value
 from ..schema import CONFIG, analysis
 from ..units import quantity
-from .fem import AccuracyWarning, Attachment, ConvergedModes, converged_modes, single_mesh
+from .fem import (
+    ROUNDOFF_LIMIT,
+    AccuracyWarning,
+    Attachment,
+    ConvergedModes,
+    converged_modes,
+    roundoff_estimate,
+    single_mesh,
+)
 
 __all__ = [
     "Convergence",
@@ -364,6 +372,28 @@ def _unresolved(system: Member, count: int, elements: int, lumped: bool) -> Prob
     )
 
 
+def _too_fine(system: Member, elements: int, lumped: bool) -> Problem | None:
+    """A mesh so fine that float64 round-off can take every digit of its lowest frequency.
+
+    The a-priori bound ROUNDOFF_FACTOR eps kappa / 2 of :func:`fem.roundoff_estimate`
+    (kappa = lambda_max / lambda_1, growing as N^4 for beam elements) above ROUNDOFF_LIMIT:
+    no significant digit is guaranteed, whatever the discretization error."""
+    fine = system.fe_model(elements, lumped)
+    coarse = system.fe_model(max(16, system.fe_start()), lumped)
+    kappa, bound = roundoff_estimate(fine, coarse)
+    if bound <= ROUNDOFF_LIMIT:
+        return None
+    order = 4 if fine.dofs_per_node == 2 else 2  # kappa ~ N^4 (beam) or N^2 (wave)
+    most = max(1, math.floor(elements * (ROUNDOFF_LIMIT / bound) ** (1 / order)))
+    return Problem(
+        "elements",
+        f"a mesh of {elements:,} elements is too fine for double precision: its condition "
+        f"number lambda_max / lambda_1 is about {kappa:.1e}, and round-off bounds its lowest "
+        f"frequency only to {bound:.2g} (relative); give elements <= {most:,}, or leave "
+        "elements out to refine the mesh to a tolerance",
+    )
+
+
 def _canonical_rigid(model: Any, vectors: np.ndarray) -> np.ndarray:
     """A free-free beam's two rigid-body modes as the closed form has them: a translation and
     a rotation about the centre of mass (M-orthonormal), not the solver's arbitrary pair."""
@@ -585,7 +615,7 @@ def _modes_problems(system: Member, settings: Mapping[str, Any]) -> list[Problem
     if not problems and elements is not None:
         unresolved = _unresolved(system, settings["count"], elements, lumped)
         problems += [unresolved] if unresolved else []
-    return problems or _memory_problems(
+    problems = problems or _memory_problems(
         system,
         settings["count"],
         settings["points"],
@@ -593,6 +623,10 @@ def _modes_problems(system: Member, settings: Mapping[str, Any]) -> list[Problem
         settings["method"] == "fem" or bool(elements or settings["tolerance"]),
         elements=elements,
     )
+    if not problems and elements is not None:
+        fine = _too_fine(system, elements, lumped)
+        problems += [fine] if fine else []
+    return problems
 
 
 @analysis(check=_modes_problems)

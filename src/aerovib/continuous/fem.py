@@ -41,7 +41,9 @@ are the Rayleigh quotients of the solver's eigenvectors computed from the elemen
 of a 1,000-element cantilever comes out to 1e-12 instead of 2e-6. The machinery still
 charges every mode on every mesh the (pessimistic) first-order bound, takes each mode from
 the mesh pair where discretization plus round-off is smallest, and warns when round-off, not
-the mesh, stops a mode short of the tolerance. No bound is claimed below :data:`FLOOR`.
+the mesh, stops a mode short of the tolerance. No bound is claimed below :data:`FLOOR`. A mesh
+whose a-priori round-off bound on the lowest elastic frequency exceeds :data:`ROUNDOFF_LIMIT`
+(:func:`roundoff_estimate`) is refused before it is solved.
 """
 
 from __future__ import annotations
@@ -87,8 +89,28 @@ MAX_DOF = 2_000_000
 """Largest model the adaptive refinement builds."""
 
 
+ROUNDOFF_LIMIT = 1.0
+"""A mesh whose a-priori round-off bound on its lowest elastic frequency exceeds this is refused."""
+
+
 class AccuracyWarning(UserWarning):
     """Round-off (not the mesh) keeps a frequency from the requested tolerance."""
+
+
+def roundoff_estimate(fine: FEModel, coarse: FEModel) -> tuple[float, float]:
+    """The condition number kappa = lambda_max / lambda_1 of a mesh, and the round-off bound
+    it puts on the lowest elastic frequency, ROUNDOFF_FACTOR eps kappa / 2 (module docstring).
+
+    lambda_max is estimated by s = max K_ii / M_ii of ``fine``, lambda_1 by the lowest elastic
+    eigenvalue of ``coarse`` (a Rayleigh-Ritz upper bound): kappa grows as N^2 on a
+    second-order (string, rod, shaft) mesh and as N^4 on a beam mesh.
+    """
+    top = float(np.max(fine.stiffness.diagonal() / fine.mass.diagonal()))
+    lam = coarse.solve(min(coarse.rigid_body_modes + 1, coarse.free.size))[0][-1]
+    if not lam > 0:
+        return math.inf, math.inf
+    kappa = top / lam
+    return kappa, ROUNDOFF_FACTOR * EPS * kappa / 2
 
 
 def _caller() -> int:
@@ -175,7 +197,8 @@ class FEModel:
         docstring, relative to lambda (0 for a rigid-body mode, whose lambda = 0 is exact).
         """
         count = min(count, self.free.size)
-        pairs = eigensolve(self.stiffness, self.mass, count)
+        # the mesh knows whether K is definite: a fine mesh's small pivots do not make it singular
+        pairs = eigensolve(self.stiffness, self.mass, count, rigid_body_modes=self.rigid_body_modes)
         # sign: the first clearly nonzero DOF from x = 0 positive (as the closed forms)
         v = pairs.vectors
         first = np.argmax(np.abs(v) > 1e-6 * np.max(np.abs(v), axis=0), axis=0)

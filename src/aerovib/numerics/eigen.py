@@ -340,6 +340,13 @@ class Pencil:
         The springs that K was assembled from (K = B^T B). A problem solved dense then takes
         the strain-factor route (:meth:`solve`), which keeps the lowest modes of stiff and
         graded models that K itself has lost to round-off.
+    rigid_body_modes : int, optional
+        The dimension of K's null space, when the caller knows it (a finite-element model
+        knows its rigid-body motions). 0 says that K is positive definite however small its
+        pivots are: a fine beam mesh factors with pivot ratios near 1e-13, below
+        :data:`PIVOT_TOLERANCE`, and the negative shift that a singular K needs would crowd
+        the lowest modes together (every lambda << |sigma| maps to mu ~ 1/|sigma|), so that
+        the Lanczos iteration stalls.
     """
 
     def __init__(
@@ -348,6 +355,7 @@ class Pencil:
         mass: Matrix,
         backend: str = "auto",
         springs: Springs | None = None,
+        rigid_body_modes: int | None = None,
     ):
         self.sparse = sp.issparse(stiffness) or sp.issparse(mass)
         if self.sparse:
@@ -358,6 +366,7 @@ class Pencil:
         self.backend = backend
         usable = springs is not None and bool(np.all(springs.stiffness >= 0))
         self.springs = springs if usable else None
+        self.rigid_body_modes = rigid_body_modes
         self._factors: dict[float, Factorization] = {}
         self._cholesky: np.ndarray | None = None  # upper R, K = R^T R, once the shift proved it
 
@@ -379,7 +388,8 @@ class Pencil:
     def _default_shift(self) -> float:
         if self.sparse:
             f = self.factor(0.0)
-            if f.positive_definite and f.pivot_ratio > PIVOT_TOLERANCE:
+            definite = self.rigid_body_modes == 0 or f.pivot_ratio > PIVOT_TOLERANCE
+            if f.positive_definite and definite:
                 return 0.0
             self._factors.pop(0.0)  # singular: not kept
             sigma = -SHIFT * self.scale
@@ -851,6 +861,7 @@ def eigensolve(
     sigma: float | None = None,
     *,
     backend: str = "auto",
+    rigid_body_modes: int | None = None,
 ) -> Eigenpairs:
     """Solve K phi = lambda M phi: all modes, or the ``count`` lowest (or nearest ``sigma``).
 
@@ -866,6 +877,8 @@ def eigensolve(
         Shift: the modes with lambda nearest it. Default: the lowest modes.
     backend : {"auto", "superlu", "cholmod"}
         Sparse factorization.
+    rigid_body_modes : int, optional
+        The dimension of K's null space when known (0: K is definite; see :class:`Pencil`).
 
     Returns
     -------
@@ -883,4 +896,4 @@ def eigensolve(
     >>> pairs.method, bool(np.allclose(pairs.eigenvalues, exact, rtol=1e-8))
     ('shift-invert', True)
     """
-    return Pencil(stiffness, mass, backend).solve(count, sigma)
+    return Pencil(stiffness, mass, backend, rigid_body_modes=rigid_body_modes).solve(count, sigma)
