@@ -5,6 +5,15 @@ symmetric mode) and call ``eigsh`` in shift-invert mode. aerovib refines and ext
 per range of modes until every frequency has an error bound within the tolerance. The
 accuracy column compares both with the closed forms (the cantilever's beta_n L, the rod's
 (n - 1/2) pi c / L): a fine mesh loses the lowest beam modes to round-off.
+
+Timings that were noted in the code:
+
+- ``numerics/eigen.py`` runs ARPACK's shift-invert iteration with one BLAS thread: its vector
+  updates are memory-bound, and on the 2-core machine with other work running one thread
+  was 1.7x faster than two (the 1e6-DOF chain of bench_mdof_modal, 7.4 s against 13 s).
+- A 20,000-element cantilever (5 modes) ran for more than 4 minutes when the solver took its
+  definite K for singular (pivot ratio 1e-13) and shifted by -1e-10 s; with shift 0 it takes
+  under a second, and ``check`` now refuses that mesh (round-off bound 30 on mode 1).
 """
 
 import math

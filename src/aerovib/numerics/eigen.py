@@ -652,8 +652,8 @@ class Pencil:
                 f"K - sigma M is exactly singular at sigma = {shift:g}: choose another shift"
             )
         v0 = np.random.default_rng(0).standard_normal(self.n)
-        # ARPACK's vector updates are memory-bound: one BLAS thread was 1.7x faster than two
-        # on this 2-core machine with other work running (1e6-DOF chain, 7.4 s against 13 s)
+        # ARPACK's vector updates are memory-bound: one BLAS thread is faster than several
+        # (measured in benchmarks/bench_continuous.py's docstring)
         with threadpool_limits(limits=1, user_api="blas"):
             for tol in (0.0, RELAXED_TOLERANCE):  # machine precision, then relaxed
                 try:
