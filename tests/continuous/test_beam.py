@@ -17,7 +17,7 @@ from hypothesis import strategies as st
 
 from aerovib import ModelError
 from aerovib.continuous import Beam, beam_modes, beta_roots, timoshenko_pinned_frequencies
-from aerovib.continuous.beam import _quadrature, rigid_body_count
+from aerovib.continuous.euler_bernoulli import _quadrature, rigid_body_count
 
 # Blevins Table 8-1: the first five beta_n L, as printed, and the rigid-body modes.
 BLEVINS = {

@@ -6,17 +6,12 @@
 [1.0, 2.0, 3.0]
 """
 
-from .analysis import (
-    Convergence,
-    MemberModes,
-    MemberProperties,
-    MemberResponse,
-    convergence,
-    modes,
-    response,
-)
-from .beam import Beam, beam_modes, beta_roots, timoshenko_pinned_frequencies
-from .fem import AccuracyWarning, beam_model, converged_modes, wave_model
+from .accuracy import AccuracyWarning, converged_modes
+from .analysis import Convergence, MemberModes, MemberProperties, convergence, modes
+from .beam import Beam
+from .euler_bernoulli import beam_modes, beta_roots, timoshenko_pinned_frequencies
+from .fem import beam_model, wave_model
+from .response import MemberResponse, response
 from .rod import Rod, Shaft, wave_modes, wave_roots
 from .string import String
 from .timoshenko import TimoshenkoModes, timoshenko_modes

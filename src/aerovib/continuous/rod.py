@@ -39,7 +39,7 @@ from ..errors import ModelError, Problem
 from ..schema import system
 from ..units import quantity
 from .analysis import Member, PointMass, Segment, Spring
-from .beam import bisect
+from .euler_bernoulli import bisect
 from .fem import Attachment, Interval, wave_model
 
 __all__ = ["Rod", "Shaft", "WaveModes", "wave_modes", "wave_roots"]

@@ -51,7 +51,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .beam import _quadrature, bisect, rigid_body_count
+from .euler_bernoulli import _quadrature, bisect, rigid_body_count
 
 __all__ = ["TimoshenkoModes", "timoshenko_modes", "timoshenko_pinned_spectrum"]
 

@@ -60,7 +60,6 @@ array([0.381966, 2.618034])
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cached_property
 from typing import Any
@@ -72,6 +71,8 @@ import scipy.sparse.linalg as spla
 from threadpoolctl import threadpool_limits
 
 from ..errors import AnalysisError
+from .factorization import Factorization, Matrix, factorize
+from .springs import Springs, _scaled_condition, backward_errors
 
 __all__ = [
     "DENSE_SIZE",
@@ -118,8 +119,6 @@ Rayleigh-Ritz step that follows refines the values)."""
 RESOLVABLE = 1e-6
 """The strain-factor route refuses a model whose eigenvalue error bound exceeds this."""
 
-Matrix = np.ndarray | sp.sparray | sp.spmatrix
-
 
 class NotSemidefiniteError(ValueError):
     """K - sigma M has a negative pivot: K has an eigenvalue below the (negative) shift."""
@@ -127,161 +126,6 @@ class NotSemidefiniteError(ValueError):
 
 class IllConditionedError(ValueError):
     """float64 cannot resolve the modes: the scaled problem's condition number is too large."""
-
-
-@dataclass(frozen=True)
-class Springs:
-    """Discrete springs, K = sum_e k_e b_e b_e^T = B^T B with the strain factor B.
-
-    Row e of B is sqrt(k_e) (e_i - e_j) for a spring between DOFs i and j, sqrt(k_e) e_i for
-    one from DOF i to ground: B x is sqrt(k_e) times each spring's extension, and
-    x^T K x = |B x|^2 its strain energy (times two). Kept apart from K, the springs keep what
-    assembling K loses: 1 + 1e16 is 1e16 in float64, but sqrt(1) and sqrt(1e16) are both
-    rows of B.
-
-    Attributes
-    ----------
-    first, second : ndarray of int, shape (e,)
-        The DOFs each spring joins; ``second`` is -1 for ground.
-    stiffness : ndarray, shape (e,)
-        k_e [N/m or N m/rad], >= 0.
-    """
-
-    first: np.ndarray
-    second: np.ndarray
-    stiffness: np.ndarray
-
-    def factor(self, n: int) -> np.ndarray:
-        """B, shape (e, n): K = B^T B."""
-        rows = np.arange(len(self.stiffness))
-        root = np.sqrt(self.stiffness)
-        B = np.zeros((len(rows), n))
-        B[rows, self.first] = root
-        tied = self.second >= 0
-        B[rows[tied], self.second[tied]] = -root[tied]
-        return B
-
-    def floating_parts(self, n: int) -> int:
-        """Connected parts of the spring graph with no spring to ground: the rigid-body modes.
-
-        A DOF without springs is a part of its own. This is the dimension of the null space of
-        B (each floating part translates freely), exactly, from the graph alone.
-        """
-        from scipy.sparse.csgraph import connected_components
-
-        live = self.stiffness > 0
-        a, b = self.first[live], self.second[live]
-        ground = b < 0
-        b = np.where(ground, n, b)  # ground is node n
-        graph = sp.coo_matrix((np.ones(len(a)), (a, b)), shape=(n + 1, n + 1))
-        parts = connected_components(graph, directed=False, return_labels=False)
-        return parts - 1  # every part but the one holding ground
-
-
-@dataclass(frozen=True)
-class Factorization:
-    """A factorization of a sparse symmetric matrix A, behind one interface.
-
-    Attributes
-    ----------
-    solve : callable
-        ``solve(b)`` returns A^{-1} b for a vector or a (n, k) block.
-    backend : str
-        ``"superlu"`` or ``"cholmod"``.
-    positive_definite : bool or None
-        Whether every pivot is positive (None when the pivoting left that unknown).
-    pivot_ratio : float
-        The smallest pivot over its diagonal entry (NaN when not known): near round-off for
-        a singular matrix.
-    """
-
-    solve: Callable[[np.ndarray], np.ndarray]
-    backend: str
-    shape: tuple[int, int]
-    positive_definite: bool | None
-    pivot_ratio: float
-
-    def operator(self) -> spla.LinearOperator:
-        """A^{-1} as a :class:`scipy.sparse.linalg.LinearOperator` (for ``OPinv``)."""
-        return spla.LinearOperator(self.shape, matvec=self.solve, matmat=self.solve, dtype=float)
-
-
-def _cholmod() -> Any:
-    try:
-        from sksparse import cholmod
-    except ImportError:
-        return None
-    return cholmod
-
-
-def factorize(matrix: Matrix, backend: str = "auto", *, pivoting: bool = False) -> Factorization:
-    """Factor a sparse symmetric matrix for repeated solves.
-
-    Parameters
-    ----------
-    matrix : scipy.sparse matrix, shape (n, n)
-        Symmetric.
-    backend : {"auto", "superlu", "cholmod"}
-        ``auto``: CHOLMOD when scikit-sparse is importable, else SuperLU in symmetric mode
-        (``permc_spec="MMD_AT_PLUS_A"``, ``diag_pivot_thresh=0``, so that the pivots are those
-        of A = L D L^T under a symmetric permutation and their signs give the inertia).
-    pivoting : bool
-        For an indefinite A (an interior shift): SuperLU with threshold pivoting
-        (``diag_pivot_thresh=0.1``), stable, whatever ``backend`` says; the inertia is then
-        not read (``positive_definite`` None unless no row was exchanged).
-
-    Returns
-    -------
-    Factorization
-        A failed factorization (an exactly zero pivot; for CHOLMOD, any non-positive pivot)
-        is returned with ``positive_definite=False`` and a ``solve`` that raises.
-
-    Examples
-    --------
-    >>> import scipy.sparse as sp
-    >>> f = factorize(sp.diags([[-1.0], [2.0, 2.0], [-1.0]], [-1, 0, 1]), "superlu")
-    >>> f.solve(np.array([1.0, 1.0])), f.positive_definite
-    (array([1., 1.]), True)
-    """
-    A = sp.csc_matrix(matrix, dtype=float)
-    n = A.shape[0]
-    diagonal = A.diagonal()
-    cholmod = _cholmod() if backend in ("auto", "cholmod") and not pivoting else None
-    if backend == "cholmod" and cholmod is None:
-        raise ImportError("backend='cholmod' needs scikit-sparse (pip install scikit-sparse)")
-    if cholmod is not None:
-        try:
-            factor = cholmod.cholesky(A, mode="supernodal")
-        except cholmod.CholmodNotPositiveDefiniteError:
-            return _failed(n, "cholmod")
-        pivots = factor.D()  # LDL^T pivots, in the permuted order
-        ratio = float(np.min(pivots / diagonal[factor.P()])) if n else math.nan
-        return Factorization(factor, "cholmod", (n, n), True, ratio)
-    try:
-        lu = spla.splu(
-            A,
-            permc_spec="MMD_AT_PLUS_A",
-            diag_pivot_thresh=0.1 if pivoting else 0.0,
-            options={"SymmetricMode": True},
-        )
-    except RuntimeError:  # "Factor is exactly singular"
-        return _failed(n, "superlu")
-    pivots = lu.U.diagonal()
-    if np.array_equal(lu.perm_r, lu.perm_c):
-        # row k of the factor is column perm_c^{-1}(k): pivots[k] belongs to that DOF
-        order = np.argsort(lu.perm_c)
-        ratio = float(np.min(pivots / diagonal[order])) if n else math.nan
-        definite: bool | None = bool(np.all(pivots > 0))
-    else:  # off-diagonal pivoting happened: the inertia is not read from these pivots
-        ratio, definite = math.nan, None
-    return Factorization(lu.solve, "superlu", (n, n), definite, ratio)
-
-
-def _failed(n: int, backend: str) -> Factorization:
-    def solve(b: np.ndarray) -> np.ndarray:
-        raise np.linalg.LinAlgError("the matrix is singular or not positive definite")
-
-    return Factorization(solve, backend, (n, n), False, 0.0)
 
 
 @dataclass(frozen=True)
@@ -734,26 +578,6 @@ def _off_diagonal(A: np.ndarray) -> bool:
     return bool(np.count_nonzero(A) > np.count_nonzero(np.diagonal(A)))
 
 
-def _scaled_condition(A: np.ndarray, rank: int) -> float:
-    """kappa of A once its rows and then its columns are equilibrated (LAPACK geequ's scaling).
-
-    D1 A D2 with each row's, then each column's, largest entry 1; kappa = s_1 / s_rank of
-    its singular values (rank: the number of elastic modes; the rigid-body null space is
-    exact and left out). The SVD of A = D1^-1 C D2^-1 is accurate to about eps cond(C)
-    relative (Demmel et al., Linear Algebra Appl. 299 (1999) 21, section 5), and
-    equilibration brings cond(C) within a factor sqrt(n) of its best scaling (van der Sluis,
-    Numer. Math. 14 (1969) 14).
-    """
-    if rank == 0:
-        return 1.0
-    size = np.max(np.abs(A), axis=1)
-    A = A / np.where(size > 0, size, 1.0)[:, None]
-    size = np.max(np.abs(A), axis=0)
-    A = A / np.where(size > 0, size, 1.0)
-    s = la.svdvals(A, check_finite=False)
-    return float(s[0] / s[rank - 1]) if s[rank - 1] > 0 else math.inf
-
-
 def _subset(first: int, last: int, n: int) -> list[int] | None:
     """``subset_by_index`` for eigh: None for the whole spectrum (the faster driver)."""
     return None if first == 0 and last == n - 1 else [first, last]
@@ -834,24 +658,6 @@ def residuals(
     rigid = eigenvalues == 0
     size = np.where(rigid, scale * np.linalg.norm(mv, axis=0), size)
     return np.divide(error, size, out=np.zeros_like(error), where=size > 0)
-
-
-def backward_errors(
-    B: np.ndarray, M: np.ndarray, eigenvalues: np.ndarray, vectors: np.ndarray
-) -> np.ndarray:
-    """omega_j = max_i |r_i| / (|B|^T |B| |phi_j| + |lambda_j| |M| |phi_j|)_i, one per mode.
-
-    The componentwise backward error of the residual r = B^T (B phi) - lambda M phi (Oettli &
-    Prager, Numer. Math. 6 (1964) 405; Higham, *Accuracy and Stability of Numerical
-    Algorithms*, 2nd ed., theorem 7.3): about eps for an exact pair, however the entries are
-    graded. The normwise ||K phi - lambda M phi|| / ||K phi|| of a graded pencil measures the
-    round-off in K phi instead (a coupling of 1e16 beside a spring of 1: about 1).
-    """
-    absB = np.abs(B)
-    r = B.T @ (B @ vectors) - (M @ vectors) * eigenvalues
-    size = absB.T @ (absB @ np.abs(vectors)) + (np.abs(M) @ np.abs(vectors)) * np.abs(eigenvalues)
-    ratio = np.divide(np.abs(r), size, out=np.zeros_like(r), where=size > 0)
-    return np.max(ratio, axis=0, initial=0.0)
 
 
 def eigensolve(
