@@ -385,3 +385,23 @@ def test_arpack_is_bounded_and_retried_at_a_relaxed_tolerance(monkeypatch):
     monkeypatch.setattr(eigen.spla, "eigsh", never)
     with pytest.raises(AnalysisError, match="within 1,000 restarts"):
         eigensolve(K, M, count=3)
+
+
+def test_a_few_modes_of_a_big_dense_pair_take_lanczos_on_its_cholesky_factor():
+    # the lowest modes of a 1,200-DOF fixed-free chain (closed form, chain_eigenvalues): a
+    # tenth of the modes or fewer come from shift-invert Lanczos on the Cholesky factor of
+    # K (2 n^2 a step) instead of a tridiagonal reduction of the whole pencil (n^3)
+    n = 1200
+    K = chain(n, "fixed-free", sparse=False)
+    M = np.diag(np.linspace(1.0, 2.0, n))
+    few = eigensolve(K, np.eye(n), count=8)
+    assert few.method == "shift-invert"
+    assert few.eigenvalues == pytest.approx(chain_eigenvalues(n, "fixed-free")[:8], rel=1e-12)
+    check_pairs(K, np.eye(n), few)
+    graded = eigensolve(K, M, count=8)
+    reference = la.eigh(K, M, subset_by_index=[0, 7])[0]
+    assert graded.method == "shift-invert"
+    assert graded.eigenvalues == pytest.approx(reference, rel=1e-8)  # eigh's own round-off
+    many = eigensolve(K, np.eye(n), count=n // 10 + 1)
+    assert many.method == "dense"
+    assert many.eigenvalues[:8] == pytest.approx(few.eigenvalues, rel=1e-12)

@@ -119,6 +119,10 @@ Rayleigh-Ritz step that follows refines the values)."""
 RESOLVABLE = 1e-6
 """The strain-factor route refuses a model whose eigenvalue error bound exceeds this."""
 
+DENSE_LANCZOS = 1000
+"""A dense problem of at least this many DOFs, asking for at most a tenth of its modes, takes
+shift-invert Lanczos on the Cholesky factor of K (:meth:`Pencil._dense_lanczos`)."""
+
 
 class NotSemidefiniteError(ValueError):
     """K - sigma M has a negative pivot: K has an eigenvalue below the (negative) shift."""
@@ -305,6 +309,8 @@ class Pencil:
             raise ValueError(f"count must be between 1 and {n} (got {count})")
         lowest = sigma is None
         dense = not self.sparse or n <= DENSE_SIZE or count is None or 2 * count >= n
+        if dense and self._dense_lanczos_applies(count, sigma, lowest):
+            dense = False
         if dense and self.springs is not None and self._assembly_loses_digits:
             return self._strain_solve(count, sigma)
         shift = self.shift() if lowest else float(sigma)
@@ -315,6 +321,9 @@ class Pencil:
                 )
             values, vectors = self._dense(count, shift, lowest)
             method = "dense"
+        elif self._dense_lanczos_applies(count, shift, lowest):
+            values, vectors = self._refine(*self._dense_lanczos(count))
+            method = "shift-invert"
         else:
             values, vectors = self._refine(*self._shift_invert(count, shift))
             method = "shift-invert"
@@ -334,6 +343,31 @@ class Pencil:
             scale=self.scale,
             orthogonality_error=orthogonality(values, vectors, kv, mv),
         )
+
+    def _dense_lanczos_applies(self, count: int | None, sigma: float | None, lowest: bool) -> bool:
+        """A big dense problem asking for a few of its lowest modes, K positive definite."""
+        if self.sparse or not lowest or count is None or self.n < DENSE_LANCZOS:
+            return False
+        if 10 * count > self.n or (self.springs is not None and self._assembly_loses_digits):
+            return False
+        return self.shift() == 0.0 and self._cholesky is not None
+
+    def _dense_lanczos(self, count: int) -> tuple[np.ndarray, np.ndarray]:
+        """The lowest ``count`` modes of a dense pair by shift-invert Lanczos at shift 0.
+
+        The Cholesky factor K = R^T R that proved K positive definite (:meth:`shift`) serves
+        as ``OPinv``: each Lanczos step costs two triangular solves (2 n^2), where ``eigh``
+        reduces the whole pencil to tridiagonal form (about 8/3 n^3 with the Cholesky
+        factor of M and sygst). The eigenvalues come from mu = 1/lambda, with the relative
+        accuracy of the inverted pair (module docstring).
+        """
+        R = self._cholesky
+
+        def solve(b: np.ndarray) -> np.ndarray:
+            return la.cho_solve((R, False), b, check_finite=False)
+
+        inverse = spla.LinearOperator((self.n, self.n), matvec=solve, matmat=solve, dtype=float)
+        return self._lanczos(count, 0.0, inverse)
 
     def _dense(self, count: int | None, shift: float, lowest: bool) -> tuple[np.ndarray, ...]:
         K = self.K.toarray() if self.sparse else self.K
@@ -495,6 +529,12 @@ class Pencil:
             raise np.linalg.LinAlgError(
                 f"K - sigma M is exactly singular at sigma = {shift:g}: choose another shift"
             )
+        return self._lanczos(count, shift, f.operator())
+
+    def _lanczos(
+        self, count: int, shift: float, inverse: spla.LinearOperator
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """ARPACK's shift-invert Lanczos with ``inverse`` = (K - shift M)^-1, bounded restarts."""
         v0 = np.random.default_rng(0).standard_normal(self.n)
         # ARPACK's vector updates are memory-bound: one BLAS thread is faster than several
         # (measured in benchmarks/bench_continuous.py's docstring)
@@ -507,7 +547,7 @@ class Pencil:
                         M=self._mass_operator(),
                         sigma=shift,
                         which="LM",
-                        OPinv=f.operator(),
+                        OPinv=inverse,
                         v0=v0,
                         tol=tol,
                         maxiter=ARPACK_RESTARTS,
@@ -565,7 +605,8 @@ class Pencil:
     def _mass_operator(self) -> Any:
         """M, or for a diagonal M the cheaper x -> d * x."""
         d = np.asarray(self.M.diagonal())
-        if self.M.nnz != np.count_nonzero(d):
+        nonzero = self.M.nnz if self.sparse else np.count_nonzero(self.M)
+        if nonzero != np.count_nonzero(d):
             return self.M
 
         def apply(x: np.ndarray) -> np.ndarray:
