@@ -405,3 +405,27 @@ def test_a_few_modes_of_a_big_dense_pair_take_lanczos_on_its_cholesky_factor():
     many = eigensolve(K, np.eye(n), count=n // 10 + 1)
     assert many.method == "dense"
     assert many.eigenvalues[:8] == pytest.approx(few.eigenvalues, rel=1e-12)
+
+
+def test_a_spring_network_given_as_a_matrix_keeps_its_soft_spring():
+    # masses [1, 1], a spring of 1 to ground and a coupling c = 1e12, given as K itself: the
+    # Cholesky pivot K_22 - K_12^2 / K_11 cancels to 1e-12 of its terms and the dense route
+    # left lambda_1 6e-5 off. Read as springs from the entries, the pencil takes the strain
+    # factor. Closed form: lambda_1,2 roots of lambda^2 - (1 + 2c) lambda + c = 0, the
+    # smaller as 2c / ((1 + 2c) + sqrt((1 + 2c)^2 - 4c)) without cancellation.
+    import mpmath as mp
+
+    c = 1e12
+    pairs = eigensolve(np.array([[1 + c, -c], [-c, c]]), np.eye(2))
+    with mp.workdps(40):
+        trace = 1 + 2 * mp.mpf(c)
+        low = 2 * mp.mpf(c) / (trace + mp.sqrt(trace**2 - 4 * mp.mpf(c)))
+        exact = [float(low), float(mp.mpf(c) / low)]
+    assert pairs.method == "strain-factor"
+    assert pairs.eigenvalues == pytest.approx(exact, rel=1e-13)
+    # a free chain as a matrix: its row sums are zero, so it keeps its rigid-body mode
+    free = eigensolve(chain(6, "free-free", sparse=False), np.eye(6))
+    assert free.rigid_body_modes == 1 and free.eigenvalues[0] == 0.0
+    assert free.eigenvalues == pytest.approx(
+        chain_eigenvalues(6, "free-free"), rel=1e-12, abs=1e-15
+    )

@@ -213,6 +213,8 @@ class Pencil:
         self.n = self.K.shape[0]
         self.backend = backend
         usable = springs is not None and bool(np.all(springs.stiffness >= 0))
+        if not usable and self.n <= DENSE_SIZE:  # a small K given as a matrix, maybe of springs
+            springs, usable = _matrix_springs(self.K), True
         self.springs = springs if usable else None
         self.rigid_body_modes = rigid_body_modes
         self._factors: dict[float, Factorization] = {}
@@ -613,6 +615,39 @@ class Pencil:
             return d * x if x.ndim == 1 else d[:, None] * x
 
         return spla.LinearOperator(self.M.shape, matvec=apply, matmat=apply, dtype=float)
+
+
+def _matrix_springs(K: Matrix) -> Springs | None:
+    """The springs of a stiffness matrix that is a spring network, read from its entries.
+
+    A symmetric K with K_ij <= 0 off the diagonal and row sums g_i >= 0 is the stiffness of
+    springs -K_ij between DOFs i and j and g_i from DOF i to ground. Read from the entries
+    (the row sums exactly, by ``math.fsum``), the springs keep what the matrix's Cholesky
+    factor loses: with a coupling of 1e12 beside a spring of 1, the pivot K_22 - K_12^2 / K_11
+    cancels to 1e-12 of its terms, while the spring of 1 is just g_1. A row sum at or below
+    n eps times the row's largest entry is round-off in an assembled K (a floating part's
+    row sums are 0) and counts as no ground spring. None for any other K, and for one with a
+    floating part (the dense route's negative shift serves a singular K well): then K is used.
+    """
+    A = sp.coo_matrix(K)
+    n = A.shape[0]
+    off = A.row != A.col
+    if n == 0 or np.any(A.data[off] > 0):
+        return None
+    rows = sp.csr_matrix(A)
+    sums = np.array([math.fsum(rows.data[rows.indptr[i] : rows.indptr[i + 1]]) for i in range(n)])
+    size = np.asarray(abs(rows).max(axis=1).todense()).ravel()
+    noise = n * np.finfo(float).eps * size
+    if np.any(sums < -noise):
+        return None
+    upper = off & (A.row < A.col)
+    ground = np.flatnonzero(sums > noise)
+    springs = Springs(
+        first=np.r_[A.row[upper], ground].astype(int),
+        second=np.r_[A.col[upper], np.full(ground.size, -1)].astype(int),
+        stiffness=np.r_[-A.data[upper], sums[ground]],
+    )
+    return None if springs.floating_parts(n) else springs
 
 
 def _off_diagonal(A: np.ndarray) -> bool:
