@@ -126,12 +126,11 @@ def _too_fine(system: Member, elements: int, lumped: bool) -> Problem | None:
     The a-priori bound ROUNDOFF_FACTOR eps kappa / 2 of :func:`fem.roundoff_estimate`
     (kappa = lambda_max / lambda_1, growing as N^4 for beam elements) above ROUNDOFF_LIMIT:
     no significant digit is guaranteed, whatever the discretization error."""
-    fine = system.fe_model(elements, lumped)
     coarse = system.fe_model(max(16, system.fe_start()), lumped)
-    kappa, bound = roundoff_estimate(fine, coarse)
+    kappa, bound = roundoff_estimate(coarse, elements)
     if bound <= ROUNDOFF_LIMIT:
         return None
-    order = 4 if fine.dofs_per_node == 2 else 2  # kappa ~ N^4 (beam) or N^2 (wave)
+    order = 4 if coarse.dofs_per_node == 2 else 2  # kappa ~ N^4 (beam) or N^2 (wave)
     most = max(1, math.floor(elements * (ROUNDOFF_LIMIT / bound) ** (1 / order)))
     return Problem(
         "elements",

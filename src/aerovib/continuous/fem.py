@@ -89,15 +89,18 @@ ROUNDOFF_LIMIT = 1.0
 """A mesh whose a-priori round-off bound on its lowest elastic frequency exceeds this is refused."""
 
 
-def roundoff_estimate(fine: FEModel, coarse: FEModel) -> tuple[float, float]:
-    """The condition number kappa = lambda_max / lambda_1 of a mesh, and the round-off bound
-    it puts on the lowest elastic frequency, ROUNDOFF_FACTOR eps kappa / 2 (module docstring).
+def roundoff_estimate(coarse: FEModel, elements: int) -> tuple[float, float]:
+    """The condition number kappa = lambda_max / lambda_1 of a mesh of ``elements`` elements,
+    and the round-off bound it puts on the lowest elastic frequency, ROUNDOFF_FACTOR eps
+    kappa / 2 (module docstring), estimated from the ``coarse`` mesh without building the fine.
 
-    lambda_max is estimated by s = max K_ii / M_ii of ``fine``, lambda_1 by the lowest elastic
-    eigenvalue of ``coarse`` (a Rayleigh-Ritz upper bound): kappa grows as N^2 on a
-    second-order (string, rod, shaft) mesh and as N^4 on a beam mesh.
+    lambda_1 is the coarse mesh's lowest elastic eigenvalue (a Rayleigh-Ritz upper bound);
+    lambda_max is s = max K_ii / M_ii, which grows as N^2 on a second-order (string, rod,
+    shaft) mesh and as N^4 on a beam mesh, scaled from the coarse mesh by that power.
     """
-    top = float(np.max(fine.stiffness.diagonal() / fine.mass.diagonal()))
+    order = 4 if coarse.dofs_per_node == 2 else 2
+    top = float(np.max(coarse.stiffness.diagonal() / coarse.mass.diagonal()))
+    top *= max(1.0, elements / coarse.elements) ** order
     lam = coarse.solve(min(coarse.rigid_body_modes + 1, coarse.free.size))[0][-1]
     if not lam > 0:
         return math.inf, math.inf
