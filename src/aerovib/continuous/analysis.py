@@ -18,8 +18,8 @@ from ..budget import require_memory
 from ..errors import AnalysisError, ModelError, Problem
 from ..results import Result, new_axes, value
 from ..schema import analysis
+from .accuracy import AccuracyWarning
 from .basis import _Basis, _basis, _method_problems, _too_fine, _unresolved
-from .fem import AccuracyWarning
 from .member import Member, PointMass, Segment, Spring
 from .member_results import MemberModes, MemberProperties
 from .response import MemberResponse, response

@@ -1,5 +1,5 @@
 """A modal basis of a member, whatever its source (closed form or finite elements), and the
-checks on the settings that choose it: method, mesh, memory."""
+checks on the settings that choose it: the method and the mesh."""
 
 from __future__ import annotations
 
