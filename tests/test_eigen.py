@@ -385,3 +385,47 @@ def test_arpack_is_bounded_and_retried_at_a_relaxed_tolerance(monkeypatch):
     monkeypatch.setattr(eigen.spla, "eigsh", never)
     with pytest.raises(AnalysisError, match="within 1,000 restarts"):
         eigensolve(K, M, count=3)
+
+
+def test_a_few_modes_of_a_big_dense_pair_take_lanczos_on_its_cholesky_factor():
+    # the lowest modes of a 1,200-DOF fixed-free chain (closed form, chain_eigenvalues): a
+    # tenth of the modes or fewer come from shift-invert Lanczos on the Cholesky factor of
+    # K (2 n^2 a step) instead of a tridiagonal reduction of the whole pencil (n^3)
+    n = 1200
+    K = chain(n, "fixed-free", sparse=False)
+    M = np.diag(np.linspace(1.0, 2.0, n))
+    few = eigensolve(K, np.eye(n), count=8)
+    assert few.method == "shift-invert"
+    assert few.eigenvalues == pytest.approx(chain_eigenvalues(n, "fixed-free")[:8], rel=1e-12)
+    check_pairs(K, np.eye(n), few)
+    graded = eigensolve(K, M, count=8)
+    reference = la.eigh(K, M, subset_by_index=[0, 7])[0]
+    assert graded.method == "shift-invert"
+    assert graded.eigenvalues == pytest.approx(reference, rel=1e-8)  # eigh's own round-off
+    many = eigensolve(K, np.eye(n), count=n // 10 + 1)
+    assert many.method == "dense"
+    assert many.eigenvalues[:8] == pytest.approx(few.eigenvalues, rel=1e-12)
+
+
+def test_a_spring_network_given_as_a_matrix_keeps_its_soft_spring():
+    # masses [1, 1], a spring of 1 to ground and a coupling c = 1e12, given as K itself: the
+    # Cholesky pivot K_22 - K_12^2 / K_11 cancels to 1e-12 of its terms and the dense route
+    # left lambda_1 6e-5 off. Read as springs from the entries, the pencil takes the strain
+    # factor. Closed form: lambda_1,2 roots of lambda^2 - (1 + 2c) lambda + c = 0, the
+    # smaller as 2c / ((1 + 2c) + sqrt((1 + 2c)^2 - 4c)) without cancellation.
+    import mpmath as mp
+
+    c = 1e12
+    pairs = eigensolve(np.array([[1 + c, -c], [-c, c]]), np.eye(2))
+    with mp.workdps(40):
+        trace = 1 + 2 * mp.mpf(c)
+        low = 2 * mp.mpf(c) / (trace + mp.sqrt(trace**2 - 4 * mp.mpf(c)))
+        exact = [float(low), float(mp.mpf(c) / low)]
+    assert pairs.method == "strain-factor"
+    assert pairs.eigenvalues == pytest.approx(exact, rel=1e-13)
+    # a free chain as a matrix: its row sums are zero, so it keeps its rigid-body mode
+    free = eigensolve(chain(6, "free-free", sparse=False), np.eye(6))
+    assert free.rigid_body_modes == 1 and free.eigenvalues[0] == 0.0
+    assert free.eigenvalues == pytest.approx(
+        chain_eigenvalues(6, "free-free"), rel=1e-12, abs=1e-15
+    )

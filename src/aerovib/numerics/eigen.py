@@ -60,7 +60,6 @@ array([0.381966, 2.618034])
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cached_property
 from typing import Any
@@ -72,6 +71,8 @@ import scipy.sparse.linalg as spla
 from threadpoolctl import threadpool_limits
 
 from ..errors import AnalysisError
+from .factorization import Factorization, Matrix, factorize
+from .springs import Springs, _scaled_condition, backward_errors
 
 __all__ = [
     "DENSE_SIZE",
@@ -118,7 +119,9 @@ Rayleigh-Ritz step that follows refines the values)."""
 RESOLVABLE = 1e-6
 """The strain-factor route refuses a model whose eigenvalue error bound exceeds this."""
 
-Matrix = np.ndarray | sp.sparray | sp.spmatrix
+DENSE_LANCZOS = 1000
+"""A dense problem of at least this many DOFs, asking for at most a tenth of its modes, takes
+shift-invert Lanczos on the Cholesky factor of K (:meth:`Pencil._dense_lanczos`)."""
 
 
 class NotSemidefiniteError(ValueError):
@@ -127,161 +130,6 @@ class NotSemidefiniteError(ValueError):
 
 class IllConditionedError(ValueError):
     """float64 cannot resolve the modes: the scaled problem's condition number is too large."""
-
-
-@dataclass(frozen=True)
-class Springs:
-    """Discrete springs, K = sum_e k_e b_e b_e^T = B^T B with the strain factor B.
-
-    Row e of B is sqrt(k_e) (e_i - e_j) for a spring between DOFs i and j, sqrt(k_e) e_i for
-    one from DOF i to ground: B x is sqrt(k_e) times each spring's extension, and
-    x^T K x = |B x|^2 its strain energy (times two). Kept apart from K, the springs keep what
-    assembling K loses: 1 + 1e16 is 1e16 in float64, but sqrt(1) and sqrt(1e16) are both
-    rows of B.
-
-    Attributes
-    ----------
-    first, second : ndarray of int, shape (e,)
-        The DOFs each spring joins; ``second`` is -1 for ground.
-    stiffness : ndarray, shape (e,)
-        k_e [N/m or N m/rad], >= 0.
-    """
-
-    first: np.ndarray
-    second: np.ndarray
-    stiffness: np.ndarray
-
-    def factor(self, n: int) -> np.ndarray:
-        """B, shape (e, n): K = B^T B."""
-        rows = np.arange(len(self.stiffness))
-        root = np.sqrt(self.stiffness)
-        B = np.zeros((len(rows), n))
-        B[rows, self.first] = root
-        tied = self.second >= 0
-        B[rows[tied], self.second[tied]] = -root[tied]
-        return B
-
-    def floating_parts(self, n: int) -> int:
-        """Connected parts of the spring graph with no spring to ground: the rigid-body modes.
-
-        A DOF without springs is a part of its own. This is the dimension of the null space of
-        B (each floating part translates freely), exactly, from the graph alone.
-        """
-        from scipy.sparse.csgraph import connected_components
-
-        live = self.stiffness > 0
-        a, b = self.first[live], self.second[live]
-        ground = b < 0
-        b = np.where(ground, n, b)  # ground is node n
-        graph = sp.coo_matrix((np.ones(len(a)), (a, b)), shape=(n + 1, n + 1))
-        parts = connected_components(graph, directed=False, return_labels=False)
-        return parts - 1  # every part but the one holding ground
-
-
-@dataclass(frozen=True)
-class Factorization:
-    """A factorization of a sparse symmetric matrix A, behind one interface.
-
-    Attributes
-    ----------
-    solve : callable
-        ``solve(b)`` returns A^{-1} b for a vector or a (n, k) block.
-    backend : str
-        ``"superlu"`` or ``"cholmod"``.
-    positive_definite : bool or None
-        Whether every pivot is positive (None when the pivoting left that unknown).
-    pivot_ratio : float
-        The smallest pivot over its diagonal entry (NaN when not known): near round-off for
-        a singular matrix.
-    """
-
-    solve: Callable[[np.ndarray], np.ndarray]
-    backend: str
-    shape: tuple[int, int]
-    positive_definite: bool | None
-    pivot_ratio: float
-
-    def operator(self) -> spla.LinearOperator:
-        """A^{-1} as a :class:`scipy.sparse.linalg.LinearOperator` (for ``OPinv``)."""
-        return spla.LinearOperator(self.shape, matvec=self.solve, matmat=self.solve, dtype=float)
-
-
-def _cholmod() -> Any:
-    try:
-        from sksparse import cholmod
-    except ImportError:
-        return None
-    return cholmod
-
-
-def factorize(matrix: Matrix, backend: str = "auto", *, pivoting: bool = False) -> Factorization:
-    """Factor a sparse symmetric matrix for repeated solves.
-
-    Parameters
-    ----------
-    matrix : scipy.sparse matrix, shape (n, n)
-        Symmetric.
-    backend : {"auto", "superlu", "cholmod"}
-        ``auto``: CHOLMOD when scikit-sparse is importable, else SuperLU in symmetric mode
-        (``permc_spec="MMD_AT_PLUS_A"``, ``diag_pivot_thresh=0``, so that the pivots are those
-        of A = L D L^T under a symmetric permutation and their signs give the inertia).
-    pivoting : bool
-        For an indefinite A (an interior shift): SuperLU with threshold pivoting
-        (``diag_pivot_thresh=0.1``), stable, whatever ``backend`` says; the inertia is then
-        not read (``positive_definite`` None unless no row was exchanged).
-
-    Returns
-    -------
-    Factorization
-        A failed factorization (an exactly zero pivot; for CHOLMOD, any non-positive pivot)
-        is returned with ``positive_definite=False`` and a ``solve`` that raises.
-
-    Examples
-    --------
-    >>> import scipy.sparse as sp
-    >>> f = factorize(sp.diags([[-1.0], [2.0, 2.0], [-1.0]], [-1, 0, 1]), "superlu")
-    >>> f.solve(np.array([1.0, 1.0])), f.positive_definite
-    (array([1., 1.]), True)
-    """
-    A = sp.csc_matrix(matrix, dtype=float)
-    n = A.shape[0]
-    diagonal = A.diagonal()
-    cholmod = _cholmod() if backend in ("auto", "cholmod") and not pivoting else None
-    if backend == "cholmod" and cholmod is None:
-        raise ImportError("backend='cholmod' needs scikit-sparse (pip install scikit-sparse)")
-    if cholmod is not None:
-        try:
-            factor = cholmod.cholesky(A, mode="supernodal")
-        except cholmod.CholmodNotPositiveDefiniteError:
-            return _failed(n, "cholmod")
-        pivots = factor.D()  # LDL^T pivots, in the permuted order
-        ratio = float(np.min(pivots / diagonal[factor.P()])) if n else math.nan
-        return Factorization(factor, "cholmod", (n, n), True, ratio)
-    try:
-        lu = spla.splu(
-            A,
-            permc_spec="MMD_AT_PLUS_A",
-            diag_pivot_thresh=0.1 if pivoting else 0.0,
-            options={"SymmetricMode": True},
-        )
-    except RuntimeError:  # "Factor is exactly singular"
-        return _failed(n, "superlu")
-    pivots = lu.U.diagonal()
-    if np.array_equal(lu.perm_r, lu.perm_c):
-        # row k of the factor is column perm_c^{-1}(k): pivots[k] belongs to that DOF
-        order = np.argsort(lu.perm_c)
-        ratio = float(np.min(pivots / diagonal[order])) if n else math.nan
-        definite: bool | None = bool(np.all(pivots > 0))
-    else:  # off-diagonal pivoting happened: the inertia is not read from these pivots
-        ratio, definite = math.nan, None
-    return Factorization(lu.solve, "superlu", (n, n), definite, ratio)
-
-
-def _failed(n: int, backend: str) -> Factorization:
-    def solve(b: np.ndarray) -> np.ndarray:
-        raise np.linalg.LinAlgError("the matrix is singular or not positive definite")
-
-    return Factorization(solve, backend, (n, n), False, 0.0)
 
 
 @dataclass(frozen=True)
@@ -340,6 +188,13 @@ class Pencil:
         The springs that K was assembled from (K = B^T B). A problem solved dense then takes
         the strain-factor route (:meth:`solve`), which keeps the lowest modes of stiff and
         graded models that K itself has lost to round-off.
+    rigid_body_modes : int, optional
+        The dimension of K's null space, when the caller knows it (a finite-element model
+        knows its rigid-body motions). 0 says that K is positive definite however small its
+        pivots are: a fine beam mesh factors with pivot ratios near 1e-13, below
+        :data:`PIVOT_TOLERANCE`, and the negative shift that a singular K needs would crowd
+        the lowest modes together (every lambda << |sigma| maps to mu ~ 1/|sigma|), so that
+        the Lanczos iteration stalls.
     """
 
     def __init__(
@@ -348,6 +203,7 @@ class Pencil:
         mass: Matrix,
         backend: str = "auto",
         springs: Springs | None = None,
+        rigid_body_modes: int | None = None,
     ):
         self.sparse = sp.issparse(stiffness) or sp.issparse(mass)
         if self.sparse:
@@ -357,7 +213,10 @@ class Pencil:
         self.n = self.K.shape[0]
         self.backend = backend
         usable = springs is not None and bool(np.all(springs.stiffness >= 0))
+        if not usable and self.n <= DENSE_SIZE:  # a small K given as a matrix, maybe of springs
+            springs, usable = _matrix_springs(self.K), True
         self.springs = springs if usable else None
+        self.rigid_body_modes = rigid_body_modes
         self._factors: dict[float, Factorization] = {}
         self._cholesky: np.ndarray | None = None  # upper R, K = R^T R, once the shift proved it
 
@@ -379,7 +238,8 @@ class Pencil:
     def _default_shift(self) -> float:
         if self.sparse:
             f = self.factor(0.0)
-            if f.positive_definite and f.pivot_ratio > PIVOT_TOLERANCE:
+            definite = self.rigid_body_modes == 0 or f.pivot_ratio > PIVOT_TOLERANCE
+            if f.positive_definite and definite:
                 return 0.0
             self._factors.pop(0.0)  # singular: not kept
             sigma = -SHIFT * self.scale
@@ -451,6 +311,8 @@ class Pencil:
             raise ValueError(f"count must be between 1 and {n} (got {count})")
         lowest = sigma is None
         dense = not self.sparse or n <= DENSE_SIZE or count is None or 2 * count >= n
+        if dense and self._dense_lanczos_applies(count, sigma, lowest):
+            dense = False
         if dense and self.springs is not None and self._assembly_loses_digits:
             return self._strain_solve(count, sigma)
         shift = self.shift() if lowest else float(sigma)
@@ -461,6 +323,9 @@ class Pencil:
                 )
             values, vectors = self._dense(count, shift, lowest)
             method = "dense"
+        elif self._dense_lanczos_applies(count, shift, lowest):
+            values, vectors = self._refine(*self._dense_lanczos(count))
+            method = "shift-invert"
         else:
             values, vectors = self._refine(*self._shift_invert(count, shift))
             method = "shift-invert"
@@ -480,6 +345,31 @@ class Pencil:
             scale=self.scale,
             orthogonality_error=orthogonality(values, vectors, kv, mv),
         )
+
+    def _dense_lanczos_applies(self, count: int | None, sigma: float | None, lowest: bool) -> bool:
+        """A big dense problem asking for a few of its lowest modes, K positive definite."""
+        if self.sparse or not lowest or count is None or self.n < DENSE_LANCZOS:
+            return False
+        if 10 * count > self.n or (self.springs is not None and self._assembly_loses_digits):
+            return False
+        return self.shift() == 0.0 and self._cholesky is not None
+
+    def _dense_lanczos(self, count: int) -> tuple[np.ndarray, np.ndarray]:
+        """The lowest ``count`` modes of a dense pair by shift-invert Lanczos at shift 0.
+
+        The Cholesky factor K = R^T R that proved K positive definite (:meth:`shift`) serves
+        as ``OPinv``: each Lanczos step costs two triangular solves (2 n^2), where ``eigh``
+        reduces the whole pencil to tridiagonal form (about 8/3 n^3 with the Cholesky
+        factor of M and sygst). The eigenvalues come from mu = 1/lambda, with the relative
+        accuracy of the inverted pair (module docstring).
+        """
+        R = self._cholesky
+
+        def solve(b: np.ndarray) -> np.ndarray:
+            return la.cho_solve((R, False), b, check_finite=False)
+
+        inverse = spla.LinearOperator((self.n, self.n), matvec=solve, matmat=solve, dtype=float)
+        return self._lanczos(count, 0.0, inverse)
 
     def _dense(self, count: int | None, shift: float, lowest: bool) -> tuple[np.ndarray, ...]:
         K = self.K.toarray() if self.sparse else self.K
@@ -641,9 +531,15 @@ class Pencil:
             raise np.linalg.LinAlgError(
                 f"K - sigma M is exactly singular at sigma = {shift:g}: choose another shift"
             )
+        return self._lanczos(count, shift, f.operator())
+
+    def _lanczos(
+        self, count: int, shift: float, inverse: spla.LinearOperator
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """ARPACK's shift-invert Lanczos with ``inverse`` = (K - shift M)^-1, bounded restarts."""
         v0 = np.random.default_rng(0).standard_normal(self.n)
-        # ARPACK's vector updates are memory-bound: one BLAS thread was 1.7x faster than two
-        # on this 2-core machine with other work running (1e6-DOF chain, 7.4 s against 13 s)
+        # ARPACK's vector updates are memory-bound: one BLAS thread is faster than several
+        # (measured in benchmarks/bench_continuous.py's docstring)
         with threadpool_limits(limits=1, user_api="blas"):
             for tol in (0.0, RELAXED_TOLERANCE):  # machine precision, then relaxed
                 try:
@@ -653,7 +549,7 @@ class Pencil:
                         M=self._mass_operator(),
                         sigma=shift,
                         which="LM",
-                        OPinv=f.operator(),
+                        OPinv=inverse,
                         v0=v0,
                         tol=tol,
                         maxiter=ARPACK_RESTARTS,
@@ -711,7 +607,8 @@ class Pencil:
     def _mass_operator(self) -> Any:
         """M, or for a diagonal M the cheaper x -> d * x."""
         d = np.asarray(self.M.diagonal())
-        if self.M.nnz != np.count_nonzero(d):
+        nonzero = self.M.nnz if self.sparse else np.count_nonzero(self.M)
+        if nonzero != np.count_nonzero(d):
             return self.M
 
         def apply(x: np.ndarray) -> np.ndarray:
@@ -720,28 +617,41 @@ class Pencil:
         return spla.LinearOperator(self.M.shape, matvec=apply, matmat=apply, dtype=float)
 
 
+def _matrix_springs(K: Matrix) -> Springs | None:
+    """The springs of a stiffness matrix that is a spring network, read from its entries.
+
+    A symmetric K with K_ij <= 0 off the diagonal and row sums g_i >= 0 is the stiffness of
+    springs -K_ij between DOFs i and j and g_i from DOF i to ground. Read from the entries
+    (the row sums exactly, by ``math.fsum``), the springs keep what the matrix's Cholesky
+    factor loses: with a coupling of 1e12 beside a spring of 1, the pivot K_22 - K_12^2 / K_11
+    cancels to 1e-12 of its terms, while the spring of 1 is just g_1. A row sum at or below
+    n eps times the row's largest entry is round-off in an assembled K (a floating part's
+    row sums are 0) and counts as no ground spring. None for any other K, and for one with a
+    floating part (the dense route's negative shift serves a singular K well): then K is used.
+    """
+    A = sp.coo_matrix(K)
+    n = A.shape[0]
+    off = A.row != A.col
+    if n == 0 or np.any(A.data[off] > 0):
+        return None
+    rows = sp.csr_matrix(A)
+    sums = np.array([math.fsum(rows.data[rows.indptr[i] : rows.indptr[i + 1]]) for i in range(n)])
+    size = np.asarray(abs(rows).max(axis=1).todense()).ravel()
+    noise = n * np.finfo(float).eps * size
+    if np.any(sums < -noise):
+        return None
+    upper = off & (A.row < A.col)
+    ground = np.flatnonzero(sums > noise)
+    springs = Springs(
+        first=np.r_[A.row[upper], ground].astype(int),
+        second=np.r_[A.col[upper], np.full(ground.size, -1)].astype(int),
+        stiffness=np.r_[-A.data[upper], sums[ground]],
+    )
+    return None if springs.floating_parts(n) else springs
+
+
 def _off_diagonal(A: np.ndarray) -> bool:
     return bool(np.count_nonzero(A) > np.count_nonzero(np.diagonal(A)))
-
-
-def _scaled_condition(A: np.ndarray, rank: int) -> float:
-    """kappa of A once its rows and then its columns are equilibrated (LAPACK geequ's scaling).
-
-    D1 A D2 with each row's, then each column's, largest entry 1; kappa = s_1 / s_rank of
-    its singular values (rank: the number of elastic modes; the rigid-body null space is
-    exact and left out). The SVD of A = D1^-1 C D2^-1 is accurate to about eps cond(C)
-    relative (Demmel et al., Linear Algebra Appl. 299 (1999) 21, section 5), and
-    equilibration brings cond(C) within a factor sqrt(n) of its best scaling (van der Sluis,
-    Numer. Math. 14 (1969) 14).
-    """
-    if rank == 0:
-        return 1.0
-    size = np.max(np.abs(A), axis=1)
-    A = A / np.where(size > 0, size, 1.0)[:, None]
-    size = np.max(np.abs(A), axis=0)
-    A = A / np.where(size > 0, size, 1.0)
-    s = la.svdvals(A, check_finite=False)
-    return float(s[0] / s[rank - 1]) if s[rank - 1] > 0 else math.inf
 
 
 def _subset(first: int, last: int, n: int) -> list[int] | None:
@@ -826,24 +736,6 @@ def residuals(
     return np.divide(error, size, out=np.zeros_like(error), where=size > 0)
 
 
-def backward_errors(
-    B: np.ndarray, M: np.ndarray, eigenvalues: np.ndarray, vectors: np.ndarray
-) -> np.ndarray:
-    """omega_j = max_i |r_i| / (|B|^T |B| |phi_j| + |lambda_j| |M| |phi_j|)_i, one per mode.
-
-    The componentwise backward error of the residual r = B^T (B phi) - lambda M phi (Oettli &
-    Prager, Numer. Math. 6 (1964) 405; Higham, *Accuracy and Stability of Numerical
-    Algorithms*, 2nd ed., theorem 7.3): about eps for an exact pair, however the entries are
-    graded. The normwise ||K phi - lambda M phi|| / ||K phi|| of a graded pencil measures the
-    round-off in K phi instead (a coupling of 1e16 beside a spring of 1: about 1).
-    """
-    absB = np.abs(B)
-    r = B.T @ (B @ vectors) - (M @ vectors) * eigenvalues
-    size = absB.T @ (absB @ np.abs(vectors)) + (np.abs(M) @ np.abs(vectors)) * np.abs(eigenvalues)
-    ratio = np.divide(np.abs(r), size, out=np.zeros_like(r), where=size > 0)
-    return np.max(ratio, axis=0, initial=0.0)
-
-
 def eigensolve(
     stiffness: Matrix,
     mass: Matrix,
@@ -851,6 +743,7 @@ def eigensolve(
     sigma: float | None = None,
     *,
     backend: str = "auto",
+    rigid_body_modes: int | None = None,
 ) -> Eigenpairs:
     """Solve K phi = lambda M phi: all modes, or the ``count`` lowest (or nearest ``sigma``).
 
@@ -866,6 +759,8 @@ def eigensolve(
         Shift: the modes with lambda nearest it. Default: the lowest modes.
     backend : {"auto", "superlu", "cholmod"}
         Sparse factorization.
+    rigid_body_modes : int, optional
+        The dimension of K's null space when known (0: K is definite; see :class:`Pencil`).
 
     Returns
     -------
@@ -883,4 +778,4 @@ def eigensolve(
     >>> pairs.method, bool(np.allclose(pairs.eigenvalues, exact, rtol=1e-8))
     ('shift-invert', True)
     """
-    return Pencil(stiffness, mass, backend).solve(count, sigma)
+    return Pencil(stiffness, mass, backend, rigid_body_modes=rigid_body_modes).solve(count, sigma)
