@@ -43,19 +43,16 @@ def test_every_registered_analysis_names_the_classes_it_takes():
             assert isinstance(function.keys, list)
 
 
-def test_aero_section_function_on_a_wing():
-    """The issue's example: a section analysis given a wing."""
-    wing = system_of("goland_wing")
-    flutter = registered("typical_section", "flutter")
+def test_aero_functions_serve_both_models_and_refuse_others():
+    """The issue's example (a section's analysis given a wing) now runs: one function per
+    phenomenon serves both aeroelastic models; a system that is not one is refused."""
+    for kind in ("divergence", "reversal", "flutter", "gust", "buffet", "servo", "simulate"):
+        assert registered("typical_section", kind) is registered("wing", kind), kind
+    assert registered("wing", "divergence")(system_of("goland_wing")).divergence_speed > 0
+    machine = system_of("two_storey_building")
     with pytest.raises(TypeError) as info:
-        flutter(wing)
-    assert str(info.value) == (
-        "flutter_analysis takes a TypicalSection, not a Wing: use aerovib.flutter, which"
-        " takes either"
-    )
-    divergence = registered("typical_section", "divergence")
-    with pytest.raises(TypeError, match=r"^divergence takes a TypicalSection, not a Wing: "):
-        divergence(wing)
+        registered("wing", "flutter")(machine)
+    assert str(info.value) == "flutter takes a TypicalSection or a Wing, not an MDOF"
 
 
 def test_sdof_function_on_an_mdof():

@@ -2,7 +2,7 @@
 (lazy) registry, then freezes what it has imported.
 
 :func:`gc.freeze` moves every object the forkserver holds (the modules it preloaded, see
-:data:`aerovib.sweeps.run.PRELOAD`) to the permanent generation, which the collector never
+:data:`aerovib.sweeps.backends.PRELOAD`) to the permanent generation, which the collector never
 scans. Without it the first full collection in each worker forked from the server walks all
 those objects, writing to their pages: copy-on-write page faults in every worker before its
 first chunk is done (benchmarks/bench_sweep.py). Python's documentation of ``gc.freeze``
