@@ -16,11 +16,12 @@ from pydantic import Field
 
 from ..budget import require_memory
 from ..errors import AnalysisError, ModelError, Problem
+from ..lazy import moved
 from ..results import Result, new_axes, value
 from ..schema import analysis
 from .accuracy import AccuracyWarning
 from .basis import _Basis, _basis, _method_problems, _too_fine, _unresolved
-from .member import Member, PointMass, Segment, Spring
+from .member import GroundSpring, Member, PointMass, Segment
 from .member_results import MemberModes, MemberProperties
 from .response import MemberResponse, response
 
@@ -28,13 +29,13 @@ __all__ = [
     "MESH_BYTES",
     "SAMPLE_BYTES",
     "Convergence",
+    "GroundSpring",
     "Member",
     "MemberModes",
     "MemberProperties",
     "MemberResponse",
     "PointMass",
     "Segment",
-    "Spring",
     "convergence",
     "modes",
     "response",
@@ -341,3 +342,7 @@ def convergence(
         theoretical_rate=system.fe_rate(lumped),
         reference=reference,
     )
+
+
+def __getattr__(name: str) -> Any:
+    return moved(__name__, name, {"Spring": "aerovib.continuous.member:GroundSpring"})

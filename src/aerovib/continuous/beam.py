@@ -35,7 +35,7 @@ from .euler_bernoulli import (
     timoshenko_pinned_frequencies,
 )
 from .fem import Attachment, Interval, beam_model
-from .member import Member, PointMass, Segment, Spring
+from .member import GroundSpring, Member, PointMass, Segment
 
 __all__ = [
     "ENDS",
@@ -139,7 +139,7 @@ class Beam(Member):
     axial_force: quantity("force") = 0.0
     segments: list[Segment] | None = None
     point_masses: list[PointMass] | None = None
-    springs: list[Spring] | None = None
+    springs: list[GroundSpring] | None = None
 
     def __post_init__(self) -> None:
         problems = self.check_common()

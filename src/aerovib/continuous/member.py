@@ -9,11 +9,12 @@ from typing import Any
 import pydantic
 
 from ..errors import Problem
+from ..lazy import moved
 from ..schema import CONFIG
 from ..units import quantity
 from .member_results import MemberModes, MemberProperties, MemberResponse
 
-__all__ = ["Member", "PointMass", "Segment", "Spring"]
+__all__ = ["GroundSpring", "Member", "PointMass", "Segment"]
 
 
 def _nested(cls: type) -> type:
@@ -47,8 +48,9 @@ class PointMass:
 
 
 @_nested
-class Spring:
-    """A spring from the member to ground: translational and/or rotational."""
+class GroundSpring:
+    """A spring from the member to ground: translational and/or rotational (the mdof
+    :class:`aerovib.mdof.system.Spring` joins two DOFs)."""
 
     position: quantity("length", "nonnegative")
     stiffness: quantity("stiffness", "nonnegative") = 0.0
@@ -221,3 +223,7 @@ class Member:
             fundamental_frequency_hz=result.fundamental_frequency_hz,
             modes=result,
         )
+
+
+def __getattr__(name: str) -> Any:
+    return moved(__name__, name, {"Spring": "aerovib.continuous.member:GroundSpring"})

@@ -38,7 +38,7 @@ import numpy as np
 from ..errors import ModelError, Problem
 from ..schema import system
 from ..units import quantity
-from .analysis import Member, PointMass, Segment, Spring
+from .analysis import GroundSpring, Member, PointMass, Segment
 from .euler_bernoulli import bisect
 from .fem import Attachment, Interval, wave_model
 
@@ -188,7 +188,7 @@ class WaveMember(Member):
     def _lumped(self, p: PointMass) -> float:
         return p.mass
 
-    def _spring(self, s: Spring) -> float:
+    def _spring(self, s: GroundSpring) -> float:
         return s.stiffness
 
     def analytic_reason(self) -> str | None:
@@ -270,7 +270,7 @@ class Rod(WaveMember):
     tip_mass: quantity("mass", "nonnegative") = 0.0
     segments: list[Segment] | None = None
     point_masses: list[PointMass] | None = None
-    springs: list[Spring] | None = None
+    springs: list[GroundSpring] | None = None
 
     def __post_init__(self) -> None:
         problems = self.check_wave("tip_mass")
@@ -331,7 +331,7 @@ class Shaft(WaveMember):
     tip_inertia: quantity("inertia", "nonnegative") = 0.0
     segments: list[Segment] | None = None
     point_masses: list[PointMass] | None = None
-    springs: list[Spring] | None = None
+    springs: list[GroundSpring] | None = None
 
     def __post_init__(self) -> None:
         problems = self.check_wave("tip_inertia")
@@ -353,5 +353,5 @@ class Shaft(WaveMember):
     def _lumped(self, p: PointMass) -> float:
         return p.inertia
 
-    def _spring(self, s: Spring) -> float:
+    def _spring(self, s: GroundSpring) -> float:
         return s.rotational_stiffness

@@ -21,7 +21,7 @@ from typing import Any, Literal
 from ..errors import ModelError, Problem
 from ..schema import system
 from ..units import quantity
-from .analysis import PointMass, Segment, Spring
+from .analysis import GroundSpring, PointMass, Segment
 from .rod import WaveMember
 
 __all__ = ["String"]
@@ -76,7 +76,7 @@ class String(WaveMember):
     tip_mass: quantity("mass", "nonnegative") = 0.0
     segments: list[Segment] | None = None
     point_masses: list[PointMass] | None = None
-    springs: list[Spring] | None = None
+    springs: list[GroundSpring] | None = None
 
     def __post_init__(self) -> None:
         problems = self.check_wave("tip_mass")
