@@ -25,6 +25,7 @@ The test walks the package with :mod:`ast` (no import is executed), as python-co
 from __future__ import annotations
 
 import ast
+import functools
 from pathlib import Path
 
 import pytest
@@ -57,10 +58,16 @@ def modules() -> dict[str, Path]:
     return found
 
 
+@functools.cache
+def tree(path: Path) -> ast.Module:
+    """The parsed module (each file is read once for all the tests)."""
+    return ast.parse(path.read_text(), str(path))
+
+
 def imports(name: str, path: Path) -> set[str]:
     """The aerovib modules that ``name`` imports, at top level or inside a function."""
     targets = set()
-    for node in ast.walk(ast.parse(path.read_text(), str(path))):
+    for node in ast.walk(tree(path)):
         if isinstance(node, ast.Import):
             targets.update(a.name for a in node.names if a.name.startswith("aerovib"))
         elif isinstance(node, ast.ImportFrom):
@@ -104,7 +111,7 @@ def test_every_import_resolves():
     found = modules()
     missing = []
     for name, path in sorted(found.items()):
-        for node in ast.walk(ast.parse(path.read_text(), str(path))):
+        for node in ast.walk(tree(path)):
             if isinstance(node, ast.ImportFrom) and (
                 node.level or (node.module or "").startswith("aerovib")
             ):
@@ -129,7 +136,9 @@ def test_imports_point_down(graph):
     assert not upward, "imports that point up a layer:\n" + "\n".join(upward)
 
 
-def test_packages_import_in_no_circle(graph):
+def package_cycles(graph: dict[str, set[str]]) -> list[str]:
+    """The circles in the graph between units (``sdof -> numerics -> sdof``), by a depth-first
+    walk that reports each back edge."""
     between: dict[str, set[str]] = {}
     for name, targets in graph.items():
         between.setdefault(unit(name), set()).update(
@@ -150,7 +159,23 @@ def test_packages_import_in_no_circle(graph):
     for node in sorted(between):
         if node not in state:
             visit(node, [])
+    return cycles
+
+
+def test_packages_import_in_no_circle(graph):
+    cycles = package_cycles(graph)
     assert not cycles, "packages that import each other in a circle:\n" + "\n".join(cycles)
+
+
+def test_the_walk_finds_a_circle():
+    """The cycle finder on a made-up graph: numerics reaching back into sdof (the loop that
+    ``numerics.discretize`` closed before ``numerics.oscillator``)."""
+    graph = {
+        "aerovib.sdof.free": {"aerovib.numerics.discretize"},
+        "aerovib.numerics.discretize": {"aerovib.sdof.free"},
+        "aerovib.mdof.modal": {"aerovib.numerics.eigen"},
+    }
+    assert package_cycles(graph) == ["numerics -> sdof -> numerics"]
 
 
 def test_the_rule_catches_an_upward_import(tmp_path):
