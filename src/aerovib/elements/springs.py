@@ -103,6 +103,29 @@ def read_helical(t: Parameters) -> Result:
     return modulus * wire**4 / (8.0 * turns * coil**3), "stiffness"
 
 
+def _beam_stiffness(
+    name: str,
+    youngs_modulus: Value,
+    second_moment: Value | None,
+    length: Value | None,
+    diameter: Value | None,
+    inner_diameter: Value | None,
+    width: Value | None,
+    height: Value | None,
+) -> float:
+    """The plain-function path of the beam ``name`` of :data:`BEAM_READINGS`."""
+    return call(
+        BEAM_READINGS[name],
+        youngs_modulus=youngs_modulus,
+        second_moment=second_moment,
+        length=length,
+        diameter=diameter,
+        inner_diameter=inner_diameter,
+        width=width,
+        height=height,
+    )
+
+
 def _beam_doc(function: Callable[..., float]) -> Callable[..., float]:
     function.__doc__ = (function.__doc__ or "") + _BEAM_PARAMETERS
     return function
@@ -159,15 +182,8 @@ def cantilever(
     >>> cantilever("200 GPa", "1e-8 m^4", "1 m")
     6000.0
     """
-    return call(
-        BEAM_READINGS["cantilever"],
-        youngs_modulus=youngs_modulus,
-        second_moment=second_moment,
-        length=length,
-        diameter=diameter,
-        inner_diameter=inner_diameter,
-        width=width,
-        height=height,
+    return _beam_stiffness(
+        "cantilever", youngs_modulus, second_moment, length, diameter, inner_diameter, width, height
     )
 
 
@@ -192,15 +208,15 @@ def simply_supported_center(
     >>> simply_supported_center(200e9, 1e-8, 2.0)
     12000.0
     """
-    return call(
-        BEAM_READINGS["simply_supported_center"],
-        youngs_modulus=youngs_modulus,
-        second_moment=second_moment,
-        length=length,
-        diameter=diameter,
-        inner_diameter=inner_diameter,
-        width=width,
-        height=height,
+    return _beam_stiffness(
+        "simply_supported_center",
+        youngs_modulus,
+        second_moment,
+        length,
+        diameter,
+        inner_diameter,
+        width,
+        height,
     )
 
 
@@ -225,15 +241,15 @@ def fixed_fixed_center(
     >>> fixed_fixed_center(200e9, 1e-8, 2.0)
     48000.0
     """
-    return call(
-        BEAM_READINGS["fixed_fixed_center"],
-        youngs_modulus=youngs_modulus,
-        second_moment=second_moment,
-        length=length,
-        diameter=diameter,
-        inner_diameter=inner_diameter,
-        width=width,
-        height=height,
+    return _beam_stiffness(
+        "fixed_fixed_center",
+        youngs_modulus,
+        second_moment,
+        length,
+        diameter,
+        inner_diameter,
+        width,
+        height,
     )
 
 
