@@ -109,6 +109,13 @@ class Reference:
         return self.shapes[i] if i < self.shapes.shape[0] else None
 
 
+def _mdof_modes(system: MDOF, count: int) -> Any:
+    """The modes of an mdof system: all of them when dense, the lowest ``count`` when large
+    and sparse."""
+    big = system.is_sparse and system.dof > eigen.DENSE_SIZE
+    return undamped_modes(system, count=min(count, system.dof) if big else None)
+
+
 def reference_modes(system: Any, count: int, points: int = 201) -> Reference:
     """The lowest ``count`` exact modes of an mdof system or a member (module docstring).
 
@@ -118,8 +125,7 @@ def reference_modes(system: Any, count: int, points: int = 201) -> Reference:
         The eigen-solver or the finite elements failed.
     """
     if isinstance(system, MDOF):
-        big = system.is_sparse and system.dof > eigen.DENSE_SIZE
-        modes = undamped_modes(system, count=min(count, system.dof) if big else None)
+        modes = _mdof_modes(system, count)
         k = min(count, modes.count)
         return Reference(
             modes.frequencies_rad_s[:k],
@@ -153,8 +159,7 @@ def rigid_body_count(system: Any) -> int:
     if isinstance(system, MDOF):
         if system.pencil.shift() == 0:
             return 0
-        big = system.is_sparse and system.dof > eigen.DENSE_SIZE
-        return undamped_modes(system, count=min(10, system.dof) if big else None).rigid_body_modes
+        return _mdof_modes(system, 10).rigid_body_modes
     return int(system.fe_model(1).rigid_body_modes)
 
 
