@@ -60,7 +60,6 @@ _HOMES = {
         "MAX_STEPS",
         "STEPS_PER_PERIOD",
         "_estimated_steps",
-        "_simulation_duration",
         "simulate",
     ),
     "aerovib.symbolic.modes": ("lagrange_modes",),
