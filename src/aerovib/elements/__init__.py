@@ -60,7 +60,7 @@ from .springs import (
     torsion_shaft,
 )
 
-# the names mdof.response reads values by (kept until it imports them from .inputs)
+# the names mdof.dofs reads values by (kept until it imports them from .inputs)
 _Problems = Problems
 _value_in = value_in
 
