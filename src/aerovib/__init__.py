@@ -28,6 +28,8 @@ import importlib
 import warnings
 from typing import TYPE_CHECKING, Any
 
+from .lazy import lazy_attributes as _lazy_attributes
+
 __version__ = "0.1.0"
 
 _SUBMODULES = {
@@ -188,11 +190,18 @@ __all__ = [
 ]
 
 
+_lazy_getattr, _ = _lazy_attributes(
+    globals(),
+    {
+        **{name: f"{__name__}.{module}:" for name, module in _SUBMODULES.items()},
+        **{name: f"{__name__}.{module}" for name, module in _MODULE_OF.items()},
+    },
+)
+
+
 def __getattr__(name: str) -> Any:
     """``aerovib.<name>``: import the public name from its module on first use, and keep it."""
-    if name in _SUBMODULES:
-        found = importlib.import_module(f"{__name__}.{_SUBMODULES[name]}")
-    elif name in DEPRECATED:  # not kept: each use warns
+    if name in DEPRECATED:  # not kept: each use warns
         kind = DEPRECATED[name]
         warnings.warn(
             f"aerovib.{name} is deprecated: use aerovib.{kind}, which takes every system"
@@ -201,13 +210,7 @@ def __getattr__(name: str) -> Any:
             stacklevel=2,
         )
         return getattr(importlib.import_module(f"{__name__}.analyses"), kind)
-    elif name in _MODULE_OF:
-        module = importlib.import_module(f"{__name__}.{_MODULE_OF[name]}")
-        found = getattr(module, name)
-    else:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    globals()[name] = found  # the next look-up is a plain attribute
-    return found
+    return _lazy_getattr(name)
 
 
 def __dir__() -> list[str]:
