@@ -83,6 +83,16 @@ _APPROXIMATE = {
 }
 APPROXIMATE_METHODS: LazyTable = LazyTable(_APPROXIMATE)
 
+# the typical section and the wing take the same analyses, through the same functions
+_AERO = {
+    "divergence": "aerovib.aero.static:divergence",
+    "reversal": "aerovib.aero.static:reversal",
+    "flutter": "aerovib.aero.flutter:flutter",
+    "gust": "aerovib.aero.random:gust",
+    "buffet": "aerovib.aero.random:buffet",
+    "servo": "aerovib.aero.servo:servo_analysis",
+    "simulate": "aerovib.aero.servo:simulate_analysis",
+}
 _MEMBER = {"modes": "aerovib.continuous:modes", "response": "aerovib.continuous:response"}
 
 ANALYSES: dict[str, LazyTable] = {
@@ -125,28 +135,7 @@ ANALYSES: dict[str, LazyTable] = {
             "simulate": "aerovib.symbolic:simulate",
         }
     ),
-    "typical_section": LazyTable(
-        {
-            "divergence": "aerovib.aero.static:divergence",
-            "reversal": "aerovib.aero.static:reversal",
-            "flutter": "aerovib.aero.flutter:flutter",
-            "gust": "aerovib.aero.random:gust",
-            "buffet": "aerovib.aero.random:buffet",
-            "servo": "aerovib.aero.servo:servo_analysis",
-            "simulate": "aerovib.aero.servo:simulate_analysis",
-        }
-    ),
-    "wing": LazyTable(
-        {
-            "divergence": "aerovib.aero.static:divergence",
-            "reversal": "aerovib.aero.static:reversal",
-            "flutter": "aerovib.aero.flutter:flutter",
-            "gust": "aerovib.aero.random:gust",
-            "buffet": "aerovib.aero.random:buffet",
-            "servo": "aerovib.aero.servo:servo_analysis",
-            "simulate": "aerovib.aero.servo:simulate_analysis",
-        }
-    ),
+    **{section: LazyTable(_AERO) for section in ("typical_section", "wing")},
     **{
         member: LazyTable({**_MEMBER, **_APPROXIMATE})
         for member in ("string", "rod", "shaft", "beam")
