@@ -34,7 +34,7 @@ from .figures import SYSTEM, Figure, figure_path
 if TYPE_CHECKING:
     from ..model.loader import RunResult
 
-__all__ = ["page", "render_report"]
+__all__ = ["figure_element", "page", "render_report"]
 
 MISSING = "—"
 """Shown for a value that does not exist for this case (``None``, ``null`` in JSON)."""
@@ -308,12 +308,17 @@ def _figures(figs: Iterable[Figure], section: str | int, kind: str, counter: _Co
         else:
             plot = f"Figure could not be drawn: {_text(fig.error)}"
             cls = "figure failed"
-        notes = "".join(f'<p class="note">Warning while drawing: {_text(w)}</p>' for w in fig.notes)
-        out.append(
-            f'<figure class="{cls}"><div class="plot">{plot}</div>'
-            f"<figcaption>{caption}</figcaption>{notes}</figure>"
-        )
+        out.append(figure_element(fig, cls, plot, caption))
     return "\n".join(out)
+
+
+def figure_element(fig: Figure, cls: str, plot: str, caption: str) -> str:
+    """A ``<figure>`` of the page: the plot (HTML), its caption and the figure's warnings."""
+    notes = "".join(f'<p class="note">Warning while drawing: {_text(w)}</p>' for w in fig.notes)
+    return (
+        f'<figure class="{cls}"><div class="plot">{plot}</div>'
+        f"<figcaption>{caption}</figcaption>{notes}</figure>"
+    )
 
 
 _ID = re.compile(r'\bid="')

@@ -28,7 +28,7 @@ import numpy as np
 
 from .. import __version__
 from ..report.figures import Figure, render
-from ..report.html import _scoped_svg, _text, page
+from ..report.html import _scoped_svg, _text, figure_element, page
 from ..report.output import atomic_write, write_folder
 from ..units import format_value
 
@@ -431,11 +431,7 @@ def _figure(fig: Figure, n: int) -> str:
         caption += f' <span class="file">{_text(_png_name(fig.name))}</span>'
     else:
         plot, cls = f"Figure could not be drawn: {_text(fig.error)}", "figure failed"
-    notes = "".join(f'<p class="note">Warning while drawing: {_text(w)}</p>' for w in fig.notes)
-    return (
-        f'<figure class="{cls}"><div class="plot">{plot}</div>'
-        f"<figcaption>{caption}</figcaption>{notes}</figure>"
-    )
+    return figure_element(fig, cls, plot, caption)
 
 
 def _png_name(name: str) -> str:
