@@ -167,7 +167,7 @@ def test_a_former_name_works_and_warns_each_time():
     for _ in range(2):
         with pytest.warns(DeprecationWarning, match="use aerovib.free"):
             result = aerovib.free_vibration(machine, initial_displacement=0.1)
-        assert result.amplitude == 0.1
+        assert result.amplitude == 0.1  # undamped, v0 = 0: x0 cos(wn t), so A = x0
 
 
 def test_the_implementation_functions_do_not_warn():
@@ -175,7 +175,8 @@ def test_the_implementation_functions_do_not_warn():
 
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        assert free_vibration(SDOF(mass=1, stiffness=4), initial_displacement=0.1).amplitude == 0.1
+        result = free_vibration(SDOF(mass=1, stiffness=4), initial_displacement=0.1)
+        assert result.amplitude == 0.1  # A = x0, as above
 
 
 def test_docs_names_table_is_generated(tmp_path):
