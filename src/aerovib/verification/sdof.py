@@ -11,7 +11,7 @@ import math
 from collections.abc import Callable
 from typing import Any
 
-from .case import CLOSED_FORM, Case
+from .case import CLOSED_FORM, Case, digits
 from .models import aerovib, example_system, sdof_system
 from .sources import RAO
 
@@ -502,41 +502,28 @@ CASES: tuple[Case, ...] = (
         value="exact",
         method="exact discretization, peak between samples to 1e-13",
     ),
-    Case(
-        id="periodic-x1",
-        area="sdof transient",
-        problem="1 kg, 400 N/m, zeta = 0.05, square wave +-10 N of period 1 s: harmonic X_1",
-        source=f"{RAO}, section 4.2",
-        reference=0.0352952,
-        compute=lambda: _square_wave().response_amplitudes[1],
-        tolerance=5e-8 / 0.0352952,
-        unit="m",
-        value="exact",
-        method="closed form of each harmonic",
-    ),
-    Case(
-        id="periodic-x3",
-        area="sdof transient",
-        problem="the same forcing: harmonic X_3 (near resonance)",
-        source=f"{RAO}, section 4.2",
-        reference=0.0725859,
-        compute=lambda: _square_wave().response_amplitudes[3],
-        tolerance=5e-8 / 0.0725859,
-        unit="m",
-        value="exact",
-        method="closed form of each harmonic",
-    ),
-    Case(
-        id="periodic-x5",
-        area="sdof transient",
-        problem="the same forcing: harmonic X_5",
-        source=f"{RAO}, section 4.2",
-        reference=0.00431377,
-        compute=lambda: _square_wave().response_amplitudes[5],
-        tolerance=5e-9 / 0.00431377,
-        unit="m",
-        value="exact",
-        method="closed form of each harmonic",
+    *(
+        Case(
+            id=f"periodic-x{n}",
+            area="sdof transient",
+            problem=problem,
+            source=f"{RAO}, section 4.2",
+            reference=printed,
+            compute=(lambda n=n: _square_wave().response_amplitudes[n]),
+            tolerance=digits(printed, 6) / printed,
+            unit="m",
+            value="exact",
+            method="closed form of each harmonic",
+        )
+        for n, printed, problem in (
+            (
+                1,
+                0.0352952,
+                "1 kg, 400 N/m, zeta = 0.05, square wave +-10 N of period 1 s: harmonic X_1",
+            ),
+            (3, 0.0725859, "the same forcing: harmonic X_3 (near resonance)"),
+            (5, 0.00431377, "the same forcing: harmonic X_5"),
+        )
     ),
     Case(
         id="periodic-peak",
