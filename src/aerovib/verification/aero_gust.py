@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import math
 from functools import cache
-from typing import Any
+from types import ModuleType
 
 from .case import CLOSED_FORM, Case
 from .models import goland_wing, sdof_system
@@ -15,19 +15,16 @@ from .models import goland_wing, sdof_system
 __all__ = ["CASES"]
 
 
-def _gust() -> Any:
-    """The gust and buffet functions: the spectra and the one ``buffet`` of every model."""
-    from types import SimpleNamespace
+def _spectra() -> ModuleType:
+    """The gust spectra and Sears's function (:mod:`aerovib.aero.spectra`), imported when a case
+    runs."""
+    from ..aero import spectra
 
-    from ..aero import random, spectra
-
-    return SimpleNamespace(
-        **{k: getattr(spectra, k) for k in spectra.__all__}, buffet=random.buffet
-    )
+    return spectra
 
 
 def _spectrum_variance(spectrum: str) -> float:
-    g = _gust()
+    g = _spectra()
     sigma, length, speed = 2.5, 300.0, 80.0
     corner = speed / length / (g.VON_KARMAN_A if spectrum == "von_karman" else 1)
     x, w = g.frequency_quadrature([-corner + 0j], frequency_max=50.0)
@@ -35,7 +32,7 @@ def _spectrum_variance(spectrum: str) -> float:
 
 
 def _sears(part: str) -> float:
-    s = complex(_gust().sears_function(0.5))
+    s = complex(_spectra().sears_function(0.5))
     return s.real if part == "real" else s.imag
 
 
@@ -58,7 +55,7 @@ def _white_noise() -> tuple[float, float]:
 
     m, wn, zeta, s0 = _WHITE_NOISE
     p = sdof_system(mass=m, stiffness=m * wn**2, damping_ratio=zeta).properties()
-    g = _gust()
+    g = _spectra()
     wd = p.damped_frequency_rad_s
     x, w = g.frequency_quadrature([complex(-zeta * wn, wd)])
     receptance = magnification_factor(x / p.natural_frequency_rad_s, p.damping_ratio) / (m * wn**2)
@@ -67,8 +64,10 @@ def _white_noise() -> tuple[float, float]:
 
 
 def _buffet_table() -> float:
+    from ..aero import buffet  # the one buffet of every model
+
     wing = goland_wing(modes=(2, 2), damping_ratio=0.02)
-    r = _gust().buffet(wing, speed=60.0, frequencies=[5.0, 40.0, 100.0], psd=[50, 50, 0])
+    r = buffet(wing, speed=60.0, frequencies=[5.0, 40.0, 100.0], psd=[50, 50, 0])
     return r.input_rms
 
 
@@ -110,7 +109,7 @@ CASES: tuple[Case, ...] = (
         "(pi U)",
         source="MIL-HDBK-1797 (1997), section 4.9.3",
         reference=4 * 500 / (math.pi * 100),
-        compute=lambda: float(_gust().dryden_psd(0.0, 2.0, 500.0, 100.0)),
+        compute=lambda: float(_spectra().dryden_psd(0.0, 2.0, 500.0, 100.0)),
         tolerance=CLOSED_FORM,
         unit="m^2/s",
         value="exact",
@@ -122,7 +121,7 @@ CASES: tuple[Case, ...] = (
         problem="von Karman's constant a = Gamma(1/3) / (sqrt(pi) Gamma(5/6))",
         source="MIL-HDBK-1797 (1997), section 4.9.3 (1.339)",
         reference=1.339,
-        compute=lambda: _gust().VON_KARMAN_A,
+        compute=lambda: _spectra().VON_KARMAN_A,
         tolerance=5e-4,
         absolute=True,
         value="exact",
@@ -136,7 +135,7 @@ CASES: tuple[Case, ...] = (
         source="MIL-HDBK-1797 (1997), section 4.9.3 (the -5/3 law; the next term is "
         "O((L omega / U)^-2) = 1e-14)",
         reference=4 * 500 / (math.pi * 100) * 8 / 3 * (_A_VON_KARMAN * 500 * 1e6 / 100) ** (-5 / 3),
-        compute=lambda: float(_gust().von_karman_psd(1e6, 2.0, 500.0, 100.0)),
+        compute=lambda: float(_spectra().von_karman_psd(1e6, 2.0, 500.0, 100.0)),
         tolerance=CLOSED_FORM,
         unit="m^2/s",
         value="exact",
@@ -173,7 +172,7 @@ CASES: tuple[Case, ...] = (
         source="Bisplinghoff, Ashley & Halfman, Aeroelasticity, section 5-7 (|S| -> 1 / sqrt(2 pi "
         "k); the next term is O(k^-2) = 1e-10)",
         reference=1.0,
-        compute=lambda: abs(complex(_gust().sears_function(1e5))) * math.sqrt(2 * math.pi * 1e5),
+        compute=lambda: abs(complex(_spectra().sears_function(1e5))) * math.sqrt(2 * math.pi * 1e5),
         tolerance=CLOSED_FORM,
         value="exact",
         method="closed form, Bessel functions",
