@@ -206,6 +206,27 @@ def _cascade(phi: np.ndarray, e: np.ndarray, xi0: np.ndarray, parts: list[tuple[
     return xi
 
 
+def _discretize_blocks(
+    t: np.ndarray, starts: list[int], s: int, dt: float, hold: Hold
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Phi, Q and R of the s x s diagonal blocks of t starting at ``starts``, each (len, s, s).
+
+    One batched Van Loan exponential [[T_i dt, I, 0], [0, 0, I], [0, 0, 0]]; in time units of
+    dt (input dt B u): y_{k+1} = Phi y_k + P v_k + Q v_{k+1}, and xi = y - Q v obeys
+    xi_{k+1} = Phi xi_k + R v_k with R = Phi Q + P.
+    """
+    aug = np.zeros((len(starts), 3 * s, 3 * s))
+    for i, p in enumerate(starts):
+        aug[i, :s, :s] = t[p : p + s, p : p + s] * dt
+    aug[:, :s, s : 2 * s] = np.eye(s)
+    aug[:, s : 2 * s, 2 * s :] = np.eye(s)
+    with _blas().limit(limits=1):
+        e = scipy.linalg.expm(aug)
+    phis, g0, g1 = e[:, :s, :s], e[:, :s, s : 2 * s], e[:, :s, 2 * s :]
+    p_mat, q_mat = (g0, np.zeros_like(g0)) if hold == "zoh" else (g0 - g1, g1)
+    return phis, q_mat, phis @ q_mat + p_mat
+
+
 def state_space_response(
     a: ArrayLike | Decoupling,
     b: ArrayLike | None,
@@ -310,17 +331,7 @@ def state_space_response(
     coefs: list[np.ndarray] = []  # their columns of the output matrix
     used = 0
     for s, group in by_size.items():
-        aug = np.zeros((len(group), 3 * s, 3 * s))
-        for i, (p, _) in enumerate(group):
-            aug[i, :s, :s] = t[p : p + s, p : p + s] * dt
-        aug[:, :s, s : 2 * s] = np.eye(s)
-        aug[:, s : 2 * s, 2 * s :] = np.eye(s)
-        with _blas().limit(limits=1):
-            e = scipy.linalg.expm(aug)
-        phis, g0, g1 = e[:, :s, :s], e[:, :s, s : 2 * s], e[:, :s, 2 * s :]
-        # in time units of dt (input dt B u): y_{k+1} = Phi y_k + P v_k + Q v_{k+1}
-        p_mat, q_mat = (g0, np.zeros_like(g0)) if hold == "zoh" else (g0 - g1, g1)
-        r_mat = phis @ q_mat + p_mat  # xi = y - Q v obeys xi_{k+1} = Phi xi_k + R v_k
+        phis, q_mat, r_mat = _discretize_blocks(t, [p for p, _ in group], s, dt, hold)
         for i, (p, _) in enumerate(group):
             rows = slice(p, p + s)
             inp_q = (q_mat[i] @ wb[rows]) * dt
@@ -540,16 +551,7 @@ def _pole_sums(
         group = [p for p, size in dec.blocks if size == s]
         if not group:
             continue
-        aug = np.zeros((len(group), 3 * s, 3 * s))
-        for i, p in enumerate(group):
-            aug[i, :s, :s] = t[p : p + s, p : p + s] * dt
-        aug[:, :s, s : 2 * s] = np.eye(s)
-        aug[:, s : 2 * s, 2 * s :] = np.eye(s)
-        with _blas().limit(limits=1):
-            e = scipy.linalg.expm(aug)
-        phis, g0, g1 = e[:, :s, :s], e[:, :s, s : 2 * s], e[:, :s, 2 * s :]
-        p_mat, q_mat = (g0, np.zeros_like(g0)) if hold == "zoh" else (g0 - g1, g1)
-        r_mat = phis @ q_mat + p_mat
+        _, q_mat, r_mat = _discretize_blocks(t, group, s, dt, hold)
         for i, p in enumerate(group):
             rows = slice(p, p + s)
             inp_q = (q_mat[i] @ wb[rows]) * dt
