@@ -252,7 +252,7 @@ def _blocks(k: np.ndarray, c: np.ndarray, dt: float, hold: Hold):
     m[:, 2, 3] = 1.0
     import scipy.linalg  # here: checking a model that integrates in time does not load it
 
-    with _blas().limit(limits=1):  # 4 x 4 blocks: BLAS threads only cost (badly so when busy)
+    with one_blas_thread():  # 4 x 4 blocks: BLAS threads only cost (badly so when busy)
         e = scipy.linalg.expm(m)
     phi, gamma0, gamma1 = e[:, :2, :2], e[:, :2, 2], e[:, :2, 3]
     if hold == "zoh":

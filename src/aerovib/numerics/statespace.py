@@ -35,7 +35,7 @@ import scipy.linalg
 from numpy.typing import ArrayLike
 
 from ..errors import ModelError, Problem
-from .discretize import Hold, _blas
+from .discretize import Hold, one_blas_thread
 
 __all__ = [
     "BLOCK_BOUND",
@@ -126,7 +126,7 @@ def block_diagonalize(a: ArrayLike, bound: float = BLOCK_BOUND) -> Decoupling:
         raise ModelError(Problem("a", f"must be a finite square matrix (got shape {a.shape})"))
     # one BLAS thread: the Schur form's QR sweeps gain little from threads and lose badly on
     # a busy machine
-    with _blas().limit(limits=1):
+    with one_blas_thread():
         return _block_diagonalize(a, bound)
 
 
@@ -220,7 +220,7 @@ def _discretize_blocks(
         aug[i, :s, :s] = t[p : p + s, p : p + s] * dt
     aug[:, :s, s : 2 * s] = np.eye(s)
     aug[:, s : 2 * s, 2 * s :] = np.eye(s)
-    with _blas().limit(limits=1):
+    with one_blas_thread():
         e = scipy.linalg.expm(aug)
     phis, g0, g1 = e[:, :s, :s], e[:, :s, s : 2 * s], e[:, :s, 2 * s :]
     p_mat, q_mat = (g0, np.zeros_like(g0)) if hold == "zoh" else (g0 - g1, g1)
@@ -581,7 +581,7 @@ def _pole_sums(
     chunk = max(1, min(steps, _POWERS // max(lam.size, 1)))
     powers = np.exp(lam[:, None] * np.arange(chunk))  # e^{lambda j dt}, j < chunk
     real, imag = np.ascontiguousarray(powers.real), np.ascontiguousarray(powers.imag)
-    with _blas().limit(limits=1):  # thin products: threads only contend on a busy machine
+    with one_blas_thread():  # thin products: threads only contend on a busy machine
         for k in range(0, steps, chunk):
             size = min(chunk, steps - k)
             scaled = rows * np.exp(lam * k)  # e^{lambda (k + j) dt} = e^{lambda k dt} e^{...}
