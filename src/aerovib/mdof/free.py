@@ -12,9 +12,9 @@ import numpy as np
 from pydantic import Field
 
 from ..errors import Problem
+from ..numerics.oscillator import free_response
 from ..results import Result, value
 from ..schema import analysis
-from ..sdof.free import free_response
 from ..units import quantity
 from .basis import MODAL_START, _default_duration, _undamped_basis, modal_basis
 from .dofs import (
@@ -50,7 +50,7 @@ def modal_free_response(
     """x(t), x'(t) at ``outputs`` (rows) from x0, v0 by modal superposition (closed form).
 
     q_r(0) = phi_r^T M x0, q_r'(0) = phi_r^T M v0, and each q_r is the closed-form free
-    motion of q'' + c_r q' + w_r^2 q = 0 (:func:`aerovib.sdof.free_response`).
+    motion of q'' + c_r q' + w_r^2 q = 0 (:func:`aerovib.numerics.oscillator.free_response`).
     """
     t = np.asarray(t, dtype=float)
     q0, qd0 = shapes.T @ (mass @ x0), shapes.T @ (mass @ v0)
