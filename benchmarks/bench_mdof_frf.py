@@ -35,8 +35,7 @@ def sparse_chain(quick: bool) -> Row:
 
     t_ours, r = best_of(ours)
     w = r.frequency_rad_s
-    M, K, C = (sp.csc_matrix(a) for a in (system.M, system.K,
-                                          system.C))  # fmt: skip
+    M, K, C = (sp.csc_matrix(a) for a in (system.M, system.K, system.C))
     f = np.zeros(n)
     f[-1] = 1.0
 
