@@ -227,6 +227,46 @@ def _discretize_blocks(
     return phis, q_mat, phis @ q_mat + p_mat
 
 
+def _arguments(
+    m: int,
+    b: ArrayLike | None,
+    force: ArrayLike | None,
+    dt: float,
+    initial_state: ArrayLike | None,
+    output: ArrayLike | None,
+    hold: Hold,
+    n_steps: int | None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, list[Problem]]:
+    """B, u, z0 and C as arrays (the defaults filled in) and what is wrong with the arguments
+    of :func:`state_space_response` for m states."""
+    problems = []
+    if b is None or force is None:
+        b, u = np.zeros((m, 0)), np.zeros((0, n_steps if n_steps is not None else 1))
+        if n_steps is None or n_steps < 1:
+            problems.append(Problem("n_steps", "must be a positive integer when there is no input"))
+    else:
+        b, u = np.asarray(b, dtype=float), np.asarray(force, dtype=float)
+        if b.ndim != 2 or b.shape[0] != m or not np.all(np.isfinite(b)):
+            problems.append(Problem("b", f"must be a finite ({m}, inputs) matrix (got {b.shape})"))
+        if u.ndim != 2 or u.shape[0] != b.shape[-1] or u.shape[1] < 1:
+            problems.append(
+                Problem("force", f"must have shape ({b.shape[-1]}, n_steps) (got {u.shape})")
+            )
+        elif not np.all(np.isfinite(u)):
+            problems.append(Problem("force", "must be finite (no NaN or inf)"))
+    z0 = np.zeros(m) if initial_state is None else np.asarray(initial_state, dtype=float)
+    if z0.shape != (m,) or not np.all(np.isfinite(z0)):
+        problems.append(Problem("initial_state", f"must be {m} finite values"))
+    c = np.eye(m) if output is None else np.asarray(output, dtype=float)
+    if c.ndim != 2 or c.shape[1] != m or not np.all(np.isfinite(c)):
+        problems.append(Problem("output", f"must be a finite (outputs, {m}) matrix"))
+    if not (isinstance(dt, int | float | np.floating) and np.isfinite(dt) and dt > 0):
+        problems.append(Problem("dt", f"must be a positive number (got {dt!r})"))
+    if hold not in ("foh", "zoh"):
+        problems.append(Problem("hold", f"must be 'foh' or 'zoh' (got {hold!r})"))
+    return b, u, z0, c, problems
+
+
 def state_space_response(
     a: ArrayLike | Decoupling,
     b: ArrayLike | None,
@@ -287,32 +327,9 @@ def state_space_response(
     True
     """
     dec = a if isinstance(a, Decoupling) else block_diagonalize(a)
-    m = dec.schur.shape[0]
-    problems = []
-    if b is None or force is None:
-        b, u = np.zeros((m, 0)), np.zeros((0, n_steps if n_steps is not None else 1))
-        if n_steps is None or n_steps < 1:
-            problems.append(Problem("n_steps", "must be a positive integer when there is no input"))
-    else:
-        b, u = np.asarray(b, dtype=float), np.asarray(force, dtype=float)
-        if b.ndim != 2 or b.shape[0] != m or not np.all(np.isfinite(b)):
-            problems.append(Problem("b", f"must be a finite ({m}, inputs) matrix (got {b.shape})"))
-        if u.ndim != 2 or u.shape[0] != b.shape[-1] or u.shape[1] < 1:
-            problems.append(
-                Problem("force", f"must have shape ({b.shape[-1]}, n_steps) (got {u.shape})")
-            )
-        elif not np.all(np.isfinite(u)):
-            problems.append(Problem("force", "must be finite (no NaN or inf)"))
-    z0 = np.zeros(m) if initial_state is None else np.asarray(initial_state, dtype=float)
-    if z0.shape != (m,) or not np.all(np.isfinite(z0)):
-        problems.append(Problem("initial_state", f"must be {m} finite values"))
-    c = np.eye(m) if output is None else np.asarray(output, dtype=float)
-    if c.ndim != 2 or c.shape[1] != m or not np.all(np.isfinite(c)):
-        problems.append(Problem("output", f"must be a finite (outputs, {m}) matrix"))
-    if not (isinstance(dt, int | float | np.floating) and np.isfinite(dt) and dt > 0):
-        problems.append(Problem("dt", f"must be a positive number (got {dt!r})"))
-    if hold not in ("foh", "zoh"):
-        problems.append(Problem("hold", f"must be 'foh' or 'zoh' (got {hold!r})"))
+    b, u, z0, c, problems = _arguments(
+        dec.schur.shape[0], b, force, dt, initial_state, output, hold, n_steps
+    )
     if problems:
         raise ModelError(problems)
     dt = float(dt)
@@ -495,29 +512,12 @@ def state_space_convolution(
     def recurrence() -> np.ndarray:
         return state_space_response(dec, b, force, dt, initial_state, output, hold, n_steps)
 
-    m = dec.schur.shape[0]
-    if b is None or force is None:
-        if not isinstance(n_steps, int | np.integer) or n_steps < 1:
-            return recurrence()
-        bb, u = np.zeros((m, 0)), np.zeros((0, int(n_steps)))
-    else:
-        bb, u = np.asarray(b, dtype=float), np.asarray(force, dtype=float)
-        if bb.ndim != 2 or bb.shape[0] != m or u.ndim != 2 or u.shape[0] != bb.shape[1]:
-            return recurrence()
-    z0 = np.zeros(m) if initial_state is None else np.asarray(initial_state, dtype=float)
-    c = np.eye(m) if output is None else np.asarray(output, dtype=float)
-    fine = (
-        u.shape[1] >= 1
-        and z0.shape == (m,)
-        and c.ndim == 2
-        and c.shape[1] == m
-        and hold in ("foh", "zoh")
-        and isinstance(dt, int | float | np.floating)
-        and np.isfinite(dt)
-        and dt > 0
-        and all(np.all(np.isfinite(x)) for x in (bb, u, z0, c))
-        and c.shape[0] * u.shape[0] <= CONVOLUTION_PRODUCTS
+    if (b is None or force is None) and not isinstance(n_steps, int | np.integer):
+        return recurrence()  # it says what is wrong with n_steps
+    bb, u, z0, c, problems = _arguments(
+        dec.schur.shape[0], b, force, dt, initial_state, output, hold, n_steps
     )
+    fine = not problems and c.shape[0] * u.shape[0] <= CONVOLUTION_PRODUCTS
     t = dec.schur
     pairs = {}
     for p, s in dec.blocks if fine else ():
