@@ -35,7 +35,7 @@ import scipy.linalg
 from numpy.typing import ArrayLike
 
 from ..errors import ModelError, Problem
-from .discretize import Hold, _blas
+from .discretize import Hold, one_blas_thread
 
 __all__ = [
     "BLOCK_BOUND",
@@ -126,7 +126,7 @@ def block_diagonalize(a: ArrayLike, bound: float = BLOCK_BOUND) -> Decoupling:
         raise ModelError(Problem("a", f"must be a finite square matrix (got shape {a.shape})"))
     # one BLAS thread: the Schur form's QR sweeps gain little from threads and lose badly on
     # a busy machine
-    with _blas().limit(limits=1):
+    with one_blas_thread():
         return _block_diagonalize(a, bound)
 
 
@@ -206,6 +206,67 @@ def _cascade(phi: np.ndarray, e: np.ndarray, xi0: np.ndarray, parts: list[tuple[
     return xi
 
 
+def _discretize_blocks(
+    t: np.ndarray, starts: list[int], s: int, dt: float, hold: Hold
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Phi, Q and R of the s x s diagonal blocks of t starting at ``starts``, each (len, s, s).
+
+    One batched Van Loan exponential [[T_i dt, I, 0], [0, 0, I], [0, 0, 0]]; in time units of
+    dt (input dt B u): y_{k+1} = Phi y_k + P v_k + Q v_{k+1}, and xi = y - Q v obeys
+    xi_{k+1} = Phi xi_k + R v_k with R = Phi Q + P.
+    """
+    aug = np.zeros((len(starts), 3 * s, 3 * s))
+    for i, p in enumerate(starts):
+        aug[i, :s, :s] = t[p : p + s, p : p + s] * dt
+    aug[:, :s, s : 2 * s] = np.eye(s)
+    aug[:, s : 2 * s, 2 * s :] = np.eye(s)
+    with one_blas_thread():
+        e = scipy.linalg.expm(aug)
+    phis, g0, g1 = e[:, :s, :s], e[:, :s, s : 2 * s], e[:, :s, 2 * s :]
+    p_mat, q_mat = (g0, np.zeros_like(g0)) if hold == "zoh" else (g0 - g1, g1)
+    return phis, q_mat, phis @ q_mat + p_mat
+
+
+def _arguments(
+    m: int,
+    b: ArrayLike | None,
+    force: ArrayLike | None,
+    dt: float,
+    initial_state: ArrayLike | None,
+    output: ArrayLike | None,
+    hold: Hold,
+    n_steps: int | None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, list[Problem]]:
+    """B, u, z0 and C as arrays (the defaults filled in) and what is wrong with the arguments
+    of :func:`state_space_response` for m states."""
+    problems = []
+    if b is None or force is None:
+        b, u = np.zeros((m, 0)), np.zeros((0, n_steps if n_steps is not None else 1))
+        if n_steps is None or n_steps < 1:
+            problems.append(Problem("n_steps", "must be a positive integer when there is no input"))
+    else:
+        b, u = np.asarray(b, dtype=float), np.asarray(force, dtype=float)
+        if b.ndim != 2 or b.shape[0] != m or not np.all(np.isfinite(b)):
+            problems.append(Problem("b", f"must be a finite ({m}, inputs) matrix (got {b.shape})"))
+        if u.ndim != 2 or u.shape[0] != b.shape[-1] or u.shape[1] < 1:
+            problems.append(
+                Problem("force", f"must have shape ({b.shape[-1]}, n_steps) (got {u.shape})")
+            )
+        elif not np.all(np.isfinite(u)):
+            problems.append(Problem("force", "must be finite (no NaN or inf)"))
+    z0 = np.zeros(m) if initial_state is None else np.asarray(initial_state, dtype=float)
+    if z0.shape != (m,) or not np.all(np.isfinite(z0)):
+        problems.append(Problem("initial_state", f"must be {m} finite values"))
+    c = np.eye(m) if output is None else np.asarray(output, dtype=float)
+    if c.ndim != 2 or c.shape[1] != m or not np.all(np.isfinite(c)):
+        problems.append(Problem("output", f"must be a finite (outputs, {m}) matrix"))
+    if not (isinstance(dt, int | float | np.floating) and np.isfinite(dt) and dt > 0):
+        problems.append(Problem("dt", f"must be a positive number (got {dt!r})"))
+    if hold not in ("foh", "zoh"):
+        problems.append(Problem("hold", f"must be 'foh' or 'zoh' (got {hold!r})"))
+    return b, u, z0, c, problems
+
+
 def state_space_response(
     a: ArrayLike | Decoupling,
     b: ArrayLike | None,
@@ -266,32 +327,9 @@ def state_space_response(
     True
     """
     dec = a if isinstance(a, Decoupling) else block_diagonalize(a)
-    m = dec.schur.shape[0]
-    problems = []
-    if b is None or force is None:
-        b, u = np.zeros((m, 0)), np.zeros((0, n_steps if n_steps is not None else 1))
-        if n_steps is None or n_steps < 1:
-            problems.append(Problem("n_steps", "must be a positive integer when there is no input"))
-    else:
-        b, u = np.asarray(b, dtype=float), np.asarray(force, dtype=float)
-        if b.ndim != 2 or b.shape[0] != m or not np.all(np.isfinite(b)):
-            problems.append(Problem("b", f"must be a finite ({m}, inputs) matrix (got {b.shape})"))
-        if u.ndim != 2 or u.shape[0] != b.shape[-1] or u.shape[1] < 1:
-            problems.append(
-                Problem("force", f"must have shape ({b.shape[-1]}, n_steps) (got {u.shape})")
-            )
-        elif not np.all(np.isfinite(u)):
-            problems.append(Problem("force", "must be finite (no NaN or inf)"))
-    z0 = np.zeros(m) if initial_state is None else np.asarray(initial_state, dtype=float)
-    if z0.shape != (m,) or not np.all(np.isfinite(z0)):
-        problems.append(Problem("initial_state", f"must be {m} finite values"))
-    c = np.eye(m) if output is None else np.asarray(output, dtype=float)
-    if c.ndim != 2 or c.shape[1] != m or not np.all(np.isfinite(c)):
-        problems.append(Problem("output", f"must be a finite (outputs, {m}) matrix"))
-    if not (isinstance(dt, int | float | np.floating) and np.isfinite(dt) and dt > 0):
-        problems.append(Problem("dt", f"must be a positive number (got {dt!r})"))
-    if hold not in ("foh", "zoh"):
-        problems.append(Problem("hold", f"must be 'foh' or 'zoh' (got {hold!r})"))
+    b, u, z0, c, problems = _arguments(
+        dec.schur.shape[0], b, force, dt, initial_state, output, hold, n_steps
+    )
     if problems:
         raise ModelError(problems)
     dt = float(dt)
@@ -310,17 +348,7 @@ def state_space_response(
     coefs: list[np.ndarray] = []  # their columns of the output matrix
     used = 0
     for s, group in by_size.items():
-        aug = np.zeros((len(group), 3 * s, 3 * s))
-        for i, (p, _) in enumerate(group):
-            aug[i, :s, :s] = t[p : p + s, p : p + s] * dt
-        aug[:, :s, s : 2 * s] = np.eye(s)
-        aug[:, s : 2 * s, 2 * s :] = np.eye(s)
-        with _blas().limit(limits=1):
-            e = scipy.linalg.expm(aug)
-        phis, g0, g1 = e[:, :s, :s], e[:, :s, s : 2 * s], e[:, :s, 2 * s :]
-        # in time units of dt (input dt B u): y_{k+1} = Phi y_k + P v_k + Q v_{k+1}
-        p_mat, q_mat = (g0, np.zeros_like(g0)) if hold == "zoh" else (g0 - g1, g1)
-        r_mat = phis @ q_mat + p_mat  # xi = y - Q v obeys xi_{k+1} = Phi xi_k + R v_k
+        phis, q_mat, r_mat = _discretize_blocks(t, [p for p, _ in group], s, dt, hold)
         for i, (p, _) in enumerate(group):
             rows = slice(p, p + s)
             inp_q = (q_mat[i] @ wb[rows]) * dt
@@ -484,29 +512,12 @@ def state_space_convolution(
     def recurrence() -> np.ndarray:
         return state_space_response(dec, b, force, dt, initial_state, output, hold, n_steps)
 
-    m = dec.schur.shape[0]
-    if b is None or force is None:
-        if not isinstance(n_steps, int | np.integer) or n_steps < 1:
-            return recurrence()
-        bb, u = np.zeros((m, 0)), np.zeros((0, int(n_steps)))
-    else:
-        bb, u = np.asarray(b, dtype=float), np.asarray(force, dtype=float)
-        if bb.ndim != 2 or bb.shape[0] != m or u.ndim != 2 or u.shape[0] != bb.shape[1]:
-            return recurrence()
-    z0 = np.zeros(m) if initial_state is None else np.asarray(initial_state, dtype=float)
-    c = np.eye(m) if output is None else np.asarray(output, dtype=float)
-    fine = (
-        u.shape[1] >= 1
-        and z0.shape == (m,)
-        and c.ndim == 2
-        and c.shape[1] == m
-        and hold in ("foh", "zoh")
-        and isinstance(dt, int | float | np.floating)
-        and np.isfinite(dt)
-        and dt > 0
-        and all(np.all(np.isfinite(x)) for x in (bb, u, z0, c))
-        and c.shape[0] * u.shape[0] <= CONVOLUTION_PRODUCTS
+    if (b is None or force is None) and not isinstance(n_steps, int | np.integer):
+        return recurrence()  # it says what is wrong with n_steps
+    bb, u, z0, c, problems = _arguments(
+        dec.schur.shape[0], b, force, dt, initial_state, output, hold, n_steps
     )
+    fine = not problems and c.shape[0] * u.shape[0] <= CONVOLUTION_PRODUCTS
     t = dec.schur
     pairs = {}
     for p, s in dec.blocks if fine else ():
@@ -540,16 +551,7 @@ def _pole_sums(
         group = [p for p, size in dec.blocks if size == s]
         if not group:
             continue
-        aug = np.zeros((len(group), 3 * s, 3 * s))
-        for i, p in enumerate(group):
-            aug[i, :s, :s] = t[p : p + s, p : p + s] * dt
-        aug[:, :s, s : 2 * s] = np.eye(s)
-        aug[:, s : 2 * s, 2 * s :] = np.eye(s)
-        with _blas().limit(limits=1):
-            e = scipy.linalg.expm(aug)
-        phis, g0, g1 = e[:, :s, :s], e[:, :s, s : 2 * s], e[:, :s, 2 * s :]
-        p_mat, q_mat = (g0, np.zeros_like(g0)) if hold == "zoh" else (g0 - g1, g1)
-        r_mat = phis @ q_mat + p_mat
+        _, q_mat, r_mat = _discretize_blocks(t, group, s, dt, hold)
         for i, p in enumerate(group):
             rows = slice(p, p + s)
             inp_q = (q_mat[i] @ wb[rows]) * dt
@@ -579,7 +581,7 @@ def _pole_sums(
     chunk = max(1, min(steps, _POWERS // max(lam.size, 1)))
     powers = np.exp(lam[:, None] * np.arange(chunk))  # e^{lambda j dt}, j < chunk
     real, imag = np.ascontiguousarray(powers.real), np.ascontiguousarray(powers.imag)
-    with _blas().limit(limits=1):  # thin products: threads only contend on a busy machine
+    with one_blas_thread():  # thin products: threads only contend on a busy machine
         for k in range(0, steps, chunk):
             size = min(chunk, steps - k)
             scaled = rows * np.exp(lam * k)  # e^{lambda (k + j) dt} = e^{lambda k dt} e^{...}
