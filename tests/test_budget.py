@@ -255,7 +255,8 @@ duration = "1e6 s"
 
 def test_step_estimate_bounds_the_steps_taken():
     # DOP853 takes 12 evaluations a step (Hairer, Norsett & Wanner, Solving ODEs I, sec. II.10)
-    from aerovib.symbolic.lagrange import _estimated_steps, simulate
+    from aerovib.symbolic.lagrange import simulate
+    from aerovib.symbolic.simulation import _estimated_steps
 
     p = pendulum()
     for rtol in (1e-6, 1e-10):

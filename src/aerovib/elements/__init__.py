@@ -41,7 +41,6 @@ from __future__ import annotations
 from .combinations import parallel, series
 from .field import ElementSpec, element_quantity
 from .grammar import FORMS, evaluate
-from .inputs import Problems, value_in
 from .inputs import Value as Value
 from .masses import (
     cantilever_equivalent_mass,
@@ -59,10 +58,6 @@ from .springs import (
     simply_supported_center,
     torsion_shaft,
 )
-
-# the names mdof.dofs reads values by (kept until it imports them from .inputs)
-_Problems = Problems
-_value_in = value_in
 
 __all__ = [
     "FORMS",

@@ -9,7 +9,7 @@ from typing import Annotated, Any, Literal
 import numpy as np
 from pydantic import BeforeValidator, Field, WithJsonSchema
 
-from ..elements import _Problems, _value_in
+from ..elements.inputs import Problems, value_in
 from ..errors import ModelError, Problem
 from ..results import new_axes
 from ..schema import fail
@@ -44,8 +44,8 @@ def _read_values(values: Any, dimensions: tuple[str, ...]) -> np.ndarray:
         return array
     if isinstance(values, str | bytes | dict) or not hasattr(values, "__len__"):
         raise fail(f"must be a list of values, one per DOF (got {values!r})")
-    out = _Problems()
-    numbers = [_value_in(v, dimensions, f"[{i}]", None, out)[0] for i, v in enumerate(values)]
+    out = Problems()
+    numbers = [value_in(v, dimensions, f"[{i}]", None, out)[0] for i, v in enumerate(values)]
     if out.items:
         problem = out.items[0]
         raise fail(f"item {problem.key} {problem.message}")

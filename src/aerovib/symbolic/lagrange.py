@@ -59,7 +59,6 @@ _HOMES = {
     "aerovib.symbolic.simulation": (
         "MAX_STEPS",
         "STEPS_PER_PERIOD",
-        "_estimated_steps",
         "simulate",
     ),
     "aerovib.symbolic.modes": ("lagrange_modes",),
