@@ -66,6 +66,10 @@ def test_a_mesh_too_fine_for_float64_is_refused():
     (problem,) = caught.value.problems
     assert problem.key == "elements"
     assert "too fine for double precision" in problem.message
+    # kappa = s / lambda_1: s = max K_ii / M_ii = (8 EI/h) / (8 m h^3/420) = 420 N^4 at an
+    # interior rotation of the Hermite element (Przemieniecki, Theory of Matrix Structural
+    # Analysis, 1968, the consistent beam mass matrix), lambda_1 = 1.8751^4 = 12.36 (Blevins,
+    # above): 420 (2e4)^4 / 12.36 = 5.4e18
     assert "condition number lambda_max / lambda_1 is about 5.4e+18" in problem.message
 
 

@@ -41,6 +41,8 @@ def test_the_issue_beam_has_both_spectra_with_the_cutoff_mode():
     # steel, L = 0.5 m, 0.1 x 0.1 m, count = 10: modes 7 to 10 were the flexural branch only
     beam = Beam(**STOCKY, boundary="pinned-pinned")
     w = beam.modes(count=10).natural_frequencies_rad_s
+    # omega_c = sqrt(kappa G A / rho I) = sqrt((5/6)(210e9/2.6)(0.01) / (7850 (1e-4/12)))
+    # = 101435.07 rad/s (Traill-Nash & Collar 1953, the module docstring): pins the beam's data
     assert CUTOFF == pytest.approx(101435.07, abs=0.01)
     assert np.min(np.abs(w / CUTOFF - 1)) < 1e-14
     fem = beam.modes(count=10, method="fem", tolerance=1e-9)

@@ -485,6 +485,9 @@ def test_coulomb_friction_exact_and_equivalent_viscous(r):
 
 def test_coulomb_issue_case_is_den_hartogs_not_the_approximation():
     # 10 kg, 1 kN/m, 20 N friction, 100 N at 6 rad/s: exact 0.155060 m, approximate 0.151099
+    # r = 6/10 = 0.6, F/F0 = 0.2: exact X = (F0/k) den_hartog(0.6, 0.2) (Den Hartog 1931, above);
+    # approximate X = (F0/k) sqrt(1 - b^2)/(1 - r^2), b = 4F/(pi F0) = 0.8/pi (Rao, equivalent
+    # viscous damping for Coulomb friction) = 0.1 sqrt(1 - 0.0648)/0.64 = 0.151099
     res = SDOF(mass=10, stiffness=1000, friction_force=20).harmonic(
         force_amplitude=100, frequency=6
     )
