@@ -39,9 +39,9 @@ from typing import Any
 import numpy as np
 
 from ..errors import ModelError, Problem
-from ..results import Result, new_axes, value
+from ..results import new_axes, value
 from ..units import to_si
-from .system import rotational_rows
+from .system import CoordinateResult
 
 __all__ = ["DecayFit", "Identification", "decay"]
 
@@ -54,7 +54,7 @@ _TOL = {"ftol": 1e-12, "xtol": 1e-12, "gtol": 1e-12}
 
 
 @dataclass(frozen=True)
-class Identification(Result):
+class Identification(CoordinateResult):
     """What every identification gives (docs/model-reference.md, sdof ``identify``)."""
 
     natural_frequency_rad_s: float = value("rad/s", "identified omega_n (least-squares fit)")
@@ -103,10 +103,6 @@ class DecayFit(Identification):
     peak_values: np.ndarray = value(
         "m", "the extrema used, interpolated by local sinusoid fits", table=False
     )
-
-    def summary(self) -> list[tuple[str, str, str]]:
-        rows = super().summary()
-        return rotational_rows(rows) if self.coordinate == "rotation" else rows
 
     def figures(self) -> dict[str, Any]:
         return {"fit": self.plot, "log_decrement": self.plot_log_decrement}

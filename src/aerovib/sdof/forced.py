@@ -25,7 +25,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import AnalysisError, Problem
-from ..results import Result, new_axes, value
+from ..results import new_axes, value
 from ..schema import analysis
 from ..units import quantity
 from .free import free_response
@@ -55,7 +55,7 @@ from .steady import (
     transmissibility,
 )
 from .sweep import FrequencySweep, frequency_sweep
-from .system import SDOF, rotational_rows
+from .system import SDOF, CoordinateResult
 
 __all__ = [
     "FrequencySweep",
@@ -102,7 +102,7 @@ def _time_grid(w: float, wn: float, duration: float | None, points: int | None) 
 
 # -- harmonic: one frequency ------------------------------------------------------------------
 @dataclass(frozen=True)
-class HarmonicResponse(Result):
+class HarmonicResponse(CoordinateResult):
     """Response of an sdof system to a harmonic forcing (sdof ``harmonic``)."""
 
     coordinate: str = value("", "translation or rotation")
@@ -204,10 +204,6 @@ class HarmonicResponse(Result):
     steady_state: np.ndarray = value("m", "the steady-state (particular) part of x(t)")
     reference_amplitude: float = value("m", "L = F0/k, Y or m0 e/m", table=False)
     stiffness: float = value("N/m", "k", table=False)
-
-    def summary(self) -> list[tuple[str, str, str]]:
-        rows = super().summary()
-        return rotational_rows(rows) if self.coordinate == "rotation" else rows
 
     def figures(self) -> dict[str, Any]:
         return {"response": self.plot, "frequency_response": self.plot_frequency_response}

@@ -21,10 +21,10 @@ from pydantic import Field
 from ..budget import require_memory
 from ..errors import AnalysisError, ModelError, Problem
 from ..numerics.oscillator import free_response
-from ..results import Result, new_axes, value
+from ..results import new_axes, value
 from ..schema import analysis
 from ..units import quantity
-from .system import SDOF, rotational_rows
+from .system import SDOF, CoordinateResult
 
 __all__ = [
     "CoulombMotion",
@@ -155,7 +155,7 @@ def coulomb_response(
 
 
 @dataclass(frozen=True)
-class FreeResponse(Result):
+class FreeResponse(CoordinateResult):
     """Free vibration of an sdof system (docs/model-reference.md, sdof ``free``)."""
 
     coordinate: str = value("", "translation or rotation")
@@ -178,12 +178,6 @@ class FreeResponse(Result):
     amplitude_loss_per_cycle: float | None = value("m", "4 F / k (Coulomb friction)")
     friction_force: float | None = value("N", "Coulomb friction force (or torque)", table=False)
     stiffness: float = value("N/m", "k", table=False)
-
-    def summary(self) -> list[tuple[str, str, str]]:
-        rows = super().summary()
-        if self.coordinate == "rotation":
-            rows = rotational_rows(rows)
-        return rows
 
     def figures(self) -> dict[str, Any]:
         return {"response": self.plot, "phase_plane": self.plot_phase_plane}

@@ -44,7 +44,7 @@ from ..results import Result, new_axes, value
 from ..schema import analysis
 from ..units import quantity
 from .steady import magnification_factor, phase_lag
-from .system import SDOF, rotational_rows
+from .system import SDOF, CoordinateResult, rotational_rows
 
 __all__ = [
     "InstrumentDesign",
@@ -144,7 +144,7 @@ def _instrument_problems(system: SDOF, settings: Mapping[str, Any]) -> list[Prob
 
 
 @dataclass(frozen=True)
-class InstrumentResponse(Result):
+class InstrumentResponse(CoordinateResult):
     """A seismic instrument's amplitude ratio, phase and usable range (sdof ``instrument``)."""
 
     coordinate: str = value("", "translation or rotation")
@@ -182,10 +182,6 @@ class InstrumentResponse(Result):
     frequency_ratio: np.ndarray = value("", "r = w / w_n of the curves")
     amplitude_ratio: np.ndarray = value("", "r^2 M (seismometer) or M (accelerometer)")
     phase: np.ndarray = value("rad", "phase lag phi = atan2(2 zeta r, 1 - r^2)")
-
-    def summary(self) -> list[tuple[str, str, str]]:
-        rows = super().summary()
-        return rotational_rows(rows) if self.coordinate == "rotation" else rows
 
     def figures(self) -> dict[str, Any]:
         return {"amplitude_ratio": self.plot, "phase": self.plot_phase}

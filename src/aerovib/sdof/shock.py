@@ -32,11 +32,11 @@ from pydantic import Field
 
 from ..errors import ModelError, Problem
 from ..numerics.discretize import modal_response, peak
-from ..results import Result, new_axes, value
+from ..results import new_axes, value
 from ..schema import analysis
 from ..units import quantity
 from .signals import Excitation, aligned_time_step, excitation, signal
-from .system import SDOF, rotational_rows
+from .system import SDOF, CoordinateResult
 
 __all__ = ["ShockSpectrum", "oscillator_maxima", "residual_peak", "shock_spectrum"]
 
@@ -88,7 +88,7 @@ def residual_peak(
 
 
 @dataclass(frozen=True)
-class ShockSpectrum(Result):
+class ShockSpectrum(CoordinateResult):
     """Shock response spectrum of a pulse (maximax over natural frequency, one damping ratio)."""
 
     coordinate: str = value("", "translation or rotation")
@@ -116,10 +116,6 @@ class ShockSpectrum(Result):
         "m/s^2", "max |x''| of the system itself (base excitation)"
     )
     system_amplification: float | None = value("", "amplification at the system's frequency")
-
-    def summary(self) -> list[tuple[str, str, str]]:
-        rows = super().summary()
-        return rotational_rows(rows) if self.coordinate == "rotation" else rows
 
     def figures(self) -> dict[str, Any]:
         return {"spectrum": self.plot, "amplification": self.plot_amplification}

@@ -14,7 +14,7 @@ from typing import Any, Literal
 import numpy as np
 
 from ..errors import Problem
-from ..results import Result, new_axes, value
+from ..results import new_axes, value
 from ..schema import analysis
 from ..units import quantity
 from .steady import (
@@ -32,7 +32,7 @@ from .steady import (
     _resonance,
     _steady_state,
 )
-from .system import SDOF, rotational_rows
+from .system import SDOF, CoordinateResult
 
 __all__ = ["FrequencySweep", "frequency_sweep"]
 
@@ -68,7 +68,7 @@ def _sweep_problems(system: SDOF, settings: Mapping[str, Any]) -> list[Problem]:
 
 # -- frequency_sweep: curves against frequency ------------------------------------------------
 @dataclass(frozen=True)
-class FrequencySweep(Result):
+class FrequencySweep(CoordinateResult):
     """Steady state over a frequency range (docs/model-reference.md, sdof ``frequency_sweep``).
 
     The curves are one list per damping ratio when a family ``damping_ratios`` was asked for,
@@ -114,10 +114,6 @@ class FrequencySweep(Result):
         "rad/s", "sqrt 2 w_n: above it the transmissibility is below 1, for every zeta"
     )
     reference_amplitude: float = value("m", "L = F0/k, Y or m0 e/m", table=False)
-
-    def summary(self) -> list[tuple[str, str, str]]:
-        rows = super().summary()
-        return rotational_rows(rows) if self.coordinate == "rotation" else rows
 
     def figures(self) -> dict[str, Any]:
         return {

@@ -479,7 +479,17 @@ class SDOF:
 
 
 @dataclass(frozen=True)
-class SDOFProperties(Result):
+class CoordinateResult(Result):
+    """A result with a ``coordinate`` field: for a rotation its summary shows rad, N m, ...
+    in place of m, N, ... (:func:`rotational_rows`)."""
+
+    def summary(self) -> list[tuple[str, str, str]]:
+        rows = super().summary()
+        return rotational_rows(rows) if getattr(self, "coordinate", None) == "rotation" else rows
+
+
+@dataclass(frozen=True)
+class SDOFProperties(CoordinateResult):
     """The properties of an sdof system (docs/model-reference.md)."""
 
     coordinate: str = value("", "translation or rotation")
@@ -504,12 +514,6 @@ class SDOFProperties(Result):
     stability: str = value("", "asymptotically_stable, marginally_stable or unstable")
     poles: np.ndarray = value("1/s", "roots of m s^2 + c s + k = 0", table=False)
     static_deflection: float | None = value("m", "m g / k (when gravity is given)")
-
-    def summary(self) -> list[tuple[str, str, str]]:
-        rows = super().summary()
-        if self.coordinate == "rotation":
-            rows = rotational_rows(rows)
-        return rows
 
     def plot(self, ax: Any = None) -> Any:
         """The poles in the complex plane, with the stability boundary."""

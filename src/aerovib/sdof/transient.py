@@ -37,7 +37,7 @@ from pydantic import Field
 from ..budget import require_memory
 from ..errors import ModelError, Problem
 from ..numerics.discretize import peak, second_order_response, settling_time
-from ..results import Result, new_axes, value
+from ..results import new_axes, value
 from ..schema import analysis
 from ..units import quantity
 from .free import _time_to_rest, free_response
@@ -51,7 +51,7 @@ from .signals import (
     read_table_file,  # noqa: F401 (re-exported)
     signal,
 )
-from .system import SDOF, rotational_rows
+from .system import SDOF, CoordinateResult
 
 __all__ = [
     "PULSES",
@@ -154,7 +154,7 @@ def _integrate(
 
 
 @dataclass(frozen=True)
-class TimeResponse(Result):
+class TimeResponse(CoordinateResult):
     """Response of an sdof system to a step, an impulse or a force history."""
 
     coordinate: str = value("", "translation or rotation")
@@ -196,10 +196,6 @@ class TimeResponse(Result):
         "", "relative RMS error of the truncated displacement series"
     )
     stiffness: float = value("N/m", "k", table=False)
-
-    def summary(self) -> list[tuple[str, str, str]]:
-        rows = super().summary()
-        return rotational_rows(rows) if self.coordinate == "rotation" else rows
 
     def figures(self) -> dict[str, Any]:
         found = {"response": self.plot}
