@@ -130,8 +130,7 @@ def _too_fine(system: Member, elements: int, lumped: bool) -> Problem | None:
     kappa, bound = roundoff_estimate(coarse, elements)
     if bound <= ROUNDOFF_LIMIT:
         return None
-    order = 4 if coarse.dofs_per_node == 2 else 2  # kappa ~ N^4 (beam) or N^2 (wave)
-    most = max(1, math.floor(elements * (ROUNDOFF_LIMIT / bound) ** (1 / order)))
+    most = max(1, math.floor(elements * (ROUNDOFF_LIMIT / bound) ** (1 / coarse.spectrum_order)))
     return Problem(
         "elements",
         f"a mesh of {elements:,} elements is too fine for double precision: its condition "

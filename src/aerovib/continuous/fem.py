@@ -98,9 +98,8 @@ def roundoff_estimate(coarse: FEModel, elements: int) -> tuple[float, float]:
     lambda_max is s = max K_ii / M_ii, which grows as N^2 on a second-order (string, rod,
     shaft) mesh and as N^4 on a beam mesh, scaled from the coarse mesh by that power.
     """
-    order = 4 if coarse.dofs_per_node == 2 else 2
     top = float(np.max(coarse.stiffness.diagonal() / coarse.mass.diagonal()))
-    top *= max(1.0, elements / coarse.elements) ** order
+    top *= max(1.0, elements / coarse.elements) ** coarse.spectrum_order
     lam = coarse.solve(min(coarse.rigid_body_modes + 1, coarse.free.size))[0][-1]
     if not lam > 0:
         return math.inf, math.inf
@@ -171,6 +170,11 @@ class FEModel:
     @property
     def elements(self) -> int:
         return self.nodes.size - 1
+
+    @property
+    def spectrum_order(self) -> int:
+        """p of lambda_max ~ N^p: 4 on a beam mesh (two DOFs a node), 2 on a wave mesh."""
+        return 4 if self.dofs_per_node == 2 else 2
 
     def solve(self, count: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
         """The lowest ``count`` eigenpairs: lambda, full vectors (all DOFs), round-off, rigid.
