@@ -16,7 +16,6 @@ least compression with a nonzero static solution (:meth:`Beam.buckling`).
 from __future__ import annotations
 
 import math
-from dataclasses import replace
 from typing import Any, Literal
 
 import numpy as np
@@ -330,13 +329,7 @@ class Beam(Member):
             length * math.sqrt(max(-self.axial_force, 0.0) / self._ei(None)) / math.pi
         )
         modes = beam_modes(count + extra, length, m, left, right)
-        order = np.argsort(self._loaded(modes.beta_l), kind="stable")[:count]
-        return replace(
-            modes,
-            beta_l=modes.beta_l[order],
-            coefficients=modes.coefficients[order],
-            rigid=modes.rigid[order],
-        )
+        return modes.select(np.argsort(self._loaded(modes.beta_l), kind="stable")[:count])
 
     def _loaded(self, beta_l: np.ndarray) -> np.ndarray:
         """omega^2 of the bare beam's mode beta_l on the foundation, under the axial force."""

@@ -302,9 +302,9 @@ class BeamModes:
             self.beta_l.size, x.size
         )
 
-    def select(self, index: int) -> BeamModes:
-        """Mode ``index`` alone."""
-        part = slice(index, index + 1)
+    def select(self, index: int | np.ndarray) -> BeamModes:
+        """Mode ``index`` alone, or the modes at an array of indices, in its order."""
+        part = slice(index, index + 1) if np.ndim(index) == 0 else index
         return replace(
             self,
             beta_l=self.beta_l[part],
