@@ -72,7 +72,7 @@ __all__ = [
     "von_karman_psd",
 ]
 
-_DEPRECATED = {
+_MOVED = {
     "flutter_analysis": "aerovib.aero.flutter:flutter",
     "wing_flutter": "aerovib.aero.flutter:flutter",
     "wing_divergence": "aerovib.aero.static:divergence",
@@ -88,4 +88,4 @@ _DEPRECATED = {
 def __getattr__(name: str) -> Any:
     from ..lazy import moved
 
-    return moved(__name__, name, _DEPRECATED)
+    return moved(__name__, name, _MOVED)

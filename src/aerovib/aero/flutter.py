@@ -690,11 +690,16 @@ def divergence_pressures(stiffness: np.ndarray, a0: np.ndarray) -> np.ndarray:
     return positive_roots(stiffness, a0)[0]
 
 
+_MOVED = {
+    n: f"aerovib.aero.sweeps:{n}"
+    for n in ("K_FLOOR", "RootSweep", "flutter_point", "k_sweep", "p_sweep", "pk_sweep")
+} | {
+    n: f"aerovib.aero.aerodynamics:{n}"
+    for n in ("Aerodynamics", "AeroelasticSystem", "hysteretic_damping", "k_grid")
+}
+
+
 def __getattr__(name: str) -> Any:
     from ..lazy import moved
 
-    sweeps = ("K_FLOOR", "RootSweep", "flutter_point", "k_sweep", "p_sweep", "pk_sweep")
-    aerodynamics = ("Aerodynamics", "AeroelasticSystem", "hysteretic_damping", "k_grid")
-    names = {n: f"aerovib.aero.sweeps:{n}" for n in sweeps}
-    names |= {n: f"aerovib.aero.aerodynamics:{n}" for n in aerodynamics}
-    return moved(__name__, name, names)
+    return moved(__name__, name, _MOVED)

@@ -7,7 +7,7 @@ from typing import Any
 
 from .spectra import __all__ as _SPECTRA
 
-_NAMES = {name: f"aerovib.aero.spectra:{name}" for name in _SPECTRA} | {
+_MOVED = {name: f"aerovib.aero.spectra:{name}" for name in _SPECTRA} | {
     "GustResponse": "aerovib.aero.random:GustResponse",
     "BuffetResponse": "aerovib.aero.random:BuffetResponse",
     "section_gust": "aerovib.aero.random:gust",
@@ -20,4 +20,4 @@ _NAMES = {name: f"aerovib.aero.spectra:{name}" for name in _SPECTRA} | {
 def __getattr__(name: str) -> Any:
     from ..lazy import moved
 
-    return moved(__name__, name, _NAMES)
+    return moved(__name__, name, _MOVED)

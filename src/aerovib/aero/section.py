@@ -621,16 +621,15 @@ def _steady_divergence(section: TypicalSection) -> float | None:
     return float(q[0]) if q.size else None
 
 
+_MOVED = {
+    "flutter_analysis": "aerovib.aero.flutter:flutter",
+    "flutter_setting_problems": "aerovib.aero.flutter:flutter_setting_problems",
+    "with_structural_damping": "aerovib.aero.aerodynamics:with_structural_damping",
+    "StructuralDamping": "aerovib.aero.aerodynamics:StructuralDamping",
+}
+
+
 def __getattr__(name: str) -> Any:
     from ..lazy import moved
 
-    return moved(
-        __name__,
-        name,
-        {
-            "flutter_analysis": "aerovib.aero.flutter:flutter",
-            "flutter_setting_problems": "aerovib.aero.flutter:flutter_setting_problems",
-            "with_structural_damping": "aerovib.aero.aerodynamics:with_structural_damping",
-            "StructuralDamping": "aerovib.aero.aerodynamics:StructuralDamping",
-        },
-    )
+    return moved(__name__, name, _MOVED)

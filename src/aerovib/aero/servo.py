@@ -500,8 +500,12 @@ def simulate_analysis(
     )
 
 
+_MOVED = {
+    n: f"aerovib.aero.control:{n}" for n in ("FIT_POINTS", "RogerApproximation", "to_statespace")
+}
+
+
 def __getattr__(name: str) -> Any:
     from ..lazy import moved
 
-    names = ("FIT_POINTS", "RogerApproximation", "to_statespace")
-    return moved(__name__, name, {n: f"aerovib.aero.control:{n}" for n in names})
+    return moved(__name__, name, _MOVED)

@@ -519,7 +519,10 @@ def _flap_lift(section: TypicalSection) -> float:
     return float(-section.aerodynamics("steady", coordinates=3).polynomial[0][0, 2])
 
 
+_MOVED = {"reversal_pressures": "aerovib.aero.roots:positive_roots"}
+
+
 def __getattr__(name: str) -> Any:
     from ..lazy import moved
 
-    return moved(__name__, name, {"reversal_pressures": "aerovib.aero.roots:positive_roots"})
+    return moved(__name__, name, _MOVED)

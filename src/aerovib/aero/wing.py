@@ -708,34 +708,33 @@ class Wing(ModelMethods):
         return []
 
 
+_MOVED = {
+    "PointMass": "aerovib.aero.wing_structure:ConcentratedMass",
+    "wing_divergence": "aerovib.aero.static:divergence",
+    "wing_reversal": "aerovib.aero.static:reversal",
+    "wing_flutter": "aerovib.aero.flutter:flutter",
+    "WingDivergenceResult": "aerovib.aero.static:WingDivergenceResult",
+    "WingReversalResult": "aerovib.aero.static:WingReversalResult",
+    "WingFlutterResult": "aerovib.aero.wing_results:WingFlutterResult",
+    "WingProperties": "aerovib.aero.properties:WingProperties",
+    "StaticModel": "aerovib.aero.model:StaticModel",
+    "Refinement": "aerovib.aero.refinement:Refinement",
+    "refine_flutter": "aerovib.aero.refinement:refine_flutter",
+    "refine_divergence": "aerovib.aero.refinement:refine_divergence",
+    "extrapolate": "aerovib.aero.refinement:extrapolate",
+    "mesh_roundoff": "aerovib.aero.refinement:mesh_roundoff",
+    "bending_shapes": "aerovib.aero.wing_structure:bending_shapes",
+    "torsion_shapes": "aerovib.aero.wing_structure:torsion_shapes",
+    "AssumedModes": "aerovib.aero.wing_structure:AssumedModes",
+    "FiniteElementModes": "aerovib.aero.wing_structure:FiniteElementModes",
+    "StripAerodynamics": "aerovib.aero.strips:StripAerodynamics",
+    "strip_terms": "aerovib.aero.strips:strip_terms",
+    "ASSUMED_MAX": "aerovib.aero.refinement:ASSUMED_MAX",
+    "ACCURACY": "aerovib.aero.refinement:ACCURACY",
+}
+
+
 def __getattr__(name: str) -> Any:
     from ..lazy import moved
 
-    return moved(
-        __name__,
-        name,
-        {
-            "PointMass": "aerovib.aero.wing_structure:ConcentratedMass",
-            "wing_divergence": "aerovib.aero.static:divergence",
-            "wing_reversal": "aerovib.aero.static:reversal",
-            "wing_flutter": "aerovib.aero.flutter:flutter",
-            "WingDivergenceResult": "aerovib.aero.static:WingDivergenceResult",
-            "WingReversalResult": "aerovib.aero.static:WingReversalResult",
-            "WingFlutterResult": "aerovib.aero.wing_results:WingFlutterResult",
-            "WingProperties": "aerovib.aero.properties:WingProperties",
-            "StaticModel": "aerovib.aero.model:StaticModel",
-            "Refinement": "aerovib.aero.refinement:Refinement",
-            "refine_flutter": "aerovib.aero.refinement:refine_flutter",
-            "refine_divergence": "aerovib.aero.refinement:refine_divergence",
-            "extrapolate": "aerovib.aero.refinement:extrapolate",
-            "mesh_roundoff": "aerovib.aero.refinement:mesh_roundoff",
-            "bending_shapes": "aerovib.aero.wing_structure:bending_shapes",
-            "torsion_shapes": "aerovib.aero.wing_structure:torsion_shapes",
-            "AssumedModes": "aerovib.aero.wing_structure:AssumedModes",
-            "FiniteElementModes": "aerovib.aero.wing_structure:FiniteElementModes",
-            "StripAerodynamics": "aerovib.aero.strips:StripAerodynamics",
-            "strip_terms": "aerovib.aero.strips:strip_terms",
-            "ASSUMED_MAX": "aerovib.aero.refinement:ASSUMED_MAX",
-            "ACCURACY": "aerovib.aero.refinement:ACCURACY",
-        },
-    )
+    return moved(__name__, name, _MOVED)
