@@ -144,23 +144,13 @@ class ServoResult(Result):
         zoom = self._zoom()
         self._locus(ax, self.open_loop_poles, "open loop", "C0", zoom)
         self._locus(ax, self.closed_loop_poles, "closed loop", "C3", zoom)
-        ax.axvline(0, color="0.4", lw=0.8)
-        ax.set_xlabel("Re s [1/s]")
-        ax.set_ylabel("Im s [rad/s]")
-        ax.set_title("Root locus against speed")
-        ax.legend(loc="best", markerscale=4)
-        return ax
+        return _locus_axes(ax, "Root locus against speed")
 
     def plot_gain_locus(self, ax: Any = None) -> Any:
         """Closed-loop poles at ``gain_speed`` as the feedback grows from 0."""
         ax = new_axes(ax)
         self._locus(ax, self.gain_poles, f"U = {self.gain_speed:.4g} m/s", "C2", self._zoom())
-        ax.axvline(0, color="0.4", lw=0.8)
-        ax.set_xlabel("Re s [1/s]")
-        ax.set_ylabel("Im s [rad/s]")
-        ax.set_title("Root locus against gain")
-        ax.legend(loc="best", markerscale=4)
-        return ax
+        return _locus_axes(ax, "Root locus against gain")
 
     def plot_fit(self, ax: Any = None) -> Any:
         """Roger's approximation against the exact Q(k): the diagonal terms' real and imag."""
@@ -178,6 +168,16 @@ class ServoResult(Result):
 
 
 @dataclass(frozen=True)
+def _locus_axes(ax: Any, title: str) -> Any:
+    """A root-locus plot's imaginary axis, labels, title and legend."""
+    ax.axvline(0, color="0.4", lw=0.8)
+    ax.set_xlabel("Re s [1/s]")
+    ax.set_ylabel("Im s [rad/s]")
+    ax.set_title(title)
+    ax.legend(loc="best", markerscale=4)
+    return ax
+
+
 class SimulationResult(Result):
     """Time response of the aeroservoelastic model: a gust encounter or a disturbance."""
 

@@ -294,19 +294,6 @@ def _mark(ax: Any, marks: list, top: float, y: float) -> None:
             ax.text(speed, y, f" {name}", color="C3")
 
 
-def _finite(y: np.ndarray, limit: float = 50.0) -> np.ndarray:
-    """The curve with its values beyond +-limit (near divergence) left out of the plot."""
-    y = np.asarray(y, dtype=float)
-    return np.where(np.abs(y) <= limit, y, np.nan)
-
-
-def _mark(ax: Any, marks: list, top: float, y: float) -> None:
-    for name, speed in marks:
-        if speed is not None and speed <= top:
-            ax.axvline(speed, ls="--", color="C3", lw=1)
-            ax.text(speed, y, f" {name}", color="C3")
-
-
 # -- analyses -----------------------------------------------------------------------------
 def _speed(model: TypicalSection | Wing, q: float | None) -> float | None:
     return math.sqrt(2 * q / model.air_density) if q else None
