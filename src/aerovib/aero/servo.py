@@ -167,7 +167,6 @@ class ServoResult(Result):
         return ax
 
 
-@dataclass(frozen=True)
 def _locus_axes(ax: Any, title: str) -> Any:
     """A root-locus plot's imaginary axis, labels, title and legend."""
     ax.axvline(0, color="0.4", lw=0.8)
@@ -178,6 +177,7 @@ def _locus_axes(ax: Any, title: str) -> Any:
     return ax
 
 
+@dataclass(frozen=True)
 class SimulationResult(Result):
     """Time response of the aeroservoelastic model: a gust encounter or a disturbance."""
 
