@@ -327,7 +327,7 @@ def servo_analysis(
     pk = _pk_flutter(plant, speeds)
     at = gain_speed if gain_speed is not None else (u_open or 0.5 * top)
     factors = np.linspace(0.0, gain_max, gain_points)
-    gain_poles = np.stack([np.linalg.eigvals(matrix(at, True, f)) for f in factors])
+    gain_poles = np.linalg.eigvals(np.stack([matrix(at, True, f) for f in factors]))
     k_fit = rfa.reduced_frequencies
     return ServoResult(
         open_loop_flutter_speed=u_open,
