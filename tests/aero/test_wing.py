@@ -451,6 +451,8 @@ def test_a_heavily_damped_root_without_a_p_k_match_is_aperiodic(semispan):
     )
     r = flutter(wing, speed_max=200, points=41)  # warnings are errors here
     assert r.unconverged_points == 0
+    # a regression value: this code's own p-k crossing on the 2+2 modes (commit 9284b3a), no
+    # independent reference; it pins that the bracketing search lands on the same root
     assert r.modal_flutter_speed == pytest.approx(136.80739223, rel=1e-9)  # 2+2 modes
     i = int(np.argmin(np.abs(r.speeds - 170.0)))
     assert np.asarray(r.frequencies_rad_s)[0, i] == 0.0  # aperiodic
