@@ -89,6 +89,13 @@ def test_methods_call_the_phenomenon_functions(goland_wing):
         ("aerovib.aero.gust", "wing_buffet", "aerovib.aero.random.buffet"),
         ("aerovib.aero.gust", "sears_function", "aerovib.aero.spectra.sears_function"),
         ("aerovib.aero.flutter", "pk_sweep", "aerovib.aero.sweeps.pk_sweep"),
+        ("aerovib.aero.servo", "to_statespace", "aerovib.aero.control.to_statespace"),
+        ("aerovib.aero.static", "reversal_pressures", "aerovib.aero.roots.positive_roots"),
+        (
+            "aerovib.aero.section",
+            "StructuralDamping",
+            "aerovib.aero.aerodynamics.StructuralDamping",
+        ),
         (
             "aerovib.aero.flutter",
             "AeroelasticSystem",
