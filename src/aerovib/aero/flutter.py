@@ -140,30 +140,28 @@ class FlutterResult(Result):
             style = "o" if c["type"] == "flutter" else "s"
             ax.plot(c["speed_ratio"], yv, style, mfc="none", mec="k", ms=8)
 
-    def plot(self, ax: Any = None) -> Any:
-        """V-g: damping g against speed ratio, with the crossings marked."""
+    def _against_speed(self, ax: Any, curves: Any, y: str, label: str, title: str) -> Any:
+        """Each mode's curve against the speed ratio, the crossings marked (V-g with its zero
+        line, or V-f)."""
         ax = new_axes(ax)
         for j, name in enumerate(self.mode_names):
-            ax.plot(self._x(j), np.asarray(self.damping)[j], label=name)
-        ax.axhline(0, color="0.4", lw=0.8)
-        self._marks(ax, "g")
+            ax.plot(self._x(j), np.asarray(curves)[j], label=name)
+        if y == "g":
+            ax.axhline(0, color="0.4", lw=0.8)
+        self._marks(ax, y)
         ax.set_xlabel("U / (b ω_ref)")
-        ax.set_ylabel("damping g")
-        ax.set_title(f"V-g ({self.method}, {self.aerodynamics})")
+        ax.set_ylabel(label)
+        ax.set_title(f"{title} ({self.method}, {self.aerodynamics})")
         ax.legend(loc="best")
         return ax
 
+    def plot(self, ax: Any = None) -> Any:
+        """V-g: damping g against speed ratio, with the crossings marked."""
+        return self._against_speed(ax, self.damping, "g", "damping g", "V-g")
+
     def plot_frequencies(self, ax: Any = None) -> Any:
         """V-f: frequency against speed ratio."""
-        ax = new_axes(ax)
-        for j, name in enumerate(self.mode_names):
-            ax.plot(self._x(j), np.asarray(self.frequencies_rad_s)[j], label=name)
-        self._marks(ax, "f")
-        ax.set_xlabel("U / (b ω_ref)")
-        ax.set_ylabel("frequency [rad/s]")
-        ax.set_title(f"V-f ({self.method}, {self.aerodynamics})")
-        ax.legend(loc="best")
-        return ax
+        return self._against_speed(ax, self.frequencies_rad_s, "f", "frequency [rad/s]", "V-f")
 
     def plot_root_locus(self, ax: Any = None) -> Any:
         """Roots s in the complex plane as the speed grows (start o, end x)."""
