@@ -144,23 +144,13 @@ class ServoResult(Result):
         zoom = self._zoom()
         self._locus(ax, self.open_loop_poles, "open loop", "C0", zoom)
         self._locus(ax, self.closed_loop_poles, "closed loop", "C3", zoom)
-        ax.axvline(0, color="0.4", lw=0.8)
-        ax.set_xlabel("Re s [1/s]")
-        ax.set_ylabel("Im s [rad/s]")
-        ax.set_title("Root locus against speed")
-        ax.legend(loc="best", markerscale=4)
-        return ax
+        return _locus_axes(ax, "Root locus against speed")
 
     def plot_gain_locus(self, ax: Any = None) -> Any:
         """Closed-loop poles at ``gain_speed`` as the feedback grows from 0."""
         ax = new_axes(ax)
         self._locus(ax, self.gain_poles, f"U = {self.gain_speed:.4g} m/s", "C2", self._zoom())
-        ax.axvline(0, color="0.4", lw=0.8)
-        ax.set_xlabel("Re s [1/s]")
-        ax.set_ylabel("Im s [rad/s]")
-        ax.set_title("Root locus against gain")
-        ax.legend(loc="best", markerscale=4)
-        return ax
+        return _locus_axes(ax, "Root locus against gain")
 
     def plot_fit(self, ax: Any = None) -> Any:
         """Roger's approximation against the exact Q(k): the diagonal terms' real and imag."""
@@ -175,6 +165,16 @@ class ServoResult(Result):
         ax.set_title(f"Roger fit (lines exact, dots fitted; k up to {k[-1]:.3g})")
         ax.legend(loc="best")
         return ax
+
+
+def _locus_axes(ax: Any, title: str) -> Any:
+    """A root-locus plot's imaginary axis, labels, title and legend."""
+    ax.axvline(0, color="0.4", lw=0.8)
+    ax.set_xlabel("Re s [1/s]")
+    ax.set_ylabel("Im s [rad/s]")
+    ax.set_title(title)
+    ax.legend(loc="best", markerscale=4)
+    return ax
 
 
 @dataclass(frozen=True)
@@ -327,7 +327,7 @@ def servo_analysis(
     pk = _pk_flutter(plant, speeds)
     at = gain_speed if gain_speed is not None else (u_open or 0.5 * top)
     factors = np.linspace(0.0, gain_max, gain_points)
-    gain_poles = np.stack([np.linalg.eigvals(matrix(at, True, f)) for f in factors])
+    gain_poles = np.linalg.eigvals(np.stack([matrix(at, True, f) for f in factors]))
     k_fit = rfa.reduced_frequencies
     return ServoResult(
         open_loop_flutter_speed=u_open,
@@ -500,8 +500,12 @@ def simulate_analysis(
     )
 
 
+_MOVED = {
+    n: f"aerovib.aero.control:{n}" for n in ("FIT_POINTS", "RogerApproximation", "to_statespace")
+}
+
+
 def __getattr__(name: str) -> Any:
     from ..lazy import moved
 
-    names = ("FIT_POINTS", "RogerApproximation", "to_statespace")
-    return moved(__name__, name, {n: f"aerovib.aero.control:{n}" for n in names})
+    return moved(__name__, name, _MOVED)
