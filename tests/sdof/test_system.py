@@ -269,7 +269,11 @@ def test_any_accepted_system_is_consistent(log_m, log_k, log_zeta):
         )
         assert (s1.imag != 0) == (p.damping_class == "underdamped")
         product = s1.real * s2.real if s1.imag == 0 else abs(s1) ** 2  # Vieta: k/m
-        assert product == pytest.approx(wn * wn, rel=1e-12, abs=0)
+        # A slow root below the smallest normal float (zeta = 1e186 on k = 1e-252 N/m: the
+        # slow root is -wn / 2 zeta = -5e-313) is subnormal and holds fewer than 53 bits, so
+        # the product of the two roots can only match k/m to that root's own spacing.
+        spacing = 2.0**-1074 * abs(s1.real if abs(s1) > abs(s2) else s2.real)
+        assert product == pytest.approx(wn * wn, rel=1e-12, abs=spacing)
     r = free_vibration(s, initial_displacement=1.0, points=11)
     assert all(math.isfinite(x) for x in r.displacement)
     assert r.displacement[0] == 1.0
