@@ -398,14 +398,46 @@ def _gallery_doc(docname: str) -> bool:
 
 def _order(app: Any, env: Any, docnames: list[str]) -> None:
     """Read the gallery's pages last (their examples run meanwhile), the index after them;
-    a page whose example reruns is read again."""
+    a page whose example reruns is read again. The notebooks, the costly pages (a kernel
+    each, about 3 s), are dealt in turn to the chunks that ``-j`` reads (:func:`_deal`)."""
     for model in _RUNS.stale:
         name = f"gallery/generated/{model.stem}"
         if name not in docnames:
             docnames.append(name)
     if _RUNS.stale and "gallery/index" not in docnames:
         docnames.append("gallery/index")
-    docnames.sort(key=lambda d: (_gallery_doc(d), d == "gallery/index"))
+    gallery = sorted((d for d in docnames if _gallery_doc(d)), key=lambda d: d == "gallery/index")
+    pages = [d for d in docnames if not _gallery_doc(d)]
+    notebooks = [d for d in pages if _is_notebook(env.doc2path(d))]
+    others = [d for d in pages if d not in set(notebooks)]
+    docnames[:] = _deal(notebooks, others, len(docnames), max(1, app.parallel)) + gallery
+
+
+def _is_notebook(path: Path) -> bool:
+    """A page that myst-nb executes: a MyST notebook with code cells."""
+    return path.suffix == ".md" and "```{code-cell}" in Path(path).read_text(encoding="utf-8")
+
+
+def _deal(costly: list[str], cheap: list[str], total: int, processes: int) -> list[str]:
+    """``costly`` and then ``cheap`` pages, ordered so that the chunks Sphinx's parallel read
+    starts first (``sphinx.util.parallel.make_chunks`` of the first ``total`` names, one per
+    process) each hold their share of the costly ones. Sphinx starts the chunks after those
+    in no fixed order (from the last, in Sphinx 9), and sorted, the notebooks would share one
+    chunk, read by one process after the gallery's examples are done: about 20-40 s of an
+    idle core.
+
+    >>> _deal(["n1", "n2", "n3", "n4"], list("abcdefgh"), 12, 2)
+    ['n1', 'n3', 'a', 'b', 'c', 'd', 'n2', 'n4', 'e', 'f', 'g', 'h']
+    """
+    from sphinx.util.parallel import make_chunks
+
+    size = len(make_chunks(range(total), processes)[0]) if total else 1
+    rest = iter(cheap)
+    out: list[str] = []
+    for i in range(processes):
+        hand = costly[i::processes]
+        out += hand + list(itertools.islice(rest, max(0, size - len(hand))))
+    return out + list(rest)
 
 
 def _source(app: Any, docname: str, source: list[str]) -> None:

@@ -93,3 +93,31 @@ def test_plots_of_one_figure_key_are_drawn_once(monkeypatch):
         result.properties.figures()["plot"].figure_key,
         ("mode_shapes", result.properties.natural_frequencies_rad_s, other["mode_shapes"], ()),
     )
+
+
+def test_the_one_pass_layout_gives_tight_layouts_margins():
+    # figures._tight_layout runs the first of TightLayoutEngine's two passes; for the whole
+    # figure the second gives the same margins (checked on every figure of the examples when
+    # it was written); here on figures with long tick labels, a legend and a title
+    import matplotlib
+    from matplotlib.figure import Figure
+    from matplotlib.layout_engine import TightLayoutEngine
+
+    from aerovib.report import figures
+
+    def plot(ax):
+        ax.semilogy(np.linspace(0, 1e4, 50), np.logspace(-9, 3, 50), label="a long label")
+        ax.set(xlabel="frequency [rad/s]", ylabel="amplitude [m]", title="a title")
+        ax.legend()
+
+    margins = []
+    for layout in (lambda fig: TightLayoutEngine().execute(fig), figures._tight_layout):
+        with matplotlib.rc_context(figures._RC):
+            fig = Figure(figsize=figures.FIGSIZE, dpi=figures.DPI)
+            plot(fig.add_subplot())
+            layout(fig)
+            p = fig.subplotpars
+            margins.append((p.left, p.bottom, p.right, p.top))
+            assert fig.get_layout_engine() is None  # no layout again at each save
+    assert margins[1] == pytest.approx(margins[0], rel=1e-12, abs=1e-12)
+    assert margins[0] != pytest.approx((0.125, 0.11, 0.9, 0.88))  # the layout moved them

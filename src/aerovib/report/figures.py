@@ -143,7 +143,6 @@ def render(
     """
     import matplotlib
     from matplotlib.figure import Figure as MplFigure
-    from matplotlib.layout_engine import TightLayoutEngine
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
@@ -153,9 +152,7 @@ def render(
                 ax = fig.add_subplot()
                 plotter(ax)
                 _thin_lines(fig)
-                # fig.tight_layout()'s adjustment, without leaving a layout engine on the
-                # figure, which would lay it out again (a draw) in each savefig
-                TightLayoutEngine().execute(fig)
+                _tight_layout(fig)
                 svg = _svg(fig) if "svg" in formats else None
                 png = _png(fig) if "png" in formats else None
         except Exception as error:
@@ -309,6 +306,30 @@ def _thin_lines(fig: Any) -> None:
             x, y = line.get_xdata(orig=False), line.get_ydata(orig=False)
             if len(x) > 2 * COLUMNS + 2:
                 line.set_data(*envelope(x, y))
+
+
+def _tight_layout(fig: Any) -> None:
+    """``fig.tight_layout()``'s margins in one pass, and no layout engine left on the figure
+    (it would lay the figure out again, a draw, in each savefig).
+
+    ``TightLayoutEngine`` computes the margins twice, the second time to fit them into its
+    ``rect``; for the whole figure (our only ``rect``) the second pass gives the same
+    margins, to the last digit, on every figure of the shipped examples, and the two passes
+    were 15 % of drawing a figure.
+    """
+    try:  # matplotlib's own function, private (3.6 and later)
+        from matplotlib._tight_layout import get_subplotspec_list, get_tight_layout_figure
+    except ImportError:  # pragma: no cover - a matplotlib that moved it: both passes
+        from matplotlib.layout_engine import TightLayoutEngine
+
+        TightLayoutEngine().execute(fig)
+        return
+    axes = fig.axes
+    margins = get_tight_layout_figure(
+        fig, axes, get_subplotspec_list(axes), fig._get_renderer(), pad=1.08
+    )
+    if margins:
+        fig.subplots_adjust(**margins)
 
 
 def _svg(fig: Any) -> str:
