@@ -99,13 +99,16 @@ def assert_fits(measured: dict, width: int, name: str) -> None:
 
 @pytest.fixture(scope="module")
 def reports(tmp_path_factory, shipped_example) -> dict[str, Path]:
-    """The report.html of each shipped example of :data:`EXAMPLES`, and of a small sweep."""
+    """The report.html of each shipped example of :data:`EXAMPLES`, and of a small sweep
+    (the figures drawn once, as the SVG the page holds: no PNG files, which it does not
+    show)."""
     import aerovib
 
     folder = tmp_path_factory.mktemp("reports")
     out = {}
     for name, example in EXAMPLES.items():
-        out[name] = write_outputs(shipped_example(example), folder / name)["report.html"]
+        written = write_outputs(shipped_example(example), folder / name, figure_formats="svg")
+        out[name] = written["report.html"]
     from aerovib.cli import examples_dir
 
     sweep = aerovib.sweep(

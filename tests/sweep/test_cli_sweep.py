@@ -258,12 +258,18 @@ def test_a_killed_sweep_loses_nothing_and_resumes_what_is_missing(tmp_path, reco
 def test_ctrl_c_stops_the_workers_and_keeps_every_finished_point(tmp_path):
     (tmp_path / "slow.toml").write_text(SLOW)
     records = tmp_path / "elsewhere" / "sweep.jsonl"
-    args = ("sweep", "slow.toml", "--workers", "2", "--out", "elsewhere")
-    process = start(*args, cwd=tmp_path)
-    wait_for_records(records, 3, process)
-    os.kill(process.pid, signal.SIGINT)
-    code, _, err = finish(process, timeout=60)
-    assert code == 130, err
+    args = ("sweep", "slow.toml", "--workers", "2", "--out", "elsewhere", "--overwrite")
+    late = []
+    for _ in range(3):  # a signal that lands after the last point has nothing to stop
+        process = start(*args, cwd=tmp_path)
+        wait_for_records(records, 3, process)
+        seen = len(read_records(records))
+        os.kill(process.pid, signal.SIGINT)
+        code, _, err = finish(process, timeout=60)
+        if not (code == 0 and len(read_records(records)) == POINTS):
+            break
+        late.append(seen)
+    assert code == 130, f"{err}\n(the signal came after {late} of {POINTS} records)"
     done = read_records(records)
     assert records.read_bytes().endswith(b"\n")  # whole lines only
     assert f"interrupted: {len(done):,} of {POINTS} points are in" in err

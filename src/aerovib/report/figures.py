@@ -288,11 +288,17 @@ def envelope(x: Any, y: Any, columns: int = COLUMNS) -> tuple[Any, Any]:
     if not (np.all(step >= 0) or np.all(step <= 0)) or xf[0] == xf[-1]:
         return x, y
     low, span = min(xf[0], xf[-1]), abs(xf[-1] - xf[0])
+    # x is monotonic, so each column is a run of consecutive points: one pass per extreme
     column = np.minimum(((xf - low) / span * columns).astype(np.int64), columns - 1)
-    order = np.lexsort((yf, column))  # by column, then by y: a column's lowest, its highest
-    starts = np.flatnonzero(np.r_[True, column[order][1:] != column[order][:-1]])
-    ends = np.r_[starts[1:], n] - 1
-    keep = np.unique(np.r_[0, n - 1, order[starts], order[ends]])
+    new = column[1:] != column[:-1]
+    starts = np.flatnonzero(np.r_[True, new])
+    run = np.cumsum(np.r_[False, new])  # the column run of each point
+    lowest = np.flatnonzero(yf == np.minimum.reduceat(yf, starts)[run])
+    highest = np.flatnonzero(yf == np.maximum.reduceat(yf, starts)[run])
+    # of equal extremes in a column, the first lowest and the last highest
+    lowest = lowest[np.r_[True, run[lowest][1:] != run[lowest][:-1]]]
+    highest = highest[np.r_[run[highest][1:] != run[highest][:-1], True]]
+    keep = np.unique(np.r_[0, n - 1, lowest, highest])
     return x[keep], y[keep]
 
 
