@@ -9,6 +9,7 @@ unchanged, and the resumed ones equal to the points computed alone in this proce
 import json
 import os
 import shlex
+import shutil
 import signal
 import socket
 import subprocess
@@ -82,12 +83,30 @@ num = 150
 POINTS = 150
 
 
+INTERRUPTIBLE = (
+    "import os, signal, sys; signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT}); "
+    "signal.signal(signal.SIGINT, signal.SIG_DFL); os.execv(sys.argv[1], sys.argv[1:])"
+)
+"""Runs the command it is given (exec: the same process) with Ctrl-C as a terminal gives it.
+A child inherits an ignored or blocked SIGINT, and the test process can have either from
+the tests that ran before it in the same worker: a sweep started from there once finished
+all its points with SIGINT pending (``SigBlk`` in /proc)."""
+
+
 def start(*args: str, cwd: Path) -> subprocess.Popen:
     env = {**os.environ, "MPLBACKEND": "Agg"}
     return subprocess.Popen(
-        [str(EXE), *args], cwd=cwd, env=env, text=True, start_new_session=True,
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+        [sys.executable, "-S", "-c", INTERRUPTIBLE, str(EXE), *args], cwd=cwd, env=env,
+        text=True, start_new_session=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
     )  # fmt: skip
+
+
+def signal_state(pid: int) -> str:
+    """The signals ``pid`` blocks and ignores (/proc/PID/status, hexadecimal masks)."""
+    with suppress(OSError):
+        lines = Path(f"/proc/{pid}/status").read_text().splitlines()
+        return " ".join(line for line in lines if line.startswith(("SigBlk", "SigIgn")))
+    return "unknown"
 
 
 def finish(process: subprocess.Popen, timeout: float = 120) -> tuple[int, str, str]:
@@ -258,18 +277,19 @@ def test_a_killed_sweep_loses_nothing_and_resumes_what_is_missing(tmp_path, reco
 def test_ctrl_c_stops_the_workers_and_keeps_every_finished_point(tmp_path):
     (tmp_path / "slow.toml").write_text(SLOW)
     records = tmp_path / "elsewhere" / "sweep.jsonl"
-    args = ("sweep", "slow.toml", "--workers", "2", "--out", "elsewhere", "--overwrite")
+    args = ("sweep", "slow.toml", "--workers", "2", "--out", "elsewhere")
     late = []
     for _ in range(3):  # a signal that lands after the last point has nothing to stop
+        shutil.rmtree(records.parent, ignore_errors=True)
         process = start(*args, cwd=tmp_path)
         wait_for_records(records, 3, process)
-        seen = len(read_records(records))
+        seen, state = len(read_records(records)), signal_state(process.pid)
         os.kill(process.pid, signal.SIGINT)
         code, _, err = finish(process, timeout=60)
         if not (code == 0 and len(read_records(records)) == POINTS):
             break
-        late.append(seen)
-    assert code == 130, f"{err}\n(the signal came after {late} of {POINTS} records)"
+        late.append((seen, state))
+    assert code == 130, f"{err}\n(signalled at (records, signal masks) {late} of {POINTS})"
     done = read_records(records)
     assert records.read_bytes().endswith(b"\n")  # whole lines only
     assert f"interrupted: {len(done):,} of {POINTS} points are in" in err
