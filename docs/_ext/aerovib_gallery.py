@@ -408,8 +408,8 @@ def _order(app: Any, env: Any, docnames: list[str]) -> None:
         docnames.append("gallery/index")
     gallery = sorted((d for d in docnames if _gallery_doc(d)), key=lambda d: d == "gallery/index")
     pages = [d for d in docnames if not _gallery_doc(d)]
-    notebooks = [d for d in pages if _is_notebook(env.doc2path(d))]
-    others = [d for d in pages if d not in set(notebooks)]
+    costly = {d for d in pages if _is_notebook(env.doc2path(d))}
+    notebooks, others = [d for d in pages if d in costly], [d for d in pages if d not in costly]
     docnames[:] = _deal(notebooks, others, len(docnames), max(1, app.parallel)) + gallery
 
 

@@ -320,8 +320,8 @@ def _tight_layout(fig: Any) -> None:
 
     ``TightLayoutEngine`` computes the margins twice, the second time to fit them into its
     ``rect``; for the whole figure (our only ``rect``) the second pass gives the same
-    margins, to the last digit, on every figure of the shipped examples, and the two passes
-    were 15 % of drawing a figure.
+    margins, to the last digit, on every figure of the shipped examples (362), which one
+    pass lays out and draws as SVG in 37.9 s of CPU against 45.7 s for two.
     """
     try:  # matplotlib's own function, private (3.6 and later)
         from matplotlib._tight_layout import get_subplotspec_list, get_tight_layout_figure
