@@ -150,7 +150,32 @@ def sdof_loop(points):
     return out
 
 
-def timed(function):
+REPEAT_WITHIN = 3.0
+"""Seconds of repeats a timing may take: a sweep shorter than that runs again, up to
+:data:`REPEATS` times, and its shortest run counts (the same rule on every side). A
+sub-second sweep timed once moves by 15 % from run to run on a quiet machine (the 10,000-point
+Monte Carlo on processes: 0.408-0.484 s in five runs, against serial 0.750-0.765 s)."""
+REPEATS = 5
+
+
+def timed(function, repeat: bool = True):
+    """The shortest wall time of ``function()``: once, or up to :data:`REPEATS` times while
+    the runs take under :data:`REPEAT_WITHIN` seconds in all (``repeat``); and the last
+    run's value."""
+    return shortest(lambda: _wall(function), repeat)
+
+
+def shortest(measure, repeat: bool = True):
+    """The least of the seconds that ``measure()`` returns with a value, repeated as
+    :func:`timed` says; and the last value."""
+    best, spent, runs = float("inf"), 0.0, 0
+    while runs < (REPEATS if repeat else 1) and (runs == 0 or spent + best < REPEAT_WITHIN):
+        seconds, value = measure()
+        best, spent, runs = min(best, seconds), spent + seconds, runs + 1
+    return best, value
+
+
+def _wall(function):
     start = time.perf_counter()
     value = function()
     return time.perf_counter() - start, value
@@ -167,7 +192,12 @@ def load() -> str:
 
 
 def ceiling(loop, points) -> float:
-    """Seconds for the plain loop over ``points`` split over WORKERS interpreters at once."""
+    """Seconds for the plain loop over ``points`` split over WORKERS interpreters at once
+    (the shortest of repeats, as :func:`timed` gives)."""
+    return shortest(lambda: (_ceiling_once(loop, points), None))[0]
+
+
+def _ceiling_once(loop, points) -> float:
     import tempfile
     from pathlib import Path
 
@@ -271,7 +301,7 @@ def study(name, model, loop, baseline_share=1.0):
         # the start-up of a fresh pool or cluster (this process's forkserver is warm); the
         # sweep then runs on it, kept
         close_pools()
-        t_start, _ = timed(lambda b=backend: two_points(model, spec, b))
+        t_start, _ = timed(lambda b=backend: two_points(model, spec, b), repeat=False)
         note = load()
         t, result = timed(lambda b=backend: aerovib.sweep(model, backend=b, workers=WORKERS))
         # what any sweep pays on the kept pool, whatever its points: a two-point sweep
