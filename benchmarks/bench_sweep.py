@@ -66,10 +66,9 @@ import math
 import os
 import subprocess
 import sys
-import time
 from pathlib import Path
 
-from run import Row
+from run import Row, best_of, least_of
 
 import aerovib
 from aerovib.aero import TypicalSection, flutter_analysis
@@ -162,23 +161,7 @@ def timed(function, repeat: bool = True):
     """The shortest wall time of ``function()``: once, or up to :data:`REPEATS` times while
     the runs take under :data:`REPEAT_WITHIN` seconds in all (``repeat``); and the last
     run's value."""
-    return shortest(lambda: _wall(function), repeat)
-
-
-def shortest(measure, repeat: bool = True):
-    """The least of the seconds that ``measure()`` returns with a value, repeated as
-    :func:`timed` says; and the last value."""
-    best, spent, runs = float("inf"), 0.0, 0
-    while runs < (REPEATS if repeat else 1) and (runs == 0 or spent + best < REPEAT_WITHIN):
-        seconds, value = measure()
-        best, spent, runs = min(best, seconds), spent + seconds, runs + 1
-    return best, value
-
-
-def _wall(function):
-    start = time.perf_counter()
-    value = function()
-    return time.perf_counter() - start, value
+    return best_of(function, REPEATS if repeat else 1, within=REPEAT_WITHIN)
 
 
 def cpu(result) -> str:
@@ -194,7 +177,7 @@ def load() -> str:
 def ceiling(loop, points) -> float:
     """Seconds for the plain loop over ``points`` split over WORKERS interpreters at once
     (the shortest of repeats, as :func:`timed` gives)."""
-    return shortest(lambda: (_ceiling_once(loop, points), None))[0]
+    return least_of(lambda: (_ceiling_once(loop, points), None), REPEATS, REPEAT_WITHIN)[0]
 
 
 def _ceiling_once(loop, points) -> float:

@@ -40,13 +40,31 @@ class Row:
         return self.baseline_s / self.aerovib_s if self.aerovib_s > 0 else float("inf")
 
 
-def best_of(function: Callable[[], object], repeat: int = 3) -> tuple[float, object]:
-    """The shortest wall time of ``repeat`` calls, and the last call's value."""
-    best, value = float("inf"), None
-    for _ in range(repeat):
+def best_of(
+    function: Callable[[], object], repeat: int = 3, within: float | None = None
+) -> tuple[float, object]:
+    """The shortest wall time of ``repeat`` calls, and the last call's value; with
+    ``within``, the calls after the first only while they all take under ``within`` seconds."""
+
+    def wall() -> tuple[float, object]:
         start = time.perf_counter()
         value = function()
-        best = min(best, time.perf_counter() - start)
+        return time.perf_counter() - start, value
+
+    return least_of(wall, repeat, within)
+
+
+def least_of(
+    measure: Callable[[], tuple[float, object]], repeat: int = 3, within: float | None = None
+) -> tuple[float, object]:
+    """The least of the seconds that ``measure()`` returns with a value (a time it measures
+    itself), repeated as :func:`best_of` repeats; and the last value."""
+    best, spent, value = float("inf"), 0.0, None
+    for run in range(repeat):
+        if run and within is not None and spent + best >= within:
+            break
+        seconds, value = measure()
+        best, spent = min(best, seconds), spent + seconds
     return best, value
 
 

@@ -63,7 +63,7 @@ from ..schema import analysis
 from ..units import quantity
 from .lifting_surface import LiftingSurfaceWing
 from .modal_lifting_surface import LiftingSurface
-from .modal_lifting_surface_loads import noted_rows
+from .modal_lifting_surface_loads import noted_rows, why_no_root_loads
 from .section import TypicalSection
 from .wing import Wing
 
@@ -358,7 +358,7 @@ def discrete_gust(
         )
         difference = max(float(np.max(np.abs(ss_peaks[name] / fd[name] - 1))) for name in ss_peaks)
         ss_peaks = {name: v.tolist() for name, v in ss_peaks.items()}
-    note = None if "root_moment" in peaks else getattr(system, "root_loads_note", None)
+    note = why_no_root_loads(system, peaks)
     return DiscreteGustResult(
         speed=speed,
         altitude=float(h_alt),

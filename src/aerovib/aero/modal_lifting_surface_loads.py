@@ -37,7 +37,7 @@ from ..io.modeset import ModeSetData
 if TYPE_CHECKING:
     from ..plates import Plate
 
-__all__ = ["noted_rows", "plate_modes", "root_inertia_rows"]
+__all__ = ["noted_rows", "plate_modes", "root_inertia_rows", "why_no_root_loads"]
 
 
 def root_inertia_rows(moments: np.ndarray, axis: tuple[float, float]) -> np.ndarray:
@@ -56,6 +56,12 @@ def noted_rows(
     if not note:
         return rows
     return [(k, v, note if k in keys else d) for k, v, d in rows]
+
+
+def why_no_root_loads(model: object, loads: dict) -> str | None:
+    """Why a response's root loads are null: the model's ``root_loads_note`` where ``loads``
+    (the response's values by output name) has no ``root_moment``, else None."""
+    return None if "root_moment" in loads else getattr(model, "root_loads_note", None)
 
 
 def plate_modes(plate: Plate, count: int, divisions: int) -> tuple[ModeSetData, np.ndarray]:

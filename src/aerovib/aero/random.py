@@ -44,7 +44,7 @@ from ..units import quantity
 from .aerodynamics import AeroelasticSystem
 from .lifting_surface import LiftingSurfaceWing
 from .modal_lifting_surface import LiftingSurface
-from .modal_lifting_surface_loads import noted_rows
+from .modal_lifting_surface_loads import noted_rows, why_no_root_loads
 from .section import TypicalSection
 from .spectra import (
     SCALE_LENGTH,
@@ -323,7 +323,7 @@ def _gust(
         input_psd=psd_in,
         psd=psd,
         plot_frequency_max=top,
-        root_loads_note=None if "root_moment" in rms else getattr(model, "root_loads_note", None),
+        root_loads_note=why_no_root_loads(model, rms),
     )
 
 
@@ -453,7 +453,7 @@ def _buffet(
         input_psd=psd_in,
         psd=out,
         plot_frequency_max=float(f[-1]),
-        root_loads_note=None if "root_moment" in rms else getattr(model, "root_loads_note", None),
+        root_loads_note=why_no_root_loads(model, rms),
     )
 
 

@@ -116,8 +116,8 @@ def _example_flutter(name: str, index: int = 0) -> Any:
 
 
 _IN = 0.0254  # m per inch
-_AGARD_MACHS = (0.499, 0.678, 0.901)  # the example's analyses 0, 1, 2
-_AGARD_YATES = {  # Mach: (flutter-speed index, omega_F / omega_alpha), Yates's table
+_AGARD_YATES = {  # Mach: (flutter-speed index, omega_F / omega_alpha), Yates's table; the
+    # example's analyses 0, 1, 2 in this order
     0.499: (0.4459, 0.5353),
     0.678: (0.4174, 0.4722),
     0.901: (0.3700, 0.4225),
@@ -238,7 +238,7 @@ COMPARISON_CASES = [
             reference_kind="experiment",
             band=f"{_AGARD_MODES}; 7 % holds them",
         )
-        for i, mach in enumerate(_AGARD_MACHS)
+        for i, mach in enumerate(_AGARD_YATES)
     ),
     *(
         Case(
@@ -259,7 +259,7 @@ COMPARISON_CASES = [
                 "tests/aero/test_agard_445_6.py); 15 % holds them"
             ),
         )
-        for i, mach in enumerate(_AGARD_MACHS)
+        for i, mach in enumerate(_AGARD_YATES)
     ),
 ]
 """The comparisons with another code or the wind tunnel (the manual's own section)."""

@@ -11,7 +11,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from .areas import CASES
-from .case import Outcome, verify
+from .case import Case, Outcome, verify
 
 __all__ = ["AREAS_LEFT", "main", "manual"]
 
@@ -95,9 +95,12 @@ def manual(outcomes: Sequence[Outcome]) -> str:
     return "\n".join(lines)
 
 
+def _unit(case: Case) -> str:
+    return f" {case.unit}" if case.unit else ""
+
+
 def _value(o: Outcome) -> str:
-    unit = f" {o.case.unit}" if o.case.unit else ""
-    return "—" if o.value is None else f"{o.value:.10g}{unit}"
+    return "—" if o.value is None else f"{o.value:.10g}{_unit(o.case)}"
 
 
 def _verdict(o: Outcome) -> str:
@@ -111,11 +114,10 @@ def _row(cells: Sequence[str]) -> str:
 def _published_row(n: int, o: Outcome) -> str:
     """A case against a published value or a closed form: its error and tolerance."""
     c = o.case
-    unit = f" {c.unit}" if c.unit else ""
     kind = "abs." if c.absolute or c.reference == 0 else "rel."
     error = "—" if o.error is None else f"{o.error:.1e} {kind}"
     return _row([
-        str(n), c.area, c.problem, c.source, f"{c.reference:.10g}{unit}", _value(o),
+        str(n), c.area, c.problem, c.source, f"{c.reference:.10g}{_unit(c)}", _value(o),
         f"{c.value} ({c.method})", error, f"{c.tolerance:.1e} {kind}", _verdict(o),
     ])  # fmt: skip
 
@@ -123,11 +125,10 @@ def _published_row(n: int, o: Outcome) -> str:
 def _comparison_row(n: int, o: Outcome) -> str:
     """A case against another code or an experiment: the signed gap and the band."""
     c = o.case
-    unit = f" {c.unit}" if c.unit else ""
     gap = "—" if o.gap is None else f"{100 * o.gap:+.2f} %"
     return _row([
         str(n), c.area, c.problem, f"{c.reference_kind}: {c.source}",
-        f"{c.reference:.10g}{unit}", _value(o), f"{c.value} ({c.method})", gap,
+        f"{c.reference:.10g}{_unit(c)}", _value(o), f"{c.value} ({c.method})", gap,
         f"± {100 * c.tolerance:.3g} %", c.band, _verdict(o),
     ])  # fmt: skip
 

@@ -157,10 +157,11 @@ def _ratio(r: float, zeta: float) -> complex:
     return 1 / (1 - r * r + 2j * zeta * r)
 
 
-def _record_h1(example: str, omega: float, base: str, unit: float) -> complex:
+def _record_h1(example: str, omega: float, base: str, unit: float) -> tuple[complex, float]:
     """H1 of the relative displacement (mm) over the base motion ``base`` (its header names
     the unit, ``unit`` SI units per file unit) at omega [rad/s], from a CSV record of
-    ``examples/NAME.toml``'s instrument in steady state: 64 periods, 32 samples a period."""
+    ``examples/NAME.toml``'s instrument in steady state: 64 periods, 32 samples a period;
+    and the instrument's natural frequency [rad/s]."""
     from ..io.measurements import read_time_histories
     from ..measured.estimation import estimate_frf
 
@@ -188,23 +189,21 @@ def _record_h1(example: str, omega: float, base: str, unit: float) -> complex:
     estimate = estimate_frf(channels[0].values, channels[1].values, record.sample_rate_hz,
                             segment_samples=n, overlap=0.0, window="boxcar")  # fmt: skip
     line = int(np.argmin(np.abs(estimate.frequency_hz - omega / (2 * np.pi))))
-    return complex(estimate.values[0, line])
+    return complex(estimate.values[0, line]), wn
 
 
 @cache
 def _vibrometer() -> complex:
     """Z / Y of the vibrometer of examples/vibrometer.toml at 40 rad/s (Rao's example)."""
-    return _record_h1("vibrometer", 40.0, "Base displacement [mm]", 1e-3)
+    return _record_h1("vibrometer", 40.0, "Base displacement [mm]", 1e-3)[0]
 
 
 @cache
-def _accelerometer() -> tuple[complex, float]:
+def _accelerometer() -> complex:
     """wn^2 Z / A of the accelerometer of examples/accelerometer_design.toml at 1 kHz, the
     base acceleration written in g."""
-    system = example_system("accelerometer_design")
-    wn = system.properties().natural_frequency_rad_s
-    h = _record_h1("accelerometer_design", 2 * np.pi * 1000, "Base acceleration [g]", _G)
-    return h, wn
+    h, wn = _record_h1("accelerometer_design", 2 * np.pi * 1000, "Base acceleration [g]", _G)
+    return wn**2 * h
 
 
 def _vibrometer_closed_form() -> complex:
@@ -361,7 +360,7 @@ CASES = [
         source=f"{RAO}, section 10.3, eq. (10.8): 1 / sqrt((1 - r^2)^2 + (2 zeta r)^2), "
         "which the design within 1 % makes 0.99 at its band edge; g = 9.80665 m/s^2",
         reference=0.99,
-        compute=lambda: abs(_accelerometer()[0]) * _accelerometer()[1] ** 2,
+        compute=lambda: abs(_accelerometer()),
         tolerance=1e-8,
         value="exact",
         method="aerovib.io CSV reader (g as 9.80665 m/s^2), H1",
@@ -372,7 +371,7 @@ CASES = [
         problem="the same record: the phase lag of -Z behind A",
         source=f"{RAO}, section 10.3: atan(2 zeta r / (1 - r^2))",
         reference=_lag_deg(_accelerometer_closed_form()),
-        compute=lambda: _lag_deg(-_accelerometer()[0]),
+        compute=lambda: _lag_deg(-_accelerometer()),
         tolerance=1e-8,
         unit="deg",
         value="exact",
