@@ -230,6 +230,21 @@ def test_factorize_solves_and_reads_definiteness():
         singular.solve(np.ones(3))
 
 
+def test_the_tridiagonal_route_is_taken_for_every_storage_of_a_tridiagonal_matrix():
+    """The pattern test reads CSR and CSC as they are and converts the rest: a tridiagonal
+    matrix in any format (a diagonal one too) takes the banded route, one entry outside the
+    band (a corner, a pentadiagonal band) does not."""
+    K = chain(200)
+    for A in (K.tocsr(), K.tocsc(), K.tocoo(), K.toarray(), sp.diags([np.full(200, 2.0)], [0])):
+        assert factorize(A).backend == "banded", type(A)
+    corner = K.tolil()
+    corner[0, 199] = corner[199, 0] = -1e-3
+    assert factorize(corner.tocsr()).backend != "banded"
+    assert factorize((K @ K).tocsc()).backend != "banded"
+    b = np.arange(200.0)
+    assert K @ factorize(K.toarray()).solve(b) == pytest.approx(b, rel=1e-8)
+
+
 def test_tridiagonal_factorization_eliminates_from_the_better_end():
     """LAPACK's pttrf on a fixed-free unit chain: from the free end every pivot is 1 (ratio
     1/2 against the diagonal 2), from the fixed end the last is 1/(n+1) (ratio 1e-3)."""

@@ -48,10 +48,10 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.linalg as la
 import scipy.sparse as sp
-from threadpoolctl import threadpool_limits
 
 from ..numerics.deflation import NULL_TOLERANCE
 from ..numerics.eigen import RigidMotions, eigensolve
+from ..numerics.threads import one_blas_thread
 from .accuracy import (  # re-exported: they lived here
     FLOOR,
     MAX_DOF,
@@ -240,7 +240,7 @@ class FEModel:
             return self.solve(count)[0]
         per = self.dofs_per_node
         V = vectors[(per * at[:, None] + np.arange(per)).ravel()][self.free]
-        with threadpool_limits(limits=1, user_api="blas"):  # tall and thin: memory-bound
+        with one_blas_thread():  # tall and thin: memory-bound
             GV = self.strain @ V
             Kp = GV.T @ GV
             if self.softening is not None:

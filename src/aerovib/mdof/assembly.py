@@ -256,11 +256,8 @@ def _positive_definite(M: Any) -> bool:
 
 
 def _off_diagonal(A: Any) -> bool:
-    if sp.issparse(A):
-        off = sp.triu(A, k=1, format="csr")
-        off.eliminate_zeros()
-        return bool(off.nnz > 0)
-    return bool(np.count_nonzero(A) > np.count_nonzero(np.diagonal(A)))
+    nonzero = A.count_nonzero() if sp.issparse(A) else np.count_nonzero(A)
+    return bool(nonzero > np.count_nonzero(A.diagonal()))
 
 
 def _mass_solver(M: Any) -> Any:

@@ -14,8 +14,9 @@ import scipy.sparse
 import scipy.sparse.linalg
 
 from ..errors import Problem
-from ..numerics.discretize import one_blas_thread, second_order_response
+from ..numerics.discretize import second_order_response
 from ..numerics.statespace import block_diagonalize, state_space_convolution
+from ..numerics.threads import one_blas_thread
 from .basis import MODAL_START, _solver, _undamped_basis, modal_basis, residual_flexibility
 from .statespace import DENSE_LIMIT as STATE_SPACE_LIMIT
 from .system import MDOF

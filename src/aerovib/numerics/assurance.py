@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 import numpy as np
-from threadpoolctl import threadpool_limits
+
+from .threads import one_blas_thread
 
 __all__ = ["mac"]
 
@@ -30,7 +31,7 @@ def mac(a: np.ndarray, b: np.ndarray) -> np.ndarray:
         nb = np.real(np.sum(np.conj(b) * b, axis=1))
         return cross / np.outer(na, nb)
     # real shapes: no conjugate copies; a few long rows are memory-bound (one BLAS thread)
-    with threadpool_limits(limits=1, user_api="blas"):
+    with one_blas_thread():
         cross = (a @ b.T) ** 2
         na, nb = np.einsum("ij,ij->i", a, a), np.einsum("ij,ij->i", b, b)
     return cross / np.outer(na, nb)

@@ -49,7 +49,6 @@ general damping) are :mod:`aerovib.numerics.statespace`; its names stay importab
 
 from __future__ import annotations
 
-import functools
 import math
 from typing import Any, Literal
 
@@ -57,10 +56,10 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..errors import ModelError, Problem
+from .threads import one_blas_thread
 
 __all__ = [
     "modal_response",
-    "one_blas_thread",
     "peak",
     "second_order_response",
     "settling_time",
@@ -258,14 +257,6 @@ def _blocks(k: np.ndarray, c: np.ndarray, dt: float, hold: Hold):
     if hold == "zoh":
         return phi, gamma0, np.zeros_like(gamma0)
     return phi, gamma0 - gamma1, gamma1
-
-
-@functools.cache
-def _blas() -> Any:
-    """The threadpoolctl controller of the BLAS libraries (built once)."""
-    from threadpoolctl import ThreadpoolController
-
-    return ThreadpoolController()
 
 
 def _recurrence(
@@ -469,13 +460,6 @@ def settling_time(
 
     s = 1.0 if excess(1.0) >= 0 else scipy.optimize.brentq(excess, lo, 1.0, xtol=1e-15)
     return t0 + (int(i[j]) + s) * dt
-
-
-def one_blas_thread() -> Any:
-    """A context in which BLAS and OpenMP run one thread: for the dense solves of a size where
-    threads gain little and, on a busy machine, lose several times over to spin-waiting (as
-    :func:`block_diagonalize` does; the timings are in ``benchmarks/bench_mdof_transient.py``)."""
-    return _blas().limit(limits=1)
 
 
 _STATESPACE = (

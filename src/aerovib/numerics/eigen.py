@@ -60,23 +60,21 @@ array([0.381966, 2.618034])
 from __future__ import annotations
 
 import contextlib
-import functools
 import math
 from dataclasses import dataclass
 from functools import cached_property
-from typing import Any
 
 import numpy as np
 import scipy.linalg as la
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
-from threadpoolctl import ThreadpoolController
 
 from ..errors import AnalysisError
 from .checks import _m_normalize, orthogonality, residuals, stiffness_scale
 from .deflation import RigidMotions, pseudo_inverse
 from .factorization import Factorization, Matrix, factorize
 from .springs import Springs, _scaled_condition, backward_errors
+from .threads import one_blas_thread
 
 __all__ = [
     "DENSE_SIZE",
@@ -351,8 +349,7 @@ class Pencil:
                 )
             return self._pairs(*self._dense(count, shift, lowest), "dense", shift)
         # the vector work on a few modes of a big model is memory-bound: one BLAS thread is
-        # faster than several, and much faster on a loaded machine (the docstring of
-        # benchmarks/bench_mdof_modal.py)
+        # faster than several, and much faster on a loaded machine (the threads module)
         with one_blas_thread():
             if self._dense_lanczos_applies(count, shift, lowest):
                 values, vectors = self._refine(*self._dense_lanczos(count))
@@ -605,7 +602,8 @@ class Pencil:
         (phi = D^-1/2 y): the same Krylov space in the M inner product, without the M
         products and M-norms of the generalized mode (benchmarks/bench_mdof_modal.py gives
         the figures). A unit M needs no scaling at all.
-        The Lanczos basis is :func:`_lanczos_vectors` long.
+        The Lanczos basis is :func:`_lanczos_vectors` long. Called inside :meth:`_solve`'s
+        one BLAS thread.
         """
         v0 = np.random.default_rng(0).standard_normal(self.n)
         ncv = _lanczos_vectors(count, self.n)
@@ -615,28 +613,25 @@ class Pencil:
             inverse = _scaled_inverse(inverse, root)
         else:
             root = None
-        # ARPACK's vector updates are memory-bound: one BLAS thread is faster than several
-        # (measured in benchmarks/bench_continuous.py's docstring)
-        with one_blas_thread():
-            for tol in (LANCZOS_TOLERANCE, RELAXED_TOLERANCE):
-                try:
-                    values, vectors = spla.eigsh(
-                        self.K,
-                        k=count,
-                        M=mass,
-                        sigma=shift,
-                        which="LM",
-                        OPinv=inverse,
-                        v0=v0 if root is None else v0 * root,
-                        tol=tol,
-                        maxiter=ARPACK_RESTARTS,
-                        ncv=ncv,
-                    )
-                except spla.ArpackNoConvergence:
-                    continue
-                if root is not None:
-                    vectors /= root[:, None]
-                return values, vectors
+        for tol in (LANCZOS_TOLERANCE, RELAXED_TOLERANCE):
+            try:
+                values, vectors = spla.eigsh(
+                    self.K,
+                    k=count,
+                    M=mass,
+                    sigma=shift,
+                    which="LM",
+                    OPinv=inverse,
+                    v0=v0 if root is None else v0 * root,
+                    tol=tol,
+                    maxiter=ARPACK_RESTARTS,
+                    ncv=ncv,
+                )
+            except spla.ArpackNoConvergence:
+                continue
+            if root is not None:
+                vectors /= root[:, None]
+            return values, vectors
         raise AnalysisError(
             f"the shift-invert Lanczos iteration found no {count} lowest modes of {self.n:,} DOFs"
             f" within {ARPACK_RESTARTS:,} restarts, even to a relative tolerance of"
@@ -707,17 +702,6 @@ class Pencil:
         d = np.asarray(self.M.diagonal())
         nonzero = self.M.nnz if self.sparse else np.count_nonzero(self.M)
         return d if nonzero == np.count_nonzero(d) else None
-
-
-@functools.cache
-def _blas() -> ThreadpoolController:
-    return ThreadpoolController()  # inspecting the loaded libraries: once per process
-
-
-def one_blas_thread() -> Any:
-    """A context in which BLAS runs on one thread (``threadpool_limits(1, "blas")``, with
-    the thread pools inspected once per process)."""
-    return _blas().limit(limits=1, user_api="blas")
 
 
 def _lanczos_vectors(count: int, n: int) -> int | None:

@@ -98,15 +98,15 @@ def factorize(matrix: Matrix, backend: str = "auto", *, pivoting: bool = False) 
     >>> f.solve(np.array([1.0, 1.0])), f.positive_definite
     (array([1., 1.]), True)
     """
-    A = sp.csc_matrix(matrix, dtype=float)
-    n = A.shape[0]
-    diagonal = A.diagonal()
+    n = matrix.shape[0]
     if not pivoting and backend in ("auto", "banded") and n:
-        columns = np.repeat(np.arange(n), np.diff(A.indptr))
-        if np.all(np.abs(A.indices - columns) <= 1):  # tridiagonal (A symmetric)
-            return _tridiagonal(A.diagonal(1), diagonal)
+        if _is_tridiagonal(matrix):
+            A = sp.csr_matrix(matrix, dtype=float)
+            return _tridiagonal(A.diagonal(1), A.diagonal())
         if backend == "banded":
             raise ValueError("backend='banded' needs a tridiagonal matrix")
+    A = sp.csc_matrix(matrix, dtype=float)
+    diagonal = A.diagonal()
     cholmod = _cholmod() if backend in ("auto", "cholmod") and not pivoting else None
     if backend == "cholmod" and cholmod is None:
         raise ImportError("backend='cholmod' needs scikit-sparse (pip install scikit-sparse)")
@@ -136,6 +136,18 @@ def factorize(matrix: Matrix, backend: str = "auto", *, pivoting: bool = False) 
     else:  # off-diagonal pivoting happened: the inertia is not read from these pivots
         ratio, definite = math.nan, None
     return Factorization(lu.solve, "superlu", (n, n), definite, ratio)
+
+
+def _is_tridiagonal(matrix: Matrix) -> bool:
+    """Whether every stored entry of a sparse ``matrix`` lies within one place of the
+    diagonal (a CSR or CSC matrix is read as it is: the test is symmetric in rows and
+    columns, and a symmetric matrix has the same pattern either way)."""
+    A = matrix if sp.issparse(matrix) and matrix.format in ("csr", "csc") else sp.csr_matrix(matrix)
+    counts = np.diff(A.indptr)
+    if counts.max(initial=0) > 3:
+        return False
+    offsets = A.indices - np.repeat(np.arange(A.shape[0], dtype=A.indices.dtype), counts)
+    return bool(offsets.min(initial=0) >= -1 and offsets.max(initial=0) <= 1)
 
 
 def _tridiagonal(e: np.ndarray, diagonal: np.ndarray) -> Factorization:

@@ -35,7 +35,8 @@ import scipy.linalg
 from numpy.typing import ArrayLike
 
 from ..errors import ModelError, Problem
-from .discretize import Hold, one_blas_thread
+from .discretize import Hold
+from .threads import one_blas_thread
 
 __all__ = [
     "BLOCK_BOUND",
