@@ -7,6 +7,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from aerovib import ModelError, to_si, ureg
+from aerovib.units import DIMENSIONS
 
 
 @pytest.mark.parametrize(
@@ -199,17 +200,42 @@ def test_matrix_entries_use_the_grammar():
         assert str(info.value).startswith(f"mass_matrix: {message}"), str(info.value)
 
 
-def test_plain_numbers_do_not_load_pint():
-    """Importing aerovib.units and reading plain numbers builds no unit registry."""
+def test_plain_numbers_and_si_units_do_not_load_pint():
+    """Importing aerovib.units and reading plain numbers, or values in the SI unit of their
+    key, builds no unit registry; any other unit does."""
     import subprocess
     import sys
 
     code = (
         "import sys; from aerovib.units import to_si; to_si(3, 'mass'); to_si('2.5', 'length');"
+        "to_si('3 kg', 'mass'); to_si('2 m N', 'torque'); to_si('1 rad/s', 'frequency');"
         "assert 'pint' not in sys.modules, 'pint was imported'; "
-        "to_si('3 kg', 'mass'); assert 'pint' in sys.modules"
+        "to_si('3 g', 'mass'); assert 'pint' in sys.modules"
     )
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+@pytest.mark.parametrize("dimension", sorted(DIMENSIONS))
+def test_a_value_in_its_si_unit_reads_as_pint_reads_it(dimension):
+    """The short cut of a value written in its key's SI unit (no pint) against pint's own
+    conversion of the same text, the factors of the unit reversed too; a value in the SI
+    unit of another dimension is refused as before."""
+    from aerovib.units import _convert, _in_own_si_unit, parse_quantity, registry, written_in_si
+
+    si = DIMENSIONS[dimension].si_unit
+    if not si:
+        assert not written_in_si("0.25", dimension)
+        return
+    for text in (f"0.25 {si}", "-3e5 " + " ".join(reversed(si.split("*")))):
+        magnitude, unit = parse_quantity(text)
+        by_pint = _convert(registry().Quantity(magnitude, unit), DIMENSIONS[dimension], text)
+        assert written_in_si(text, dimension), text
+        assert _in_own_si_unit(text, DIMENSIONS[dimension]) == by_pint == to_si(text, dimension)
+    others = [d for d in DIMENSIONS.values() if d.si_unit and d.name != dimension]
+    for other in others:
+        if other.dimensionality != DIMENSIONS[dimension].dimensionality:
+            with pytest.raises(ModelError, match="or a compatible unit"):
+                to_si(f"1 {other.si_unit}", dimension)
 
 
 def test_one_registry():

@@ -1,9 +1,10 @@
 """Quantities at the edges: a number (SI) or ``"value unit"`` in, an SI float out.
 
 aerovib keeps one pint registry (:func:`registry`, also ``ureg``) for the whole package,
-built the first time a unit is read: plain numbers never import pint. Every public function
-and every model-file key declares the *dimension* it expects; :func:`to_si` checks the unit
-against it and returns a float in SI units.
+built the first time a unit other than the key's own SI unit is read: plain numbers and
+values such as ``"2 kg"`` for a mass never import pint (:func:`written_in_si`). Every public
+function and every model-file key declares the *dimension* it expects; :func:`to_si` checks
+the unit against it and returns a float in SI units.
 
 A ``"value unit"`` string is read by aerovib's own small grammar (:func:`parse_quantity`):
 a number, then unit names joined by ``*``, ``/``, ``·`` or a space, with parentheses and
@@ -64,13 +65,14 @@ __all__ = [
     "to_base_si_with_unit",
     "to_si",
     "ureg",
+    "written_in_si",
 ]
 
 
 def registry() -> pint.UnitRegistry:
     """The one unit registry of aerovib, built on first use: importing pint and building its
     registry is the largest start-up cost (``benchmarks/bench_startup.py``), which a model of
-    plain numbers never pays.
+    plain numbers, or of values in their keys' SI units, never pays.
 
     ``aerovib.units.ureg`` is the same object. pint spells a revolution ``revolution`` or
     ``turn``; ``rev`` is added, so that ``"1750 rev/min"`` reads as ``"1750 rpm"`` does.
@@ -451,11 +453,13 @@ def _parse(value: Any, dim: Dimension | None) -> float:
     elif _is_pint_quantity(value):
         number = _convert(value, dim, repr_=_show(str(value)))
     elif isinstance(value, str):
-        magnitude, unit = parse_quantity(value)
-        if unit is None:
-            number = magnitude
-        else:
-            number = _convert(registry().Quantity(magnitude, unit), dim, repr_=_show(value))
+        number = _in_own_si_unit(value, dim)
+        if number is None:
+            magnitude, unit = parse_quantity(value)
+            if unit is None:
+                number = magnitude
+            else:
+                number = _convert(registry().Quantity(magnitude, unit), dim, repr_=_show(value))
     else:
         raise ModelError(
             f"must be a number or a string 'value unit' (got {type(value).__name__} {shown(value)})"
@@ -463,6 +467,36 @@ def _parse(value: Any, dim: Dimension | None) -> float:
     if not math.isfinite(number):
         raise ModelError(f"must be finite (got {shown(value)})")
     return number
+
+
+def written_in_si(value: Any, dimension: str) -> bool:
+    """Whether ``value`` is a ``"value unit"`` string in the SI unit of ``dimension`` (its
+    factors in any order), which :func:`to_si` reads without pint.
+
+    >>> written_in_si("2 N/m", "stiffness"), written_in_si("2 N/m", "rotational_stiffness")
+    (True, False)
+    """
+    return isinstance(value, str) and _in_own_si_unit(value, DIMENSIONS[dimension]) is not None
+
+
+def _in_own_si_unit(text: str, dim: Dimension | None) -> float | None:
+    """The number of ``text`` when its unit is the SI unit of ``dim`` (its factors in any order:
+    ``"2 m N"`` for a torque in N*m), which needs no conversion and so no pint; else None.
+
+    A model written in SI units loads without importing pint (0.3 s of a start-up). A text
+    the grammar refuses is None here too: :func:`parse_quantity` then says why.
+
+    >>> stiffness = DIMENSIONS["stiffness"]
+    >>> _in_own_si_unit("4 N/m", stiffness), _in_own_si_unit("4 kN/m", stiffness)
+    (4.0, None)
+    """
+    if dim is None or not dim.si_unit:
+        return None
+    try:
+        number, units = _grammar(text)
+    except ModelError:
+        return None
+    return number if units is not None and units == _grammar("1 " + dim.si_unit)[1] else None
 
 
 def _convert(q: pint.Quantity, dim: Dimension | None, repr_: str) -> float:

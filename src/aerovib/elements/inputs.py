@@ -12,7 +12,7 @@ from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 from ..errors import ModelError, Problem
-from ..units import dimension_text, to_si
+from ..units import dimension_text, to_si, written_in_si
 
 __all__ = [
     "IS",
@@ -106,7 +106,8 @@ def value_in(
     unit, not a number, not finite) is reported as :func:`aerovib.units.to_si` words it.
     """
     fits, errors = [], []
-    for dimension in dimensions:
+    # a value in the SI unit of one of them has that dimension alone (pint not needed)
+    for dimension in [d for d in dimensions if written_in_si(value, d)] or dimensions:
         try:
             to_si(value, dimension)
             fits.append(dimension)
