@@ -27,9 +27,11 @@ def test_import_loads_no_heavy_dependency():
 
 def test_a_name_loads_its_module_on_first_use():
     assert "numpy" in imported_after("import aerovib; aerovib.SDOF")
-    # pint's registry is built on first use of a unit (aerovib.units.registry)
+    # pint's registry is built on first use of a unit other than the key's SI unit
+    # (aerovib.units.registry, written_in_si)
     assert "pint" not in imported_after("import aerovib; aerovib.SDOF")
-    assert "pint" in imported_after("import aerovib; aerovib.SDOF(mass='1 kg', stiffness=1)")
+    assert "pint" not in imported_after("import aerovib; aerovib.SDOF(mass='1 kg', stiffness=1)")
+    assert "pint" in imported_after("import aerovib; aerovib.SDOF(mass='1 g', stiffness=1)")
     assert "sympy" not in imported_after("import aerovib; aerovib.ModelError")
 
 
