@@ -75,3 +75,27 @@ def test_former_names_warn_and_stay_out_of_all_and_dir():
         assert name not in aerovib.__all__ and name not in dir(aerovib)
         with pytest.warns(DeprecationWarning, match=f"aerovib.{name} is deprecated"):
             getattr(aerovib, name)
+
+
+
+def test_a_public_name_stays_itself_once_its_namesake_module_is_imported():
+    """A public name spelled as a submodule of its package (``aerovib.aero.theodorsen``, the
+    function, beside the module ``aerovib.aero.theodorsen``) is still the same object once
+    that module has been imported, which binds the module in the package; walked over every
+    package, in one fresh interpreter (``aerovib.sdof.identify`` is the module itself)."""
+    code = """
+import importlib, pkgutil, aerovib
+clashes = []
+for info in pkgutil.walk_packages(aerovib.__path__, "aerovib."):
+    if not info.ispkg:
+        continue
+    package = importlib.import_module(info.name)
+    for name in getattr(package, "__all__", ()):
+        if importlib.util.find_spec(f"{info.name}.{name}") is not None:
+            before = getattr(package, name)
+            importlib.import_module(f"{info.name}.{name}")
+            clashes.append(f"{info.name}.{name}")
+            assert getattr(package, name) is before, clashes[-1]
+assert "aerovib.aero.theodorsen" in clashes, clashes
+"""
+    subprocess.run([sys.executable, "-c", code], check=True)

@@ -91,8 +91,10 @@ def test_check_and_run_of_an_sdof_model_import_no_heavy_module(tmp_path):
     assert several[1] == checked[1]
     assert heavy(ran[1]) == []
     assert (tmp_path / "out" / "results.json").exists()
-    # then an aeroelastic model in the same process: its kind's modules come on first use
-    assert "aerovib.aero" in other[1] and "sympy" not in other[1]
+    # then an aeroelastic model in the same process: its kind's modules come on first use,
+    # not the whole package (aerovib.aero's names are lazy too): no gust, no servo loop
+    assert "aerovib.aero.section" in other[1] and "sympy" not in other[1]
+    assert not {"aerovib.aero.random", "aerovib.aero.servo", "panelaero"} & other[1]
 
 
 def test_listing_the_kinds_imports_nothing():

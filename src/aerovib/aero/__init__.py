@@ -7,32 +7,45 @@ section (:class:`TypicalSection`, Theodorsen's Q(k)) and the cantilever wing (:c
 strip theory over its assumed or finite-element modes). The flutter sweeps (p, k, p-k) are in
 :mod:`.sweeps`, the one plant they work on in :mod:`.aerodynamics`, the roots of
 det(A - q B) = 0 in :mod:`.roots`.
+
+Each public name is imported from its module on first use (PEP 562), so that a model of one
+kind loads only the modules it needs (the typical section's flutter no lifting surface).
 """
 
-from typing import Any
+from __future__ import annotations
 
-from .aerodynamics import Aerodynamics, AeroelasticSystem
-from .control import roger_fit
-from .flutter import FlutterConvergenceWarning, FlutterResult, solve_flutter
-from .model import AeroelasticModel, StaticModel, default_speed_max
-from .properties import SectionProperties, WingProperties
-from .random import BuffetResponse, GustResponse, buffet
-from .roots import positive_roots
-from .section import TypicalSection
-from .servo import servo_analysis, simulate_analysis
-from .spectra import dryden_psd, sears_function, von_karman_psd
-from .static import (
-    DivergenceResult,
-    ReversalResult,
-    WingDivergenceResult,
-    WingReversalResult,
-    divergence,
-    reversal,
-)
-from .sweeps import k_sweep, p_sweep, pk_sweep
+from typing import TYPE_CHECKING
+
+from ..lazy import lazy_attributes
+
+# imported here: the function is named as its module, which importing the module would
+# otherwise bind in its place (and Theodorsen's function needs only numpy and scipy.special)
 from .theodorsen import FlapGeometry, theodorsen
-from .wing import ConcentratedMass, Wing
-from .wing_results import WingFlutterResult
+
+_FROM: dict[str, tuple[str, ...]] = {
+    "aerodynamics": ("Aerodynamics", "AeroelasticSystem"),
+    "control": ("roger_fit",),
+    "flutter": ("FlutterConvergenceWarning", "FlutterResult", "solve_flutter"),
+    "model": ("AeroelasticModel", "StaticModel", "default_speed_max"),
+    "properties": ("SectionProperties", "WingProperties"),
+    "random": ("BuffetResponse", "GustResponse", "buffet"),
+    "roots": ("positive_roots",),
+    "section": ("TypicalSection",),
+    "servo": ("servo_analysis", "simulate_analysis"),
+    "spectra": ("dryden_psd", "sears_function", "von_karman_psd"),
+    "static": (
+        "DivergenceResult",
+        "ReversalResult",
+        "WingDivergenceResult",
+        "WingReversalResult",
+        "divergence",
+        "reversal",
+    ),
+    "sweeps": ("k_sweep", "p_sweep", "pk_sweep"),
+    "wing": ("ConcentratedMass", "Wing"),
+    "wing_results": ("WingFlutterResult",),
+}
+_MODULE_OF = {name: module for module, names in _FROM.items() for name in names}
 
 __all__ = [
     "Aerodynamics",
@@ -85,7 +98,29 @@ _MOVED = {
 }
 
 
-def __getattr__(name: str) -> Any:
-    from ..lazy import moved
+__getattr__, __dir__ = lazy_attributes(
+    globals(), {name: f"{__name__}.{module}" for name, module in _MODULE_OF.items()}, _MOVED
+)
 
-    return moved(__name__, name, _MOVED)
+if TYPE_CHECKING:
+    from .aerodynamics import Aerodynamics, AeroelasticSystem
+    from .control import roger_fit
+    from .flutter import FlutterConvergenceWarning, FlutterResult, solve_flutter
+    from .model import AeroelasticModel, StaticModel, default_speed_max
+    from .properties import SectionProperties, WingProperties
+    from .random import BuffetResponse, GustResponse, buffet
+    from .roots import positive_roots
+    from .section import TypicalSection
+    from .servo import servo_analysis, simulate_analysis
+    from .spectra import dryden_psd, sears_function, von_karman_psd
+    from .static import (
+        DivergenceResult,
+        ReversalResult,
+        WingDivergenceResult,
+        WingReversalResult,
+        divergence,
+        reversal,
+    )
+    from .sweeps import k_sweep, p_sweep, pk_sweep
+    from .wing import ConcentratedMass, Wing
+    from .wing_results import WingFlutterResult
