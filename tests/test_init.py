@@ -77,7 +77,6 @@ def test_former_names_warn_and_stay_out_of_all_and_dir():
             getattr(aerovib, name)
 
 
-
 def test_a_public_name_stays_itself_once_its_namesake_module_is_imported():
     """A public name spelled as a submodule of its package (``aerovib.aero.theodorsen``, the
     function, beside the module ``aerovib.aero.theodorsen``) is still the same object once
