@@ -28,6 +28,14 @@ run`` (ARPACK on one BLAS thread, 5.2-6.3 s) is behind; at load 4 the bare scrip
 with two BLAS threads at load 1.5: 2.5-2.95 s against 2.8-3.1 s on one, for 4.6 s of CPU
 against 2.8 s, and the max residual moves in its fifth digit (1.31523e-4 against
 1.31529e-4): not done, as numbers would move.
+Where ``aerovib run`` on the 1e6-DOF chain spends its wall time (one run at load 1.3, after
+the SI-unit short cut of ``aerovib.units`` and the CSR tridiagonal test of ``factorize``):
+imports 0.5 s, loading the model 0.23 s, the factorization 0.09 s, the Lanczos 2.7 s (ARPACK's
+dsaupd 2.1 s and dseupd 0.4 s, memory-bound; the 34 tridiagonal solves 0.3 s), refinement,
+M-normalization and residuals 0.57 s, the two figures 1.0 s (the mode shapes and the MAC,
+each drawn once and saved as SVG and PNG), the files 0.1 s: 5.45 s. The bare script spends
+about 1 s in SuperLU's factorization and 0.9 s in its 34 solves, and runs ARPACK on two BLAS
+threads; in ``make bench``, 5.64 s against 4.19 s (0.74x), on 6.16 s of CPU against 7.06 s.
 Tried and dropped, each measured side by side with main in one script on the loaded
 machine: the figures drawn in two processes (a forked child drawing every second one, its
 parent's objects frozen for the collector): half the parent's drawing CPU, but the same wall
