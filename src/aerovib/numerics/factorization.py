@@ -139,9 +139,10 @@ def factorize(matrix: Matrix, backend: str = "auto", *, pivoting: bool = False) 
 
 
 def _is_tridiagonal(matrix: Matrix) -> bool:
-    """Whether every stored entry of a sparse ``matrix`` lies within one place of the
-    diagonal (a CSR or CSC matrix is read as it is: the test is symmetric in rows and
-    columns, and a symmetric matrix has the same pattern either way)."""
+    """Whether every stored entry of ``matrix`` lies within one place of the diagonal.
+
+    A CSR or CSC matrix is read as it is (the test is the same on rows and on columns, and a
+    symmetric matrix has one pattern either way); any other storage is converted first."""
     A = matrix if sp.issparse(matrix) and matrix.format in ("csr", "csc") else sp.csr_matrix(matrix)
     counts = np.diff(A.indptr)
     if counts.max(initial=0) > 3:
