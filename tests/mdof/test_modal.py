@@ -399,6 +399,8 @@ def test_plots_return_axes():
     other = modal_analysis(MDOF(chain={"count": 6, "mass": 1.1, "stiffness": 1}))
     ax = r.plot_mac(other)
     assert ax.images[0].get_array().shape == (6, 6)
+    # M-orthonormal modes against themselves: the diagonal printed, the zeros left blank
+    assert [t.get_text() for t in r.plot_mac().texts] == ["1.00"] * 6
     assert set(r.figures()) == {"mode_shapes", "mac"}
     assert s.properties().plot() is not None
 

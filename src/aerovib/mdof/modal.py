@@ -50,7 +50,7 @@ from pydantic import Field
 
 from ..errors import AnalysisError, ModelError, Problem
 from ..numerics import eigen
-from ..numerics.assurance import mac
+from ..numerics.assurance import mac, plot_mac
 from ..results import Result, new_axes, value
 from ..schema import analysis
 from ..units import quantity
@@ -497,28 +497,8 @@ class ModalResult(Result):
     def plot_mac(self, other: ModalResult | np.ndarray | None = None, ax: Any = None) -> Any:
         """The MAC matrix between these modes and ``other`` (default: themselves)."""
         theirs = self.mode_shapes if other is None else _shapes_of(other)
-        m = mac(self.mode_shapes, theirs)
-        ax = new_axes(ax)
-        image = ax.imshow(m, vmin=0, vmax=1, cmap="Blues", origin="lower")
-        ax.figure.colorbar(image, ax=ax, label="MAC")
-        if m.size <= 144:
-            for (i, j), v in np.ndenumerate(m):
-                ax.text(
-                    j,
-                    i,
-                    f"{v:.2f}",
-                    ha="center",
-                    va="center",
-                    fontsize=7,
-                    color="white" if v > 0.6 else "black",
-                )
-        ticks_a, ticks_b = np.arange(m.shape[0]), np.arange(m.shape[1])
-        ax.set_yticks(ticks_a, [str(i + 1) for i in ticks_a])
-        ax.set_xticks(ticks_b, [str(j + 1) for j in ticks_b])
-        ax.set_ylabel("mode (this set)")
-        ax.set_xlabel("mode (other set)" if other is not None else "mode (this set)")
-        ax.set_title("Modal assurance criterion")
-        return ax
+        columns = "mode (other set)" if other is not None else "mode (this set)"
+        return plot_mac(mac(self.mode_shapes, theirs), ax, columns=columns)
 
     def figures(self) -> dict[str, Any]:
         figures = {

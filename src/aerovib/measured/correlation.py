@@ -22,8 +22,8 @@ from typing import Any
 import numpy as np
 
 from ..errors import ModelError
-from ..numerics.assurance import mac
-from ..results import Result, new_axes, value
+from ..numerics.assurance import mac, plot_mac
+from ..results import Result, value
 from .modes import IdentifiedModes
 
 __all__ = ["PAIRING_MAC", "Correlation", "correlate_modes"]
@@ -88,24 +88,7 @@ class Correlation(Result):
 
     def plot(self, ax: Any = None) -> Any:
         """The MAC matrix, test modes against model modes."""
-        ax = new_axes(ax)
-        image = ax.imshow(self.mac, vmin=0, vmax=1, cmap="viridis", origin="lower")
-        ax.set_xlabel("model mode")
-        ax.set_ylabel("test mode")
-        ax.set_xticks(range(self.mac.shape[1]), [str(j + 1) for j in range(self.mac.shape[1])])
-        ax.set_yticks(range(self.mac.shape[0]), [str(i + 1) for i in range(self.mac.shape[0])])
-        for (i, j), v in np.ndenumerate(self.mac):
-            ax.text(
-                j,
-                i,
-                f"{v:.2f}",
-                ha="center",
-                va="center",
-                color="k" if v > 0.5 else "w",
-                fontsize=8,
-            )
-        ax.figure.colorbar(image, ax=ax, label="MAC")
-        return ax
+        return plot_mac(self.mac, ax, rows="test mode", columns="model mode", title=None)
 
 
 def correlate_modes(
