@@ -114,6 +114,27 @@ def test_sears_function():
     assert sears_function(kk, "quasi_steady") == pytest.approx(np.ones(kk.size))
 
 
+@pytest.mark.parametrize("stations", [None, {"position": [0, 1], "chord": [2.0, 1.2]}])
+def test_strip_gust_forces_use_each_strips_own_sears_function(stations):
+    """The strips' gust forces take the Sears function once per distinct chord: the same
+    numbers, to the bit, as each strip's r S(k c / (2 b_ref)) e^{-ik...} computed strip by
+    strip, on a wing of constant chord (one distinct) and on a tapered one (one per strip)."""
+    keys = {**GOLAND, "chord": None, "stations": stations} if stations else GOLAND
+    wing = Wing(**keys)
+    k = np.geomspace(1e-3, 30, 17)
+    _, _, _, r, _, _ = wing._strip_terms
+    beta = wing.strips.chord / 2 / wing.reference_semichord
+    assert len(np.unique(beta)) == (1 if stations is None else len(beta))
+    one_by_one = np.stack(
+        [
+            sears_function(k * b, reference="leading_edge")[:, None] * r[g]
+            for g, b in enumerate(beta)
+        ],
+        axis=1,
+    )
+    assert np.array_equal(wing.gust_strips(k), one_by_one)
+
+
 def test_sdof_under_white_noise():
     m, wn, zeta, s0 = 2.0, 10.0, 0.02, 3.0  # S0 two-sided, N^2 / (rad/s)
     pole = complex(-zeta * wn, wn * math.sqrt(1 - zeta**2))

@@ -193,7 +193,10 @@ def gust_strips(wing, k: np.ndarray, sears: str = "exact") -> np.ndarray:
     _, _, _, r, _, _ = wing._strip_terms
     beta = wing.strips.chord / 2 / wing.reference_semichord
     k = np.atleast_1d(np.asarray(k, dtype=float))
-    s = sears_function(k[:, None] * beta[None, :], sears, reference="leading_edge")
+    # once per distinct chord: the Bessel functions of a complex argument are most of a
+    # gust analysis's time, and a wing of constant chord has one for all its strips
+    chords, strip = np.unique(beta, return_inverse=True)
+    s = sears_function(k[:, None] * chords[None, :], sears, reference="leading_edge")[:, strip]
     return s[:, :, None] * r[None]
 
 
