@@ -28,3 +28,24 @@ def test_the_controller_is_rebuilt_after_an_import_and_reused_otherwise():
     first = threads._controller(len(sys.modules))
     assert threads._controller(len(sys.modules)) is first
     assert threads._controller(len(sys.modules) + 1) is not first
+
+
+def test_a_library_loaded_after_the_first_use_is_limited_too():
+    """In a fresh interpreter: one_blas_thread used with numpy's OpenBLAS alone, then scipy
+    imported (its own OpenBLAS), then one_blas_thread again limits scipy's too."""
+    import subprocess
+
+    code = """
+import numpy
+from threadpoolctl import threadpool_info, threadpool_limits
+from aerovib.numerics.threads import one_blas_thread
+with one_blas_thread():
+    pass
+import scipy.linalg
+blas = lambda: [p for p in threadpool_info() if p["user_api"] == "blas"]
+assert len({p["filepath"] for p in blas()}) >= 2, blas()  # numpy's and scipy's own
+with threadpool_limits(limits=2, user_api="blas"):
+    with one_blas_thread():
+        assert {p["num_threads"] for p in blas()} == {1}, blas()
+"""
+    subprocess.run([sys.executable, "-c", code], check=True)

@@ -407,9 +407,10 @@ def _order(app: Any, env: Any, docnames: list[str]) -> None:
     if _RUNS.stale and "gallery/index" not in docnames:
         docnames.append("gallery/index")
     gallery = sorted((d for d in docnames if _gallery_doc(d)), key=lambda d: d == "gallery/index")
-    pages = [d for d in docnames if not _gallery_doc(d)]
-    costly = {d for d in pages if _is_notebook(env.doc2path(d))}
-    notebooks, others = [d for d in pages if d in costly], [d for d in pages if d not in costly]
+    notebooks, others = [], []
+    for d in docnames:
+        if not _gallery_doc(d):
+            (notebooks if _is_notebook(env.doc2path(d)) else others).append(d)
     docnames[:] = _deal(notebooks, others, len(docnames), max(1, app.parallel)) + gallery
 
 

@@ -29,6 +29,7 @@ import warnings
 from typing import TYPE_CHECKING, Any
 
 from .lazy import lazy_attributes as _lazy_attributes
+from .lazy import places as _places
 
 __version__ = "0.1.0"
 
@@ -113,7 +114,6 @@ _FROM: dict[str, tuple[str, ...]] = {
     "symbolic": ("LagrangeSystem",),
     "units": ("to_si", "ureg"),
 }
-_MODULE_OF = {name: module for module, names in _FROM.items() for name in names}
 
 DEPRECATED: dict[str, str] = {
     "free_vibration": "free",
@@ -209,7 +209,7 @@ _lazy_getattr, _ = _lazy_attributes(
     globals(),
     {
         **{name: f"{__name__}.{module}:" for name, module in _SUBMODULES.items()},
-        **{name: f"{__name__}.{module}" for name, module in _MODULE_OF.items()},
+        **_places(__name__, _FROM),
     },
 )
 

@@ -11,10 +11,20 @@ from __future__ import annotations
 
 import importlib
 import warnings
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
-__all__ = ["lazy_attributes", "moved"]
+__all__ = ["lazy_attributes", "moved", "places"]
+
+
+def places(package: str, modules: Mapping[str, Sequence[str]]) -> dict[str, str]:
+    """Each public name's place for :func:`lazy_attributes`, from the names each module of
+    ``package`` holds.
+
+    >>> places("aerovib.sdof", {"free": ("free_response",), "shock": ("ShockSpectrum",)})
+    {'free_response': 'aerovib.sdof.free', 'ShockSpectrum': 'aerovib.sdof.shock'}
+    """
+    return {name: f"{package}.{module}" for module, names in modules.items() for name in names}
 
 
 def _resolve(name: str, target: str) -> Any:

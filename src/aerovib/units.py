@@ -452,14 +452,14 @@ def _parse(value: Any, dim: Dimension | None) -> float:
             raise ModelError(f"must be finite (got {shown(value)})") from None
     elif _is_pint_quantity(value):
         number = _convert(value, dim, repr_=_show(str(value)))
+    elif isinstance(value, str) and (own := _in_own_si_unit(value, dim)) is not None:
+        number = own  # in the key's own SI unit: no pint
     elif isinstance(value, str):
-        number = _in_own_si_unit(value, dim)
-        if number is None:
-            magnitude, unit = parse_quantity(value)
-            if unit is None:
-                number = magnitude
-            else:
-                number = _convert(registry().Quantity(magnitude, unit), dim, repr_=_show(value))
+        magnitude, unit = parse_quantity(value)
+        if unit is None:
+            number = magnitude
+        else:
+            number = _convert(registry().Quantity(magnitude, unit), dim, repr_=_show(value))
     else:
         raise ModelError(
             f"must be a number or a string 'value unit' (got {type(value).__name__} {shown(value)})"

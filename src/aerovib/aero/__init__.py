@@ -16,7 +16,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from ..lazy import lazy_attributes
+from ..lazy import lazy_attributes, places
 
 # imported here: the function is named as its module, which importing the module would
 # otherwise bind in its place (and Theodorsen's function needs only numpy and scipy.special)
@@ -45,7 +45,6 @@ _FROM: dict[str, tuple[str, ...]] = {
     "wing": ("ConcentratedMass", "Wing"),
     "wing_results": ("WingFlutterResult",),
 }
-_MODULE_OF = {name: module for module, names in _FROM.items() for name in names}
 
 __all__ = [
     "Aerodynamics",
@@ -98,9 +97,7 @@ _MOVED = {
 }
 
 
-__getattr__, __dir__ = lazy_attributes(
-    globals(), {name: f"{__name__}.{module}" for name, module in _MODULE_OF.items()}, _MOVED
-)
+__getattr__, __dir__ = lazy_attributes(globals(), places(__name__, _FROM), _MOVED)
 
 if TYPE_CHECKING:
     from .aerodynamics import Aerodynamics, AeroelasticSystem

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from ..lazy import lazy_attributes
+from ..lazy import lazy_attributes, places
 
 _FROM: dict[str, tuple[str, ...]] = {
     "absorber": (
@@ -49,7 +49,6 @@ _FROM: dict[str, tuple[str, ...]] = {
     "statespace": ("StateSpace", "to_statespace"),
     "system": ("MDOF", "MDOFProperties", "RayleighDamping", "load_matrices", "save_matrices"),
 }
-_MODULE_OF = {name: module for module, names in _FROM.items() for name in names}
 
 __all__ = [
     "MDOF",
@@ -90,7 +89,7 @@ __all__ = [
 
 __getattr__, __dir__ = lazy_attributes(
     globals(),
-    {name: f"{__name__}.{module}" for name, module in _MODULE_OF.items()},
+    places(__name__, _FROM),
     deprecated={
         "HarmonicResponse": "aerovib.mdof:MDOFHarmonicResponse",
         "TimeResponse": "aerovib.mdof:MDOFTimeResponse",

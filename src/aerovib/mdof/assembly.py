@@ -24,6 +24,7 @@ import scipy.sparse as sp
 from ..errors import ModelError, Problem
 from ..io.matrices import load_matrices
 from ..numerics import eigen
+from ..numerics.factorization import is_diagonal
 from ..units import shown
 
 if TYPE_CHECKING:
@@ -244,7 +245,7 @@ def _check_matrix(A: Any, key: str, n: int) -> list[Problem]:
 
 def _positive_definite(M: Any) -> bool:
     """Cholesky (dense) or LDL^T pivots (sparse) all positive; a diagonal M by its diagonal."""
-    if not _off_diagonal(M):
+    if is_diagonal(M):
         return bool(np.all(M.diagonal() > 0))
     if sp.issparse(M):
         return bool(eigen.factorize(M).positive_definite)
@@ -255,14 +256,9 @@ def _positive_definite(M: Any) -> bool:
     return True
 
 
-def _off_diagonal(A: Any) -> bool:
-    nonzero = A.count_nonzero() if sp.issparse(A) else np.count_nonzero(A)
-    return bool(nonzero > np.count_nonzero(A.diagonal()))
-
-
 def _mass_solver(M: Any) -> Any:
     """x -> M^-1 x for a sparse M (diagonal: a division)."""
-    if not _off_diagonal(M):
+    if is_diagonal(M):
         d = M.diagonal()
         return lambda x: x / (d[:, None] if x.ndim == 2 else d)
     return eigen.factorize(M).solve

@@ -56,9 +56,10 @@ import scipy.sparse.linalg as spla
 
 from ..io.matrices import load_matrices, save_matrices
 from ..numerics import eigen
+from ..numerics.factorization import is_diagonal
 from ..results import Result, value
 from ..schema import DataFile, system
-from .assembly import DENSE_LIMIT, _assemble, _Assembled, _mass_solver, _off_diagonal
+from .assembly import DENSE_LIMIT, _assemble, _Assembled, _mass_solver
 from .inputs import (
     Chain,
     Damper,
@@ -265,12 +266,12 @@ class MDOF:
     @property
     def static_coupling(self) -> bool:
         """True when K has off-diagonal terms (the coordinates are coupled by stiffness)."""
-        return _off_diagonal(self.K)
+        return not is_diagonal(self.K)
 
     @property
     def dynamic_coupling(self) -> bool:
         """True when M has off-diagonal terms (coupled by inertia)."""
-        return _off_diagonal(self.M)
+        return not is_diagonal(self.M)
 
     def _modal_damping_matrix(self) -> Any:
         """C = M (sum_j 2 zeta_j w_j phi_j phi_j^T) M over the given modes (Chopra 11.5.1)."""

@@ -72,7 +72,7 @@ import scipy.sparse.linalg as spla
 from ..errors import AnalysisError
 from .checks import _m_normalize, orthogonality, residuals, stiffness_scale
 from .deflation import RigidMotions, pseudo_inverse
-from .factorization import Factorization, Matrix, factorize
+from .factorization import Factorization, Matrix, factorize, is_diagonal
 from .springs import Springs, _scaled_condition, backward_errors
 from .threads import one_blas_thread
 
@@ -486,7 +486,7 @@ class Pencil:
         B = self.springs.factor(n)
         M = self.M.toarray() if self.sparse else self.M
         scale = 1.0 / np.sqrt(np.diagonal(M))
-        if _off_diagonal(M):
+        if not is_diagonal(M):
             L = la.cholesky(scale[:, None] * M * scale, lower=True, check_finite=False)
             A = la.solve_triangular(L, (B * scale).T, lower=True, check_finite=False).T
 
@@ -699,9 +699,7 @@ class Pencil:
     @cached_property
     def _mass_diagonal(self) -> np.ndarray | None:
         """M's diagonal when M is diagonal (lumped masses), else None."""
-        d = np.asarray(self.M.diagonal())
-        nonzero = self.M.nnz if self.sparse else np.count_nonzero(self.M)
-        return d if nonzero == np.count_nonzero(d) else None
+        return np.asarray(self.M.diagonal()) if is_diagonal(self.M) else None
 
 
 def _lanczos_vectors(count: int, n: int) -> int | None:
@@ -757,10 +755,6 @@ def _matrix_springs(K: Matrix) -> Springs | None:
         stiffness=np.r_[-A.data[upper], sums[ground]],
     )
     return None if springs.floating_parts(n) else springs
-
-
-def _off_diagonal(A: np.ndarray) -> bool:
-    return bool(np.count_nonzero(A) > np.count_nonzero(np.diagonal(A)))
 
 
 def _subset(first: int, last: int, n: int) -> list[int] | None:

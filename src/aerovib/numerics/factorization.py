@@ -26,7 +26,7 @@ import scipy.linalg as la
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-__all__ = ["Factorization", "Matrix", "factorize"]
+__all__ = ["Factorization", "Matrix", "factorize", "is_diagonal"]
 
 Matrix = np.ndarray | sp.sparray | sp.spmatrix
 
@@ -136,6 +136,17 @@ def factorize(matrix: Matrix, backend: str = "auto", *, pivoting: bool = False) 
     else:  # off-diagonal pivoting happened: the inertia is not read from these pivots
         ratio, definite = math.nan, None
     return Factorization(lu.solve, "superlu", (n, n), definite, ratio)
+
+
+def is_diagonal(matrix: Matrix) -> bool:
+    """Whether ``matrix`` (dense or sparse) has no nonzero entry off its diagonal (a stored
+    zero is a zero).
+
+    >>> is_diagonal(sp.diags([[1.0, 2.0]], [0])), is_diagonal(np.array([[1.0, 0.5], [0.5, 1.0]]))
+    (True, False)
+    """
+    nonzero = matrix.count_nonzero() if sp.issparse(matrix) else np.count_nonzero(matrix)
+    return bool(nonzero == np.count_nonzero(matrix.diagonal()))
 
 
 def _is_tridiagonal(matrix: Matrix) -> bool:

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from ..lazy import lazy_attributes
+from ..lazy import lazy_attributes, places
 
 _FROM: dict[str, tuple[str, ...]] = {
     "system": ("SDOF", "SDOFProperties"),
@@ -37,7 +37,6 @@ _FROM: dict[str, tuple[str, ...]] = {
     "decay_fit": ("DecayFit",),
     "frf_fit": ("FrfFit",),
 }
-_MODULE_OF = {name: module for module, names in _FROM.items() for name in names}
 _SUBMODULES = ("identify",)
 
 __all__ = [
@@ -105,7 +104,7 @@ if TYPE_CHECKING:  # what IDEs and type checkers see; at run time __getattr__ im
 __getattr__, __dir__ = lazy_attributes(
     globals(),
     {
-        **{name: f"{__name__}.{module}" for name, module in _MODULE_OF.items()},
+        **places(__name__, _FROM),
         **{name: f"{__name__}.{name}:" for name in _SUBMODULES},
     },
 )
