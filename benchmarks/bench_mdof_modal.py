@@ -23,11 +23,14 @@ is kept, so that a burst of load from elsewhere does not decide the ratio; the a
 column gives both sides' CPU time (children included) too. Wall time is what the row
 compares, and the bare script's eigsh may run two OpenBLAS threads: at load 2 it took
 4.0-4.7 s of wall for 6.8-7.2 s of CPU, so where a core is free it has two, and ``aerovib
-run`` (ARPACK on one BLAS thread, 5.2-6.3 s) is behind; at load 4 the bare script took
-6.5-7.4 s and ``aerovib run`` was ahead (ratios 1.08-1.11). ``modal_analysis`` on the chain
-with two BLAS threads at load 1.5: 2.5-2.95 s against 2.8-3.1 s on one, for 4.6 s of CPU
-against 2.8 s, and the max residual moves in its fifth digit (1.31523e-4 against
-1.31529e-4): not done, as numbers would move.
+run`` (ARPACK on one BLAS thread, 5.2-6.3 s) was behind; at load 4 the bare script took
+6.5-7.4 s and ``aerovib run`` was ahead (ratios 1.08-1.11). A Lanczos of 500,000 DOFs or
+more now runs on the environment's BLAS threads as the bare script's does
+(``aerovib.numerics.eigen.WIDE_LANCZOS``): ``modal_analysis`` of the chain 2.41-2.77 s
+against 2.82-3.16 s on one thread, and in ``make bench`` the CLI row went from 0.71-0.74x to
+0.82x (4.34 s against 3.55 s; by hand, alternating, best 4.43 s against 3.52 s). The max
+residual moves in its fifth digit with the thread count (1.315227e-4 against 1.315294e-4 on
+one), and is the same from run to run on one set-up.
 Where ``aerovib run`` on the 1e6-DOF chain spends its wall time (one run at load 1.3, after
 the SI-unit short cut of ``aerovib.units`` and the CSR tridiagonal test of ``factorize``):
 imports 0.5 s, loading the model 0.23 s, the factorization 0.09 s, the Lanczos 2.7 s (ARPACK's
@@ -130,7 +133,7 @@ def run(quick: bool = False) -> list[Row]:
     def ours_sparse():  # a fresh system: factorization, solve, residuals, orthogonality
         return modal_analysis(MDOF(chain={"count": big, "mass": 1.0, "stiffness": 1.0}))
 
-    def baseline_one_thread():  # the same threads as aerovib uses: the overhead alone
+    def baseline_one_thread():  # one BLAS thread (aerovib's Lanczos below WIDE_LANCZOS DOFs)
         with threadpool_limits(limits=1, user_api="blas"):
             return baseline_sparse()
 
@@ -141,7 +144,7 @@ def run(quick: bool = False) -> list[Row]:
     )
     for name, baseline in [
         ("eigsh(sigma=0, OPinv=SuperLU) direct", baseline_sparse),
-        ("the same, 1 BLAS thread (overhead)", baseline_one_thread),
+        ("the same, 1 BLAS thread", baseline_one_thread),
     ]:
         t_base, w_base = best_of(baseline, repeat=1)
         rows.append(

@@ -259,6 +259,11 @@ def test_tridiagonal_factorization_eliminates_from_the_better_end():
         assert A @ g.solve(b) == pytest.approx(b, rel=1e-8)  # exact here; SuperLU left 1.8e-10
         X = np.column_stack([b, -b])
         assert A @ g.solve(X) == pytest.approx(X, rel=1e-8)
+        # the solve overwrites a copy of its own: never the caller's vector, in any layout
+        for rhs in (b, b[::-1], X, np.asfortranarray(X), X[::-1]):
+            kept = rhs.copy()
+            g.solve(rhs)
+            assert np.array_equal(rhs, kept)
     assert factorize(K - 0.5 * sp.identity(1000)).positive_definite is False
     singular = factorize(chain(50, "free-free") - 1e-3 * sp.identity(50))
     assert singular.positive_definite is False

@@ -134,6 +134,17 @@ RESOLVABLE = 1e-6
 SMALL_DENSE = 500
 """Problems of at most this many DOFs are solved on one BLAS thread (:meth:`Pencil.solve`)."""
 
+WIDE_LANCZOS = 500_000
+"""A sparse Lanczos on at least this many DOFs runs its vector work on the BLAS threads the
+environment allows; a smaller one on one thread (:meth:`Pencil._solve`). Its Gram-Schmidt
+products read the whole basis (n by ncv) at each step, and above about this size one core's
+memory bandwidth is the limit: ``modal_analysis`` of 10 modes of a 1e6-DOF chain took
+2.41-2.77 s of wall on two threads against 2.82-3.16 s on one (5 runs each, alternating, a
+quiet 2-core machine), 0.58-0.83 s against 0.70-0.93 s at 3e5 DOFs, and at 1e5 DOFs two
+threads were slower (0.23-0.30 s against 0.17-0.22 s). The thread count is the
+environment's, not the machine's load of the moment, so a given set-up gives the same
+numbers on every run (``make test`` and the sweeps' workers run one thread)."""
+
 DENSE_LANCZOS = 1000
 """A dense problem of at least this many DOFs, asking for at most a tenth of its modes, takes
 shift-invert Lanczos on the Cholesky factor of K (:meth:`Pencil._dense_lanczos`)."""
@@ -348,9 +359,10 @@ class Pencil:
                     f"a sparse problem of {n} DOFs needs a count of modes (the lowest ones)"
                 )
             return self._pairs(*self._dense(count, shift, lowest), "dense", shift)
-        # the vector work on a few modes of a big model is memory-bound: one BLAS thread is
-        # faster than several, and much faster on a loaded machine (the threads module)
-        with one_blas_thread():
+        # the vector work on a few modes is memory-bound: one BLAS thread is faster than
+        # several, and much faster on a loaded machine (the threads module), up to the size
+        # where one core's memory bandwidth is the limit (WIDE_LANCZOS)
+        with one_blas_thread() if n < WIDE_LANCZOS else contextlib.nullcontext():
             if self._dense_lanczos_applies(count, shift, lowest):
                 values, vectors = self._refine(*self._dense_lanczos(count))
             elif lowest and shift != 0.0 and (deflated := self._deflated(count)) is not None:

@@ -186,8 +186,8 @@ def _tridiagonal(e: np.ndarray, diagonal: np.ndarray) -> Factorization:
     ratio, reverse, d, e_out = best
 
     def solve(b: np.ndarray) -> np.ndarray:
-        if reverse:
-            x, _ = la.lapack.dpttrs(d, e_out, np.asfortranarray(b[::-1]))
+        if reverse:  # a reversed copy (always a copy), which dpttrs overwrites
+            x, _ = la.lapack.dpttrs(d, e_out, np.array(b[::-1], order="F"), overwrite_b=True)
             return x[::-1]
         x, _ = la.lapack.dpttrs(d, e_out, b if b.ndim == 1 else np.asfortranarray(b))
         return x

@@ -5,10 +5,11 @@ exponentials, a few long columns, the vector updates of a Lanczos iteration on a
 gain nothing from them, and on a busy machine the threads spin-wait for a core and lose
 several times over (``benchmarks/bench_mdof_transient.py``, ``bench_mdof_modal.py``).
 
-Tried and dropped for the Lanczos of the 1e6-DOF chain: BLAS on the cores idle at the time
-(read from ``/proc/loadavg``). Alone, ARPACK took 2.0 s on two threads against 2.6-2.8 s on
-one; inside ``aerovib run``, whose report imports run in a thread beside it, the whole run
-took 6.15-6.81 s against 5.82-6.80 s, for 40 % more CPU.
+The exception is the Lanczos of a very big model (``eigen.WIDE_LANCZOS``, 500,000 DOFs and
+more), memory-bound on one core's bandwidth: it runs on the threads the environment allows.
+Tried and dropped there first: BLAS on the cores idle at the time (read from
+``/proc/loadavg``), which changes the numbers' last digits from run to run with the load
+(and inside ``aerovib run`` on the loaded machine, 6.15-6.81 s against 5.82-6.80 s).
 """
 
 from __future__ import annotations
