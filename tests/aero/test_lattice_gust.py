@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 
 from aerovib.aero.gust_loads import (
+    _output_peaks,
     design_gust_velocity,
     discrete_gust,
     reference_gust_velocity,
@@ -190,6 +191,28 @@ def test_discrete_gust_frequency_domain_against_state_space(goland_dlm):
     ratio = math.sqrt(1.225 / 1.02)
     assert r.design_gust_velocities[-1] == pytest.approx(r.reference_gust_velocity * ratio)
     assert max(r.gust_velocity) == pytest.approx(r.design_gust_velocities[-1], rel=1e-3)
+
+
+@pytest.mark.parametrize("steps", [1, 2, 64, 65, 1000])
+def test_block_output_peaks_are_the_step_by_step_recurrence(steps):
+    """The lifted recurrence of the state-space gust peaks (blocks of 64 steps) against the
+    recurrence taken one step at a time (its definition), on a random stable system with two
+    outputs and three input histories: equal to round-off for any number of steps (one block,
+    a block and one step, several blocks with a partial last one)."""
+    rng = np.random.default_rng(3)
+    n = 12
+    q, _ = np.linalg.qr(rng.standard_normal((n, n)))
+    phi = q @ np.diag(rng.uniform(0.5, 0.99, n)) @ q.T  # |eigenvalues| < 1
+    g0, g1, c = rng.standard_normal(n), rng.standard_normal(n), rng.standard_normal((2, n))
+    u = rng.standard_normal((3, steps + 5))
+    expected = np.zeros((3, 2))
+    x = np.zeros((3, n))
+    for k in range(steps - 1):
+        x = x @ phi.T + u[:, k, None] * g0 + (u[:, k + 1] - u[:, k])[:, None] * g1
+        expected = np.maximum(expected, np.abs(x @ c.T))
+    found = _output_peaks(phi, g0, g1, c, u, steps)
+    assert found == pytest.approx(expected, rel=1e-12, abs=1e-300)
+    assert steps > 1 or not found.any()
 
 
 def test_discrete_gust_methods_converge_with_the_fit():

@@ -405,17 +405,71 @@ def _state_space(
     n = t.size
     steps = min(n, math.ceil(window / (t[1] - t[0])) + 1)
     phi, g0, g1 = first_order_hold(ss, float(t[1] - t[0]))
-    g0, g1 = g0[:, 1], g1[:, 1]  # the gusts (the second input), all H at once
-    c = ss.C[: len(rows)]
-    step = np.diff(gusts, axis=1)
-    state = np.zeros((gusts.shape[0], phi.shape[0]))
-    top = np.zeros((gusts.shape[0], len(rows)))
-    for j in range(steps - 1):
-        state = state @ phi.T + gusts[:, j, None] * g0 + step[:, j, None] * g1
-        np.maximum(top, np.abs(state @ c.T), out=top)
+    # the gusts are the second input; every H at once
+    top = _output_peaks(phi, g0[:, 1], g1[:, 1], ss.C[: len(rows)], gusts, steps)
     ss_peaks = {name: top[:, i] for i, name in enumerate(rows)}
     fd = {
         name: np.abs(np.fft.irfft((x @ row)[None] * spectrum, n, axis=1)[:, :steps]).max(axis=1)
         for name, row in rows.items()
     }
     return ss_peaks, fd, rfa.fit_error, rfa.gust_fit_error
+
+
+BLOCK_STEPS = 64
+"""Steps per block of :func:`_output_peaks`."""
+
+
+def _output_peaks(
+    phi: np.ndarray,
+    g0: np.ndarray,
+    g1: np.ndarray,
+    c: np.ndarray,
+    u: np.ndarray,
+    steps: int,
+    block: int = BLOCK_STEPS,
+) -> np.ndarray:
+    """max over k < ``steps`` of |C x_k|, x_{k+1} = Phi x_k + g0 u_k + g1 (u_{k+1} - u_k) from
+    x_0 = 0, for each row of ``u`` (one input history each): shape (rows of u, rows of C).
+
+    The recurrence is lifted to blocks of L = ``block`` steps (block-state form; Chen,
+    *Linear System Theory and Design*, 3rd ed., section 4.2's solution of the discrete state
+    equation, taken L steps at a time). From a block's first state x_s,
+
+        y_{s+i} = C Phi^i x_s + sum_{k<i} (h0_{i-1-k} u_{s+k} + h1_{i-1-k} du_{s+k}),
+
+    with the Markov parameters h_m = C Phi^m g, and the next block starts at
+    x_{s+L} = Phi^L x_s + sum_k Phi^{L-1-k} (g0 u_{s+k} + g1 du_{s+k}). Only the block starts
+    are stepped one by one (steps / L small products); the outputs are matrix products over
+    all blocks at once, the same numbers as the step-by-step recurrence to round-off, in
+    O(steps L) per output instead of a Python step per sample.
+    """
+    count, n = u.shape[0], phi.shape[0]
+    blocks = -(-(steps - 1) // block) if steps > 1 else 0
+    if blocks == 0:
+        return np.zeros((count, c.shape[0]))
+    span = blocks * block
+    v = np.zeros((count, span + 1))  # the inputs, padded: only outputs at k >= steps see it
+    v[:, : min(span + 1, u.shape[1])] = u[:, : span + 1]
+    du = np.diff(v, axis=1)[:, :span].reshape(count, blocks, block)
+    v = v[:, :span].reshape(count, blocks, block)
+    powers = [np.eye(n)]
+    for _ in range(block):
+        powers.append(phi @ powers[-1])
+    cp = np.stack([c @ p for p in powers[:block]])  # C Phi^i, i < L: (L, r, n)
+    h0, h1 = cp @ g0, cp @ g1  # Markov parameters (L, r)
+    lower = np.arange(block)[:, None] > np.arange(block)[None, :]  # i > k
+    lag = np.subtract.outer(np.arange(block), np.arange(block)) - 1  # i - 1 - k
+    t0 = np.where(lower[..., None], h0[np.clip(lag, 0, None)], 0.0)  # (i, k, r)
+    t1 = np.where(lower[..., None], h1[np.clip(lag, 0, None)], 0.0)
+    into = np.stack([powers[block - 1 - k] for k in range(block)])  # Phi^{L-1-k}: (L, n, n)
+    w0, w1 = into @ g0, into @ g1  # (L, n)
+    forcing = v @ w0 + du @ w1  # (count, blocks, n)
+    starts = np.zeros((count, blocks, n))
+    last = powers[block].T
+    for b in range(blocks - 1):
+        starts[:, b + 1] = starts[:, b] @ last + forcing[:, b]
+    y = np.einsum("cbn,irn->cbir", starts, cp, optimize=True)
+    y += np.einsum("cbk,ikr->cbir", v, t0, optimize=True)
+    y += np.einsum("cbk,ikr->cbir", du, t1, optimize=True)
+    y = y.reshape(count, span, -1)[:, :steps]
+    return np.max(np.abs(y), axis=1)
