@@ -1,5 +1,6 @@
 """Shared test set-up: a non-interactive matplotlib, figures closed after each test, the runs
-of the shipped examples (each once), and the headless browser of the ``browser`` tests.
+of the shipped examples (each once), ``aerovib`` run in the test's own process
+(``aerovib_main``), and the headless browser of the ``browser`` tests.
 
 Where ``/usr/bin/chromium`` (or the program ``AEROVIB_CHROMIUM`` names) is missing, the
 ``browser`` tests are skipped with one line that names it and the command that installs it
@@ -9,6 +10,7 @@ fails those tests instead.
 
 import functools
 import os
+import sys
 from pathlib import Path
 
 import matplotlib
@@ -137,6 +139,24 @@ def browser(tmp_path_factory: pytest.TempPathFactory):
 
     with Browser(chromium(), tmp_path_factory.mktemp("chromium")) as running:
         yield running
+
+
+@pytest.fixture
+def aerovib_main(monkeypatch, capsys):
+    """``aerovib ARGS`` run in this process, as the installed script runs it: ``main(*args)``
+    gives the exit code and what was printed (``capsys.readouterr()``). For tests whose point
+    is a message, an exit code or the files written, not the process itself: it saves the
+    start-up of a process (about 1.5 s of CPU) per call."""
+
+    def main(*args: str):
+        from aerovib import cli
+
+        monkeypatch.setattr(sys, "argv", ["aerovib", *args])
+        with pytest.raises(SystemExit) as info:
+            cli.main()
+        return info.value.code or 0, capsys.readouterr()
+
+    return main
 
 
 @pytest.fixture(autouse=True)

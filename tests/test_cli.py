@@ -80,19 +80,23 @@ def test_check(model, tmp_path):
     assert r.returncode == 0 and "ok" in r.stdout
 
 
-def test_bad_input_exits_2_with_one_clear_message_and_writes_nothing(tmp_path):
+def test_bad_input_exits_2_with_one_clear_message_and_writes_nothing(
+    aerovib_main, tmp_path, monkeypatch
+):
+    monkeypatch.chdir(tmp_path)
     bad = tmp_path / "bad.toml"
     bad.write_text(MODEL.replace('"10 kg"', '"-1 kg"'))
     for command in ("run", "check"):
-        r = aerovib(command, str(bad), cwd=tmp_path)
-        assert r.returncode == 2
-        assert r.stderr.strip() == f"{bad}: [system].mass: must be positive (got -1 kg)"
-        assert "Traceback" not in r.stderr
+        code, captured = aerovib_main(command, str(bad))
+        assert code == 2
+        assert captured.err.strip() == f"{bad}: [system].mass: must be positive (got -1 kg)"
+        assert "Traceback" not in captured.err
     assert not (tmp_path / "out").exists()
 
 
-def test_a_rule_across_keys_is_refused_by_check_as_by_run(tmp_path):
+def test_a_rule_across_keys_is_refused_by_check_as_by_run(aerovib_main, tmp_path, monkeypatch):
     """Giving one forcing only is a rule on two keys: check finds it without running."""
+    monkeypatch.chdir(tmp_path)
     bad = tmp_path / "two_forcings.toml"
     bad.write_text(
         MODEL + '[[analysis]]\nkind = "harmonic"\nfrequency = "10 rad/s"\n'
@@ -103,31 +107,33 @@ def test_a_rule_across_keys_is_refused_by_check_as_by_run(tmp_path):
         "(force_amplitude and unbalance are both given)"
     )
     for command in ("check", "run"):
-        r = aerovib(command, str(bad), cwd=tmp_path)
-        assert r.returncode == 2
-        assert r.stderr.strip() == line
+        code, captured = aerovib_main(command, str(bad))
+        assert code == 2
+        assert captured.err.strip() == line
     assert not (tmp_path / "out").exists()
 
 
-def test_missing_file_exits_2(tmp_path):
-    r = aerovib("run", "nothing.toml", cwd=tmp_path)
-    assert r.returncode == 2 and "nothing.toml: no such file" in r.stderr
+def test_missing_file_exits_2(aerovib_main, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    code, captured = aerovib_main("run", "nothing.toml")
+    assert code == 2 and "nothing.toml: no such file" in captured.err
 
 
-def test_usage_error_exits_2(tmp_path):
+def test_usage_error_exits_2(tmp_path):  # the installed script's own exit, in a process
     r = aerovib("run", cwd=tmp_path)
     assert r.returncode == 2 and "Traceback" not in r.stderr
 
 
-def test_examples_list_and_copy(tmp_path):
-    r = aerovib("examples", cwd=tmp_path)
-    assert r.returncode == 0
+def test_examples_list_and_copy(aerovib_main, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    code, captured = aerovib_main("examples")
+    assert code == 0
     names = [p.stem for p in examples_dir().glob("*.toml")]
-    assert len(names) >= 5 and all(n in r.stdout for n in names)
-    r = aerovib("examples", names[0], "--dest", "copy", cwd=tmp_path)
-    assert r.returncode == 0 and (tmp_path / "copy" / f"{names[0]}.toml").exists()
-    r = aerovib("examples", "no_such_example", cwd=tmp_path)
-    assert r.returncode == 2
+    assert len(names) >= 5 and all(n in captured.out for n in names)
+    code, _ = aerovib_main("examples", names[0], "--dest", "copy")
+    assert code == 0 and (tmp_path / "copy" / f"{names[0]}.toml").exists()
+    code, _ = aerovib_main("examples", "no_such_example")
+    assert code == 2
 
 
 def test_analysis_failure_exits_3(monkeypatch, capsys):
@@ -151,19 +157,12 @@ def test_analysis_failure_exits_3(monkeypatch, capsys):
 # --- in-process: terminals, paths, output places (issue 22) ---------------------------------
 
 
-def run_main(monkeypatch, capsys, *args):
-    from aerovib import cli
-
-    monkeypatch.setattr(sys, "argv", ["aerovib", *args])
-    with pytest.raises(SystemExit) as info:
-        cli.main()
-    return info.value.code or 0, capsys.readouterr()
-
-
 HOSTILE = "[/bold red] \x1b]0;owned\x07 \x1b[2J\x9b31m [/] [x"
 
 
-def test_user_text_is_printed_escaped_and_never_as_markup(tmp_path, monkeypatch, capsys):
+def test_user_text_is_printed_escaped_and_never_as_markup(
+    aerovib_main, tmp_path, monkeypatch, capsys
+):
     """Issue 22.6, 22.7: a title with terminal escapes and rich markup, in a model path that
     is markup too, is shown as text: no control character reaches the terminal and rich
     parses nothing."""
@@ -173,25 +172,25 @@ def test_user_text_is_printed_escaped_and_never_as_markup(tmp_path, monkeypatch,
     toml = MODEL.replace("CLI test <b>bold</b>", HOSTILE.replace("\x1b", "\\u001b")
                          .replace("\x07", "\\u0007").replace("\x9b", "\\u009b"))  # fmt: skip
     (folder / "x].toml").write_text(toml)
-    code, captured = run_main(monkeypatch, capsys, "run", "[/x].toml", "--out", "o")
+    code, captured = aerovib_main("run", "[/x].toml", "--out", "o")
     assert code == 0, captured.err
     text = captured.out + captured.err
     assert not any(c in text for c in "\x1b\x07\x9b")
     assert "[/bold red] \\x1b]0;owned\\x07 \\x1b[2J\\x9b31m [/] [x" in captured.out
     assert "wrote o/report.html" in captured.out
-    code, captured = run_main(monkeypatch, capsys, "check", "[/x].toml")
+    code, captured = aerovib_main("check", "[/x].toml")
     assert code == 0 and captured.out.strip() == "[/x].toml: ok (sdof system, 1 analysis)"
 
 
-def test_values_in_errors_are_escaped(tmp_path, monkeypatch, capsys):
+def test_values_in_errors_are_escaped(aerovib_main, tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
     (tmp_path / "m.toml").write_text(MODEL.replace('"10 kg"', '"\\u001b[2J10 kg"'))
-    code, captured = run_main(monkeypatch, capsys, "check", "m.toml")
+    code, captured = aerovib_main("check", "m.toml")
     assert code == 2 and "\x1b" not in captured.err
     assert captured.err.startswith("m.toml: [system].mass: ") and "\\x1b[2J" in captured.err
 
 
-def test_allow_path_opens_a_folder_to_the_model(tmp_path, monkeypatch, capsys):
+def test_allow_path_opens_a_folder_to_the_model(aerovib_main, tmp_path, monkeypatch, capsys):
     """Issue 22.5: a data file outside the model's folder needs --allow-path."""
     monkeypatch.chdir(tmp_path)
     (tmp_path / "data").mkdir()
@@ -201,39 +200,39 @@ def test_allow_path_opens_a_folder_to_the_model(tmp_path, monkeypatch, capsys):
         '[system]\nkind = "sdof"\nmass = 1\nstiffness = 100\n[[analysis]]\nkind = "forcing"\n'
         'duration = "0.2 s"\nforce = { file = "../data/force.csv" }\n'
     )
-    code, captured = run_main(monkeypatch, capsys, "check", "models/m.toml")
+    code, captured = aerovib_main("check", "models/m.toml")
     assert code == 2
     assert captured.err.startswith(
         "models/m.toml: [analysis.0].force.file: '../data/force.csv' is outside the model "
         "file's folder"
     )
-    code, captured = run_main(monkeypatch, capsys, "check", "models/m.toml", "--allow-path", "data")
+    code, captured = aerovib_main("check", "models/m.toml", "--allow-path", "data")
     assert code == 0, captured.err
 
 
-def test_examples_cannot_leave_their_folder(tmp_path, monkeypatch, capsys):
+def test_examples_cannot_leave_their_folder(aerovib_main, tmp_path, monkeypatch, capsys):
     """Issue 22.5: only a shipped example is copied, never a path out of the folder."""
     monkeypatch.chdir(tmp_path)
     for name in ("../../pyproject", "../README.md", "/etc/passwd", "../examples/x"):
-        code, captured = run_main(monkeypatch, capsys, "examples", name, "--dest", "c")
+        code, captured = aerovib_main("examples", name, "--dest", "c")
         assert code == 2 and captured.err.startswith(f"no example named {name!r}")
     assert not (tmp_path / "c").exists()
 
 
-def test_wrong_output_places_are_one_line(model, tmp_path, monkeypatch, capsys):
+def test_wrong_output_places_are_one_line(aerovib_main, model, tmp_path, monkeypatch, capsys):
     """Issue 22.8: --out a file, figures a file: exit 2 before running; a full disk: exit 1,
     one line, the old outputs kept."""
     monkeypatch.chdir(tmp_path)
     (tmp_path / "afile").write_text("x")
-    code, captured = run_main(monkeypatch, capsys, "run", "machine.toml", "--out", "afile")
+    code, captured = aerovib_main("run", "machine.toml", "--out", "afile")
     assert code == 2 and captured.err.strip() == "afile: is a file, where the output folder goes"
     (tmp_path / "o").mkdir()
     (tmp_path / "o" / "figures").write_text("x")
-    code, captured = run_main(monkeypatch, capsys, "run", "machine.toml", "--out", "o")
+    code, captured = aerovib_main("run", "machine.toml", "--out", "o")
     assert code == 2
     assert captured.err.strip() == "o/figures: is a file, where the figures folder goes"
 
-    code, captured = run_main(monkeypatch, capsys, "run", "machine.toml", "--out", "ok")
+    code, captured = aerovib_main("run", "machine.toml", "--out", "ok")
     assert code == 0
     before = (tmp_path / "ok" / "results.json").read_bytes()
 
@@ -241,7 +240,7 @@ def test_wrong_output_places_are_one_line(model, tmp_path, monkeypatch, capsys):
         raise OSError(28, "No space left on device", str(path))
 
     monkeypatch.setattr("aerovib.report.output._write_file", full_disk)
-    code, captured = run_main(monkeypatch, capsys, "run", "machine.toml", "--out", "ok")
+    code, captured = aerovib_main("run", "machine.toml", "--out", "ok")
     assert code == 1 and "Traceback" not in captured.err
     *status, error = captured.err.strip().splitlines()  # each analysis's line, then the error
     assert error == "cannot write ok: No space left on device"
@@ -249,7 +248,7 @@ def test_wrong_output_places_are_one_line(model, tmp_path, monkeypatch, capsys):
     assert (tmp_path / "ok" / "results.json").read_bytes() == before
 
 
-def test_option_errors_are_one_line(model, tmp_path, monkeypatch, capsys):
+def test_option_errors_are_one_line(aerovib_main, model, tmp_path, monkeypatch, capsys):
     """Issue 22.16: --cycles 0, a bad --figures, an unknown option: one line, exit 2."""
     monkeypatch.chdir(tmp_path)
     (tmp_path / "d.csv").write_text("time,displacement\n0,1\n1,0.5\n")
@@ -275,14 +274,14 @@ def test_option_errors_are_one_line(model, tmp_path, monkeypatch, capsys):
         ): "aerovib sweep: Invalid value for '--workers'",
     }
     for args, message in cases.items():
-        code, captured = run_main(monkeypatch, capsys, *args)
+        code, captured = aerovib_main(*args)
         assert code == 2 and captured.err.startswith(message), captured.err
         assert len(captured.err.strip().splitlines()) == 1 and "╭" not in captured.err
 
 
-def test_figures_none_writes_no_figures(model, tmp_path, monkeypatch, capsys):
+def test_figures_none_writes_no_figures(aerovib_main, model, tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
-    code, captured = run_main(monkeypatch, capsys, "run", "machine.toml", "--figures", "none")
+    code, captured = aerovib_main("run", "machine.toml", "--figures", "none")
     assert code == 0, captured.err
     out = tmp_path / "out" / "machine"
     assert not (out / "figures").exists() and "<svg" not in (out / "report.html").read_text()
@@ -306,7 +305,9 @@ def test_figures_none_writes_no_figures(model, tmp_path, monkeypatch, capsys):
         ),
     ],
 )
-def test_check_without_typer_answers_as_typer_does(tmp_path, monkeypatch, capsys, plain, parsed):
+def test_check_without_typer_answers_as_typer_does(
+    aerovib_main, tmp_path, monkeypatch, capsys, plain, parsed
+):
     """``aerovib check`` in its plain form skips the command-line parser (aerovib.cli); the
     same command line written so that only typer reads it (``--``, ``--opt=value``) gives the
     same output and exit code."""
@@ -320,7 +321,7 @@ def test_check_without_typer_answers_as_typer_does(tmp_path, monkeypatch, capsys
     with monkeypatch.context() as patch:  # which path each line takes
         patch.setattr(aerovib.cli, "check_model", lambda *given: None)
         assert aerovib.cli._plain_check(plain) == 0 and aerovib.cli._plain_check(parsed) is None
-    (code_a, out_a), (code_b, out_b) = (run_main(monkeypatch, capsys, *a) for a in (plain, parsed))
+    (code_a, out_a), (code_b, out_b) = (aerovib_main(*a) for a in (plain, parsed))
     assert code_a == code_b and (out_a.out, out_a.err) == (out_b.out, out_b.err)
 
 
@@ -340,12 +341,12 @@ COMMANDS = [
 ]
 
 
-def test_help_keeps_brackets_shows_no_bool_and_offers_completion(monkeypatch, capsys):
+def test_help_keeps_brackets_shows_no_bool_and_offers_completion(aerovib_main, monkeypatch, capsys):
     """Issue 17: rich markup ate "[sweep]" and "[s]"; every flag showed <bool>; completion
     was off."""
     helps = {}
     for command in COMMANDS:
-        code, captured = run_main(monkeypatch, capsys, *command, "--help")
+        code, captured = aerovib_main(*command, "--help")
         assert code == 0 and captured.err == ""
         helps[" ".join(command)] = " ".join(captured.out.split())  # the lines unwrapped
     assert "Run the [sweep] of MODEL" in helps[""]
@@ -372,12 +373,14 @@ def test_show_completion_prints_a_completion_script(tmp_path):
 TWO = MODEL + '[[analysis]]\nkind = "harmonic"\nfrequency = "10 rad/s"\nforce_amplitude = "1 N"\n'
 
 
-def test_run_says_each_analysis_as_it_finishes_numbered_from_1(tmp_path, monkeypatch, capsys):
+def test_run_says_each_analysis_as_it_finishes_numbered_from_1(
+    aerovib_main, tmp_path, monkeypatch, capsys
+):
     """A line per analysis on stderr, named as in the report ("1. free"); the summary tables
     use the same names."""
     monkeypatch.chdir(tmp_path)
     (tmp_path / "two.toml").write_text(TWO)
-    code, captured = run_main(monkeypatch, capsys, "run", "two.toml")
+    code, captured = aerovib_main("run", "two.toml")
     assert code == 0, captured.err
     lines = captured.err.strip().splitlines()
     assert [line.split(" ... ")[0] for line in lines] == ["1. free", "2. harmonic"]
@@ -386,21 +389,21 @@ def test_run_says_each_analysis_as_it_finishes_numbered_from_1(tmp_path, monkeyp
     assert "analysis 0" not in captured.out
 
 
-def test_quiet_prints_nothing_but_errors(tmp_path, monkeypatch, capsys):
+def test_quiet_prints_nothing_but_errors(aerovib_main, tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
     (tmp_path / "two.toml").write_text(TWO)
-    code, captured = run_main(monkeypatch, capsys, "run", "two.toml", "--quiet", "--out", "o")
+    code, captured = aerovib_main("run", "two.toml", "--quiet", "--out", "o")
     assert code == 0 and (captured.out, captured.err) == ("", "")
     assert json.loads((tmp_path / "o" / "results.json").read_text())["analyses"][1]["kind"]
     assert (tmp_path / "o" / "report.html").exists()
     (tmp_path / "bad.toml").write_text(TWO.replace('"10 kg"', '"-1 kg"'))
-    code, captured = run_main(monkeypatch, capsys, "run", "bad.toml", "-q", "--out", "p")
+    code, captured = aerovib_main("run", "bad.toml", "-q", "--out", "p")
     assert code == 2 and captured.out == ""
     assert captured.err == "bad.toml: [system].mass: must be positive (got -1 kg)\n"
     assert not (tmp_path / "p").exists()
 
 
-def test_check_takes_several_files_and_stdin(tmp_path):
+def test_check_takes_several_files_and_stdin(aerovib_main, tmp_path, monkeypatch):
     """One line per file (ok) or per problem; exit 2 when any fails, after checking all."""
     (tmp_path / "m.toml").write_text(MODEL)
     (tmp_path / "bad.toml").write_text(
@@ -423,11 +426,14 @@ def test_check_takes_several_files_and_stdin(tmp_path):
         "bad.toml: [system].mass: must be positive (got -1 kg)",
         "bad.toml: [analysis.0].points: must be at least 2 (got 1)",
     ]
-    r = aerovib("check", "m.toml", "m.toml", cwd=tmp_path)
-    assert r.returncode == 0 and len(r.stdout.splitlines()) == 2
+    monkeypatch.chdir(tmp_path)
+    code, captured = aerovib_main("check", "m.toml", "m.toml")
+    assert code == 0 and len(captured.out.splitlines()) == 2
 
 
-def test_check_of_stdin_names_it_and_refuses_what_is_not_a_model(tmp_path, monkeypatch, capsys):
+def test_check_of_stdin_names_it_and_refuses_what_is_not_a_model(
+    aerovib_main, tmp_path, monkeypatch, capsys
+):
     import io
 
     monkeypatch.chdir(tmp_path)
@@ -437,12 +443,12 @@ def test_check_of_stdin_names_it_and_refuses_what_is_not_a_model(tmp_path, monke
         (MODEL.encode().replace(b'"10 kg"', b'"10 s"'), "<stdin>: [system].mass: "),
     ):
         monkeypatch.setattr(sys, "stdin", io.TextIOWrapper(io.BytesIO(given)))
-        code, captured = run_main(monkeypatch, capsys, "check", "-")
+        code, captured = aerovib_main("check", "-")
         assert code == 2 and captured.err.startswith(line) and captured.out == ""
         assert len(captured.err.splitlines()) == 1
 
 
-def test_set_overrides_values_of_the_model_file(model, tmp_path):
+def test_set_overrides_values_of_the_model_file(aerovib_main, model, tmp_path):
     """--set system.mass="40 kg": omega_n = sqrt(k/m) = sqrt(4000/40) = 10 rad/s; the
     initial displacement 20 mm: X = x0 / sqrt(1 - zeta^2) (Rao section 2.6), with zeta
     = c / (2 sqrt(k m)) unchanged (damping_ratio is given)."""
@@ -465,8 +471,8 @@ def test_set_overrides_values_of_the_model_file(model, tmp_path):
         0.02 / (1 - 0.05**2) ** 0.5, rel=1e-12
     )
     assert data["model"]["title"] == "a = b"
-    r = aerovib("check", str(model), "--set", "analysis.0.points=3", cwd=tmp_path)
-    assert r.returncode == 0 and r.stdout.strip() == f"{model}: ok (sdof system, 1 analysis)"
+    code, captured = aerovib_main("check", str(model), "--set", "analysis.0.points=3")
+    assert code == 0 and captured.out.strip() == f"{model}: ok (sdof system, 1 analysis)"
 
 
 def test_set_is_recorded_in_the_model_text():
@@ -514,12 +520,12 @@ def test_set_is_recorded_in_the_model_text():
     ],
 )
 def test_a_bad_override_is_one_line_exit_2_and_nothing_written(
-    override, line, tmp_path, monkeypatch, capsys
+    aerovib_main, override, line, tmp_path, monkeypatch, capsys
 ):
     monkeypatch.chdir(tmp_path)
     (tmp_path / "m.toml").write_text(MODEL)
     for command in ("check", "run"):
-        code, captured = run_main(monkeypatch, capsys, command, "m.toml", "--set", override)
+        code, captured = aerovib_main(command, "m.toml", "--set", override)
         assert code == 2 and captured.out == ""
         assert captured.err.startswith(line) and len(captured.err.splitlines()) == 1
     assert not (tmp_path / "out").exists()
@@ -547,8 +553,8 @@ def test_json_names_the_arrays_file_by_its_path(model, tmp_path):
     }
 
 
-def test_examples_as_json_and_by_kind(monkeypatch, capsys):
-    code, captured = run_main(monkeypatch, capsys, "examples", "--json")
+def test_examples_as_json_and_by_kind(aerovib_main, monkeypatch, capsys):
+    code, captured = aerovib_main("examples", "--json")
     assert code == 0
     listed = json.loads(captured.out)
     files = sorted(examples_dir().glob("*.toml"))
@@ -557,16 +563,16 @@ def test_examples_as_json_and_by_kind(monkeypatch, capsys):
     assert goland["system"] == "wing" and "flutter" in goland["analyses"]
     assert Path(goland["path"]) == examples_dir() / "goland_wing.toml"
 
-    code, captured = run_main(monkeypatch, capsys, "examples", "--kind", "flutter", "--json")
+    code, captured = aerovib_main("examples", "--kind", "flutter", "--json")
     flutter = json.loads(captured.out)
     assert code == 0 and "goland_wing" in {e["name"] for e in flutter}
     assert flutter == [e for e in listed if "flutter" in e["analyses"]]
-    code, captured = run_main(monkeypatch, capsys, "examples", "--kind", "beam", "--json")
+    code, captured = aerovib_main("examples", "--kind", "beam", "--json")
     assert code == 0 and json.loads(captured.out) == [e for e in listed if e["system"] == "beam"]
-    code, captured = run_main(monkeypatch, capsys, "examples", "--kind", "flutter")
+    code, captured = aerovib_main("examples", "--kind", "flutter")
     assert code == 0 and "goland_wing" in captured.out and "machine_on_springs" not in captured.out
 
-    code, captured = run_main(monkeypatch, capsys, "examples", "--kind", "fluter")
+    code, captured = aerovib_main("examples", "--kind", "fluter")
     assert code == 2 and captured.out == ""
     assert captured.err.startswith("--kind: unknown kind 'fluter' (did you mean 'flutter'?)")
     assert len(captured.err.splitlines()) == 1
@@ -741,18 +747,16 @@ def test_the_schema_refuses_what_check_refuses(file_schema, change, complaint):
     assert any(complaint in line for line in found), found
 
 
-def test_quiet_sweep_and_identify_print_nothing(tmp_path, monkeypatch, capsys):
+def test_quiet_sweep_and_identify_print_nothing(aerovib_main, tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
     sweep = '[sweep]\nbackend = "serial"\n[[sweep.parameter]]\npath = "system.mass"\n'
     (tmp_path / "s.toml").write_text(MODEL + sweep + 'values = ["10 kg", "40 kg"]\n')
-    code, captured = run_main(monkeypatch, capsys, "sweep", "s.toml", "-q", "--out", "sw")
+    code, captured = aerovib_main("sweep", "s.toml", "-q", "--out", "sw")
     assert code == 0 and (captured.out, captured.err) == ("", ""), captured.err
     records = (tmp_path / "sw" / "sweep.jsonl").read_text().splitlines()
     assert len(records) == 2 and (tmp_path / "sw" / "report.html").exists()
     source = examples_dir() / "identify_decay"
     data = next(source.glob("*.csv"))
-    code, captured = run_main(
-        monkeypatch, capsys, "identify", "decay", str(data), "-q", "--out", "d"
-    )
+    code, captured = aerovib_main("identify", "decay", str(data), "-q", "--out", "d")
     assert code == 0 and (captured.out, captured.err) == ("", ""), captured.err
     assert (tmp_path / "d" / "results.json").exists()

@@ -91,14 +91,15 @@ def test_identify_frf_json(frf_csv, tmp_path):
     assert not (tmp_path / "out").exists()
 
 
-def test_bad_data_exits_2_with_one_line(tmp_path):
+def test_bad_data_exits_2_with_one_line(aerovib_main, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
     rows = "".join(f"{i},0\n" for i in range(1, 9))
     (tmp_path / "bad.csv").write_text("time,displacement\n0,1\n0.2,2\n0.1,3\n" + rows)
-    r = aerovib("identify", "decay", "bad.csv", "--out", "o", cwd=tmp_path)
-    assert r.returncode == 2
+    code, captured = aerovib_main("identify", "decay", "bad.csv", "--out", "o")
+    assert code == 2
     message = "time: must increase from sample to sample (sample 2: 0.1 after 0.2)"
-    assert r.stderr.strip() == f"bad.csv: {message}"
-    assert "Traceback" not in r.stderr and not (tmp_path / "o").exists()
+    assert captured.err.strip() == f"bad.csv: {message}"
+    assert "Traceback" not in captured.err and not (tmp_path / "o").exists()
 
 
 def _decay_text(t, x):

@@ -284,7 +284,7 @@ def _cli(*args: str, cwd) -> subprocess.CompletedProcess:
     )
 
 
-def test_the_new_keys_from_the_command_line(tmp_path):
+def test_the_new_keys_from_the_command_line(aerovib_main, tmp_path, monkeypatch):
     model = tmp_path / "column.toml"
     model.write_text(MODEL)
     r = _cli("run", str(model), "--out", str(tmp_path / "out"), cwd=tmp_path)
@@ -301,11 +301,12 @@ def test_the_new_keys_from_the_command_line(tmp_path):
         (bad, "[system].axial_force: a compression of 2e+06 N reaches the buckling load"),
         (coarse, "[analysis.0].elements: 1 element resolves 2 of the 3 modes asked for"),
     ):
-        for command in ("check", "run"):
-            r = _cli(command, str(path), cwd=tmp_path)
-            assert r.returncode == 2 and "Traceback" not in r.stderr
-            assert r.stderr.strip().startswith(f"{path}: {line}")
-            assert len(r.stderr.strip().splitlines()) == 1
+        for command in ("check", "run"):  # the messages: in this process
+            monkeypatch.chdir(tmp_path)
+            code, captured = aerovib_main(command, str(path))
+            assert code == 2 and "Traceback" not in captured.err
+            assert captured.err.strip().startswith(f"{path}: {line}")
+            assert len(captured.err.strip().splitlines()) == 1
 
 
 def test_response_on_a_foundation_under_tension_against_the_sine_series():

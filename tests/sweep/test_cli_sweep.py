@@ -21,7 +21,6 @@ from pathlib import Path
 import pytest
 
 import aerovib
-from aerovib import cli
 from aerovib.sweeps import read_records, spec_of
 from aerovib.sweeps.point import PointContext, evaluate
 
@@ -157,13 +156,6 @@ def test_sweep_writes_records_and_a_report(tmp_path):
     assert not [p for p in folder.rglob("*") if ".tmp" in p.name]
 
 
-def run_main(monkeypatch, capsys, *args):
-    monkeypatch.setattr(sys, "argv", ["aerovib", *args])
-    with pytest.raises(SystemExit) as info:
-        cli.main()
-    return info.value.code, capsys.readouterr()
-
-
 @pytest.mark.parametrize(
     ("change", "message"),
     [
@@ -180,38 +172,38 @@ def run_main(monkeypatch, capsys, *args):
     ],
 )
 def test_bad_input_exits_with_2_and_one_line_per_problem(
-    tmp_path, monkeypatch, capsys, change, message
+    aerovib_main, tmp_path, monkeypatch, capsys, change, message
 ):
     monkeypatch.chdir(tmp_path)
     (tmp_path / "m.toml").write_text(change(SMALL))
-    code, captured = run_main(monkeypatch, capsys, "sweep", "m.toml")
+    code, captured = aerovib_main("sweep", "m.toml")
     assert code == 2
     assert captured.err.strip().startswith(message)
     assert len(captured.err.strip().splitlines()) == 1
 
 
-def test_bad_backend_and_every_point_failing(tmp_path, monkeypatch, capsys):
+def test_bad_backend_and_every_point_failing(aerovib_main, tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
     (tmp_path / "m.toml").write_text(SMALL)
-    code, captured = run_main(monkeypatch, capsys, "sweep", "m.toml", "--backend", "gpu")
+    code, captured = aerovib_main("sweep", "m.toml", "--backend", "gpu")
     assert code == 2
     assert captured.err.strip() == (
         "m.toml: [sweep].backend: must be one of serial, processes, dask (got 'gpu')"
     )
     (tmp_path / "f.toml").write_text(SMALL.replace("values = [0.05, 0.2, 0.5]", "values = [-0.5]"))
-    code, captured = run_main(monkeypatch, capsys, "sweep", "f.toml", "--out", "f")
+    code, captured = aerovib_main("sweep", "f.toml", "--out", "f")
     assert code == 3
     assert "every point failed; the first: f.toml: [analysis.0]" in captured.err
     assert len(read_records(tmp_path / "f" / "sweep.jsonl")) == 12  # recorded all the same
 
 
-def test_check_and_run_tell_of_the_sweep(tmp_path, monkeypatch, capsys):
+def test_check_and_run_tell_of_the_sweep(aerovib_main, tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
     (tmp_path / "m.toml").write_text(SMALL)
-    code, captured = run_main(monkeypatch, capsys, "check", "m.toml")
+    code, captured = aerovib_main("check", "m.toml")
     assert code in (0, None)
     assert captured.out.strip() == "m.toml: ok (sdof system, 1 analysis, a sweep of 36 points)"
-    code, captured = run_main(monkeypatch, capsys, "run", "m.toml")
+    code, captured = aerovib_main("run", "m.toml")
     assert code in (0, None)
     assert "this model defines a [sweep]: run it with 'aerovib sweep m.toml'" in captured.out
 
@@ -304,27 +296,27 @@ def test_ctrl_c_stops_the_workers_and_keeps_every_finished_point(tmp_path):
     assert not (tmp_path / "out").exists()  # nothing started again elsewhere
 
 
-def test_a_finished_sweep_is_not_overwritten_without_overwrite(tmp_path, monkeypatch, capsys):
+def test_a_finished_sweep_is_not_overwritten_without_overwrite(
+    aerovib_main, tmp_path, monkeypatch, capsys
+):
     """Issue 22.9: re-running without --resume refuses instead of emptying the records."""
     monkeypatch.chdir(tmp_path)
     (tmp_path / "m.toml").write_text(SMALL.replace("Isolator map <b>", "[/bold red] map [/]"))
-    code, captured = run_main(monkeypatch, capsys, "sweep", "m.toml", "--out", "s")
+    code, captured = aerovib_main("sweep", "m.toml", "--out", "s")
     assert code in (0, None), captured.err
     assert "sweep of [/bold red] map [/]" in captured.out  # markup in the title: shown as text
     before = (tmp_path / "s" / "sweep.jsonl").read_bytes()
-    code, captured = run_main(monkeypatch, capsys, "sweep", "m.toml", "--out", "s")
+    code, captured = aerovib_main("sweep", "m.toml", "--out", "s")
     assert code == 2
     assert captured.err.strip() == (
         "m.toml: --out: s holds the records of a sweep: give --resume to compute only the "
         "points missing, or --overwrite to start again"
     )
     assert (tmp_path / "s" / "sweep.jsonl").read_bytes() == before
-    code, captured = run_main(monkeypatch, capsys, "sweep", "m.toml", "--out", "s", "--overwrite")
+    code, captured = aerovib_main("sweep", "m.toml", "--out", "s", "--overwrite")
     assert code in (0, None), captured.err
     assert len(read_records(tmp_path / "s")) == 36
-    code, captured = run_main(
-        monkeypatch, capsys, "sweep", "m.toml", "--out", "s", "--overwrite", "--resume"
-    )
+    code, captured = aerovib_main("sweep", "m.toml", "--out", "s", "--overwrite", "--resume")
     assert code == 2 and "give --resume (go on) or --overwrite (start again), not both" in (
         captured.err
     )
@@ -336,13 +328,13 @@ def free_port() -> int:
         return s.getsockname()[1]
 
 
-def test_an_unreachable_scheduler_fails_before_anything_is_written(tmp_path, monkeypatch, capsys):
+def test_an_unreachable_scheduler_fails_before_anything_is_written(
+    aerovib_main, tmp_path, monkeypatch, capsys
+):
     monkeypatch.chdir(tmp_path)
     (tmp_path / "m.toml").write_text(SMALL)
     address = f"tcp://127.0.0.1:{free_port()}"
-    code, captured = run_main(
-        monkeypatch, capsys, "sweep", "m.toml", "--scheduler", address, "--out", "s"
-    )
+    code, captured = aerovib_main("sweep", "m.toml", "--scheduler", address, "--out", "s")
     assert code == 2
     assert captured.err.strip() == (
         f"m.toml: [sweep].scheduler: cannot reach '{address}' (Connection refused)"
@@ -350,19 +342,19 @@ def test_an_unreachable_scheduler_fails_before_anything_is_written(tmp_path, mon
     assert not (tmp_path / "s").exists()
 
 
-def test_option_values_and_folders_are_checked_first(tmp_path, monkeypatch, capsys):
+def test_option_values_and_folders_are_checked_first(aerovib_main, tmp_path, monkeypatch, capsys):
     """--workers 0 is a rule, said as one; a sweep.jsonl that is a folder, or an --out that
     is a file, stops the sweep before it starts."""
     monkeypatch.chdir(tmp_path)
     (tmp_path / "m.toml").write_text(SMALL)
-    code, captured = run_main(monkeypatch, capsys, "sweep", "m.toml", "--workers", "0")
+    code, captured = aerovib_main("sweep", "m.toml", "--workers", "0")
     assert code == 2 and captured.err.strip() == "m.toml: --workers: must be at least 1 (got 0)"
     (tmp_path / "s" / "sweep.jsonl").mkdir(parents=True)
-    code, captured = run_main(monkeypatch, capsys, "sweep", "m.toml", "--out", "s")
+    code, captured = aerovib_main("sweep", "m.toml", "--out", "s")
     assert code == 2
     assert captured.err.strip() == "s/sweep.jsonl: is a folder, where the sweep's sweep.jsonl goes"
     (tmp_path / "f").write_text("a file")
-    code, captured = run_main(monkeypatch, capsys, "sweep", "m.toml", "--out", "f")
+    code, captured = aerovib_main("sweep", "m.toml", "--out", "f")
     assert code == 2 and captured.err.strip() == "f: is a file, where the sweep's folder goes"
 
 
