@@ -121,3 +121,35 @@ def test_the_one_pass_layout_gives_tight_layouts_margins():
             assert fig.get_layout_engine() is None  # no layout again at each save
     assert margins[1] == pytest.approx(margins[0], rel=1e-12, abs=1e-12)
     assert margins[0] != pytest.approx((0.125, 0.11, 0.9, 0.88))  # the layout moved them
+
+
+def test_log_axes_are_labelled_in_plain_text_with_superscripts():
+    """figures._plain_log_labels: a base-10 log axis's labels are plain text (10⁻¹, 2×10⁻¹,
+    −10²), as matplotlib's mathtext labels read, so that drawing parses no mathtext; a
+    linear axis and another base keep their labels."""
+    import matplotlib
+    from matplotlib.figure import Figure
+
+    from aerovib.report import figures
+
+    with matplotlib.rc_context(figures._RC):
+        fig = Figure(figsize=figures.FIGSIZE, dpi=figures.DPI)
+        log, short, other = fig.add_subplot(131), fig.add_subplot(132), fig.add_subplot(133)
+        log.loglog([1e-2, 1e3], [1e-1, 10.0])
+        short.semilogx([0.15, 0.45], [-3.0, 2.0])  # within a decade: minor labels 2×10⁻¹...
+        short.set_yscale("symlog")
+        other.semilogy([1.0, 100.0], [1.0, 1e4], base=2)
+        before = {id(a): type(a.yaxis.get_major_formatter()) for a in (short, other)}
+        figures._plain_log_labels(fig)
+        fig.canvas.draw()
+
+    def labels(axis):
+        return [t.get_text() for t in axis.get_ticklabels(which="both") if t.get_text()]
+
+    assert {"10⁻²", "10⁰", "10²"} <= set(labels(log.xaxis))
+    assert "10⁻¹" in labels(log.yaxis) and not any("$" in t for t in labels(log.yaxis))
+    assert {"2×10⁻¹", "3×10⁻¹", "4×10⁻¹"} <= set(labels(short.xaxis))
+    assert "−10⁰" in labels(short.yaxis)  # symlog: negative powers with a minus sign
+    assert type(short.yaxis.get_major_formatter()) is not before[id(short)]
+    assert type(other.yaxis.get_major_formatter()) is before[id(other)]  # base 2: as it was
+    assert all(t.startswith("$") for t in labels(other.yaxis))

@@ -29,6 +29,8 @@ one line, and the report shows that line where the figure would have been.
 
 from __future__ import annotations
 
+import copy
+import functools
 import io
 import re
 import warnings
@@ -152,6 +154,7 @@ def render(
                 ax = fig.add_subplot()
                 plotter(ax)
                 _thin_lines(fig)
+                _plain_log_labels(fig)
                 _tight_layout(fig)
                 svg = _svg(fig) if "svg" in formats else None
                 png = _png(fig) if "png" in formats else None
@@ -312,6 +315,65 @@ def _thin_lines(fig: Any) -> None:
             x, y = line.get_xdata(orig=False), line.get_ydata(orig=False)
             if len(x) > 2 * COLUMNS + 2:
                 line.set_data(*envelope(x, y))
+
+
+_SUPERSCRIPT = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
+_POWER = re.compile(r"\$\\mathdefault\{(-?)(?:([\d.]+)\\times)?10\^\{(-?\d+)\}\}\$")
+
+
+def _plain_log_labels(fig: Any) -> None:
+    """The tick labels of each base-10 log axis as plain text with superscripts (10³,
+    2×10⁻¹), not mathtext.
+
+    matplotlib's default log formatter writes each label as mathtext
+    (``$\\mathdefault{10^{3}}$``), parsed once per label and renderer: about 14 ms a label
+    with pyparsing, most of a log-log figure's drawing time. The plain labels look the same
+    (the figure font's superscript digits) and take a text layout each. A label the pattern
+    does not match (another base, a fractional exponent) is left as matplotlib writes it.
+    """
+    from matplotlib.ticker import LogFormatterSciNotation
+
+    for ax in fig.axes:
+        for axis in (ax.xaxis, ax.yaxis):
+            for formatter, use in (
+                (axis.get_major_formatter(), axis.set_major_formatter),
+                (axis.get_minor_formatter(), axis.set_minor_formatter),
+            ):
+                if type(formatter) is LogFormatterSciNotation and formatter._base == 10:
+                    plain = copy.copy(formatter)  # every setting kept: only its class changes
+                    plain.__class__ = _plain_formatter()
+                    use(plain)
+
+
+@functools.cache
+def _plain_formatter() -> type:
+    """matplotlib's log formatter, its powers of 10 written by :func:`_plain_power`."""
+    from matplotlib.ticker import LogFormatterSciNotation
+
+    class PlainLogFormatter(LogFormatterSciNotation):
+        def __call__(self, x: float, pos: int | None = None) -> str:
+            return _plain_power(super().__call__(x, pos))
+
+    return PlainLogFormatter
+
+
+def _plain_power(label: str) -> str:
+    r"""``$\mathdefault{10^{-2}}$`` -> ``10⁻²``, ``$\mathdefault{2\times10^{3}}$`` -> ``2×10³``
+    (a negative value with matplotlib's minus sign, U+2212); any other label unchanged.
+
+    >>> _plain_power(r"$\mathdefault{10^{-2}}$"), _plain_power(r"$\mathdefault{3\times10^{1}}$")
+    ('10⁻²', '3×10¹')
+    >>> _plain_power(r"$\mathdefault{-2.5\times10^{-1}}$")  # a symlog axis: a minus sign
+    '−2.5×10⁻¹'
+    >>> _plain_power(r"$\mathdefault{e^{2}}$"), _plain_power("")
+    ('$\\mathdefault{e^{2}}$', '')
+    """
+    match = _POWER.fullmatch(label)
+    if match is None:
+        return label
+    sign, factor, exponent = match.groups()
+    power = "10" + exponent.translate(_SUPERSCRIPT)
+    return ("\u2212" if sign else "") + (f"{factor}×{power}" if factor else power)
 
 
 def _tight_layout(fig: Any) -> None:
