@@ -209,7 +209,9 @@ def test_check_and_run_tell_of_the_sweep(aerovib_main, tmp_path, monkeypatch, ca
 
 
 @pytest.mark.parametrize("records_format", ["jsonl", "parquet"])
-def test_a_killed_sweep_loses_nothing_and_resumes_what_is_missing(tmp_path, records_format):
+def test_a_killed_sweep_loses_nothing_and_resumes_what_is_missing(
+    aerovib_main, tmp_path, monkeypatch, records_format
+):
     if records_format == "parquet":
         pytest.importorskip("pyarrow")
     (tmp_path / "slow.toml").write_text(SLOW)
@@ -241,10 +243,9 @@ def test_a_killed_sweep_loses_nothing_and_resumes_what_is_missing(tmp_path, reco
 
     # resumed without --format: in the format of the records there (and in this process:
     # what resumes is the same whichever backend computes the rest)
-    code, _, err = finish(
-        start("sweep", "slow.toml", "--resume", "--backend", "serial", cwd=tmp_path)
-    )
-    assert code == 0, err
+    monkeypatch.chdir(tmp_path)
+    code, captured = aerovib_main("sweep", "slow.toml", "--resume", "--backend", "serial")
+    assert code == 0, captured.err
     after = read_records(folder)
     if records_format == "jsonl":
         assert records.read_bytes().startswith(kept)  # what was written stays as it was
