@@ -112,14 +112,33 @@ class _Page(html.parser.HTMLParser):
                 self.links.append(value)
 
 
+_SVG = re.compile(r"<svg\b.*?</svg>", re.DOTALL)
+"""An inline SVG element: a report's figure (matplotlib's glyph and artist ids, and no href
+or src: its own references are ``xlink:href`` within it), or an icon of the theme."""
+
+
 @functools.cache
 def _parsed(path: Path) -> _Page:
+    """The page's ids and links, its inline SVG figures left out: most of a report's tags
+    (hundreds of thousands on the gallery's reports), none of them a link or a link's target."""
     page = _Page()
-    page.feed(path.read_text(encoding="utf-8"))
+    page.feed(_SVG.sub("<svg></svg>", path.read_text(encoding="utf-8")))
     return page
 
 
 EXTERNAL = ("http:", "https:", "mailto:", "data:", "javascript:", "tel:")
+
+
+@functools.cache
+def _target(folder: Path, path: str) -> Path:
+    """Where a relative link from a page in ``folder`` leads (each page of a folder links
+    to much the same places: the theme's navigation)."""
+    return (folder / path).resolve()
+
+
+@functools.cache
+def _kind(path: Path) -> str:
+    return "folder" if path.is_dir() else "file" if path.is_file() else "none"
 
 
 def test_internal_links_and_anchors_resolve(site):
@@ -133,14 +152,14 @@ def test_internal_links_and_anchors_resolve(site):
             if link.startswith(EXTERNAL) or link.startswith("//"):
                 continue
             parts = urlsplit(link)
-            target = (page.parent / unquote(parts.path)).resolve() if parts.path else page
+            target = _target(page.parent, unquote(parts.path)) if parts.path else page
             where = f"{page.relative_to(root)}: {link}"
             if not target.is_relative_to(root):
                 broken.append(f"{where} (outside the site)")
-            elif target.is_dir():
-                if not (target / "index.html").is_file():
+            elif _kind(target) == "folder":
+                if _kind(target / "index.html") != "file":
                     broken.append(f"{where} (a folder without index.html)")
-            elif not target.is_file():
+            elif _kind(target) != "file":
                 broken.append(f"{where} (no such file)")
             elif parts.fragment and target.suffix == ".html":
                 if unquote(parts.fragment) not in _parsed(target).ids:
