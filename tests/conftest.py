@@ -74,6 +74,17 @@ def kept_run(name: str):
     return gallery.kept_run(examples_dir() / f"{name}.toml", _package_digest())
 
 
+def kept_report(name: str) -> Path | None:
+    """The report.html of ``examples/NAME.toml`` that the last site build wrote (by
+    ``write_outputs(..., figure_formats="svg")``, as ``aerovib run --figures svg`` writes it),
+    where its kept run is the sources' own (:func:`kept_run`), else None."""
+    gallery = _gallery()
+    if gallery is None or kept_run(name) is None:
+        return None
+    report = gallery.EXTRA / gallery._files(name) / "report.html"
+    return report if report.is_file() else None
+
+
 @functools.cache
 def _run_shipped_example(name: str):
     from aerovib import run

@@ -99,16 +99,25 @@ def assert_fits(measured: dict, width: int, name: str) -> None:
 
 @pytest.fixture(scope="module")
 def reports(tmp_path_factory, shipped_example) -> dict[str, Path]:
-    """The report.html of each shipped example of :data:`EXAMPLES`, and of a small sweep
-    (the figures drawn once, as the SVG the page holds: no PNG files, which it does not
-    show)."""
+    """The report.html of each shipped example of :data:`EXAMPLES` (the one the site's
+    gallery wrote, where it is the sources' own: the same writer, with the figures as the
+    SVG the page holds), and of a small sweep; each copied into a folder of its own."""
+    import shutil
+
     import aerovib
+
+    from ..conftest import kept_report
 
     folder = tmp_path_factory.mktemp("reports")
     out = {}
     for name, example in EXAMPLES.items():
-        written = write_outputs(shipped_example(example), folder / name, figure_formats="svg")
-        out[name] = written["report.html"]
+        kept = kept_report(example)
+        if kept is None:
+            written = write_outputs(shipped_example(example), folder / name, figure_formats="svg")
+            out[name] = written["report.html"]
+        else:
+            (folder / name).mkdir()
+            out[name] = Path(shutil.copy(kept, folder / name / "report.html"))
     from aerovib.cli import examples_dir
 
     sweep = aerovib.sweep(
