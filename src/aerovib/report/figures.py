@@ -11,6 +11,9 @@ the curve is lowest and highest, in their order along it, and its first and last
 Each column's vertical span is drawn as before, every extreme exactly, and the SVG stays
 small.
 
+A base-10 log axis is labelled in plain text with superscripts (10⁻¹, 2×10⁻¹) instead of
+matplotlib's mathtext, which costs a parse per label (:func:`_plain_log_labels`).
+
 A plot may carry a ``figure_key`` attribute (a tuple; arrays in it compared by identity,
 else by value): two plots of equal keys draw the same picture, so a run's figures draw
 it once (:func:`render_figures`), the system's mode shapes and those of its ``modes``
