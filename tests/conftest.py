@@ -106,6 +106,13 @@ def shipped_example():
 
 
 @pytest.fixture(scope="session")
+def kept_example_report():
+    """``kept_example_report(name)``: :func:`kept_report`, the report the site's gallery
+    wrote for ``examples/NAME.toml`` on the sources' own run, or None."""
+    return kept_report
+
+
+@pytest.fixture(scope="session")
 def kept_example():
     """``kept_example(name)``: :func:`kept_run`, the run the site's gallery kept, or None."""
     return kept_run

@@ -98,7 +98,7 @@ def assert_fits(measured: dict, width: int, name: str) -> None:
 
 
 @pytest.fixture(scope="module")
-def reports(tmp_path_factory, shipped_example) -> dict[str, Path]:
+def reports(tmp_path_factory, shipped_example, kept_example_report) -> dict[str, Path]:
     """The report.html of each shipped example of :data:`EXAMPLES` (the one the site's
     gallery wrote, where it is the sources' own: the same writer, with the figures as the
     SVG the page holds), and of a small sweep; each copied into a folder of its own."""
@@ -106,12 +106,10 @@ def reports(tmp_path_factory, shipped_example) -> dict[str, Path]:
 
     import aerovib
 
-    from ..conftest import kept_report
-
     folder = tmp_path_factory.mktemp("reports")
     out = {}
     for name, example in EXAMPLES.items():
-        kept = kept_report(example)
+        kept = kept_example_report(example)
         if kept is None:
             written = write_outputs(shipped_example(example), folder / name, figure_formats="svg")
             out[name] = written["report.html"]
