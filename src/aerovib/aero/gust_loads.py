@@ -455,13 +455,14 @@ def _output_peaks(
     powers = [np.eye(n)]
     for _ in range(block):
         powers.append(phi @ powers[-1])
-    cp = np.stack([c @ p for p in powers[:block]])  # C Phi^i, i < L: (L, r, n)
+    within = np.stack(powers[:block])  # Phi^i, i < L: (L, n, n)
+    cp = c @ within  # C Phi^i: (L, r, n)
     h0, h1 = cp @ g0, cp @ g1  # Markov parameters (L, r)
     lower = np.arange(block)[:, None] > np.arange(block)[None, :]  # i > k
     lag = np.subtract.outer(np.arange(block), np.arange(block)) - 1  # i - 1 - k
     t0 = np.where(lower[..., None], h0[np.clip(lag, 0, None)], 0.0)  # (i, k, r)
     t1 = np.where(lower[..., None], h1[np.clip(lag, 0, None)], 0.0)
-    into = np.stack([powers[block - 1 - k] for k in range(block)])  # Phi^{L-1-k}: (L, n, n)
+    into = within[::-1]  # Phi^{L-1-k}, k < L
     w0, w1 = into @ g0, into @ g1  # (L, n)
     forcing = v @ w0 + du @ w1  # (count, blocks, n)
     starts = np.zeros((count, blocks, n))

@@ -615,7 +615,7 @@ class Pencil:
         products and M-norms of the generalized mode (benchmarks/bench_mdof_modal.py gives
         the figures). A unit M needs no scaling at all.
         The Lanczos basis is :func:`_lanczos_vectors` long. Called inside :meth:`_solve`'s
-        one BLAS thread.
+        thread limit (one BLAS thread below :data:`WIDE_LANCZOS` DOFs).
         """
         v0 = np.random.default_rng(0).standard_normal(self.n)
         ncv = _lanczos_vectors(count, self.n)

@@ -330,7 +330,8 @@ def _plain_log_labels(fig: Any) -> None:
 
     matplotlib's default log formatter writes each label as mathtext
     (``$\\mathdefault{10^{3}}$``), parsed once per label and renderer: about 14 ms a label
-    with pyparsing, most of a log-log figure's drawing time. The plain labels look the same
+    with pyparsing, a third or more of a log-log figure's drawing time (a 2,000-point FRF on
+    log-log axes: 0.56-0.76 s to 0.39-0.46 s as SVG and PNG). The plain labels look the same
     (the figure font's superscript digits) and take a text layout each. A label the pattern
     does not match (another base, a fractional exponent) is left as matplotlib writes it.
     """
