@@ -70,6 +70,17 @@ def test_cantilever_modes_1_to_100_to_1e_12():
     assert got[99] == pytest.approx(199 * math.pi / 2, rel=1e-15)
 
 
+def test_kept_roots_are_handed_out_as_copies():
+    # beta_roots keeps each search in the process; a caller that writes into its roots must
+    # not change what the next caller gets (cantilever, Blevins Table 8-1)
+    first = beta_roots(3, "clamped", "free", mu=0.25)
+    first[:] = 0.0
+    again = beta_roots(3, "clamped", "free", mu=0.25)
+    assert again is not first and np.all(again > 0)
+    np.testing.assert_array_equal(beta_roots(3)[:2], [beta_roots(2)[0], beta_roots(2)[1]])
+    assert beta_roots(3)[0] == pytest.approx(1.87510407, abs=5e-9)
+
+
 def test_frequencies_of_mode_1_and_100_to_1e_9():
     # omega_n = (beta_n L)^2 sqrt(EI / (m L^4))
     beam = Beam(length=2.0, youngs_modulus=70e9, second_moment=2e-7, mass_per_length=5.4)

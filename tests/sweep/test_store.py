@@ -176,6 +176,31 @@ def test_parts_are_written_whole_or_not_at_all_and_read_once(tmp_path):
     assert read_parts(tmp_path) == records
 
 
+def test_a_merge_while_reading_loses_nothing(tmp_path, monkeypatch):
+    # a reader (a user's read_records, a watching test) lists the parts of a running sweep;
+    # the sweep finishes and merges them before the reader opens the second: it reads
+    # again, from the merged part, every record (was: "is not a Parquet part", the part gone)
+    import aerovib.sweeps.store as store
+
+    records = [{"index": i, "parameters": {"m": float(i)}, "outputs": {"w": math.sqrt(i)},
+                "status": "ok", "error": None} for i in range(4)]  # fmt: skip
+    writer = ParquetWriter(tmp_path, ["m"], ["w"])
+    writer.append(records[:2])
+    writer.append(records[2:])
+    read_table = store.pyarrow_modules()[1].read_table
+    opened = []
+
+    def merge_after_the_first(path, *args, **kwargs):
+        opened.append(path.name)
+        if len(opened) == 2:
+            writer.finish(records)
+        return read_table(path, *args, **kwargs)
+
+    monkeypatch.setattr(pq, "read_table", merge_after_the_first)
+    assert read_parts(tmp_path) == records
+    assert opened == ["part-000000.parquet", "part-000001.parquet", "part-000002.parquet"]
+
+
 def test_a_part_that_is_not_one(tmp_path):
     (tmp_path / "part-000000.parquet").write_bytes(b"not parquet")
     with pytest.raises(ModelError, match=r"part-000000\.parquet: is not a Parquet part of sweep"):

@@ -39,6 +39,7 @@ than a half wave.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, replace
 from typing import Any
@@ -208,7 +209,14 @@ def beta_roots(
     >>> np.round(beta_roots(3), 8)  # cantilever, Blevins Table 8-1
     array([1.87510407, 4.69409113, 7.85475744])
     """
+    return _beta_roots(int(count), left, right, float(mu), float(eta)).copy()
 
+
+@functools.lru_cache(maxsize=256)
+def _beta_roots(count: int, left: str, right: str, mu: float, eta: float) -> np.ndarray:
+    """:func:`beta_roots`, kept per process: a model rebuilt (a wing's basis at each Mach
+    number, each point of a sweep) asks for the same roots again, and each search costs
+    about 64 bisection steps of small determinants."""
     # a grid much finer than the root spacing: geometric near 0, then pi/32 steps; each side
     # of SPLIT in its own basis (their characteristic functions differ by a factor)
     low = np.concatenate([np.geomspace(1e-6, 0.25, 40), np.arange(0.25, SPLIT, math.pi / 32)])

@@ -277,7 +277,21 @@ def read_parts(folder: Path, clean: bool = False) -> list[dict[str, Any]]:
     if clean and folder.is_dir():
         for stale in folder.glob(".part-*.parquet.tmp"):
             stale.unlink(missing_ok=True)
-    parts = _parts(folder)
+    for _ in range(READ_ATTEMPTS):
+        records = _read_listed(_parts(folder))
+        if records is not None:
+            return records
+    raise ModelError("parts keep vanishing while being read", file=str(folder))
+
+
+READ_ATTEMPTS = 10
+"""Listings of a folder of parts tried while a running sweep's merge removes parts."""
+
+
+def _read_listed(parts: list[tuple[int, Path]]) -> list[dict[str, Any]] | None:
+    """The records of ``parts``, or None when one of them was removed meanwhile: a sweep
+    that just finished merged its parts (:meth:`ParquetWriter.finish` writes the merged part
+    whole before it removes any), so a new listing holds every record."""
     if not parts:
         return []
     _, pq = pyarrow_modules()
@@ -286,6 +300,8 @@ def read_parts(folder: Path, clean: bool = False) -> list[dict[str, Any]]:
     for _, path in parts:
         try:
             found = table_to_records(pq.read_table(path))
+        except FileNotFoundError:
+            return None
         except Exception as error:  # pyarrow's own errors, or columns that are not ours
             text = f"is not a Parquet part of sweep records ({_first_line(error)})"
             raise ModelError(text, file=str(path)) from None
