@@ -1,5 +1,7 @@
 """Universal files through pyuff (aerovib.io.uff): round trips and units."""
 
+import os
+
 import numpy as np
 import pytest
 
@@ -51,6 +53,26 @@ def test_round_trip_of_nodes_modes_and_frfs(tmp_path):
     )
     assert np.array_equal(f.abscissa, w) and np.array_equal(f.ordinate, frf.ordinate)
     assert "dataset 164" in back.units
+
+
+@pytest.mark.skipif(not os.path.isdir("/proc/self/fd"), reason="needs /proc/self/fd (Linux)")
+def test_no_file_handle_is_left_open(tmp_path):
+    # pyuff's binary dataset 58 reopens the file in text mode and leaves that handle to
+    # Python: when write_uff and read_uff return, no descriptor of this process names the file
+    w = np.linspace(0.0, 100.0, 11)
+    frf = UffFunction(w, np.exp(-1j * w), 4, (1, 3), (1, 3), "receptance", "H11")
+    path = write_uff(tmp_path / "open.uff", node_ids=[1], node_coordinates=np.zeros((1, 3)),
+                     functions=[frf])  # fmt: skip
+    read_uff(path)
+
+    def named(fd: str) -> str:
+        try:
+            return os.readlink(f"/proc/self/fd/{fd}")
+        except OSError:  # the descriptor that listed the folder, closed since
+            return ""
+
+    held = [fd for fd in os.listdir("/proc/self/fd") if named(fd).startswith(str(tmp_path))]
+    assert not held
 
 
 def test_dataset_164_converts_to_si(tmp_path):

@@ -23,7 +23,6 @@ else as (x, y) pairs.
 from __future__ import annotations
 
 import contextlib
-import gc
 import os
 import warnings
 from collections.abc import Iterator
@@ -150,14 +149,13 @@ def _pyuff() -> Any:
 
 @contextlib.contextmanager
 def _pyuff_file_handles() -> Iterator[None]:
-    """pyuff 2.5 leaves the handles of its binary (58b) writes to the garbage collector:
-    collect them here, with their ResourceWarning silenced, so that they close now."""
+    """pyuff 2.5 leaves the text handle that its binary (58b) writes reopen unclosed: it
+    closes when pyuff's function returns (the last reference goes, in CPython), with a
+    ResourceWarning, silenced here. (A full ``gc.collect()`` here cost about 0.13 s in a
+    process holding many objects, as a test worker does, and found nothing left.)"""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", ResourceWarning)
-        try:
-            yield
-        finally:
-            gc.collect()
+        yield
 
 
 def read_uff(path: str | os.PathLike[str]) -> UffFile:
