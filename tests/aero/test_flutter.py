@@ -195,6 +195,22 @@ def test_vectorized_sweep_equals_continuation():
     assert fast.converged.all()
 
 
+@pytest.mark.parametrize("speed", [0.0, 1.3, 2.9, 4.4])
+def test_a_p_k_root_is_the_same_solved_alone(speed):
+    # the crossings are refined on their own mode only (aerovib.aero.crossings): that is
+    # exact because each root iterates on its own k and keeps its own shape; the hump
+    # section's three modes, from the still-air roots, at speeds up to past its flutter
+    from aerovib.aero.sweeps import _pk_from
+
+    system = hump_section().aeroelastic_system()
+    s0, v0 = 1j * system.still_air_modes()[0], system._reference_shapes()
+    every = _pk_from(system, speed, s0, v0, 1e-10, 100, True)
+    for j in range(system.n):
+        alone = _pk_from(system, speed, s0[j : j + 1], v0[j : j + 1], 1e-10, 100, True)
+        for all_modes, one in zip(every, alone, strict=True):
+            np.testing.assert_array_equal(one[0], all_modes[j])  # to the bit
+
+
 def test_any_coordinates_give_the_same_flutter():
     # x = T y: M' = T^T M T, K' = T^T K T, Q' = T^T Q T (a wing in modal coordinates, say)
     s = TypicalSection(**HP)

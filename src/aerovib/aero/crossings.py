@@ -109,17 +109,18 @@ def _refine(system, sweep, method, j, i, direction, tolerance, max_iterations, s
                 )
                 s, v = _take(lam, vec, _choose(lam, vec, mask, v_i[j][None], True))
                 return s[0], abs(s[0].imag) * b / speed if speed > 0 else np.inf, v[0]
+            # mode j alone: each root iterates on its own k, so the others would not change it
             s, v, k, _ = _pk_from(
                 system,
                 speed,
-                sweep.roots[i],
-                v_i,
+                sweep.roots[i][j : j + 1],
+                v_i[j : j + 1],
                 tolerance,
                 max_iterations,
                 True,
                 state,
             )
-            return s[j], k[j], v[j]
+            return s[0], k[0], v[0]
 
         def val(speed):
             s = root(speed)[0]
