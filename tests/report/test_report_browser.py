@@ -121,8 +121,8 @@ def reports(tmp_path_factory, shipped_example, kept_example_report) -> dict[str,
     sweep = aerovib.sweep(
         examples_dir() / "typical_section_flutter_map.toml",
         {
-            "system.x_theta": {"start": 0.0, "stop": 0.3, "num": 4},
-            "system.mu": {"start": 5, "stop": 80, "num": 3, "spacing": "log"},
+            "system.x_theta": {"start": 0.0, "stop": 0.3, "num": 3},  # a map: 3 x 2 points
+            "system.mu": {"start": 5, "stop": 80, "num": 2, "spacing": "log"},
         },
         backend="serial",
     )
