@@ -219,17 +219,21 @@ def test_a_killed_sweep_loses_nothing_and_resumes_what_is_missing(
     records = folder / "sweep.jsonl"
     watched = records if records_format == "jsonl" else folder
     args = ("--workers", "2", "--format", records_format)
-    process = start("sweep", "slow.toml", *args, cwd=tmp_path)
-    try:
-        wait_for_records(watched, 3, process)
-        os.kill(process.pid, signal.SIGKILL)  # a crash: no handler runs
-        process.wait(timeout=30)
-        deadline = time.monotonic() + 30
-        while session_alive(process.pid) and time.monotonic() < deadline:
-            time.sleep(0.05)  # its workers see their parent gone and exit
-        assert not session_alive(process.pid), "workers outlived the killed sweep"
-    finally:
-        finish(process)
+    for _ in range(3):  # a kill that lands after the last point (a starved poll) tests nothing
+        shutil.rmtree(tmp_path / "out", ignore_errors=True)
+        process = start("sweep", "slow.toml", *args, cwd=tmp_path)
+        try:
+            wait_for_records(watched, 3, process)
+            os.kill(process.pid, signal.SIGKILL)  # a crash: no handler runs
+            process.wait(timeout=30)
+            deadline = time.monotonic() + 30
+            while session_alive(process.pid) and time.monotonic() < deadline:
+                time.sleep(0.05)  # its workers see their parent gone and exit
+            assert not session_alive(process.pid), "workers outlived the killed sweep"
+        finally:
+            finish(process)
+        if len(read_records(folder)) < POINTS:
+            break
     if records_format == "jsonl":
         before = records.read_bytes()
         kept = before[: before.rfind(b"\n") + 1]
