@@ -267,12 +267,15 @@ class ParquetWriter:
 def read_parts(folder: Path, clean: bool = False) -> list[dict[str, Any]]:
     """The records of the Parquet parts in ``folder`` (each index once: the first part's).
 
-    ``clean`` removes the temporary files of a write that a crash interrupted.
+    ``clean`` removes the temporary files of a write that a crash interrupted. A part removed
+    while it is read (a running sweep that finishes merges its parts) means the folder is
+    read again.
 
     Raises
     ------
     ModelError
-        A part that is not a Parquet file of sweep records (naming it).
+        A part that is not a Parquet file of sweep records (naming it); parts still vanishing
+        after ``READ_ATTEMPTS`` readings.
     """
     if clean and folder.is_dir():
         for stale in folder.glob(".part-*.parquet.tmp"):
