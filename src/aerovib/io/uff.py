@@ -152,7 +152,7 @@ def _pyuff_file_handles() -> Iterator[None]:
     """pyuff 2.5 leaves the text handle that its binary (58b) writes reopen unclosed: it
     closes when pyuff's function returns (the last reference goes, in CPython), with a
     ResourceWarning, silenced here. (A full ``gc.collect()`` here cost about 0.13 s in a
-    process holding many objects, as a test worker does, and found nothing left.)"""
+    process holding many objects, as a test worker does, and found no file to close.)"""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", ResourceWarning)
         yield
