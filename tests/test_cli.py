@@ -160,9 +160,7 @@ def test_analysis_failure_exits_3(monkeypatch, capsys):
 HOSTILE = "[/bold red] \x1b]0;owned\x07 \x1b[2J\x9b31m [/] [x"
 
 
-def test_user_text_is_printed_escaped_and_never_as_markup(
-    aerovib_main, tmp_path, monkeypatch, capsys
-):
+def test_user_text_is_printed_escaped_and_never_as_markup(aerovib_main, tmp_path, monkeypatch):
     """Issue 22.6, 22.7: a title with terminal escapes and rich markup, in a model path that
     is markup too, is shown as text: no control character reaches the terminal and rich
     parses nothing."""
@@ -182,7 +180,7 @@ def test_user_text_is_printed_escaped_and_never_as_markup(
     assert code == 0 and captured.out.strip() == "[/x].toml: ok (sdof system, 1 analysis)"
 
 
-def test_values_in_errors_are_escaped(aerovib_main, tmp_path, monkeypatch, capsys):
+def test_values_in_errors_are_escaped(aerovib_main, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     (tmp_path / "m.toml").write_text(MODEL.replace('"10 kg"', '"\\u001b[2J10 kg"'))
     code, captured = aerovib_main("check", "m.toml")
@@ -190,7 +188,7 @@ def test_values_in_errors_are_escaped(aerovib_main, tmp_path, monkeypatch, capsy
     assert captured.err.startswith("m.toml: [system].mass: ") and "\\x1b[2J" in captured.err
 
 
-def test_allow_path_opens_a_folder_to_the_model(aerovib_main, tmp_path, monkeypatch, capsys):
+def test_allow_path_opens_a_folder_to_the_model(aerovib_main, tmp_path, monkeypatch):
     """Issue 22.5: a data file outside the model's folder needs --allow-path."""
     monkeypatch.chdir(tmp_path)
     (tmp_path / "data").mkdir()
@@ -210,7 +208,7 @@ def test_allow_path_opens_a_folder_to_the_model(aerovib_main, tmp_path, monkeypa
     assert code == 0, captured.err
 
 
-def test_examples_cannot_leave_their_folder(aerovib_main, tmp_path, monkeypatch, capsys):
+def test_examples_cannot_leave_their_folder(aerovib_main, tmp_path, monkeypatch):
     """Issue 22.5: only a shipped example is copied, never a path out of the folder."""
     monkeypatch.chdir(tmp_path)
     for name in ("../../pyproject", "../README.md", "/etc/passwd", "../examples/x"):
@@ -219,7 +217,7 @@ def test_examples_cannot_leave_their_folder(aerovib_main, tmp_path, monkeypatch,
     assert not (tmp_path / "c").exists()
 
 
-def test_wrong_output_places_are_one_line(aerovib_main, model, tmp_path, monkeypatch, capsys):
+def test_wrong_output_places_are_one_line(aerovib_main, model, tmp_path, monkeypatch):
     """Issue 22.8: --out a file, figures a file: exit 2 before running; a full disk: exit 1,
     one line, the old outputs kept."""
     monkeypatch.chdir(tmp_path)
@@ -248,7 +246,7 @@ def test_wrong_output_places_are_one_line(aerovib_main, model, tmp_path, monkeyp
     assert (tmp_path / "ok" / "results.json").read_bytes() == before
 
 
-def test_option_errors_are_one_line(aerovib_main, model, tmp_path, monkeypatch, capsys):
+def test_option_errors_are_one_line(aerovib_main, model, tmp_path, monkeypatch):
     """Issue 22.16: --cycles 0, a bad --figures, an unknown option: one line, exit 2."""
     monkeypatch.chdir(tmp_path)
     (tmp_path / "d.csv").write_text("time,displacement\n0,1\n1,0.5\n")
@@ -279,7 +277,7 @@ def test_option_errors_are_one_line(aerovib_main, model, tmp_path, monkeypatch, 
         assert len(captured.err.strip().splitlines()) == 1 and "╭" not in captured.err
 
 
-def test_figures_none_writes_no_figures(aerovib_main, model, tmp_path, monkeypatch, capsys):
+def test_figures_none_writes_no_figures(aerovib_main, model, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     code, captured = aerovib_main("run", "machine.toml", "--figures", "none")
     assert code == 0, captured.err
@@ -306,7 +304,7 @@ def test_figures_none_writes_no_figures(aerovib_main, model, tmp_path, monkeypat
     ],
 )
 def test_check_without_typer_answers_as_typer_does(
-    aerovib_main, tmp_path, monkeypatch, capsys, plain, parsed
+    aerovib_main, tmp_path, monkeypatch, plain, parsed
 ):
     """``aerovib check`` in its plain form skips the command-line parser (aerovib.cli); the
     same command line written so that only typer reads it (``--``, ``--opt=value``) gives the
@@ -341,7 +339,7 @@ COMMANDS = [
 ]
 
 
-def test_help_keeps_brackets_shows_no_bool_and_offers_completion(aerovib_main, monkeypatch, capsys):
+def test_help_keeps_brackets_shows_no_bool_and_offers_completion(aerovib_main):
     """Issue 17: rich markup ate "[sweep]" and "[s]"; every flag showed <bool>; completion
     was off."""
     helps = {}
@@ -373,9 +371,7 @@ def test_show_completion_prints_a_completion_script(tmp_path):
 TWO = MODEL + '[[analysis]]\nkind = "harmonic"\nfrequency = "10 rad/s"\nforce_amplitude = "1 N"\n'
 
 
-def test_run_says_each_analysis_as_it_finishes_numbered_from_1(
-    aerovib_main, tmp_path, monkeypatch, capsys
-):
+def test_run_says_each_analysis_as_it_finishes_numbered_from_1(aerovib_main, tmp_path, monkeypatch):
     """A line per analysis on stderr, named as in the report ("1. free"); the summary tables
     use the same names."""
     monkeypatch.chdir(tmp_path)
@@ -389,7 +385,7 @@ def test_run_says_each_analysis_as_it_finishes_numbered_from_1(
     assert "analysis 0" not in captured.out
 
 
-def test_quiet_prints_nothing_but_errors(aerovib_main, tmp_path, monkeypatch, capsys):
+def test_quiet_prints_nothing_but_errors(aerovib_main, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     (tmp_path / "two.toml").write_text(TWO)
     code, captured = aerovib_main("run", "two.toml", "--quiet", "--out", "o")
@@ -432,7 +428,7 @@ def test_check_takes_several_files_and_stdin(aerovib_main, tmp_path, monkeypatch
 
 
 def test_check_of_stdin_names_it_and_refuses_what_is_not_a_model(
-    aerovib_main, tmp_path, monkeypatch, capsys
+    aerovib_main, tmp_path, monkeypatch
 ):
     import io
 
@@ -520,7 +516,7 @@ def test_set_is_recorded_in_the_model_text():
     ],
 )
 def test_a_bad_override_is_one_line_exit_2_and_nothing_written(
-    aerovib_main, override, line, tmp_path, monkeypatch, capsys
+    aerovib_main, override, line, tmp_path, monkeypatch
 ):
     monkeypatch.chdir(tmp_path)
     (tmp_path / "m.toml").write_text(MODEL)
@@ -553,7 +549,7 @@ def test_json_names_the_arrays_file_by_its_path(model, tmp_path):
     }
 
 
-def test_examples_as_json_and_by_kind(aerovib_main, monkeypatch, capsys):
+def test_examples_as_json_and_by_kind(aerovib_main):
     code, captured = aerovib_main("examples", "--json")
     assert code == 0
     listed = json.loads(captured.out)
@@ -747,7 +743,7 @@ def test_the_schema_refuses_what_check_refuses(file_schema, change, complaint):
     assert any(complaint in line for line in found), found
 
 
-def test_quiet_sweep_and_identify_print_nothing(aerovib_main, tmp_path, monkeypatch, capsys):
+def test_quiet_sweep_and_identify_print_nothing(aerovib_main, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     sweep = '[sweep]\nbackend = "serial"\n[[sweep.parameter]]\npath = "system.mass"\n'
     (tmp_path / "s.toml").write_text(MODEL + sweep + 'values = ["10 kg", "40 kg"]\n')

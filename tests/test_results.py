@@ -23,9 +23,7 @@ def element_by_element(x):
         return element_by_element(x.tolist())
     if isinstance(x, list):
         return [element_by_element(v) for v in x]
-    if isinstance(x, bool):
-        return x
-    if isinstance(x, int):
+    if isinstance(x, bool | int):
         return x
     if isinstance(x, complex):
         return [element_by_element(x.real), element_by_element(x.imag)]

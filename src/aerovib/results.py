@@ -109,8 +109,10 @@ def jsonable(obj: Any, path: str = "", arrays: dict[str, np.ndarray] | None = No
             return {"npz": "arrays.npz", "name": path, "shape": list(obj.shape)}
         if obj.dtype.kind == "c":
             obj = np.stack([obj.real, obj.imag], axis=-1)
-        if obj.dtype.kind == "f" and not np.isfinite(obj).all():
-            obj = np.where(np.isfinite(obj), obj, None)  # inf and nan: null
+        if obj.dtype.kind == "f":
+            finite = np.isfinite(obj)
+            if not finite.all():
+                obj = np.where(finite, obj, None)  # inf and nan: null
         return obj.tolist()  # Python bools, ints and floats (and None), as below, at C speed
     if isinstance(obj, list | tuple):
         return [jsonable(v, _sub(path, str(i)), arrays) for i, v in enumerate(obj)]

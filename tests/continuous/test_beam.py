@@ -77,7 +77,7 @@ def test_kept_roots_are_handed_out_as_copies():
     first[:] = 0.0
     again = beta_roots(3, "clamped", "free", mu=0.25)
     assert again is not first and np.all(again > 0)
-    np.testing.assert_array_equal(beta_roots(3)[:2], [beta_roots(2)[0], beta_roots(2)[1]])
+    np.testing.assert_array_equal(beta_roots(3)[:2], beta_roots(2))
     assert beta_roots(3)[0] == pytest.approx(1.87510407, abs=5e-9)
 
 

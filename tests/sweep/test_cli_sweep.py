@@ -172,7 +172,7 @@ def test_sweep_writes_records_and_a_report(tmp_path):
     ],
 )
 def test_bad_input_exits_with_2_and_one_line_per_problem(
-    aerovib_main, tmp_path, monkeypatch, capsys, change, message
+    aerovib_main, tmp_path, monkeypatch, change, message
 ):
     monkeypatch.chdir(tmp_path)
     (tmp_path / "m.toml").write_text(change(SMALL))
@@ -182,7 +182,7 @@ def test_bad_input_exits_with_2_and_one_line_per_problem(
     assert len(captured.err.strip().splitlines()) == 1
 
 
-def test_bad_backend_and_every_point_failing(aerovib_main, tmp_path, monkeypatch, capsys):
+def test_bad_backend_and_every_point_failing(aerovib_main, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     (tmp_path / "m.toml").write_text(SMALL)
     code, captured = aerovib_main("sweep", "m.toml", "--backend", "gpu")
@@ -197,7 +197,7 @@ def test_bad_backend_and_every_point_failing(aerovib_main, tmp_path, monkeypatch
     assert len(read_records(tmp_path / "f" / "sweep.jsonl")) == 12  # recorded all the same
 
 
-def test_check_and_run_tell_of_the_sweep(aerovib_main, tmp_path, monkeypatch, capsys):
+def test_check_and_run_tell_of_the_sweep(aerovib_main, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     (tmp_path / "m.toml").write_text(SMALL)
     code, captured = aerovib_main("check", "m.toml")
@@ -232,7 +232,8 @@ def test_a_killed_sweep_loses_nothing_and_resumes_what_is_missing(
             assert not session_alive(process.pid), "workers outlived the killed sweep"
         finally:
             finish(process)
-        if len(read_records(folder)) < POINTS:
+        done = read_records(folder)  # every part whole: each one reads
+        if len(done) < POINTS:
             break
     if records_format == "jsonl":
         before = records.read_bytes()
@@ -241,7 +242,6 @@ def test_a_killed_sweep_loses_nothing_and_resumes_what_is_missing(
         assert not records.exists()
         parts = sorted((folder / "records").glob("part-*.parquet"))
         assert parts, "no part written before the kill"
-    done = read_records(folder)  # every part whole: each one reads
     assert 3 <= len(done) < POINTS, "the kill came too late to test anything"
     assert len({r["index"] for r in done}) == len(done)
 
@@ -301,9 +301,7 @@ def test_ctrl_c_stops_the_workers_and_keeps_every_finished_point(tmp_path):
     assert not (tmp_path / "out").exists()  # nothing started again elsewhere
 
 
-def test_a_finished_sweep_is_not_overwritten_without_overwrite(
-    aerovib_main, tmp_path, monkeypatch, capsys
-):
+def test_a_finished_sweep_is_not_overwritten_without_overwrite(aerovib_main, tmp_path, monkeypatch):
     """Issue 22.9: re-running without --resume refuses instead of emptying the records."""
     monkeypatch.chdir(tmp_path)
     (tmp_path / "m.toml").write_text(SMALL.replace("Isolator map <b>", "[/bold red] map [/]"))
@@ -334,7 +332,7 @@ def free_port() -> int:
 
 
 def test_an_unreachable_scheduler_fails_before_anything_is_written(
-    aerovib_main, tmp_path, monkeypatch, capsys
+    aerovib_main, tmp_path, monkeypatch
 ):
     monkeypatch.chdir(tmp_path)
     (tmp_path / "m.toml").write_text(SMALL)
@@ -347,7 +345,7 @@ def test_an_unreachable_scheduler_fails_before_anything_is_written(
     assert not (tmp_path / "s").exists()
 
 
-def test_option_values_and_folders_are_checked_first(aerovib_main, tmp_path, monkeypatch, capsys):
+def test_option_values_and_folders_are_checked_first(aerovib_main, tmp_path, monkeypatch):
     """--workers 0 is a rule, said as one; a sweep.jsonl that is a folder, or an --out that
     is a file, stops the sweep before it starts."""
     monkeypatch.chdir(tmp_path)

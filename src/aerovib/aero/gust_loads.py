@@ -459,9 +459,9 @@ def _output_peaks(
     cp = c @ within  # C Phi^i: (L, r, n)
     h0, h1 = cp @ g0, cp @ g1  # Markov parameters (L, r)
     lower = np.arange(block)[:, None] > np.arange(block)[None, :]  # i > k
-    lag = np.subtract.outer(np.arange(block), np.arange(block)) - 1  # i - 1 - k
-    t0 = np.where(lower[..., None], h0[np.clip(lag, 0, None)], 0.0)  # (i, k, r)
-    t1 = np.where(lower[..., None], h1[np.clip(lag, 0, None)], 0.0)
+    lag = np.clip(np.subtract.outer(np.arange(block), np.arange(block)) - 1, 0, None)  # i-1-k
+    t0 = np.where(lower[..., None], h0[lag], 0.0)  # (i, k, r)
+    t1 = np.where(lower[..., None], h1[lag], 0.0)
     into = within[::-1]  # Phi^{L-1-k}, k < L
     w0, w1 = into @ g0, into @ g1  # (L, n)
     forcing = v @ w0 + du @ w1  # (count, blocks, n)

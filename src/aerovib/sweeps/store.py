@@ -264,6 +264,10 @@ class ParquetWriter:
         pass
 
 
+READ_ATTEMPTS = 10
+"""Listings of a folder of parts tried while a running sweep's merge removes parts."""
+
+
 def read_parts(folder: Path, clean: bool = False) -> list[dict[str, Any]]:
     """The records of the Parquet parts in ``folder`` (each index once: the first part's).
 
@@ -285,10 +289,6 @@ def read_parts(folder: Path, clean: bool = False) -> list[dict[str, Any]]:
         if records is not None:
             return records
     raise ModelError("parts keep vanishing while being read", file=str(folder))
-
-
-READ_ATTEMPTS = 10
-"""Listings of a folder of parts tried while a running sweep's merge removes parts."""
 
 
 def _read_listed(parts: list[tuple[int, Path]]) -> list[dict[str, Any]] | None:
