@@ -12,13 +12,20 @@ EXTRAS   := $(shell $(PYTHON) -c "import tomllib; print(','.join(tomllib.load(op
 
 install: $(STAMP)
 
-# compiled once here, on every core and without the packages' own tests (pip would compile
-# every file on one core; left to first use, the site's and the suite's processes, starting
-# together, would each compile the same modules)
+# installed by uv, which resolves and downloads in parallel (pip spends most of a minute
+# resolving the extras); pip where uv cannot be had. Compiled once here, on every core and
+# without the packages' own tests (left to first use, the site's and the suite's processes,
+# starting together, would each compile the same modules)
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet --no-compile --upgrade pip
-	$(BIN)/python -m pip install --quiet --no-compile -e '.[$(EXTRAS)]'
+	@if $(BIN)/python -m pip install --quiet uv; then \
+	  echo "$(BIN)/uv pip install -e '.[$(EXTRAS)]'"; \
+	  $(BIN)/uv pip install --quiet --python $(BIN)/python -e '.[$(EXTRAS)]'; \
+	else \
+	  echo "uv could not be installed: installing with pip"; \
+	  $(BIN)/python -m pip install --quiet --no-compile --upgrade pip && \
+	  $(BIN)/python -m pip install --quiet --no-compile -e '.[$(EXTRAS)]'; \
+	fi
 	$(BIN)/python -m compileall -q -j 0 -x '/tests?/' $(VENV)/lib src >/dev/null
 	touch $(STAMP)
 

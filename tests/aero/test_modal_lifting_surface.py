@@ -260,8 +260,11 @@ def test_divergence_falls_with_forward_sweep():
 
 def test_mode_set_example_is_the_inline_plate(shipped_example, surface):
     """examples/plate_wing_modes.toml (the plate's modes in an NPZ, a planform table) gives
-    the inline plate's flutter point to the last bit."""
+    the inline plate's flutter point. The NPZ's modes were solved once, on one machine; the
+    inline plate's are solved here, and BLAS kernels differ between CPUs in the last bits
+    (6e-13 relative seen in the flutter speed between an Intel and an AMD EPYC machine), so
+    the two agree to 1e-10, not bit for bit."""
     filed = shipped_example("plate_wing_modes").analyses[0].result
     inline = surface.flutter(speed_min=5.0, speed_max=150.0, points=41)
-    assert filed.flutter_speed == inline.flutter_speed
-    assert filed.flutter_frequency_rad_s == inline.flutter_frequency_rad_s
+    assert filed.flutter_speed == pytest.approx(inline.flutter_speed, rel=1e-10)
+    assert filed.flutter_frequency_rad_s == pytest.approx(inline.flutter_frequency_rad_s, rel=1e-10)
