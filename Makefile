@@ -13,9 +13,10 @@ EXTRAS   := $(shell $(PYTHON) -c "import tomllib; print(','.join(tomllib.load(op
 install: $(STAMP)
 
 # installed by uv, which resolves and downloads in parallel (pip spends most of a minute
-# resolving the extras); pip where uv cannot be had. Compiled once here, on every core and
-# without the packages' own tests (left to first use, the site's and the suite's processes,
-# starting together, would each compile the same modules)
+# resolving the extras); pip where uv cannot be had. Compiled once here, on every core, but
+# for the packages' own tests and the packages that neither the site nor the suite imports
+# (pip, setuptools, debugpy, jedi, prompt_toolkit): left to first use, the site's and the
+# suite's processes, starting together, would each compile the same modules
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	@if $(BIN)/python -m pip install --quiet uv; then \
@@ -26,7 +27,7 @@ $(STAMP): pyproject.toml
 	  $(BIN)/python -m pip install --quiet --no-compile --upgrade pip && \
 	  $(BIN)/python -m pip install --quiet --no-compile -e '.[$(EXTRAS)]'; \
 	fi
-	$(BIN)/python -m compileall -q -j 0 -x '/tests?/' $(VENV)/lib src >/dev/null
+	$(BIN)/python -m compileall -q -j 0 -x '/tests?/|/site-packages/(pip|setuptools|debugpy|jedi|prompt_toolkit)/' $(VENV)/lib src >/dev/null
 	touch $(STAMP)
 
 # Headless Chromium for the browser tests: Debian's package, installed where we may (root
@@ -52,7 +53,10 @@ CACHE   := PYTHONDONTWRITEBYTECODE=
 # several times slower on small matrices)
 RUN_ENV := OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1 $(CACHE)
 
-test: install browser docs
+# Chromium's install (mostly download and unpacking) runs beside aerovib's install and the
+# site's build, in a second job
+test:
+	@$(MAKE) --no-print-directory -j2 browser docs
 	AEROVIB_SITE=$(SITE) $(RUN_ENV) $(BIN)/python -m pytest -q -n auto --dist loadgroup --durations=15
 
 # every benchmark against its baseline (under 10 min on 2 quiet cores); bench-quick runs each
