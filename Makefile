@@ -15,7 +15,7 @@ install: $(STAMP)
 # installed by uv, which resolves and downloads in parallel (pip spends most of a minute
 # resolving the extras); pip where uv cannot be had. Compiled once here, on every core, but
 # for the packages' own tests and the packages that neither the site nor the suite imports
-# (pip, setuptools, debugpy, jedi, prompt_toolkit): left to first use, the site's and the
+# (pip, setuptools, jedi, prompt_toolkit): left to first use, the site's and the
 # suite's processes, starting together, would each compile the same modules
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -27,7 +27,7 @@ $(STAMP): pyproject.toml
 	  $(BIN)/python -m pip install --quiet --no-compile --upgrade pip && \
 	  $(BIN)/python -m pip install --quiet --no-compile -e '.[$(EXTRAS)]'; \
 	fi
-	$(BIN)/python -m compileall -q -j 0 -x '/tests?/|/site-packages/(pip|setuptools|debugpy|jedi|prompt_toolkit)/' $(VENV)/lib src >/dev/null
+	$(BIN)/python -m compileall -q -j 0 -x '/tests?/|/site-packages/(pip|setuptools|jedi|prompt_toolkit)/' $(VENV)/lib src >/dev/null
 	touch $(STAMP)
 
 # Headless Chromium for the browser tests: Debian's package, installed where we may (root
