@@ -72,12 +72,12 @@ verify: install
 	$(BIN)/python -m aerovib.verification --write docs/verification.md
 
 lint: install
-	$(BIN)/ruff check src tests benchmarks
-	$(BIN)/ruff format --check src tests benchmarks
+	$(BIN)/ruff check src tests benchmarks docs/conf.py docs/_ext
+	$(BIN)/ruff format --check src tests benchmarks docs/conf.py docs/_ext
 
 format: install
-	$(BIN)/ruff format src tests benchmarks
-	$(BIN)/ruff check --fix src tests benchmarks
+	$(BIN)/ruff format src tests benchmarks docs/conf.py docs/_ext
+	$(BIN)/ruff check --fix src tests benchmarks docs/conf.py docs/_ext
 
 # the documentation site (docs/_build/html): Sphinx with warnings as errors; its examples and
 # notebooks run again when aerovib's sources change (`make test` builds it first, and its

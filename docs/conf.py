@@ -30,6 +30,7 @@ extensions = [
     "sphinx.ext.intersphinx",
     "sphinx_copybutton",
     "aerovib_api",
+    "aerovib_notebooks",
 ]
 
 exclude_patterns = ["_build", "**.ipynb_checkpoints", "README.md"]
