@@ -18,10 +18,11 @@ import pytest
 import scipy.integrate
 import scipy.linalg
 import scipy.optimize
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from aerovib import SDOF, AnalysisError, ModelError, loads, run
+from aerovib.numerics.oscillator import harmonic_from_rest
 from aerovib.sdof.forced import (
     harmonic_response,
     magnification_factor,
@@ -268,6 +269,60 @@ def test_response_is_continuous_through_undamped_resonance(offset):
     np.testing.assert_allclose(near.displacement[::30], ref[0], rtol=0, atol=1e-11 * scale)
 
 
+@pytest.mark.parametrize("zeta", [0.0, 0.3, 1 - 1e-9, 1.0, 1 + 1e-9, 3.0, 50.0])
+@pytest.mark.parametrize("r", [1e-3, 0.5, 1.0, 2.0, 10.0])
+def test_forced_response_from_rest_for_every_damping_class(zeta, r):
+    """harmonic_from_rest: F_s sin wt + F_c cos wt from rest, against the matrix exponential
+    of the state equations (expm_forced), through resonance and critical damping, to 1e-9
+    of the largest value: scipy's expm is itself 1e-11 off at w t = 630 (zeta = 3, r = 10,
+    against mpmath below)."""
+    m, k = 2.0, 800.0
+    c, w = 2 * zeta * math.sqrt(k * m), r * 20.0
+    t = np.linspace(0.0, 10 * 2 * math.pi / min(w, 20.0) if r > 0.01 else 5.0, 201)
+    x, v = harmonic_from_rest(m, c, k, 3.0 + 1.5j, w, t)
+    ref = expm_forced(m, c, k, 3.0, 1.5, w, 0.0, 0.0, t)
+    np.testing.assert_allclose(x, ref[0], rtol=0, atol=1e-9 * np.abs(ref[0]).max())
+    np.testing.assert_allclose(v, ref[1], rtol=0, atol=1e-9 * np.abs(ref[1]).max())
+
+
+def test_forced_response_from_rest_to_round_off():
+    """The case where scipy's expm is least accurate, against a 40-digit matrix exponential
+    (mpmath): within 1e-12 of the largest value (3e-14 and 7e-14 seen)."""
+    mp = pytest.importorskip("mpmath")
+    m, k, c, w = 2.0, 800.0, 2 * 3.0 * math.sqrt(1600.0), 200.0
+    t = np.linspace(0.0, 10 * 2 * math.pi / 20.0, 21)
+    x, v = harmonic_from_rest(m, c, k, 3.0 + 1.5j, w, t)
+    a = mp.matrix([[0, 1, 0, 0], [-k / m, -c / m, 3.0 / m, 1.5 / m], [0, 0, 0, w], [0, 0, -w, 0]])
+    with mp.workdps(40):
+        ref = np.array(
+            [[float(e) for e in (mp.expm(a * ti) * mp.matrix([0, 0, 0, 1]))[:2]] for ti in t]
+        ).T
+    np.testing.assert_allclose(x, ref[0], rtol=0, atol=1e-12 * np.abs(ref[0]).max())
+    np.testing.assert_allclose(v, ref[1], rtol=0, atol=1e-12 * np.abs(ref[1]).max())
+
+
+@pytest.mark.parametrize("zeta", [1e-300, 1e-12, 1e-9, 1e-6])
+@pytest.mark.parametrize("r", [1.0, 1 - 1e-9, 1 + 1e-5])
+def test_light_damping_near_resonance_keeps_every_digit(zeta, r):
+    """With zeta -> 0 the steady amplitude F0 / (2 zeta k) dwarfs the response of the first
+    periods, which tends to the undamped growth (F0 / 2k)(sin w_n t - w_n t cos w_n t) (Rao
+    section 3.3). Split into steady state and transient, the two cancel: at zeta = 1e-12 only
+    about 5 digits were left, at 1e-300 the steady state overflowed. Against the matrix
+    exponential of the state equations (expm_forced), to 1e-10 of the amplitude (1.4e-13 seen)."""
+    s = SDOF(mass=1.0, stiffness=100.0, damping_ratio=zeta)
+    res = s.harmonic(
+        force_amplitude=1.0, frequency=10.0 * r, duration=3.0, initial_velocity=0.1, points=301
+    )
+    ref = expm_forced(1.0, s.c, 100.0, 1.0, 0.0, 10.0 * r, 0.0, 0.1, res.time)
+    scale = np.abs(ref[0]).max()
+    np.testing.assert_allclose(res.displacement, ref[0], rtol=0, atol=1e-10 * scale)
+    np.testing.assert_allclose(res.velocity, ref[1], rtol=0, atol=1e-10 * scale * 10.0)
+    if zeta <= 1e-12 and r == 1.0:  # the damping changes it by zeta w_n t <= 3e-11 (1.4e-11 seen)
+        t = res.time
+        undamped = 0.01 / 2 * (np.sin(10 * t) - 10 * t * np.cos(10 * t)) + 0.01 * np.sin(10 * t)
+        np.testing.assert_allclose(res.displacement, undamped, rtol=0, atol=1e-9 * scale)
+
+
 # -- total response solves the equation of motion ------------------------------------------
 EXCITATION = st.sampled_from(["force", "base", "unbalance"])
 
@@ -282,6 +337,9 @@ EXCITATION = st.sampled_from(["force", "base", "unbalance"])
     v0=st.floats(-1, 1),
     kind=EXCITATION,
 )
+# every sample near a zero of the free response (found by hypothesis, failed with the
+# samples' largest value as the scale)
+@example(m=17.75, k=10.0, zeta=0.0, ratio=0.05, x0=0.0, v0=1.0, kind="unbalance")
 def test_total_response_solves_the_equation_of_motion(m, k, zeta, ratio, x0, v0, kind):
     """x(t) equals the exact matrix exponential of the forced state equations, from x0, v0."""
     system = SDOF(mass=m, stiffness=k, damping_ratio=zeta)
@@ -304,7 +362,10 @@ def test_total_response_solves_the_equation_of_motion(m, k, zeta, ratio, x0, v0,
         "unbalance": (size * w * w, 0.0),
     }[kind]
     ref = expm_forced(m, c, k, fs, fc, w, x0, v0, res.time)
-    scale = np.abs(ref[0]).max() + 1e-300
+    # the response's amplitude, from 8 points a natural period: the 9 samples can all fall
+    # near its zeros (w = wn / 20: 7.5 periods apart), and round-off scales with the amplitude
+    dense = np.linspace(0.0, res.time[-1], 8 * math.ceil(res.time[-1] * wn / (2 * math.pi)) + 1)
+    scale = np.abs(expm_forced(m, c, k, fs, fc, w, x0, v0, dense)[0]).max() + 1e-300
     np.testing.assert_allclose(
         res.displacement, ref[0], rtol=0, atol=1e-8 * scale
     )  # expm reference: ~1e-9 of the amplitude

@@ -14,6 +14,27 @@ beta), C = 1, S = t at beta^2 = 0 (critical), and C = cosh(mu t), S = sinh(mu t)
 beta^2 = -mu^2 < 0 (overdamped). S is evaluated as ``t * sinc`` and through ``expm1``, so
 the curve is continuous and exact through zeta = 1: no division by omega_d or by the
 difference of the roots, and no overflow of cosh.
+
+Harmonic forcing from rest. With s1, s2 the roots of m s^2 + c s + k and a = i omega, the
+response of m x'' + c x' + k x = Im(F e^{i omega t}) (F = F_s + i F_c for F_s sin + F_c
+cos) from x(0) = x'(0) = 0 is Duhamel's integral of the impulse response
+h = (e^{s1 t} - e^{s2 t}) / (m (s1 - s2)), which is a divided difference of z -> e^{z t}
+(de Boor, *A Practical Guide to Splines*, chapter I; Higham, *Functions of Matrices*,
+section 10.4 for the exponential):
+
+.. math::
+
+    x(t) = \operatorname{Im} \frac{F}{m}\, e[a, s_1, s_2](t),\qquad
+    v(t) = \operatorname{Im} \frac{F}{m}\, \big(a\, e[a, s_1, s_2](t) + e[s_1, s_2](t)\big)
+
+(the velocity by Leibniz's rule for the divided differences of z e^{z t}). Each first
+difference is e^{h t}\, t\, \varphi_1((l - h) t), h the node of the larger real part,
+\varphi_1(z) = (e^z - 1)/z through ``expm1``; the second divides by the two nodes farthest
+apart. So no 1 - r^2 and no 1/zeta appears: the form is exact through resonance at any
+damping, down to none (where it is the growing solution (F_0/2k)(sin omega_n t - omega_n t
+cos omega_n t), Rao section 3.3), and through zeta = 1. The usual split into the steady
+state and a free response that cancels it would lose a digit for each factor of 10 by
+which the steady amplitude F_0 / (2 zeta k) exceeds the response so far.
 """
 
 from __future__ import annotations
@@ -22,7 +43,7 @@ import math
 
 import numpy as np
 
-__all__ = ["free_response", "real_roots", "transition"]
+__all__ = ["free_response", "harmonic_from_rest", "real_roots", "transition"]
 
 
 def real_roots(m: float, c: float, k: float) -> tuple[float, float, float]:
@@ -79,3 +100,56 @@ def free_response(
             x[apart] = c1 * e1 + c2 * e2
             v[apart] = c1 * s1 * e1 + c2 * s2 * e2
     return x, v
+
+
+def _first_difference(x: np.ndarray | complex, y: complex, t: np.ndarray) -> np.ndarray:
+    """(e^{x t} - e^{y t}) / (x - y), t e^{x t} where x = y, without cancellation or overflow."""
+    high, low = (x, y) if np.real(x) >= np.real(y) else (y, x)
+    z = (low - high) * t
+    with np.errstate(invalid="ignore", divide="ignore"):
+        phi = np.where(z == 0, 1.0, np.expm1(z) / np.where(z == 0, 1.0, z))
+    return np.exp(high * t) * t * phi
+
+
+def harmonic_from_rest(
+    m: float, c: float, k: float, force: complex, w: float, t: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Displacement and velocity of m x'' + c x' + k x = Im(force e^{i w t}) from rest.
+
+    Parameters
+    ----------
+    m, c, k : float
+        Mass, viscous damping and stiffness (m > 0, c >= 0, k > 0).
+    force : complex
+        F_s + i F_c for the force F_s sin(w t) + F_c cos(w t).
+    w : float
+        Forcing frequency [rad/s].
+    t : ndarray
+        Times, t >= 0.
+
+    Returns
+    -------
+    x, v : ndarray
+        The total response from x(0) = x'(0) = 0 (module docstring): exact at and near
+        resonance for any damping, none included, and through critical damping.
+    """
+    t = np.asarray(t, dtype=float)
+    sigma, beta2 = c / (2.0 * m), k / m - (c / (2.0 * m)) ** 2
+    if beta2 >= 0:
+        wd = math.sqrt(beta2)
+        s1, s2 = complex(-sigma, wd), complex(-sigma, -wd)
+    else:
+        s1, s2, _ = real_roots(m, c, k)
+    a = complex(0.0, w)
+    _, e12 = transition(m, c, k, t)  # e[s1, s2]: e^{-sigma t} S(t), real
+    # e[a, s1, s2] = (e[x1, x2] - e[x0, x1]) / (x2 - x0), x0 and x2 the farthest pair
+    nodes = [a, complex(s1), complex(s2)]
+    x0, x1, x2 = max(
+        ((nodes[i], nodes[3 - i - j], nodes[j]) for i, j in ((0, 1), (0, 2), (1, 2))),
+        key=lambda n: abs(n[2] - n[0]),
+    )
+    if x0 == x2:  # three equal nodes: w = 0 and a double root at 0 (excluded by k > 0)
+        raise ValueError("harmonic_from_rest needs k > 0")
+    e_a12 = (_first_difference(x1, x2, t) - _first_difference(x0, x1, t)) / (x2 - x0)
+    scaled = force / m
+    return np.imag(scaled * e_a12), np.imag(scaled * (a * e_a12 + e12))

@@ -5,14 +5,13 @@ The steady state of each forcing (force, support motion, unbalance; viscous and 
 damping) is :mod:`aerovib.sdof.steady`; the curves against frequency are
 :mod:`aerovib.sdof.sweep`. Their public names stay importable from here.
 
-The total response from x(0), x'(0) is the steady state plus the free response from the
-remaining initial conditions (:func:`aerovib.sdof.free.free_response`). Undamped, the
-response from rest, (F0 / k) (sin wt - r sin w_n t) / (1 - r^2), is written as
-
-    (F0 / k) [sin w_n t - w_n t cos((w + w_n) t / 2) sinc((1 - r) w_n t / 2)] / (1 + r),
-
-which stays exact through resonance, where it becomes the growing solution
-(F0 / 2k) (sin w_n t - w_n t cos w_n t) (Rao section 3.3): no division by 1 - r^2.
+The total response from x(0), x'(0) is the free response from them
+(:func:`aerovib.numerics.oscillator.free_response`) plus the forced response from rest
+(:func:`aerovib.numerics.oscillator.harmonic_from_rest`), written with divided differences
+of the exponential: exact through resonance at any damping, none included, where it is the
+growing solution (F0 / 2k) (sin w_n t - w_n t cos w_n t) (Rao section 3.3), and with no
+cancellation of a steady amplitude F0 / (2 zeta k) against a transient that starts equal
+to it.
 """
 
 from __future__ import annotations
@@ -25,10 +24,10 @@ from typing import Any
 import numpy as np
 
 from ..errors import AnalysisError, Problem
+from ..numerics.oscillator import free_response, harmonic_from_rest
 from ..results import new_axes, value
 from ..schema import analysis
 from ..units import quantity
-from .free import free_response
 from .steady import (
     FORCINGS,  # noqa: F401 (re-exported)
     NORMALIZED,
@@ -81,17 +80,6 @@ def _harmonic_problems(system: SDOF, settings: Mapping[str, Any]) -> list[Proble
 
 
 # -- time response ---------------------------------------------------------------------------
-def _undamped_from_rest(
-    delta: float, r: float, wn: float, t: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
-    """x, v of x'' + wn^2 x = wn^2 delta sin(r wn t) from rest (module docstring), any r >= 0."""
-    sinc = np.sinc((1.0 - r) * wn * t / (2.0 * math.pi))  # sin(a) / a, a = (1 - r) wn t / 2
-    half = 0.5 * (1.0 + r) * wn * t
-    x = delta / (1.0 + r) * (np.sin(wn * t) - wn * t * np.cos(half) * sinc)
-    v = delta * r * wn * wn * t * np.sin(half) * sinc / (1.0 + r)
-    return x, v
-
-
 def _time_grid(w: float, wn: float, duration: float | None, points: int | None) -> np.ndarray:
     """Default: ten periods of the slower of w and w_n, 20 samples in the faster period."""
     end = duration or 10.0 * 2.0 * math.pi / min(w, wn)
@@ -372,13 +360,12 @@ def harmonic_response(
             steady, steady_v = _coulomb_history(r, zeta, beta, wn * t)
             steady, steady_v = (f0 / k) * steady, (f0 / k) * wn * steady_v
         x, v = steady, steady_v
-    elif c == 0:
-        xh, vh = free_response(m, 0.0, k, x0, v0, t)
-        xf, vf = _undamped_from_rest(delta, r, wn, t)
-        x, v = xh + xf, vh + vf
     else:
-        xh, vh = free_response(m, c, k, x0 - steady[0], v0 - steady_v[0], t)
-        x, v = xh + steady, vh + steady_v
+        # the force k delta sin wt, and c w Y cos wt from the support's velocity
+        force = complex(k * delta, c * w * scale if excitation == "base" else 0.0)
+        xh, vh = free_response(m, c, k, x0, v0, t)
+        xf, vf = harmonic_from_rest(m, c, k, force, w, t)
+        x, v = xh + xf, vh + vf
 
     w_res, peak_m = _resonance(wn, zeta)
     w_peak, peak = _peak(excitation, zeta, wn, scale) if friction == 0 else (None, None)
