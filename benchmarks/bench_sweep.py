@@ -17,6 +17,12 @@ also gives the CPU time its points took in the workers (per point and in all,
 ``SweepResult.cpu_time``): on a loaded machine the wall-clock speed-ups are noisy, the CPU
 time per point much less so.
 
+The serial sweep and each parallel one are timed in two rounds, serial, processes, Dask and
+again, and each side's shortest counts: this VM's speed moves by a quarter from minute to
+minute (the flutter map's serial sweep took 10.7 to 16.1 s in four runs in one process), and
+one round let a slow minute on one side decide a ratio (2.6x and 2.9x for processes on the
+flutter map in two runs, 1.73-1.9x alternating by hand).
+
 Each parallel row is timed against the serial sweep (speed-up) and checked against it record
 by record (bit-identical), and gives the fixed cost any sweep pays on the kept pool,
 whatever its points (a two-point sweep timed after the study: scattering the model, the
@@ -249,7 +255,7 @@ def study(name, model, loop, baseline_share=1.0):
     spec = spec_of(model)
     spec_points = spec.points
     n = len(spec_points)
-    note = load()
+    note_serial = load()
     t_serial, serial = timed(lambda: aerovib.sweep(model, backend="serial"))
     # the baseline on every k-th point (it is the slow reference for big studies), k prime
     # to the grid's sizes so that the share samples every value of every parameter
@@ -259,17 +265,40 @@ def study(name, model, loop, baseline_share=1.0):
     share = spec_points[::k]
     t_loop, _ = timed(lambda: loop(share))
     t_loop *= n / len(share)
-    overhead = (t_serial - t_loop) / n * 1e6
     note_ceiling = load()
     t_ceiling = ceiling(loop, share) * n / len(share)
     best = t_loop / t_ceiling
+    measured = {}
+    for backend in PARALLEL:
+        # the start-up of a fresh pool or cluster (this process's forkserver is warm); the
+        # sweep then runs on it, kept
+        close_pools()
+        t_start, _ = timed(lambda b=backend: two_points(model, spec, b), repeat=False)
+        note = load()
+        t, result = timed(lambda b=backend: aerovib.sweep(model, backend=b, workers=WORKERS))
+        # what any sweep pays on the kept pool, whatever its points: a two-point sweep
+        t_fixed, _ = timed(lambda b=backend: two_points(model, spec, b))
+        measured[backend] = (t, result, t_start, t_fixed, note)
+    # a second round, serial and each backend again (on a warm pool), each side's shortest
+    # kept: a sweep of more than REPEAT_WITHIN seconds is timed once a round, and this VM's
+    # speed moves by a quarter from minute to minute (the flutter map's serial sweep took
+    # 10.7-16.1 s in four runs in one process)
+    t_serial = min(t_serial, timed(lambda: aerovib.sweep(model, backend="serial"))[0])
+    for backend in PARALLEL:
+        close_pools()
+        two_points(model, spec, backend)
+        t, *rest = measured[backend]
+        again, _ = timed(lambda b=backend: aerovib.sweep(model, backend=b, workers=WORKERS))
+        measured[backend] = (min(t, again), *rest)
+    overhead = (t_serial - t_loop) / n * 1e6
     rows = [
         Row(
             f"{name}: {n:,} points, serial sweep",
             t_serial,
             "plain loop calling the analysis",
             t_loop,
-            f"{overhead:+.0f} us/point for loading, validating, recording; {cpu(serial)}; {note}",
+            f"{overhead:+.0f} us/point for loading, validating, recording; {cpu(serial)}; "
+            f"{note_serial}; shortest of 2 rounds",
         ),
         Row(
             f"{name}: the machine's ceiling, plain loop in {WORKERS} interpreters at once",
@@ -281,14 +310,7 @@ def study(name, model, loop, baseline_share=1.0):
     ]
     seconds, fixed = {"serial": t_serial}, {}
     for backend in PARALLEL:
-        # the start-up of a fresh pool or cluster (this process's forkserver is warm); the
-        # sweep then runs on it, kept
-        close_pools()
-        t_start, _ = timed(lambda b=backend: two_points(model, spec, b), repeat=False)
-        note = load()
-        t, result = timed(lambda b=backend: aerovib.sweep(model, backend=b, workers=WORKERS))
-        # what any sweep pays on the kept pool, whatever its points: a two-point sweep
-        t_fixed, _ = timed(lambda b=backend: two_points(model, spec, b))
+        t, result, t_start, t_fixed, note = measured[backend]
         same = result.records == serial.records
         beyond = (WORKERS * t - t_serial) / n * 1e6
         seconds[backend], fixed[backend] = t, t_fixed
@@ -314,7 +336,7 @@ def study(name, model, loop, baseline_share=1.0):
                 f"(paid once: the pool is kept); fixed cost per sweep on the kept pool "
                 f"{t_fixed:.3f} s (a two-point sweep); "
                 f"{beyond:+.0f} us/point beyond the serial work; "
-                f"{cpu(result)}; {note}",
+                f"{cpu(result)}; {note}; shortest of 2 rounds",
             )
         )
     return rows
