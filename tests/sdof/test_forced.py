@@ -337,9 +337,11 @@ EXCITATION = st.sampled_from(["force", "base", "unbalance"])
     v0=st.floats(-1, 1),
     kind=EXCITATION,
 )
-# every sample near a zero of the free response (found by hypothesis, failed with the
-# samples' largest value as the scale)
+# found by hypothesis: every sample near a zero of the free response (failed with the
+# samples' largest value as the scale); resonance with the least damping the strategy draws
+# (the steady state plus a cancelling transient overflowed)
 @example(m=17.75, k=10.0, zeta=0.0, ratio=0.05, x0=0.0, v0=1.0, kind="unbalance")
+@example(m=1.0, k=10.0, zeta=1.0000000000000002e-300, ratio=1.0, x0=0.0, v0=0.0, kind="force")
 def test_total_response_solves_the_equation_of_motion(m, k, zeta, ratio, x0, v0, kind):
     """x(t) equals the exact matrix exponential of the forced state equations, from x0, v0."""
     system = SDOF(mass=m, stiffness=k, damping_ratio=zeta)

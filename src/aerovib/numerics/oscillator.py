@@ -102,7 +102,7 @@ def free_response(
     return x, v
 
 
-def _first_difference(x: np.ndarray | complex, y: complex, t: np.ndarray) -> np.ndarray:
+def _first_difference(x: complex, y: complex, t: np.ndarray) -> np.ndarray:
     """(e^{x t} - e^{y t}) / (x - y), t e^{x t} where x = y, without cancellation or overflow."""
     high, low = (x, y) if np.real(x) >= np.real(y) else (y, x)
     z = (low - high) * t
@@ -134,7 +134,8 @@ def harmonic_from_rest(
         resonance for any damping, none included, and through critical damping.
     """
     t = np.asarray(t, dtype=float)
-    sigma, beta2 = c / (2.0 * m), k / m - (c / (2.0 * m)) ** 2
+    sigma = c / (2.0 * m)
+    beta2 = k / m - sigma * sigma
     if beta2 >= 0:
         wd = math.sqrt(beta2)
         s1, s2 = complex(-sigma, wd), complex(-sigma, -wd)
