@@ -71,13 +71,16 @@ bench-quick: install
 verify: install
 	$(BIN)/python -m aerovib.verification --write docs/verification.md
 
+# the Python that ruff lints and formats
+PY_SOURCES := src tests benchmarks docs/conf.py docs/_ext
+
 lint: install
-	$(BIN)/ruff check src tests benchmarks docs/conf.py docs/_ext
-	$(BIN)/ruff format --check src tests benchmarks docs/conf.py docs/_ext
+	$(BIN)/ruff check $(PY_SOURCES)
+	$(BIN)/ruff format --check $(PY_SOURCES)
 
 format: install
-	$(BIN)/ruff format src tests benchmarks docs/conf.py docs/_ext
-	$(BIN)/ruff check --fix src tests benchmarks docs/conf.py docs/_ext
+	$(BIN)/ruff format $(PY_SOURCES)
+	$(BIN)/ruff check --fix $(PY_SOURCES)
 
 # the documentation site (docs/_build/html): Sphinx with warnings as errors; its examples and
 # notebooks run again when aerovib's sources change (`make test` builds it first, and its

@@ -255,8 +255,12 @@ def study(name, model, loop, baseline_share=1.0):
     spec = spec_of(model)
     spec_points = spec.points
     n = len(spec_points)
+
+    def on(backend):  # the study's sweep (serial has no workers to give)
+        return aerovib.sweep(model, backend=backend, workers=WORKERS)
+
     note_serial = load()
-    t_serial, serial = timed(lambda: aerovib.sweep(model, backend="serial"))
+    t_serial, serial = timed(lambda: on("serial"))
     # the baseline on every k-th point (it is the slow reference for big studies), k prime
     # to the grid's sizes so that the share samples every value of every parameter
     k = max(1, round(1 / baseline_share))
@@ -275,21 +279,17 @@ def study(name, model, loop, baseline_share=1.0):
         close_pools()
         t_start, _ = timed(lambda b=backend: two_points(model, spec, b), repeat=False)
         note = load()
-        t, result = timed(lambda b=backend: aerovib.sweep(model, backend=b, workers=WORKERS))
+        t, result = timed(lambda b=backend: on(b))
         # what any sweep pays on the kept pool, whatever its points: a two-point sweep
         t_fixed, _ = timed(lambda b=backend: two_points(model, spec, b))
         measured[backend] = (t, result, t_start, t_fixed, note)
-    # a second round, serial and each backend again (on a warm pool), each side's shortest
-    # kept: a sweep of more than REPEAT_WITHIN seconds is timed once a round, and this VM's
-    # speed moves by a quarter from minute to minute (the flutter map's serial sweep took
-    # 10.7-16.1 s in four runs in one process)
-    t_serial = min(t_serial, timed(lambda: aerovib.sweep(model, backend="serial"))[0])
+    # the second round (module docstring), each backend on a warm pool
+    t_serial = min(t_serial, timed(lambda: on("serial"))[0])
     for backend in PARALLEL:
         close_pools()
         two_points(model, spec, backend)
         t, *rest = measured[backend]
-        again, _ = timed(lambda b=backend: aerovib.sweep(model, backend=b, workers=WORKERS))
-        measured[backend] = (min(t, again), *rest)
+        measured[backend] = (min(t, timed(lambda b=backend: on(b))[0]), *rest)
     overhead = (t_serial - t_loop) / n * 1e6
     rows = [
         Row(

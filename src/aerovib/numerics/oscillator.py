@@ -141,8 +141,12 @@ def harmonic_from_rest(
         s1, s2 = complex(-sigma, wd), complex(-sigma, -wd)
     else:
         s1, s2, _ = real_roots(m, c, k)
-    a = complex(0.0, w)
+    a, roots = complex(0.0, w), {complex(s1), complex(s2)}
     _, e12 = transition(m, c, k, t)  # e[s1, s2]: e^{-sigma t} S(t), real
+
+    def first(x: complex, y: complex) -> np.ndarray:  # e[s1, s2] is e12, already computed
+        return e12 if {x, y} == roots else _first_difference(x, y, t)
+
     # e[a, s1, s2] = (e[x1, x2] - e[x0, x1]) / (x2 - x0), x0 and x2 the farthest pair
     nodes = [a, complex(s1), complex(s2)]
     x0, x1, x2 = max(
@@ -151,6 +155,6 @@ def harmonic_from_rest(
     )
     if x0 == x2:  # three equal nodes: w = 0 and a double root at 0 (excluded by k > 0)
         raise ValueError("harmonic_from_rest needs k > 0")
-    e_a12 = (_first_difference(x1, x2, t) - _first_difference(x0, x1, t)) / (x2 - x0)
+    e_a12 = (first(x1, x2) - first(x0, x1)) / (x2 - x0)
     scaled = force / m
     return np.imag(scaled * e_a12), np.imag(scaled * (a * e_a12 + e12))
