@@ -8,7 +8,8 @@ method's error is measured against it, not against another method.
 Goal: the exact discretization at least 100x faster than RK45, at its accuracy (1.7e-7 of
 the peak) or better. Its time is the table's validation (times increasing, evenly spaced),
 the two second-order filters of the recurrence (``scipy.signal.lfilter``, one per row of the
-state, with the input's direct term folded into their numerators) and the peak search
+state, with the input's direct term folded into their numerators; run side by side on two
+cores, 6.6 ms instead of 15 ms, as ``aerovib.numerics.threads.concurrently``) and the peak search
 between samples (screened by the largest slope); an even record on its own grid is read
 without resampling. ``scipy.signal`` is imported by the filters only, not by ``import
 aerovib``: it is one of scipy's dearest imports (see ``bench_startup.py``).

@@ -1,4 +1,5 @@
-"""The one thread-pool controller behind every ``one_blas_thread`` (aerovib.numerics.threads)."""
+"""The one thread-pool controller behind every ``one_blas_thread``, and the calls run side by side
+(aerovib.numerics.threads)."""
 
 import sys
 
@@ -49,3 +50,76 @@ with threadpool_limits(limits=2, user_api="blas"):
         assert {p["num_threads"] for p in blas()} == {1}, blas()
 """
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def _where() -> str:
+    import threading
+
+    return threading.current_thread().name
+
+
+def test_concurrently_runs_the_calls_beside_the_caller_and_keeps_their_order(monkeypatch):
+    monkeypatch.setattr(threads, "_cores", lambda: 2)
+    first, second, third = threads.concurrently(_where, _where, lambda: 3)
+    assert first == _where()
+    assert second != first and second.startswith("aerovib")
+    assert third == 3
+
+
+def test_a_call_made_from_a_pool_thread_runs_there_and_does_not_wait_on_the_pool(monkeypatch):
+    """The pool has one thread on 2 cores: a nested call handed to it would wait forever."""
+    monkeypatch.setattr(threads, "_cores", lambda: 2)
+
+    def nested():
+        return threads.concurrently(_where, _where)
+
+    outer, (inner_a, inner_b) = threads.concurrently(_where, nested)
+    assert inner_a == inner_b != outer
+
+
+def test_concurrently_on_one_core_runs_the_calls_in_turn(monkeypatch):
+    monkeypatch.setattr(threads, "_cores", lambda: 1)
+    assert set(threads.concurrently(_where, _where)) == {_where()}
+
+
+def test_a_process_kept_to_one_core_runs_one_blas_thread_and_its_calls_in_turn():
+    """What a sweep's worker does (aerovib.sweeps.backends), in a fresh interpreter."""
+    import subprocess
+
+    code = """
+import threading
+import scipy.linalg
+from threadpoolctl import threadpool_info
+from aerovib.numerics import threads
+threads._cores.cache_clear()
+threads._cores = lambda: 2
+where = lambda: threading.current_thread().name
+assert len(set(threads.concurrently(where, where))) == 2
+threads.keep_to_one_core()
+assert {p["num_threads"] for p in threadpool_info() if p["user_api"] == "blas"} == {1}
+assert set(threads.concurrently(where, where)) == {where()}
+"""
+    subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_the_filters_run_side_by_side_give_the_same_bits(monkeypatch):
+    """The q and q' rows of an exact discretization, in two threads and in one."""
+    import scipy.signal
+
+    from aerovib.numerics import discretize
+
+    monkeypatch.setattr(threads, "_cores", lambda: 2)
+    lfilter, used = scipy.signal.lfilter, {}
+
+    def spy(*args, **kwargs):
+        used.setdefault(limit, set()).add(_where())
+        return lfilter(*args, **kwargs)
+
+    monkeypatch.setattr(scipy.signal, "lfilter", spy)
+    force = np.sin(np.linspace(0.0, 40.0, 3000)) + 0.1
+    rows = {}
+    for limit in (10**9, 1):
+        monkeypatch.setattr(discretize, "CONCURRENT_FILTERS", limit)
+        rows[limit] = discretize.second_order_response([4.0], [0.1], force, 0.01, 0.2, -1.0)
+    assert len(used[10**9]) == 1 and len(used[1]) == 2
+    assert all(np.array_equal(a, b) for a, b in zip(rows[1], rows[10**9], strict=True))

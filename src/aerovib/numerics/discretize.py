@@ -56,7 +56,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..errors import ModelError, Problem
-from .threads import one_blas_thread
+from .threads import concurrently, one_blas_thread
 
 __all__ = [
     "modal_response",
@@ -67,6 +67,10 @@ __all__ = [
 
 Hold = Literal["foh", "zoh"]
 Method = Literal["exact", "duhamel"]
+CONCURRENT_FILTERS = 50_000
+"""Samples from which the two filters of a mode (its q and q' rows) run side by side
+(:func:`aerovib.numerics.threads.concurrently`); below it, handing one to a thread costs more
+than it saves."""
 
 
 def modal_response(
@@ -274,14 +278,18 @@ def _recurrence(
 
     a = np.array([1.0, -(phi[0, 0] + phi[1, 1]), phi[0, 0] * phi[1, 1] - phi[0, 1] * phi[1, 0]])
     xi1 = phi @ xi0
-    rows = []
-    for i, other in ((0, 1), (1, 0)):
+
+    def row(i: int, other: int) -> np.ndarray:
         # row i of adj(zI - phi) r, times z^-2: the input reaches xi_i one step later
         b = np.array([0.0, r[i], phi[i, other] * r[other] - phi[other, other] * r[i]])
         zi = np.array([xi0[i], xi1[i] + a[1] * xi0[i]])  # zero-input part: xi_i(0), xi_i(1)
         # the zero-input part depends on A(z) alone: the same zi serves the new numerator
-        rows.append(scipy.signal.lfilter(b * scale[i] + direct[i] * a, a, u, zi=zi * scale[i])[0])
-    return rows[0], rows[1]
+        return scipy.signal.lfilter(b * scale[i] + direct[i] * a, a, u, zi=zi * scale[i])[0]
+
+    if u.size < CONCURRENT_FILTERS:
+        return row(0, 1), row(1, 0)
+    q, dq = concurrently(lambda: row(0, 1), lambda: row(1, 0))
+    return q, dq
 
 
 def _convolution(k: float, c: float, r: np.ndarray, xi0: np.ndarray, u: np.ndarray):

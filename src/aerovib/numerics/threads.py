@@ -10,15 +10,28 @@ more), memory-bound on one core's bandwidth: it runs on the threads the environm
 Tried and dropped there first: BLAS on the cores idle at the time (read from
 ``/proc/loadavg``), which changes the numbers' last digits from run to run with the load
 (and inside ``aerovib run`` on the loaded machine, 6.15-6.81 s against 5.82-6.80 s).
+
+Independent compiled loops that release the GIL (the two filters of an exact discretization)
+run side by side on the cores the process may use (:func:`concurrently`), unless the process
+is one of a pool that already fills them (:func:`keep_to_one_core`, a sweep's worker). They
+compute the same numbers either way.
 """
 
 from __future__ import annotations
 
 import functools
+import os
 import sys
-from typing import Any
+import threading
+from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
+from typing import Any, TypeVar
 
-__all__ = ["one_blas_thread"]
+__all__ = ["concurrently", "keep_to_one_core", "one_blas_thread"]
+
+T = TypeVar("T")
+_ONE_CORE = False
+_IN_POOL = threading.local()
 
 
 def one_blas_thread() -> Any:
@@ -34,3 +47,48 @@ def _controller(modules: int) -> Any:
     from threadpoolctl import ThreadpoolController
 
     return ThreadpoolController()
+
+
+def keep_to_one_core() -> None:
+    """From now on this process runs on one core: one BLAS thread, and :func:`concurrently`
+    calls one after the other (a sweep's worker, one of a pool that fills the cores)."""
+    global _ONE_CORE
+    if not _ONE_CORE:
+        from threadpoolctl import threadpool_limits
+
+        threadpool_limits(limits=1)
+        _ONE_CORE = True
+
+
+def concurrently(*calls: Callable[[], T]) -> list[T]:
+    """The results of ``calls``, run side by side on the cores this process may use.
+
+    For calls that spend their time in compiled code that releases the GIL (scipy's
+    ``lfilter``, LAPACK); each must be independent of the others, so that the results are
+    the same to the bit run one after the other, which they are on one core, after
+    :func:`keep_to_one_core`, and inside a call made here (no pool waits on itself).
+    """
+    if len(calls) < 2 or _ONE_CORE or getattr(_IN_POOL, "busy", False) or _cores() < 2:
+        return [call() for call in calls]
+    pending = [_pool().submit(_in_pool, call) for call in calls[1:]]
+    return [calls[0](), *(future.result() for future in pending)]
+
+
+def _in_pool(call: Callable[[], T]) -> T:
+    _IN_POOL.busy = True
+    return call()
+
+
+@functools.lru_cache(maxsize=1)
+def _cores() -> int:
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
+
+
+@functools.lru_cache(maxsize=1)
+def _pool() -> ThreadPoolExecutor:
+    """The threads beside the caller's, started on first use (a forked child starts its own)."""
+    return ThreadPoolExecutor(max_workers=_cores() - 1, thread_name_prefix="aerovib")
+
+
+if hasattr(os, "register_at_fork"):
+    os.register_at_fork(after_in_child=_pool.cache_clear)

@@ -33,6 +33,7 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 from ..errors import ModelError, Problem
+from ..numerics.threads import keep_to_one_core
 from .point import ChunkResult, PointChunk, PointContext, run_chunk
 
 TARGET_SECONDS = 0.25
@@ -69,25 +70,14 @@ which no worker then repeats; a later sweep of other kinds in the same process h
 workers import theirs on first use. The last module it imports,
 :mod:`aerovib.sweeps._preloaded`, freezes them for the garbage collector (``gc.freeze``), so
 that the workers do not copy them page by page."""
-_LIMITED = False
 _CONTEXT: tuple[int, PointContext] | None = None
 """The context of the sweep a process worker serves (its key and itself)."""
-
-
-def _one_blas_thread() -> None:
-    """One BLAS thread in this process from now on (the same numbers on every backend)."""
-    global _LIMITED
-    if not _LIMITED:
-        from threadpoolctl import threadpool_limits
-
-        threadpool_limits(limits=1)
-        _LIMITED = True
 
 
 def _init_worker(parent_alive: Any) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle
     threading.Thread(target=_exit_with_parent, args=(parent_alive,), daemon=True).start()
-    _one_blas_thread()
+    keep_to_one_core()  # the pool fills the cores; one BLAS thread: the same numbers
 
 
 def _exit_with_parent(parent_alive: Any) -> None:
@@ -117,7 +107,7 @@ def _run_in_worker(
 def _run_dask_chunk(
     context: PointContext, chunk: Sequence[tuple[int, Sequence[Any]]]
 ) -> ChunkResult:
-    _one_blas_thread()
+    keep_to_one_core()  # the pool fills the cores; one BLAS thread: the same numbers
     return run_chunk(context, chunk)
 
 
