@@ -288,7 +288,7 @@ def _recurrence(
 
     if u.size < CONCURRENT_FILTERS:
         return row(0, 1), row(1, 0)
-    q, dq = concurrently(lambda: row(0, 1), lambda: row(1, 0))
+    q, dq = concurrently(lambda: row(0, 1), lambda: row(1, 0))  # lfilter releases the GIL
     return q, dq
 
 

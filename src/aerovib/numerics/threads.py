@@ -90,5 +90,10 @@ def _pool() -> ThreadPoolExecutor:
     return ThreadPoolExecutor(max_workers=_cores() - 1, thread_name_prefix="aerovib")
 
 
+def _forget_pool() -> None:
+    _cores.cache_clear()  # a child may be bound to fewer cores
+    _pool.cache_clear()
+
+
 if hasattr(os, "register_at_fork"):
-    os.register_at_fork(after_in_child=_pool.cache_clear)
+    os.register_at_fork(after_in_child=_forget_pool)
