@@ -82,6 +82,53 @@ def test_concurrently_on_one_core_runs_the_calls_in_turn(monkeypatch):
     assert set(threads.concurrently(_where, _where)) == {_where()}
 
 
+def test_inside_on_one_core_this_thread_runs_one_blas_thread_and_its_calls_in_turn(monkeypatch):
+    """A serial sweep's points: their CPU time is their thread's (aerovib.sweeps.run)."""
+    import threading
+
+    monkeypatch.setattr(threads, "_cores", lambda: 2)
+    with threadpool_limits(limits=2, user_api="blas"):
+        with threads.on_one_core():
+            assert _blas_threads() == {1}
+            assert set(threads.concurrently(_where, _where)) == {_where()}
+            with threads.on_one_core():  # nested: still in turn, and after the inner one
+                pass
+            assert set(threads.concurrently(_where, _where)) == {_where()}
+            beside = []  # another thread of the program is not held to one core
+            other = threading.Thread(
+                target=lambda: beside.extend(threads.concurrently(_where, _where))
+            )
+            other.start()
+            other.join()
+            assert len(set(beside)) == 2
+        assert _blas_threads() == {2}
+        assert len(set(threads.concurrently(_where, _where))) == 2
+
+
+def test_a_serial_sweep_computes_its_points_on_one_core(monkeypatch):
+    import contextlib
+
+    import aerovib
+    from aerovib.sweeps import run
+
+    entered = []
+
+    @contextlib.contextmanager
+    def spy():
+        entered.append(True)
+        with threads.on_one_core():
+            yield
+
+    monkeypatch.setattr(run, "on_one_core", spy)
+    model = aerovib.loads(
+        '[system]\nkind = "sdof"\nmass = "1 kg"\nstiffness = "100 N/m"\n'
+        '[[analysis]]\nkind = "free"\ninitial_displacement = "1 mm"\n',
+        source="sweep.toml",
+    )
+    result = aerovib.sweep(model, {"system.mass": [1.0, 2.0]}, backend="serial")
+    assert entered == [True] and result.computed == 2
+
+
 def test_a_process_kept_to_one_core_runs_one_blas_thread_and_its_calls_in_turn():
     """What a sweep's worker does (aerovib.sweeps.backends), in a fresh interpreter."""
     import subprocess

@@ -13,25 +13,29 @@ Tried and dropped there first: BLAS on the cores idle at the time (read from
 
 Independent compiled loops that release the GIL (the two filters of an exact discretization)
 run side by side on the cores the process may use (:func:`concurrently`), unless the process
-is one of a pool that already fills them (:func:`keep_to_one_core`, a sweep's worker). They
-compute the same numbers either way.
+is one of a pool that already fills them (:func:`keep_to_one_core`, a sweep's worker) or the
+thread is inside :func:`on_one_core` (a serial sweep, whose points are timed by their
+thread's CPU clock). They compute the same numbers either way.
 """
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import os
 import sys
 import threading
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from concurrent.futures import ThreadPoolExecutor
 from typing import Any, TypeVar
 
-__all__ = ["concurrently", "keep_to_one_core", "one_blas_thread"]
+__all__ = ["concurrently", "keep_to_one_core", "on_one_core", "one_blas_thread"]
 
 T = TypeVar("T")
 _ONE_CORE = False
-_IN_POOL = threading.local()
+_IN_TURN = threading.local()
+"""``depth`` > 0: this thread runs :func:`concurrently`'s calls in turn (a pool thread, or
+inside :func:`on_one_core`)."""
 
 
 def one_blas_thread() -> Any:
@@ -60,22 +64,35 @@ def keep_to_one_core() -> None:
         _ONE_CORE = True
 
 
+@contextlib.contextmanager
+def on_one_core() -> Iterator[None]:
+    """Inside, this thread's work stays on it: one BLAS thread, :func:`concurrently`'s calls in
+    turn (a serial sweep: every point's CPU time is its thread's, as in a worker)."""
+    _IN_TURN.depth = getattr(_IN_TURN, "depth", 0) + 1
+    try:
+        with one_blas_thread():
+            yield
+    finally:
+        _IN_TURN.depth -= 1
+
+
 def concurrently(*calls: Callable[[], T]) -> list[T]:
     """The results of ``calls``, run side by side on the cores this process may use.
 
     For calls that spend their time in compiled code that releases the GIL (scipy's
     ``lfilter``, LAPACK); each must be independent of the others, so that the results are
     the same to the bit run one after the other, which they are on one core, after
-    :func:`keep_to_one_core`, and inside a call made here (no pool waits on itself).
+    :func:`keep_to_one_core`, inside :func:`on_one_core` and inside a call made here (no
+    pool waits on itself).
     """
-    if len(calls) < 2 or _ONE_CORE or getattr(_IN_POOL, "busy", False) or _cores() < 2:
+    if len(calls) < 2 or _ONE_CORE or getattr(_IN_TURN, "depth", 0) or _cores() < 2:
         return [call() for call in calls]
     pending = [_pool().submit(_in_pool, call) for call in calls[1:]]
     return [calls[0](), *(future.result() for future in pending)]
 
 
 def _in_pool(call: Callable[[], T]) -> T:
-    _IN_POOL.busy = True
+    _IN_TURN.depth = 1
     return call()
 
 

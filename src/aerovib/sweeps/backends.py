@@ -385,17 +385,3 @@ def _new(backend: str, n: int, context: PointContext) -> Any:
 
 
 _CHOOSING = threading.Lock()
-
-
-class _nothing:
-    def __enter__(self) -> None:
-        return None
-
-    def __exit__(self, *exc: object) -> None:
-        return None
-
-
-def _single_blas_thread() -> Any:
-    from threadpoolctl import threadpool_limits
-
-    return threadpool_limits(limits=1)

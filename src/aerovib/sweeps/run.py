@@ -39,6 +39,7 @@ A record::
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import os
@@ -55,9 +56,10 @@ from .. import __version__
 from ..errors import AnalysisError, ModelError, Problem
 from ..model.loader import Model
 from ..model.sweep import SweepSpec
+from ..numerics.threads import on_one_core
 from ..report.output import atomic_write
 from ..results import Result, jsonable, value
-from .backends import _nothing, _pool, _single_blas_thread
+from .backends import _pool
 from .point import PointContext, evaluate, parsed_once
 from .store import PARTS, RECORDS, clear, pyarrow_modules, read_records, stored_format, writer
 
@@ -378,8 +380,8 @@ def run_sweep(
             if missing:
                 pool = _pool(spec.backend, context, spec.workers, spec.scheduler)
                 workers = pool.workers
-                blas = _single_blas_thread() if spec.backend == "serial" else _nothing()
-                with blas:
+                alone = on_one_core() if spec.backend == "serial" else contextlib.nullcontext()
+                with alone:
                     cpu = _schedule(pool, todo, missing, records, store, bar)
         if store is not None and len(records) == spec.size:
             store.finish(records)  # every point is in: the store may tidy up (merge parts)
