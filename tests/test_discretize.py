@@ -496,6 +496,51 @@ def test_the_screened_peak_search_equals_the_exhaustive_one(seed, w_dt, noise):
     assert float(top) == ref_top and float(time) == ref_time
 
 
+@pytest.mark.parametrize("block", [1, 16, 97, 4096])
+def test_the_peak_search_by_blocks_equals_the_exhaustive_one_on_every_row(block, monkeypatch):
+    # rows of 397 samples (not a whole number of blocks), peaks near a block's edge, equal
+    # peaks in two blocks (the first counts), a row that never leaves zero; and the settling
+    # time, screened by the same blocks
+    from aerovib.numerics import discretize
+
+    monkeypatch.setattr(discretize, "BLOCK", block)
+    rng = np.random.default_rng(7)
+    k = np.arange(397.0)
+    x = np.stack(
+        [
+            np.exp(-0.01 * k) * np.cos(0.3 * k) + 0.05 * rng.standard_normal(k.size),
+            np.sin(2 * np.pi * (k - 15.5) / 64.0),  # equal crests 64 samples apart
+            np.zeros(k.size),
+            np.where(k == 96, 2.0, 0.1 * np.sin(k)),  # one sample on a block's last place
+        ]
+    )
+    v = np.gradient(x, axis=1)
+    time, top = peak(x, v, 1.0)
+    for row in range(x.shape[0]):
+        ref_time, ref_top = exhaustive_peak(x[row], v[row], 1.0)
+        assert float(top[row]) == ref_top and float(time[row]) == ref_time
+    decay = 1 - np.exp(-0.02 * k) * np.cos(0.2 * k)
+    monkeypatch.setattr(discretize, "BLOCK", 10**6)
+    whole = settling_time(decay, np.gradient(decay), 1.0, 1.0, 0.02)
+    monkeypatch.setattr(discretize, "BLOCK", block)
+    assert settling_time(decay, np.gradient(decay), 1.0, 1.0, 0.02) == whole
+
+
+@pytest.mark.parametrize("method", ["exact", "duhamel"])
+def test_a_force_scale_is_the_scaled_force(method):
+    # s folded into the filters (an sdof force in newtons, s = 1/m) against the force times
+    # s: the same response to round-off (3.2e-14 of the peak seen: the recurrence carries the
+    # inputs' last-digit differences); a scale that is no finite number is refused
+    t = np.linspace(0.0, 3.0, 301)
+    f = 40.0 * np.sin(5.0 * t) + 3.0
+    scaled = second_order_response(9.0, 0.3, f, t[1], 0.02, 0.5, method=method, force_scale=1 / 3)
+    plain = second_order_response(9.0, 0.3, f / 3, t[1], 0.02, 0.5, method=method)
+    for a, b in zip(scaled, plain, strict=True):
+        np.testing.assert_allclose(a, b, rtol=0, atol=1e-12 * np.max(np.abs(b)))
+    with pytest.raises(ModelError, match="force_scale"):
+        second_order_response(9.0, 0.3, f, t[1], force_scale=float("nan"))
+
+
 def test_a_huge_but_finite_force_is_accepted_and_nan_refused():
     # the sum of two 1e308 forces overflows; the values are finite all the same
     q, _ = second_order_response(1.0, 0.0, np.array([1e308, 1e308, 0.0]), 1e-200)

@@ -149,8 +149,9 @@ def second_order_response(
     initial_velocity: ArrayLike | None = None,
     hold: Hold = "foh",
     method: Method = "exact",
+    force_scale: float = 1.0,
 ) -> tuple[np.ndarray, np.ndarray]:
-    r"""Response of q'' + c q' + k q = f(t) (per unit mass, any real k and c), exactly discretized.
+    r"""Response of q'' + c q' + k q = s f(t) (per unit mass, any real k, c), exactly discretized.
 
     The same integrator as :func:`modal_response`, with the coefficients per unit mass
     (an sdof ``m x'' + c x' + k x = F`` gives ``k/m``, ``c/m`` and ``F/m``), so that it also
@@ -165,6 +166,9 @@ def second_order_response(
         c/m [1/s] (2 zeta omega of a mode).
     force, dt, initial_displacement, initial_velocity, hold, method
         As :func:`modal_response`.
+    force_scale : float, optional
+        s, a factor on the force (1/m for a force in newtons), folded into the filters: no
+        pass over the force.
 
     Returns
     -------
@@ -190,6 +194,8 @@ def second_order_response(
         problems.append(Problem("hold", f"must be 'foh' or 'zoh' (got {hold!r})"))
     if method not in ("exact", "duhamel"):
         problems.append(Problem("method", f"must be 'exact' or 'duhamel' (got {method!r})"))
+    if not (isinstance(force_scale, int | float | np.floating) and np.isfinite(force_scale)):
+        problems.append(Problem("force_scale", f"must be a finite number (got {force_scale!r})"))
     initial = []
     for name, given in (
         ("initial_displacement", initial_displacement),
@@ -205,7 +211,8 @@ def second_order_response(
     dt = float(dt)
     phi, p, q = _blocks(k, c, dt, hold)
     n_steps = f.shape[-1]
-    gain = dt * dt  # u = f dt^2 is the input in time units of dt
+    s = float(force_scale)
+    gain = dt * dt * s  # u = s f dt^2 is the input in time units of dt
     y0 = np.stack([initial[0], initial[1] * dt], axis=-1)  # state [q, dq/dtau]
     disp = vel = None
     # xi_k = y_k - Q u_k obeys xi_{k+1} = Phi xi_k + R u_k with R = Phi Q + P (plain ZOH form)
@@ -213,7 +220,7 @@ def second_order_response(
     for j in range(k.size):
         fj = np.ascontiguousarray(f[j] if f.ndim == 2 and f.shape[0] > 1 else f.reshape(-1))
         xi0 = y0[j] - q[j] * (fj[0] * gain)
-        direct = (q[j, 0] * gain, q[j, 1] * dt)  # y = xi + Q u, in q and dq/dt
+        direct = (q[j, 0] * gain, q[j, 1] * dt * s)  # y = xi + Q u, in q and dq/dt
         if method == "exact":
             # the rows of q and dq/dt straight from the filters, fed f itself: no pass over f
             # or the output besides the filters'
@@ -338,23 +345,54 @@ def _extremes(a, b, c, d):
     return best, best_s
 
 
-def _candidates(value: np.ndarray, derivative: np.ndarray, dt: float, level: np.ndarray):
+BLOCK = 4096
+"""Samples per block of the peak search's screening (:func:`_candidates`)."""
+
+
+def _block_extremes(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The largest and smallest value of each :data:`BLOCK` samples of each row (the last
+    block of a row shorter): one pass, as long as a row's max and min."""
+    starts = np.arange(0, a.shape[1], BLOCK)
+    return np.maximum.reduceat(a, starts, axis=1), np.minimum.reduceat(a, starts, axis=1)
+
+
+def _candidates(
+    value: np.ndarray,
+    derivative: np.ndarray,
+    dt: float,
+    level: ArrayLike,
+    blocks: tuple[np.ndarray, np.ndarray] | None = None,
+):
     """Intervals (row, index) whose cubic may reach |p| >= level, and their cubics.
 
     On [0, 1] the Hermite basis gives |p| <= max(|p0|, |p1|) + 4/27 (|m0| + |m1|), which
-    rules out most intervals before any cubic is solved.
+    rules out most intervals before any cubic is solved. The samples near the level are
+    looked for only in the blocks whose extremes come near it (``blocks``:
+    :func:`_block_extremes` of ``value``, computed here when not given), a few for a peak.
     """
-    # first the samples near the level, by the largest slope of the row (few, for a peak)
+    rows, n = value.shape
+    level = np.broadcast_to(np.asarray(level, dtype=float).reshape(-1, 1), (rows, 1))
     steepest = np.maximum(
         np.max(derivative, axis=1, keepdims=True), -np.min(derivative, axis=1, keepdims=True)
     )
-    reach = (8.0 / 27.0) * dt * steepest
-    near = (value >= level - reach) | (value <= reach - level)
-    near[:, :-1] |= near[:, 1:]  # an interval is near when one of its ends is
-    row, i = np.nonzero(near[:, :-1])
+    reach = (8.0 / 27.0) * dt * steepest  # how far beyond its ends a cubic may go
+    hi, lo = _block_extremes(value) if blocks is None else blocks
+    row, block = np.nonzero((hi >= level - reach) | (lo <= reach - level))
+    i = (block[:, None] * BLOCK + np.arange(BLOCK)).ravel()
+    row = np.repeat(row, BLOCK)
+    inside = i < n
+    row, i = row[inside], i[inside]
+    x = value[row, i]
+    near = (x >= level[row, 0] - reach[row, 0]) | (x <= reach[row, 0] - level[row, 0])
+    row, i = row[near], i[near]
+    # an interval is near when one of its ends is: sample i ends interval i - 1, starts i
+    code = np.unique(np.r_[row * n + i - 1, row * n + i])
+    row, i = np.divmod(code, n)
+    valid = (i >= 0) & (i < n - 1) & (code >= 0)
+    row, i = row[valid], i[valid]
     av0, av1 = np.abs(value[row, i]), np.abs(value[row, i + 1])
     ad = (np.abs(derivative[row, i]) + np.abs(derivative[row, i + 1])) * dt
-    keep = np.maximum(av0, av1) + (4.0 / 27.0) * ad >= np.broadcast_to(level, value.shape)[row, i]
+    keep = np.maximum(av0, av1) + (4.0 / 27.0) * ad >= level[row, 0]
     row, i = row[keep], i[keep]
     cubic = _cubic(
         value[row, i], value[row, i + 1], derivative[row, i] * dt, derivative[row, i + 1] * dt
@@ -399,8 +437,9 @@ def peak(
     if n == 1:
         return np.full(shape, t0), value[..., 0]
     rows, slopes = value.reshape(-1, n), derivative.reshape(-1, n)
-    top = np.maximum(np.max(rows, axis=1), -np.min(rows, axis=1))  # max |x|, no temporary
-    row, i, cubic = _candidates(rows, slopes, dt, top[:, None])
+    blocks = _block_extremes(rows)
+    top = np.maximum(np.max(blocks[0], axis=1), -np.min(blocks[1], axis=1))  # max |x|
+    row, i, cubic = _candidates(rows, slopes, dt, top, blocks)
     best, s = _extremes(*cubic)
     size = np.abs(best)
     largest = np.zeros(rows.shape[0])

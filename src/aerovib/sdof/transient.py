@@ -136,7 +136,7 @@ def _integrate(
     x, v = (
         a[0]
         for a in second_order_response(
-            k / m, c / m, force[: n_force + 1] * (1.0 / m), dt, x0, v0, hold, method
+            k / m, c / m, force[: n_force + 1], dt, x0, v0, hold, method, force_scale=1.0 / m
         )
     )
     if n_total > n_force:
