@@ -4,6 +4,7 @@
 import sys
 
 import numpy as np
+import pytest
 import scipy.linalg  # noqa: F401  # scipy's own OpenBLAS, loaded
 from threadpoolctl import threadpool_info, threadpool_limits
 
@@ -52,23 +53,29 @@ with threadpool_limits(limits=2, user_api="blas"):
     subprocess.run([sys.executable, "-c", code], check=True)
 
 
+@pytest.fixture
+def two_cores(monkeypatch):
+    """Two cores, and this process not kept to one (a test's in-process Dask worker thread
+    may have kept it so, as a sweep's worker does)."""
+    monkeypatch.setattr(threads, "_cores", lambda: 2)
+    monkeypatch.setattr(threads, "_ONE_CORE", False)
+
+
 def _where() -> str:
     import threading
 
     return threading.current_thread().name
 
 
-def test_concurrently_runs_the_calls_beside_the_caller_and_keeps_their_order(monkeypatch):
-    monkeypatch.setattr(threads, "_cores", lambda: 2)
+def test_concurrently_runs_the_calls_beside_the_caller_and_keeps_their_order(two_cores):
     first, second, third = threads.concurrently(_where, _where, lambda: 3)
     assert first == _where()
     assert second != first and second.startswith("aerovib")
     assert third == 3
 
 
-def test_a_call_made_from_a_pool_thread_runs_there_and_does_not_wait_on_the_pool(monkeypatch):
+def test_a_call_made_from_a_pool_thread_runs_there_and_does_not_wait_on_the_pool(two_cores):
     """The pool has one thread on 2 cores: a nested call handed to it would wait forever."""
-    monkeypatch.setattr(threads, "_cores", lambda: 2)
 
     def nested():
         return threads.concurrently(_where, _where)
@@ -82,11 +89,10 @@ def test_concurrently_on_one_core_runs_the_calls_in_turn(monkeypatch):
     assert set(threads.concurrently(_where, _where)) == {_where()}
 
 
-def test_inside_on_one_core_this_thread_runs_one_blas_thread_and_its_calls_in_turn(monkeypatch):
+def test_inside_on_one_core_this_thread_runs_one_blas_thread_and_its_calls_in_turn(two_cores):
     """A serial sweep's points: their CPU time is their thread's (aerovib.sweeps.run)."""
     import threading
 
-    monkeypatch.setattr(threads, "_cores", lambda: 2)
     with threadpool_limits(limits=2, user_api="blas"):
         with threads.on_one_core():
             assert _blas_threads() == {1}
@@ -149,13 +155,12 @@ assert set(threads.concurrently(where, where)) == {where()}
     subprocess.run([sys.executable, "-c", code], check=True)
 
 
-def test_the_filters_run_side_by_side_give_the_same_bits(monkeypatch):
+def test_the_filters_run_side_by_side_give_the_same_bits(two_cores, monkeypatch):
     """The q and q' rows of an exact discretization, in two threads and in one."""
     import scipy.signal
 
     from aerovib.numerics import discretize
 
-    monkeypatch.setattr(threads, "_cores", lambda: 2)
     lfilter, used = scipy.signal.lfilter, {}
 
     def spy(*args, **kwargs):
