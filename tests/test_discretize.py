@@ -498,27 +498,29 @@ def test_the_screened_peak_search_equals_the_exhaustive_one(seed, w_dt, noise):
 
 @pytest.mark.parametrize("block", [1, 16, 97, 4096])
 def test_the_peak_search_by_blocks_equals_the_exhaustive_one_on_every_row(block, monkeypatch):
-    # rows of 397 samples (not a whole number of blocks), peaks near a block's edge, equal
-    # peaks in two blocks (the first counts), a row that never leaves zero; and the settling
-    # time, screened by the same blocks
+    # rows of 3,997 samples (not a whole number of blocks) whose peaks few blocks come near,
+    # searched by index: a peak near the start, one sample on a block's last place, two
+    # equal pulses far apart (the first counts); rows with a crest in every block, or never
+    # leaving zero, where every sample is searched. And the settling time, by the same blocks
     from aerovib.numerics import discretize
 
     monkeypatch.setattr(discretize, "BLOCK", block)
     rng = np.random.default_rng(7)
-    k = np.arange(397.0)
-    x = np.stack(
-        [
-            np.exp(-0.01 * k) * np.cos(0.3 * k) + 0.05 * rng.standard_normal(k.size),
-            np.sin(2 * np.pi * (k - 15.5) / 64.0),  # equal crests 64 samples apart
-            np.zeros(k.size),
-            np.where(k == 96, 2.0, 0.1 * np.sin(k)),  # one sample on a block's last place
-        ]
-    )
-    v = np.gradient(x, axis=1)
-    time, top = peak(x, v, 1.0)
-    for row in range(x.shape[0]):
-        ref_time, ref_top = exhaustive_peak(x[row], v[row], 1.0)
-        assert float(top[row]) == ref_top and float(time[row]) == ref_time
+    k = np.arange(3997.0)
+    pulse = np.exp(-(((k - 500.5) / 9.0) ** 2)) + np.exp(-(((k - 3000.5) / 9.0) ** 2))
+    few = [
+        np.exp(-0.01 * k) * np.cos(0.3 * k) + 0.05 * rng.standard_normal(k.size),
+        np.where(k == 96, 2.0, 0.1 * np.sin(k)),
+        pulse,
+    ]
+    steady = [np.cos(2 * np.pi * k / 8.0), np.sin(2 * np.pi * k / 5.0 + 0.3), np.zeros(k.size)]
+    for rows in (few, steady):
+        x = np.stack(rows)
+        v = np.gradient(x, axis=1)
+        time, top = peak(x, v, 1.0)
+        for row in range(x.shape[0]):
+            ref_time, ref_top = exhaustive_peak(x[row], v[row], 1.0)
+            assert float(top[row]) == ref_top and float(time[row]) == ref_time
     decay = 1 - np.exp(-0.02 * k) * np.cos(0.2 * k)
     monkeypatch.setattr(discretize, "BLOCK", 10**6)
     whole = settling_time(decay, np.gradient(decay), 1.0, 1.0, 0.02)

@@ -368,7 +368,8 @@ def _candidates(
     On [0, 1] the Hermite basis gives |p| <= max(|p0|, |p1|) + 4/27 (|m0| + |m1|), which
     rules out most intervals before any cubic is solved. The samples near the level are
     looked for only in the blocks whose extremes come near it (``blocks``:
-    :func:`_block_extremes` of ``value``, computed here when not given), a few for a peak.
+    :func:`_block_extremes` of ``value``, computed here when not given), a few for a peak;
+    where they are more than a quarter of the samples, in every sample.
     """
     rows, n = value.shape
     level = np.broadcast_to(np.asarray(level, dtype=float).reshape(-1, 1), (rows, 1))
@@ -378,18 +379,23 @@ def _candidates(
     reach = (8.0 / 27.0) * dt * steepest  # how far beyond its ends a cubic may go
     hi, lo = _block_extremes(value) if blocks is None else blocks
     row, block = np.nonzero((hi >= level - reach) | (lo <= reach - level))
-    i = (block[:, None] * BLOCK + np.arange(BLOCK)).ravel()
-    row = np.repeat(row, BLOCK)
-    inside = i < n
-    row, i = row[inside], i[inside]
-    x = value[row, i]
-    near = (x >= level[row, 0] - reach[row, 0]) | (x <= reach[row, 0] - level[row, 0])
-    row, i = row[near], i[near]
-    # an interval is near when one of its ends is: sample i ends interval i - 1, starts i
-    code = np.unique(np.r_[row * n + i - 1, row * n + i])
-    row, i = np.divmod(code, n)
-    valid = (i >= 0) & (i < n - 1) & (code >= 0)
-    row, i = row[valid], i[valid]
+    if row.size * BLOCK <= value.size // 4:  # the samples of those blocks, by index
+        i = (block[:, None] * BLOCK + np.arange(BLOCK)).ravel()
+        row = np.repeat(row, BLOCK)
+        inside = i < n
+        row, i = row[inside], i[inside]
+        x = value[row, i]
+        near = (x >= level[row, 0] - reach[row, 0]) | (x <= reach[row, 0] - level[row, 0])
+        row, i = row[near], i[near]
+        # an interval is near when one of its ends is: sample i ends interval i - 1, starts i
+        code = np.unique(np.r_[row * n + i - 1, row * n + i])
+        row, i = np.divmod(code, n)
+        valid = (i >= 0) & (i < n - 1) & (code >= 0)
+        row, i = row[valid], i[valid]
+    else:  # most blocks come near (a steady oscillation): a mask of every sample is cheaper
+        near = (value >= level - reach) | (value <= reach - level)
+        near[:, :-1] |= near[:, 1:]
+        row, i = np.nonzero(near[:, :-1])
     av0, av1 = np.abs(value[row, i]), np.abs(value[row, i + 1])
     ad = (np.abs(derivative[row, i]) + np.abs(derivative[row, i + 1])) * dt
     keep = np.maximum(av0, av1) + (4.0 / 27.0) * ad >= level[row, 0]
