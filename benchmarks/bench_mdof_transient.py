@@ -19,6 +19,10 @@ Measured on 2 cores with other work loading the machine (load average 10 to 12),
   two OpenBLAS threads and 1.5 to 2.4 s with one (the 200 x 200 eigensolution and products
   spin-wait for a core). The block diagonalization (the real Schur form of the 400 x 400 modal
   state matrix and its Sylvester sweeps) is now the largest part, about 60 %.
+- The modal state scaled to [Omega q; q'] (``coupled_modal_response``), whose matrix has
+  entries of the size of the frequencies and not of their squares: its Schur form took 0.111
+  s against 0.135 s, and the max error fell from 6.8e-12 to 1.9e-12 of the peak (aerovib
+  0.339 and 0.343 s against 0.419 and 0.362 s before, alternating, on the quieter machine).
 """
 
 import numpy as np

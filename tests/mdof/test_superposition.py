@@ -48,6 +48,33 @@ def test_a_step_force_matches_the_matrix_exponential():
     assert error < 1e-11  # round-off seen: 2e-14
 
 
+def test_a_long_chain_keeps_its_accuracy_through_the_scaled_state():
+    """120 unit masses on 10 kN/m springs (omega from 0.65 to 200 rad/s), a step at the tip.
+
+    The modal state [omega q; q'] has entries of the size of the frequencies; the plain
+    [q; q'] has their squares (4e4), and its Schur form lost a digit: 1.7e-12 of the peak
+    against 1.2e-13 now (against the matrix exponential)."""
+    n, force, duration, points = 120, 100.0, 20.0, 40_001
+    springs = [{"between": [0, "ground"], "stiffness": 1e4}]
+    springs += [{"between": [i, i + 1], "stiffness": 1e4} for i in range(n - 1)]
+    dampers = [{"between": [n - 1, "ground"], "damping": 50.0}, {"between": [0, 1], "damping": 5.0}]
+    s = MDOF(masses=[1.0] * n, springs=springs, dampers=dampers)
+    outputs = [n - 1, n // 2]
+    step = [{"dof": n - 1, "time": [0.0, duration], "value": [force, force]}]
+    r = s.time_response(force=step, duration=duration, points=points, output=outputs)
+    f = np.zeros(n)
+    f[-1] = force
+    xs = np.linalg.solve(s.K.toarray() if hasattr(s.K, "toarray") else s.K, f)
+    a = state_matrices(s.M, s.C, s.K).A
+    dz = np.concatenate([-xs, np.zeros(n)])
+    times = np.linspace(0, points - 1, 11).astype(int)
+    dt = duration / (points - 1)
+    exact = np.array([scipy.linalg.expm(a * dt * k) @ dz for k in times]).T[outputs]
+    exact += xs[outputs, None]
+    error = np.max(np.abs(r.displacement[:, times] - exact)) / np.max(np.abs(exact))
+    assert error < 1.2e-12
+
+
 @pytest.mark.parametrize("hold", ["foh", "zoh"])
 def test_the_sum_reproduces_the_recurrence(hold):
     rng = np.random.default_rng(3)
