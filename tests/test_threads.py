@@ -57,7 +57,7 @@ with threadpool_limits(limits=2, user_api="blas"):
 def two_cores(monkeypatch):
     """Two cores, and this process not kept to one (a test's in-process Dask worker thread
     may have kept it so, as a sweep's worker does)."""
-    monkeypatch.setattr(threads, "_cores", lambda: 2)
+    monkeypatch.setattr(threads, "available_cores", lambda: 2)
     monkeypatch.setattr(threads, "_ONE_CORE", False)
 
 
@@ -85,7 +85,7 @@ def test_a_call_made_from_a_pool_thread_runs_there_and_does_not_wait_on_the_pool
 
 
 def test_concurrently_on_one_core_runs_the_calls_in_turn(monkeypatch):
-    monkeypatch.setattr(threads, "_cores", lambda: 1)
+    monkeypatch.setattr(threads, "available_cores", lambda: 1)
     assert set(threads.concurrently(_where, _where)) == {_where()}
 
 
@@ -144,8 +144,8 @@ import threading
 import scipy.linalg
 from threadpoolctl import threadpool_info
 from aerovib.numerics import threads
-threads._cores.cache_clear()
-threads._cores = lambda: 2
+threads.available_cores.cache_clear()
+threads.available_cores = lambda: 2
 where = lambda: threading.current_thread().name
 assert len(set(threads.concurrently(where, where))) == 2
 threads.keep_to_one_core()

@@ -29,7 +29,7 @@ from collections.abc import Callable, Iterator
 from concurrent.futures import ThreadPoolExecutor
 from typing import Any, TypeVar
 
-__all__ = ["concurrently", "keep_to_one_core", "on_one_core", "one_blas_thread"]
+__all__ = ["available_cores", "concurrently", "keep_to_one_core", "on_one_core", "one_blas_thread"]
 
 T = TypeVar("T")
 _ONE_CORE = False
@@ -80,12 +80,12 @@ def concurrently(*calls: Callable[[], T]) -> list[T]:
     """The results of ``calls``, run side by side on the cores this process may use.
 
     For calls that spend their time in compiled code that releases the GIL (scipy's
-    ``lfilter``, LAPACK); each must be independent of the others, so that the results are
-    the same to the bit run one after the other, which they are on one core, after
-    :func:`keep_to_one_core`, inside :func:`on_one_core` and inside a call made here (no
-    pool waits on itself).
+    ``lfilter``, LAPACK). Each must be independent of the others: the results are then the
+    same to the bit as when the calls run one after the other, which they do on one core,
+    after :func:`keep_to_one_core`, inside :func:`on_one_core`, and inside a call made here
+    (no pool waits on itself).
     """
-    if len(calls) < 2 or _ONE_CORE or getattr(_IN_TURN, "depth", 0) or _cores() < 2:
+    if len(calls) < 2 or _ONE_CORE or getattr(_IN_TURN, "depth", 0) or available_cores() < 2:
         return [call() for call in calls]
     pending = [_pool().submit(_in_pool, call) for call in calls[1:]]
     return [calls[0](), *(future.result() for future in pending)]
@@ -97,18 +97,19 @@ def _in_pool(call: Callable[[], T]) -> T:
 
 
 @functools.lru_cache(maxsize=1)
-def _cores() -> int:
+def available_cores() -> int:
+    """The cores this process may run on (its CPU affinity, else the machine's count)."""
     return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
 
 
 @functools.lru_cache(maxsize=1)
 def _pool() -> ThreadPoolExecutor:
     """The threads beside the caller's, started on first use (a forked child starts its own)."""
-    return ThreadPoolExecutor(max_workers=_cores() - 1, thread_name_prefix="aerovib")
+    return ThreadPoolExecutor(max_workers=available_cores() - 1, thread_name_prefix="aerovib")
 
 
 def _forget_pool() -> None:
-    _cores.cache_clear()  # a child may be bound to fewer cores
+    available_cores.cache_clear()  # a child may be bound to fewer cores
     _pool.cache_clear()
 
 

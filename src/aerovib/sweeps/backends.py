@@ -33,7 +33,7 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 from ..errors import ModelError, Problem
-from ..numerics.threads import keep_to_one_core
+from ..numerics.threads import available_cores, keep_to_one_core
 from .point import ChunkResult, PointChunk, PointContext, run_chunk
 
 TARGET_SECONDS = 0.25
@@ -353,7 +353,7 @@ atexit.register(close_pools)
 
 
 def _pool(backend: str, context: PointContext, workers: int | None, scheduler: str | None) -> Any:
-    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+    cores = available_cores()
     n = workers or cores or 1
     if backend == "serial":
         return _Serial(context)

@@ -56,7 +56,7 @@ from .. import __version__
 from ..errors import AnalysisError, ModelError, Problem
 from ..model.loader import Model
 from ..model.sweep import SweepSpec
-from ..numerics.threads import on_one_core
+from ..numerics.threads import available_cores, on_one_core
 from ..report.output import atomic_write
 from ..results import Result, jsonable, value
 from .backends import _pool
@@ -419,7 +419,7 @@ def pool_workers(spec: SweepSpec) -> int:
     """The workers a sweep runs on (1 for serial; the cores unless ``workers`` is given)."""
     if spec.backend == "serial":
         return 1
-    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+    cores = available_cores()
     return spec.workers or cores or 1
 
 
