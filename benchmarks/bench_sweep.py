@@ -272,24 +272,22 @@ def study(name, model, loop, baseline_share=1.0):
     note_ceiling = load()
     t_ceiling = ceiling(loop, share) * n / len(share)
     best = t_loop / t_ceiling
-    measured = {}
-    for backend in PARALLEL:
+
+    def parallel(backend):
         # the start-up of a fresh pool or cluster (this process's forkserver is warm); the
-        # sweep then runs on it, kept
+        # sweep then runs on it, kept; then what any sweep pays on the kept pool, whatever
+        # its points: a two-point sweep
         close_pools()
-        t_start, _ = timed(lambda b=backend: two_points(model, spec, b), repeat=False)
+        t_start, _ = timed(lambda: two_points(model, spec, backend), repeat=False)
         note = load()
-        t, result = timed(lambda b=backend: on(b))
-        # what any sweep pays on the kept pool, whatever its points: a two-point sweep
-        t_fixed, _ = timed(lambda b=backend: two_points(model, spec, b))
-        measured[backend] = (t, result, t_start, t_fixed, note)
-    # the second round (module docstring), each backend on a warm pool
+        t, result = timed(lambda: on(backend))
+        t_fixed, _ = timed(lambda: two_points(model, spec, backend))
+        return t, result, t_start, t_fixed, note
+
+    # two rounds (module docstring): each side's faster one counts, with its own notes
+    first = {backend: parallel(backend) for backend in PARALLEL}
     t_serial = min(t_serial, timed(lambda: on("serial"))[0])
-    for backend in PARALLEL:
-        close_pools()
-        two_points(model, spec, backend)
-        t, *rest = measured[backend]
-        measured[backend] = (min(t, timed(lambda b=backend: on(b))[0]), *rest)
+    measured = {b: min(first[b], parallel(b), key=lambda m: m[0]) for b in PARALLEL}
     overhead = (t_serial - t_loop) / n * 1e6
     rows = [
         Row(

@@ -144,7 +144,6 @@ import threading
 import scipy.linalg
 from threadpoolctl import threadpool_info
 from aerovib.numerics import threads
-threads.available_cores.cache_clear()
 threads.available_cores = lambda: 2
 where = lambda: threading.current_thread().name
 assert len(set(threads.concurrently(where, where))) == 2

@@ -58,9 +58,7 @@ def keep_to_one_core() -> None:
     calls one after the other (a sweep's worker, one of a pool that fills the cores)."""
     global _ONE_CORE
     if not _ONE_CORE:
-        from threadpoolctl import threadpool_limits
-
-        threadpool_limits(limits=1)
+        _controller(len(sys.modules)).limit(limits=1)  # not undone: the process's setting
         _ONE_CORE = True
 
 

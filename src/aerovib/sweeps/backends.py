@@ -353,8 +353,7 @@ atexit.register(close_pools)
 
 
 def _pool(backend: str, context: PointContext, workers: int | None, scheduler: str | None) -> Any:
-    cores = available_cores()
-    n = workers or cores or 1
+    n = workers or available_cores()
     if backend == "serial":
         return _Serial(context)
     if backend == "dask" and scheduler is not None:

@@ -419,8 +419,7 @@ def pool_workers(spec: SweepSpec) -> int:
     """The workers a sweep runs on (1 for serial; the cores unless ``workers`` is given)."""
     if spec.backend == "serial":
         return 1
-    cores = available_cores()
-    return spec.workers or cores or 1
+    return spec.workers or available_cores()
 
 
 def _schedule(
