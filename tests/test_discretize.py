@@ -562,3 +562,65 @@ def test_one_mode_alone_equals_it_among_many(method):
     )
     np.testing.assert_allclose(one[0][0], many[0][0], rtol=1e-12, atol=1e-15)
     np.testing.assert_allclose(one[1][0], many[1][0], rtol=1e-12, atol=1e-15)
+
+
+def test_distinct_poles_take_the_eigenvector_route_and_keep_their_accuracy():
+    # a 40-DOF chain with a damper at its tip (general damping: distinct, well-separated
+    # poles): A = V T V^-1 from dgeev's eigenvectors. A constant force F from z0 against the
+    # exact z(t) = z_s + e^{At} (z0 - z_s), z_s = -A^-1 B F (Franklin, Powell & Workman,
+    # Digital Control of Dynamic Systems, 3rd ed., section 4.3), with scipy.linalg.expm
+    from aerovib.mdof import MDOF
+    from aerovib.mdof.statespace import state_matrices
+    from aerovib.numerics.statespace import (
+        _block_diagonalize,
+        _eigenvector_basis,
+        state_space_convolution,
+    )
+
+    n = 40
+    springs = [{"between": [0, "ground"], "stiffness": 900.0}]
+    springs += [{"between": [i, i + 1], "stiffness": 900.0} for i in range(n - 1)]
+    system = MDOF(
+        masses=[1.0] * n, springs=springs, dampers=[{"between": [n - 1, "ground"], "damping": 4.0}]
+    )
+    a = state_matrices(system.M, system.C, system.K).A
+    fast = _eigenvector_basis(a, 100.0)
+    assert fast is not None and block_diagonalize(a).blocks == fast.blocks
+    assert all(size == 2 for _, size in fast.blocks)
+    v, t, w = fast.vectors, fast.schur, fast.inverse
+    np.testing.assert_allclose(v @ t @ w, a, rtol=0, atol=1e-12 * np.abs(a).max())  # seen 2e-15
+    np.testing.assert_allclose(w @ v, np.eye(2 * n), rtol=0, atol=1e-12)
+    b, c = np.eye(2 * n)[:, [n - 1]], np.eye(2 * n)[[0, n - 1]]
+    z0 = np.random.default_rng(4).standard_normal(2 * n)
+    dt, steps, force = 0.004, 4000, 3.0
+    zs = -np.linalg.solve(a, b[:, 0] * force)
+    check = [100, 1000, 2000, 3999]
+    exact = np.array([zs + scipy.linalg.expm(a * (k * dt)) @ (z0 - zs) for k in check]).T
+    exact = c @ exact
+    u = np.full((1, steps), force)
+    ours = state_space_convolution(fast, b, u, dt, z0, c)[:, check]
+    schur = state_space_convolution(_block_diagonalize(a, 100.0), b, u, dt, z0, c)[:, check]
+    size = np.max(np.abs(exact))
+    # seen: 2.5e-12 of the peak here; the Schur route's decoupling of this unscaled A 1.0e-10
+    assert np.max(np.abs(ours - exact)) <= 3e-11 * size
+    assert np.max(np.abs(schur - exact)) <= 2e-9 * size
+
+
+@pytest.mark.parametrize(
+    "a",
+    [
+        [[0.0, 1.0], [-49.0, -14.0]],  # critically damped: a double real pole, one eigenvector
+        [[0.0, 1.0], [-49.0, -14.0 + 1e-6]],  # a nearly real pair (beta = 1.7e-3 of |lambda|)
+        [[-1.0, 1e4], [0.0, -1.001]],  # distinct, but eigenvalue condition number 1e7
+    ],
+)
+def test_ill_conditioned_eigenvectors_take_the_schur_route(a):
+    # an eigenvalue condition number ||V_i|| ||W_i|| above the bound: the eigenvector basis is
+    # refused, and the Schur route keeps the poles together in one block
+    from aerovib.numerics.statespace import _eigenvector_basis
+
+    a = np.array(a)
+    assert _eigenvector_basis(a, 100.0) is None
+    dec = block_diagonalize(a)
+    assert dec.blocks == ((0, 2),)
+    np.testing.assert_allclose(dec.vectors @ dec.schur @ dec.inverse, a, rtol=0, atol=1e-9)

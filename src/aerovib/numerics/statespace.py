@@ -5,12 +5,14 @@ A is any real matrix, such as the state form of M x'' + C x' + K x = f under gen
 blocks apply to A itself, but a 2n x 2n recurrence costs O(n^2) per step. Instead A is split
 into small uncoupled blocks by a well-conditioned similarity, A = V diag(T_1, ..., T_p) V^{-1}
 (Bavely & Stewart, *SIAM J. Numer. Anal.* 16, 1979; Golub & Van Loan, *Matrix Computations*,
-4th ed., section 7.6.3, block diagonalization): the real Schur form T = Q^T A Q
-(quasi-triangular: 1 x 1 blocks for real eigenvalues, 2 x 2 for complex pairs) is decoupled
-block by block, solving the Sylvester equation T_11 X - X T_22 = -T_12 for the next diagonal
-block against the rest; when ||X|| exceeds a bound (eigenvalues that nearly or exactly
-coincide: a critically damped mode, a repeated or defective eigenvalue), the nearest eigenvalue
-of the rest is moved next to the block by a Schur reordering (LAPACK ``dtrexc``) and joins it.
+4th ed., section 7.6.3, block diagonalization). Where every eigenvalue is well conditioned, V
+is A's eigenvectors (a complex pair as the real and imaginary parts of its own). Otherwise
+the real Schur form T = Q^T A Q (quasi-triangular: 1 x 1 blocks for real eigenvalues, 2 x 2
+for complex pairs) is decoupled block by block, solving the Sylvester equation T_11 X - X
+T_22 = -T_12 for the next diagonal block against the rest; when ||X|| exceeds a bound
+(eigenvalues that nearly or exactly coincide: a critically damped mode, a repeated or
+defective eigenvalue), the nearest eigenvalue of the rest is moved next to the block by a
+Schur reordering (LAPACK ``dtrexc``) and joins it.
 So each block is a complex pair (a mode), a real pole, or a cluster of close poles; V stays
 well conditioned (||X|| <= 100), and nothing is ever divided by a difference of nearly equal
 eigenvalues. Each block T_i is discretized exactly with its own Van Loan exponential. A complex
@@ -27,6 +29,7 @@ and one matrix product for the outputs.
 from __future__ import annotations
 
 import math
+import warnings
 from typing import NamedTuple
 
 import numpy as np
@@ -94,9 +97,16 @@ def _part_eigenvalues(t: np.ndarray, p: int, size: int) -> np.ndarray:
 def block_diagonalize(a: ArrayLike, bound: float = BLOCK_BOUND) -> Decoupling:
     r"""A well-conditioned block diagonalization A = V T V^{-1} (Bavely & Stewart, 1979).
 
-    The real Schur form is decoupled one diagonal block at a time by the Sylvester equation
-    T_11 X - X T_22 = -T_12 (LAPACK ``dtrsyl``), V <- V [[I, X], [0, I]]. When ||X||_F >
-    ``bound`` the eigenvalue of the rest nearest to the block's is moved next to it
+    When every eigenvalue of A is well conditioned (distinct poles, the usual case), V is
+    made of A's eigenvectors: a real pole is a 1 x 1 block and a complex pair the real 2 x 2
+    block on the real and imaginary parts of its eigenvector (LAPACK ``dgeev``). It is taken
+    when each block's columns V_i and rows W_i of V^{-1} have ||V_i||_F ||W_i||_F <=
+    ``bound``; that is cheaper than the route below, and as accurate or more (a 40-DOF chain
+    in the plain state [x; x']: 2.5e-12 of the peak against 1.0e-10).
+
+    Otherwise the real Schur form is decoupled one diagonal block at a time by the Sylvester
+    equation T_11 X - X T_22 = -T_12 (LAPACK ``dtrsyl``), V <- V [[I, X], [0, I]]. When
+    ||X||_F > ``bound`` the eigenvalue of the rest nearest to the block's is moved next to it
     (``dtrexc``) and joins it, so that close or coincident eigenvalues (a defective
     eigenvalue: a critically damped mode) share one block instead of an ill-conditioned V
     (Golub & Van Loan, *Matrix Computations*, 4th ed., section 7.6.3).
@@ -106,7 +116,8 @@ def block_diagonalize(a: ArrayLike, bound: float = BLOCK_BOUND) -> Decoupling:
     a : array_like, shape (m, m)
         A real square matrix.
     bound : float
-        The largest ||X||_F accepted; the condition number of V grows with it.
+        The largest ||X||_F accepted (and ||V_i||_F ||W_i||_F of an eigenvector block); the
+        condition number of V grows with it.
 
     Returns
     -------
@@ -125,10 +136,57 @@ def block_diagonalize(a: ArrayLike, bound: float = BLOCK_BOUND) -> Decoupling:
     a = np.asarray(a, dtype=float)
     if a.ndim != 2 or a.shape[0] != a.shape[1] or not np.all(np.isfinite(a)):
         raise ModelError(Problem("a", f"must be a finite square matrix (got shape {a.shape})"))
-    # one BLAS thread: the Schur form's QR sweeps gain little from threads and lose badly on
-    # a busy machine
+    # one BLAS thread: the QR sweeps gain little from threads and lose badly on a busy machine
     with one_blas_thread():
-        return _block_diagonalize(a, bound)
+        found = _eigenvector_basis(a, bound)
+        return found if found is not None else _block_diagonalize(a, bound)
+
+
+def _eigenvector_basis(a: np.ndarray, bound: float) -> Decoupling | None:
+    """A = V T V^{-1} from A's eigenvectors, or None when a block's are ill-conditioned.
+
+    Each real eigenvalue is a 1 x 1 block; each complex pair lambda = alpha + i beta with
+    eigenvector x = x_r + i x_i is the 2 x 2 block [[alpha, beta], [-beta, alpha]] on the
+    columns [x_r, x_i] (A x_r = alpha x_r - beta x_i, A x_i = beta x_r + alpha x_i), x
+    turned in phase so that x_r is orthogonal to x_i. A block whose columns V_i and rows
+    W_i of V^{-1} have ||V_i||_F ||W_i||_F > ``bound`` (an eigenvalue condition number:
+    close or defective eigenvalues, a nearly real pair) sends the whole matrix to the Schur
+    route, whose blocks join such eigenvalues. Where every block passes, the two routes give
+    the same decoupling up to a basis within each block, and LAPACK's ``dgeev`` costs about
+    two thirds of the Schur form and its Sylvester sweeps (benchmarks/bench_mdof_transient.py).
+    """
+    lam, x = scipy.linalg.eig(a, check_finite=False)
+    if not np.all(np.isfinite(lam)):
+        return None
+    n = a.shape[0]
+    t, v = np.zeros((n, n)), np.empty((n, n))
+    blocks, i = [], 0
+    while i < n:  # LAPACK gives a conjugate pair side by side, its upper member first
+        if lam[i].imag == 0.0:
+            v[:, i], t[i, i] = x[:, i].real, lam[i].real
+            blocks.append((i, 1))
+            i += 1
+            continue
+        if i + 1 == n or lam[i + 1] != lam[i].conjugate() or lam[i].imag < 0:
+            return None
+        z = x[:, i] * np.exp(-0.5j * np.angle(x[:, i] @ x[:, i]))  # z^T z real: Re z _|_ Im z
+        v[:, i], v[:, i + 1] = z.real, z.imag
+        t[i, i] = t[i + 1, i + 1] = lam[i].real
+        t[i, i + 1], t[i + 1, i] = lam[i].imag, -lam[i].imag
+        blocks.append((i, 2))
+        i += 2
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", scipy.linalg.LinAlgWarning)  # singular: caught below
+        inverse = scipy.linalg.lu_solve(scipy.linalg.lu_factor(v, check_finite=False), np.eye(n))
+    if not np.all(np.isfinite(inverse)):
+        return None
+    starts = np.array([p for p, _ in blocks])
+    with np.errstate(over="ignore"):  # an overflow is an ill-conditioned block: refused
+        columns = np.add.reduceat(np.sum(v * v, axis=0), starts)
+        rows = np.add.reduceat(np.sum(inverse * inverse, axis=1), starts)
+        if not np.max(columns * rows) <= bound * bound:
+            return None
+    return Decoupling(t, v, inverse, tuple(blocks))
 
 
 def _block_diagonalize(a: np.ndarray, bound: float) -> Decoupling:
@@ -533,6 +591,20 @@ def state_space_convolution(
     return _pole_sums(dec, pairs, bb, u, float(dt), z0, c, hold)
 
 
+def _powers(lam: np.ndarray, count: int) -> np.ndarray:
+    """e^{lambda_i j}, j < ``count``, as e^{lambda_i B j_1} e^{lambda_i j_2} (j = B j_1 + j_2).
+
+    Two tables of about sqrt(count) exponentials each and one product per entry: a tenth of
+    the time of ``count`` complex exponentials per pole, and as accurate, since either way
+    the error is that of rounding lambda j (mpmath: 1.5e-12 against 1.8e-12 relative at j
+    = 1e4 and |lambda| = 2).
+    """
+    step = max(1, math.isqrt(count - 1) + 1)
+    fine = np.exp(lam[:, None] * np.arange(step))
+    coarse = np.exp(lam[:, None] * (step * np.arange(-(-count // step))))
+    return (coarse[:, :, None] * fine[:, None, :]).reshape(lam.size, -1)[:, :count]
+
+
 def _pole_sums(
     dec: Decoupling,
     pairs: dict[int, tuple[complex, np.ndarray, np.ndarray]],
@@ -580,7 +652,7 @@ def _pole_sums(
     )
     sums = np.empty((rows.shape[0], steps))
     chunk = max(1, min(steps, _POWERS // max(lam.size, 1)))
-    powers = np.exp(lam[:, None] * np.arange(chunk))  # e^{lambda j dt}, j < chunk
+    powers = _powers(lam, chunk)
     real, imag = np.ascontiguousarray(powers.real), np.ascontiguousarray(powers.imag)
     with one_blas_thread():  # thin products: threads only contend on a busy machine
         for k in range(0, steps, chunk):
