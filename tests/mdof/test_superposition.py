@@ -114,3 +114,27 @@ def test_bad_arguments_get_the_recurrences_errors():
 
     with pytest.raises(ModelError, match="dt: must be a positive number"):
         state_space_convolution([[0.0, 1.0], [-1.0, -0.1]], None, None, -1.0, n_steps=3)
+
+
+def test_the_pole_powers_from_two_tables_are_the_exponentials():
+    # e^{lambda j} from e^{lambda B j1} e^{lambda j2} against mpmath at 30 digits: the error
+    # of either form is that of rounding lambda j, about eps |lambda j| (relative)
+    import mpmath
+
+    from aerovib.numerics.statespace import _powers
+
+    lam = np.array([-0.01 + 2.0j, -0.5 + 0.0j, 0.3j, -3.0 + 40.0j])
+    count = 5000
+    table = _powers(lam, count)
+    assert table.shape == (lam.size, count)
+    eps = np.finfo(float).eps
+    mpmath.mp.dps = 30
+    worst = 0.0
+    for j in (0, 1, 70, 71, 999, 2345, 4999):
+        for i, value in enumerate(lam):
+            exact = complex(mpmath.exp(mpmath.mpc(value.real, value.imag) * j))
+            if abs(exact) < 1e-300:
+                continue
+            error = abs(table[i, j] - exact) / abs(exact)
+            worst = max(worst, error / (eps * (1 + abs(value) * j)))
+    assert worst <= 4.0  # seen: 0.30 of eps (1 + |lambda| j)
