@@ -23,6 +23,12 @@ Measured on 2 cores with other work loading the machine (load average 10 to 12),
   entries of the size of the frequencies and not of their squares: its Schur form took 0.111
   s against 0.135 s, and the max error fell from 6.8e-12 to 1.9e-12 of the peak (aerovib
   0.339 and 0.343 s against 0.419 and 0.362 s before, alternating, on the quieter machine).
+- The block diagonalization from A's eigenvectors (``dgeev``) where every pole is well
+  conditioned, in place of the Schur form and its Sylvester sweeps: 0.14-0.21 s against
+  0.21-0.30 s for the 400 x 400 modal state, the same 1.9e-12 of the peak; and the pole sums'
+  powers e^{lambda j} from two tables of sqrt(count) exponentials (8 ms against 77 ms for the
+  complex exponentials). The whole ``time_response``: 0.25-0.38 s against 0.39-0.59 s,
+  alternating from two worktrees in three rounds.
 """
 
 import numpy as np
