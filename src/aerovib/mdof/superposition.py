@@ -116,10 +116,11 @@ def coupled_modal_response(
     is similar (by x = Phi q) to A = [[0, I], [-M^-1 K, -M^-1 C]] when every mode is kept. It
     is taken in the scaled state [Omega q; q'] (1 in place of omega for a rigid-body mode),
     whose matrix [[0, Omega], [-Omega, -C_q]] has entries of the size of the frequencies,
-    not of their squares: its Schur form keeps a digit more on a long chain (1.2e-13 of the
-    peak against 1.7e-12 on 120 DOFs, 8.2e-13 against 6.1e-12 on 200) and takes a fifth less
-    time. It is discretized exactly for a force linear between samples: block-diagonalized
-    once, then summed pole by pole with one convolution per output and input
+    not of their squares: its Schur form kept a digit more on a long chain (1.2e-13 of the
+    peak against 1.7e-12 on 120 DOFs, 8.2e-13 against 6.1e-12 on 200) in a fifth less time,
+    and the eigenvector basis that now serves distinct poles keeps the 1.2e-13 (the test of
+    the 120-DOF chain). It is discretized exactly for a force linear between samples:
+    block-diagonalized once, then summed pole by pole with one convolution per output and input
     (:func:`aerovib.numerics.discretize.state_space_convolution`; the blocks run as filters,
     :func:`aerovib.numerics.discretize.state_space_response`, when there are many outputs and
     inputs or close poles).
