@@ -435,7 +435,7 @@ def test_arpack_is_bounded_and_retried_at_a_relaxed_tolerance(monkeypatch):
     K = sp.diags([-np.ones(n - 1), 2 * np.ones(n), -np.ones(n - 1)], [-1, 0, 1], format="csc")
     M = sp.identity(n, format="csc")
     exact = 4 * np.sin(np.arange(1, 4) * np.pi / (2 * (n + 1))) ** 2
-    real = eigen.spla.eigsh
+    real = eigen.shift_invert_lanczos
     tolerances = []
 
     def stubborn(*args, **kwargs):
@@ -445,7 +445,7 @@ def test_arpack_is_bounded_and_retried_at_a_relaxed_tolerance(monkeypatch):
             raise eigen.spla.ArpackNoConvergence("no convergence", np.empty(0), np.empty((n, 0)))
         return real(*args, **kwargs)
 
-    monkeypatch.setattr(eigen.spla, "eigsh", stubborn)
+    monkeypatch.setattr(eigen, "shift_invert_lanczos", stubborn)
     pairs = eigensolve(K, M, count=3)
     assert tolerances == [eigen.LANCZOS_TOLERANCE, eigen.RELAXED_TOLERANCE]
     assert pairs.eigenvalues == pytest.approx(exact, rel=1e-9)
@@ -453,7 +453,7 @@ def test_arpack_is_bounded_and_retried_at_a_relaxed_tolerance(monkeypatch):
     def never(*args, **kwargs):
         raise eigen.spla.ArpackNoConvergence("no convergence", np.empty(0), np.empty((n, 0)))
 
-    monkeypatch.setattr(eigen.spla, "eigsh", never)
+    monkeypatch.setattr(eigen, "shift_invert_lanczos", never)
     with pytest.raises(AnalysisError, match="within 1,000 restarts"):
         eigensolve(K, M, count=3)
 
@@ -509,13 +509,13 @@ def test_lumped_masses_take_arpacks_standard_mode_and_consistent_ones_the_genera
     # dense eigh(K, M); a consistent (tridiagonal) M keeps the general mode.
     import aerovib.numerics.eigen as eigen
 
-    real, masses = eigen.spla.eigsh, []
+    real, masses = eigen.shift_invert_lanczos, []
 
     def spy(*args, **kwargs):
-        masses.append(kwargs["M"])
+        masses.append(kwargs["mass"])
         return real(*args, **kwargs)
 
-    monkeypatch.setattr(eigen.spla, "eigsh", spy)
+    monkeypatch.setattr(eigen, "shift_invert_lanczos", spy)
     n = 2000
     pairs = eigensolve(chain(n), 2.5 * sp.identity(n, format="csr"), count=5)
     assert masses == [None] and pairs.method == "shift-invert"

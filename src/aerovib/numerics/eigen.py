@@ -12,11 +12,13 @@ structures) goes through :func:`eigensolve` or :class:`Pencil`, which choose the
   accurate from the direct pair ``eigh(K, M)`` (error eps lambda_max / lambda_j); when the
   modes asked for span more than a factor 1e4, those above sqrt(lambda_max (lambda_1 - sigma))
   are taken from it.
-* **shift-invert Lanczos** (:func:`scipy.sparse.linalg.eigsh` with ``sigma``) for the lowest
-  ``count`` modes of big sparse models (Ericsson & Ruhe, *Math. Comp.* 35 (1980) 1251; the
-  ARPACK users' guide, Lehoucq, Sorensen & Yang, 1998, section 4.3). The factorization of
-  K - sigma M is passed as ``OPinv``: SuperLU in symmetric mode (``permc_spec =
-  "MMD_AT_PLUS_A"``, diagonal pivots) by default, CHOLMOD (scikit-sparse) when importable.
+* **shift-invert Lanczos** (ARPACK's, as :func:`scipy.sparse.linalg.eigsh` runs it with
+  ``sigma``) for the lowest ``count`` modes of big sparse models (Ericsson & Ruhe, *Math.
+  Comp.* 35 (1980) 1251; the ARPACK users' guide, Lehoucq, Sorensen & Yang, 1998, section
+  4.3). The factorization of K - sigma M is the operator: SuperLU in symmetric mode
+  (``permc_spec = "MMD_AT_PLUS_A"``, diagonal pivots) by default, CHOLMOD (scikit-sparse) when
+  importable. The Ritz vectors come from the Lanczos factorization by one matrix product
+  (:func:`.arpack.shift_invert_lanczos`), not from ``dseupd``'s reflectors.
 * **strain-factor** for a dense problem whose K was assembled from springs (:class:`Springs`, K
   = B^T B) and is singular or too ill-conditioned for the dense route to keep 1e-10 relative
   accuracy (:attr:`Pencil._assembly_loses_digits`): the SVD of the scaled factor B S (S =
@@ -70,6 +72,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from ..errors import AnalysisError
+from .arpack import shift_invert_lanczos
 from .checks import _m_normalize, orthogonality, residuals, stiffness_scale
 from .deflation import RigidMotions, pseudo_inverse
 from .factorization import Factorization, Matrix, factorize, is_diagonal
@@ -607,7 +610,8 @@ class Pencil:
     def _lanczos(
         self, count: int, shift: float, inverse: spla.LinearOperator
     ) -> tuple[np.ndarray, np.ndarray]:
-        """ARPACK's shift-invert Lanczos with ``inverse`` = (K - shift M)^-1, bounded restarts.
+        """ARPACK's shift-invert Lanczos with ``inverse`` = (K - shift M)^-1, bounded restarts
+        (:func:`.arpack.shift_invert_lanczos`: the Ritz vectors by one matrix product).
 
         A diagonal M = D takes ARPACK's standard mode (``bmat = 'I'``) on the equivalent
         symmetric operator D^1/2 (K - shift M)^-1 D^1/2, whose eigenvectors are y = D^1/2 phi
@@ -627,13 +631,11 @@ class Pencil:
             root = None
         for tol in (LANCZOS_TOLERANCE, RELAXED_TOLERANCE):
             try:
-                values, vectors = spla.eigsh(
-                    self.K,
-                    k=count,
-                    M=mass,
-                    sigma=shift,
-                    which="LM",
-                    OPinv=inverse,
+                values, vectors = shift_invert_lanczos(
+                    inverse,
+                    count,
+                    shift,
+                    mass=None if mass is None else mass.dot,
                     v0=v0 if root is None else v0 * root,
                     tol=tol,
                     maxiter=ARPACK_RESTARTS,
