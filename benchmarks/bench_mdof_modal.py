@@ -156,7 +156,7 @@ def run(quick: bool = False) -> list[Row]:
                 f"{accuracy} (eigsh {error(w_base, big):.1e})",
             )
         )
-    rows.append(cli_row(big, rounds=1 if quick else 2))
+    rows.extend(cli_rows(big, rounds=1 if quick else 2))
     return rows
 
 
@@ -178,9 +178,11 @@ kind = "modes"
 """
 
 
-def cli_row(n: int, rounds: int = 2) -> Row:
+def cli_rows(n: int, rounds: int = 2) -> list[Row]:
     """``aerovib run`` on a chain model against the bare eigsh script, as processes: each
-    side's shortest wall time of ``rounds``, the two alternating (module docstring)."""
+    side's shortest wall time of ``rounds``, the three alternating (module docstring). The
+    second row runs with ``--figures none``: the same results and report, without the figures
+    (matplotlib's import and the drawing), which the bare script does not make either."""
     import json
     import resource
 
@@ -200,19 +202,33 @@ def cli_row(n: int, rounds: int = 2) -> Row:
             cpu = after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime
             return wall, cpu, done.stdout
 
-        bare, cli = [], []
+        def frequencies(out: str) -> np.ndarray:
+            results = json.loads((here / out / "results.json").read_text(encoding="utf-8"))
+            return np.array(results["analyses"][0]["results"]["natural_frequencies_rad_s"])
+
+        command = ("-m", "aerovib", "run", "chain.toml", "--out")
+        bare, cli, tables = [], [], []
         for _ in range(rounds):
             bare.append(process("bare.py"))
-            cli.append(process("-m", "aerovib", "run", "chain.toml", "--out", "out"))
+            cli.append(process(*command, "out"))
+            tables.append(process(*command, "tables", "--figures", "none"))
         w_bare = np.array(json.loads(bare[-1][2].strip().splitlines()[-1]))
-        results = json.loads((here / "out" / "results.json").read_text(encoding="utf-8"))
-        w = np.array(results["analyses"][0]["results"]["natural_frequencies_rad_s"])
-    (t_bare, cpu_bare, _), (t_cli, cpu_cli, _) = min(bare), min(cli)
-    return Row(
-        f"`aerovib run` on a {n:,}-DOF chain model (process, report included)",
-        t_cli,
-        "python script calling eigsh(K, k=10, sigma=0)",
-        t_bare,
-        f"rel. error {error(w, n):.1e} (eigsh {error(w_bare, n):.1e}); "
-        f"CPU {cpu_cli:.2f} s (eigsh {cpu_bare:.2f} s); best of {rounds}",
-    )
+        w, w_tables = frequencies("out"), frequencies("tables")
+    t_bare, cpu_bare, _ = min(bare)
+    rows = []
+    for task, runs, omega in [
+        ("report included", cli, w),
+        ("report without figures, --figures none", tables, w_tables),
+    ]:
+        t, cpu, _ = min(runs)
+        rows.append(
+            Row(
+                f"`aerovib run` on a {n:,}-DOF chain model (process, {task})",
+                t,
+                "python script calling eigsh(K, k=10, sigma=0)",
+                t_bare,
+                f"rel. error {error(omega, n):.1e} (eigsh {error(w_bare, n):.1e}); "
+                f"CPU {cpu:.2f} s (eigsh {cpu_bare:.2f} s); best of {rounds}",
+            )
+        )
+    return rows

@@ -45,11 +45,11 @@ def problem(request):
     return K, M, shift, inverse, v0, exact(N, M is not None)
 
 
-def ours(problem, **kwargs):
+def ours(problem, tol=1e-12):
     _, M, shift, inverse, v0, _ = problem
     return shift_invert_lanczos(
-        inverse, COUNT, shift, mass=None if M is None else M.dot, v0=v0, tol=1e-12,
-        maxiter=1000, ncv=None, **kwargs,
+        inverse, COUNT, shift, mass=None if M is None else M.dot, v0=v0, tol=tol,
+        maxiter=1000, ncv=None,
     )  # fmt: skip
 
 
@@ -75,14 +75,19 @@ def test_the_private_driver_is_in_use_with_the_installed_scipy(problem, monkeypa
     assert np.sort(values) == pytest.approx(problem[-1], rel=1e-10)
 
 
-def test_values_and_vectors_are_eigshs(problem):
+@pytest.mark.parametrize("tol", [1e-12, 1e-4])
+def test_values_and_vectors_are_eigshs(problem, tol):
+    # At tol 1e-4 the purification term f (e_m^T s) / theta moves the vectors by 6e-7: without
+    # it they would miss eigsh's by that much (seen), with it they agree to 1e-16.
     K, M, shift, inverse, v0, reference = problem
-    values, vectors = ordered(*ours(problem))
+    values, vectors = ordered(*ours(problem, tol))
     expected, expected_vectors = ordered(
-        *spla.eigsh(K, COUNT, M, sigma=shift, which="LM", OPinv=inverse, v0=v0, tol=1e-12)
+        *spla.eigsh(K, COUNT, M, sigma=shift, which="LM", OPinv=inverse, v0=v0, tol=tol)
     )
     assert values == pytest.approx(expected, rel=1e-12)
     assert np.max(np.abs(vectors - expected_vectors)) <= 1e-12  # 4e-16 seen
+    if tol > 1e-6:
+        return
     assert values == pytest.approx(reference, rel=1e-10)
     mass = np.eye(N) if M is None else M
     gram = vectors.T @ (mass @ vectors)
@@ -121,3 +126,8 @@ def test_the_checks_reject_what_they_should():
     assert arpack._agree(values, values[::-1] * (1 + 1e-13))
     assert not arpack._agree(values, values * (1 + 1e-6))
     assert not arpack._agree(values, values[:2])
+
+
+def test_the_vectors_come_in_c_order(problem):
+    # The sparse products that follow (K phi, the springs' extensions) copy any other order.
+    assert ours(problem)[1].flags.c_contiguous

@@ -135,11 +135,12 @@ def _ritz_pairs(
     basis = arpack.v.reshape(m, n)  # V^T: ARPACK writes V column-major, n by ncv
     if not _orthonormal(basis[:2].T, mass):
         return theta, None
-    # (V S)^T on V^T's contiguous rows, then dseupd's purification as a rank-one update in
-    # place (BLAS dger): no n-by-count temporary, whose page faults cost 0.15-0.25 s on the
-    # 1e6-DOF chain where the update itself takes 3-7 ms.
-    modes = S.T @ basis
-    vectors = blas.dger(1.0, arpack.resid, S[-1] / theta, a=modes.T, overwrite_a=True)
+    # V S in C order (the sparse products downstream would copy any other), then dseupd's
+    # purification as a rank-one update in place (BLAS dger on the transpose): no n-by-count
+    # temporary, whose page faults cost 0.15-0.25 s on the 1e6-DOF chain where the update
+    # itself takes 3-7 ms.
+    vectors = basis.T @ S
+    blas.dger(1.0, S[-1] / theta, arpack.resid, a=vectors.T, overwrite_a=True)
     return theta, vectors
 
 

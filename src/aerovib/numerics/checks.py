@@ -91,17 +91,34 @@ def residuals(
     if scale is None:
         scale = stiffness_scale(K, M)
     kv, mv = (K @ vectors, M @ vectors) if products is None else products
-    work = np.multiply(mv, eigenvalues)  # the one n-by-k temporary
-    np.subtract(kv, work, out=work)
-    error = _column_norms(work, work)
-    size = _column_norms(kv, work)
     rigid = eigenvalues == 0
-    if np.any(rigid):
-        size = np.where(rigid, scale * _column_norms(mv, work), size)
+    error, size, mass = _residual_norms(kv, mv, eigenvalues, bool(np.any(rigid)))
+    size = np.where(rigid, scale * mass, size)
     return np.divide(error, size, out=np.zeros_like(error), where=size > 0)
 
 
-def _column_norms(x: np.ndarray, work: np.ndarray) -> np.ndarray:
-    """``np.linalg.norm(x, axis=0)``, the same sums, with its squares in ``work``."""
-    np.multiply(x, x, out=work)
-    return np.sqrt(np.add.reduce(work, axis=0))
+ROWS = 4096
+"""Rows per block of :func:`_residual_norms`: its two work arrays stay in cache (4,096 x 10
+modes x 8 bytes = 320 kB each) instead of one n-by-k temporary, whose page faults alone
+cost as much as the sums on a big model."""
+
+
+def _residual_norms(
+    kv: np.ndarray, mv: np.ndarray, eigenvalues: np.ndarray, masses: bool
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """||K phi_j - lambda_j M phi_j||, ||K phi_j|| and (``masses``) ||M phi_j||, by blocks
+    of :data:`ROWS` rows (their partial sums of squares added, as pairwise summation does)."""
+    n, k = kv.shape
+    sums = np.zeros((3, k))
+    work = np.empty((min(ROWS, n), k))
+    squares = np.empty_like(work)
+    for start in range(0, n, ROWS):
+        a, b = kv[start : start + ROWS], mv[start : start + ROWS]
+        w, q = work[: len(a)], squares[: len(a)]
+        np.multiply(b, eigenvalues, out=w)
+        np.subtract(a, w, out=w)
+        sums[0] += np.multiply(w, w, out=q).sum(axis=0)
+        sums[1] += np.multiply(a, a, out=q).sum(axis=0)
+        if masses:
+            sums[2] += np.multiply(b, b, out=q).sum(axis=0)
+    return tuple(np.sqrt(sums))
