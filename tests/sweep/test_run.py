@@ -334,3 +334,44 @@ def test_the_local_cluster_leaves_the_balance_to_the_sweep(section):
     cluster = backends._KEPT["dask"].cluster
     assert "stealing" not in cluster.scheduler.extensions
     assert {w.nthreads for w in cluster.scheduler.workers.values()} == {1}
+
+
+class TimedPool(FlakyPool):
+    """Two workers with Dask's chunk bounds, each point said to take 50 us: the chunk sizes the
+    scheduler chooses are recorded."""
+
+    name, workers, target, least = "dask", 2, 1.0, 0.2
+
+    def __init__(self, context):
+        super().__init__(context)
+        self.sizes = []
+
+    def submit(self, chunk):
+        import dataclasses
+        from concurrent.futures import Future
+
+        from aerovib.sweeps.point import run_chunk
+
+        self.sizes.append(len(chunk))
+        future = Future()
+        future.set_result(
+            dataclasses.replace(run_chunk(self.context, chunk), seconds=5e-5 * len(chunk))
+        )
+        return future
+
+
+def test_what_is_left_below_the_least_chunk_goes_out_one_equal_chunk_per_worker(context):
+    # 0.2 s of work at least per chunk is 4,000 points; a window's share of the 9,998 left is
+    # 2,500: chunks of 4,000 would give one worker 4,000 + 1,998 and the other 4,000.
+    pool = TimedPool(context)
+    records = schedule(pool, 10_000)
+    assert pool.sizes == [1, 1, 4999, 4999]
+    assert sorted(r["index"] for r in records) == list(range(10_000))
+
+
+def test_a_window_share_above_the_least_chunk_is_kept(context):
+    from aerovib.sweeps.run import _share
+
+    assert _share(100_000, 4, 4000, 2) == 25_000
+    assert _share(9_998, 4, 4000, 2) == 4999
+    assert _share(3, 4, 4000, 2) == 2
