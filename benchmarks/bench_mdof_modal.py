@@ -31,14 +31,23 @@ against 2.82-3.16 s on one thread, and in ``make bench`` the CLI row went from 0
 0.82x (4.34 s against 3.55 s; by hand, alternating, best 4.43 s against 3.52 s). The max
 residual moves in its fifth digit with the thread count (1.315227e-4 against 1.315294e-4 on
 one), and is the same from run to run on one set-up.
-Where ``aerovib run`` on the 1e6-DOF chain spends its wall time (one run at load 1.3, after
-the SI-unit short cut of ``aerovib.units`` and the CSR tridiagonal test of ``factorize``):
-imports 0.5 s, loading the model 0.23 s, the factorization 0.09 s, the Lanczos 2.7 s (ARPACK's
-dsaupd 2.1 s and dseupd 0.4 s, memory-bound; the 34 tridiagonal solves 0.3 s), refinement,
-M-normalization and residuals 0.57 s, the two figures 1.0 s (the mode shapes and the MAC,
-each drawn once and saved as SVG and PNG), the files 0.1 s: 5.45 s. The bare script spends
-about 1 s in SuperLU's factorization and 0.9 s in its 34 solves, and runs ARPACK on two BLAS
-threads; in ``make bench``, 5.64 s against 4.19 s (0.74x), on 6.16 s of CPU against 7.06 s.
+Where ``aerovib run`` on the 1e6-DOF chain spends its wall time (three runs, timestamps in
+the process, after the Ritz vectors from the Lanczos factorization,
+``aerovib.numerics.arpack``): the interpreter and the command line 0.05-0.07 s, the
+modules of the model's kinds and scipy.sparse 0.4-0.5 s, the model's K and M 0.12-0.2 s,
+the eigen-solve 2.1-2.9 s (alone in a process 1.7-1.9 s: ARPACK's dsaupd 0.84-1.25 s,
+the 34 tridiagonal solves 0.22 s, the Ritz vectors 0.03-0.19 s, refinement, M-normalization
+and residuals 0.3-0.5 s), the figures 0.55-0.62 s (two, each drawn once and saved as SVG
+and PNG) and the files 0.06 s. The eigen-solve is slower in the CLI because a thread
+imports matplotlib and the report's templates beside it (0.6 s of Python that takes the GIL
+in turns with the solve's own Python): without that thread the solve takes 1.6-1.8 s but
+the imports follow it, and the run ended at the same time (medians 3.37 s and 3.45 s over
+five runs each, and 3.41 s with a 0.5 ms switch interval). The bare script spends about
+0.8 s in SuperLU's factorization, 0.9 s in its 34 solves, 1.5 s in dsaupd and 0.5 s in
+dseupd and its copies. So the run without figures (``--figures none``) keeps up with it
+(3.04-3.66 s against 3.30-3.85 s, alternating), and the figures' matplotlib, 0.6 s to
+import and 0.55 s to draw, are what the row with the report still pays over the bare
+call: 3.66-3.98 s against 2.97-3.45 s (0.80-0.89x) in three runs of this row.
 Tried and dropped, each measured side by side with main in one script on the loaded
 machine: the figures drawn in two processes (a forked child drawing every second one, its
 parent's objects frozen for the collector): half the parent's drawing CPU, but the same wall
@@ -46,7 +55,10 @@ time where no core is free (ratios 1.01-1.47 at load 3.5-6 against main's 0.82-1
 0.65-0.89 against 0.70-0.80 at load 2: round to round the noise exceeds the gain); and a
 process forked before the analyses that imports matplotlib on the other core (off the GIL
 that ARPACK's loop holds) and draws from the run sent to it pickled (136 MB, about 0.45 s
-through the pipe): wall ratios 0.92, 0.90, 0.78 against 1.00, 0.90, 0.99.
+through the pipe): wall ratios 0.92, 0.90, 0.78 against 1.00, 0.90, 0.99. Also dropped:
+the chain's K and M built as CSR arrays directly rather than through ``sp.diags`` (the same
+0.1 s, page faults included), and a shorter GIL switch interval beside the imports' thread
+(above).
 """
 
 import subprocess
