@@ -20,8 +20,7 @@ Chunks are sized as the sweep goes: a share of the points left (so that the work
 together), of at least 50 ms of work (a chunk's messages stay a small part of it) and at most
 a quarter of a second (a second on Dask, whose messages cost some milliseconds per chunk), so
 that a sweep of cheap points is not swamped by messages and one of costly points still
-reports often; what is left when a share would be less than that goes out in one chunk per
-worker. A chunk goes out as arrays (:class:`~aerovib.sweeps.point.PointChunk`) and comes
+reports often. A chunk goes out as arrays (:class:`~aerovib.sweeps.point.PointChunk`) and comes
 back as one (:class:`~aerovib.sweeps.point.ChunkResult`); the model goes to each worker once
 per sweep. The process pool and a Dask ``LocalCluster`` are kept for the next sweep of the
 process (:func:`~aerovib.sweeps.backends.close_pools` ends them). Records are
@@ -480,7 +479,7 @@ def _schedule(
             # most pool.target (progress is written often)
             most = min(MAX_CHUNK, max(1, int(pool.target / max(per_point, 1e-9))))
             least = min(most, max(1, int(pool.least / max(per_point, 1e-9))))
-            size = min(most, _share(left, window, least, pool.workers)) if left else 1
+            size = min(most, max(least, math.ceil(left / window))) if left else 1
         if not lost:
             continue
         # a worker died: the pool is broken and its chunks in flight are lost
@@ -499,16 +498,6 @@ def _schedule(
         since_start = 0
         for chunk in lost:
             in_flight[pool.submit(chunk)] = chunk
-
-
-def _share(left: int, window: int, least: int, workers: int) -> int:
-    """The next chunk's points: a window's share of the ``left`` ones, or, where that is fewer
-    than ``least``, a worker's share, so that the rest goes out in equal chunks, one per
-    worker. Chunks of ``least`` points would leave one worker a chunk more than another
-    (10,000 cheap points on Dask's two workers: 1, 1, 4,000, 4,000 and 1,998, the last behind
-    another chunk, since Dask assigns a chunk to a worker when it is submitted)."""
-    share = math.ceil(left / window)
-    return share if share >= least else math.ceil(left / workers)
 
 
 NO_START = (
