@@ -13,10 +13,10 @@ factorization itself (the ARPACK users' guide, Lehoucq, Sorensen & Yang, SIAM, 1
 with OP = (K - sigma M)^-1 M, T the m-by-m tridiagonal matrix (m = ncv) that ARPACK leaves
 in its work array, f its residual vector and lambda_j = sigma + 1 / theta_j. The last term is
 ``dseupd``'s own purification for the shift-invert mode (its rank-one update with the
-residual), so the vectors are the ones ``dseupd`` returns; the product V S is one BLAS-3 call
-of 2 n m k flops. On the 1e6-DOF chain (10 modes, ncv 21) the vectors took 0.11-0.19 s
-against the 0.5-0.7 s that ``dseupd`` and its copies added to ``eigsh``, and agreed with
-``eigsh``'s to 4e-16 (benchmarks/bench_mdof_modal.py).
+residual), so the vectors are the ones ``dseupd`` returns: V S is one BLAS-3 call of
+2 n m k flops and the purification one rank-one update in place. On the 1e6-DOF chain
+(10 modes, ncv 21) the vectors took 0.03-0.19 s against the 0.5 s that ``dseupd`` and its
+copies added to ``eigsh``, and agreed with ``eigsh``'s to 4e-16 (tests/test_arpack.py).
 
 scipy's driver (``_SymmetricArpackParams``, the C translation of ARPACK in scipy 1.16 and
 later) is private. It is used only where it has the interface this module reads, and every
@@ -83,8 +83,9 @@ def shift_invert_lanczos(
     -------
     values : ndarray, shape (count,)
         lambda_j = shift + 1 / theta_j, in ARPACK's order (largest |theta| first).
-    vectors : ndarray, shape (n, count)
-        The Ritz vectors, M-orthonormal, one per column.
+    vectors : ndarray, shape (n, count), C order
+        The Ritz vectors, one per column, M-orthonormal to ARPACK's tolerance (as
+        ``eigsh``'s: its purification does not normalize them again).
 
     Raises
     ------
@@ -151,6 +152,8 @@ def _converged_ritz_values(arpack) -> np.ndarray:
 
 
 def _orthonormal(columns: np.ndarray, mass: Callable[[np.ndarray], np.ndarray] | None) -> bool:
+    """Whether ``columns`` are M-orthonormal to 1e-8: ARPACK's basis is to round-off (it
+    reorthogonalizes), and any other buffer read as V would be far off."""
     weighted = columns if mass is None else np.column_stack([mass(c) for c in columns.T])
     gram = columns.T @ weighted
     return bool(np.all(np.abs(gram - np.eye(columns.shape[1])) <= 1e-8))

@@ -106,8 +106,9 @@ cost as much as the sums on a big model."""
 def _residual_norms(
     kv: np.ndarray, mv: np.ndarray, eigenvalues: np.ndarray, masses: bool
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """||K phi_j - lambda_j M phi_j||, ||K phi_j|| and (``masses``) ||M phi_j||, by blocks
-    of :data:`ROWS` rows (their partial sums of squares added, as pairwise summation does)."""
+    """||K phi_j - lambda_j M phi_j||, ||K phi_j|| and (``masses``) ||M phi_j||, summed by
+    blocks of :data:`ROWS` rows (each block's sums of squares added to the totals: a shorter
+    chain of additions than one running sum over all the rows)."""
     n, k = kv.shape
     sums = np.zeros((3, k))
     work = np.empty((min(ROWS, n), k))
