@@ -8,8 +8,8 @@ References:
   lambda_j = 4 sin^2(t / 2) / ((2 + cos t) / 3), t = j pi / (n + 1) (both matrices are
   Toeplitz with the same sine eigenvectors);
 - scipy's ``eigsh`` on the same operator, start vector and tolerance: the same ARPACK
-  iteration, whose ``dseupd`` forms the same vectors by Householder reflectors (seen: 4e-16
-  apart).
+  iteration, whose ``dseupd`` forms the same vectors by Householder reflectors (seen: 6e-17
+  to 8e-17 apart here).
 """
 
 import numpy as np
@@ -85,7 +85,7 @@ def test_values_and_vectors_are_eigshs(problem, tol):
         *spla.eigsh(K, COUNT, M, sigma=shift, which="LM", OPinv=inverse, v0=v0, tol=tol)
     )
     assert values == pytest.approx(expected, rel=1e-12)
-    assert np.max(np.abs(vectors - expected_vectors)) <= 1e-12  # 4e-16 seen
+    assert np.max(np.abs(vectors - expected_vectors)) <= 1e-12  # 6e-17 to 8e-17 seen
     if tol > 1e-6:
         return
     assert values == pytest.approx(reference, rel=1e-10)

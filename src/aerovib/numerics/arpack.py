@@ -16,7 +16,8 @@ in its work array, f its residual vector and lambda_j = sigma + 1 / theta_j. The
 residual), so the vectors are the ones ``dseupd`` returns: V S is one BLAS-3 call of
 2 n m k flops and the purification one rank-one update in place. On the 1e6-DOF chain
 (10 modes, ncv 21) the vectors took 0.03-0.19 s against the 0.5 s that ``dseupd`` and its
-copies added to ``eigsh``, and agreed with ``eigsh``'s to 4e-16 (tests/test_arpack.py).
+copies added to ``eigsh``, and agreed with ``eigsh``'s to 4e-16 (8e-17 on the 2,000-DOF
+chains of tests/test_arpack.py).
 
 scipy's driver (``_SymmetricArpackParams``, the C translation of ARPACK in scipy 1.16 and
 later) is private. It is used only where it has the interface this module reads, and every

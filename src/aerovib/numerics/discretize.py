@@ -390,7 +390,7 @@ def _candidates(
         # an interval is near when one of its ends is: sample i ends interval i - 1, starts i
         code = np.unique(np.r_[row * n + i - 1, row * n + i])
         row, i = np.divmod(code, n)
-        valid = (i >= 0) & (i < n - 1) & (code >= 0)
+        valid = i < n - 1  # sample n - 1 starts no interval, nor does code -1 (row 0, i 0)
         row, i = row[valid], i[valid]
     else:  # most blocks come near (a steady oscillation): a mask of every sample is cheaper
         near = (value >= level - reach) | (value <= reach - level)

@@ -29,7 +29,6 @@ and one matrix product for the outputs.
 from __future__ import annotations
 
 import math
-import warnings
 from typing import NamedTuple
 
 import numpy as np
@@ -175,9 +174,10 @@ def _eigenvector_basis(a: np.ndarray, bound: float) -> Decoupling | None:
         t[i, i + 1], t[i + 1, i] = lam[i].imag, -lam[i].imag
         blocks.append((i, 2))
         i += 2
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", scipy.linalg.LinAlgWarning)  # singular: caught below
-        inverse = scipy.linalg.lu_solve(scipy.linalg.lu_factor(v, check_finite=False), np.eye(n))
+    try:
+        inverse = np.linalg.inv(v)
+    except np.linalg.LinAlgError:  # exactly singular: a defective eigenvalue
+        return None
     if not np.all(np.isfinite(inverse)):
         return None
     starts = np.array([p for p, _ in blocks])
