@@ -170,6 +170,7 @@ def aerovib_main(monkeypatch, capsys):
         from aerovib import cli
 
         monkeypatch.setattr(sys, "argv", ["aerovib", *args])
+        monkeypatch.delenv("OPENBLAS_THREAD_TIMEOUT", raising=False)  # main sets it
         with pytest.raises(SystemExit) as info:
             cli.main()
         return info.value.code or 0, capsys.readouterr()

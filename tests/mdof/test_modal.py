@@ -415,7 +415,7 @@ def test_big_mode_shapes_are_drawn_through_2000_points():
 def test_the_mode_shape_envelope_keeps_every_column_span():
     """A spike at one DOF of 100,000 (which an evenly spaced sample would miss) is drawn, and
     each column's min and max are those of the whole row."""
-    from aerovib.mdof.modal import _envelope
+    from aerovib.mdof.mode_shape_plots import _envelope
 
     rng = np.random.default_rng(3)
     rows = rng.standard_normal((2, 100_003))

@@ -356,17 +356,21 @@ def test_big_arrays_are_written_meanwhile_in_the_same_transaction(tmp_path, monk
 @pytest.mark.parametrize(
     ("formats", "imported", "not_imported"),
     [
-        ("none", ["jinja2"], ["matplotlib"]),
-        ("png", ["matplotlib.backends.backend_agg"], ["matplotlib.backends.backend_svg"]),
-        ("both", ["matplotlib.backends.backend_svg", "matplotlib.backends.backend_agg"], []),
+        ((), [], ["matplotlib"]),
+        (("png",), ["matplotlib.backends.backend_agg"], ["matplotlib.backends.backend_svg"]),
+        (
+            ("svg", "png"),
+            ["matplotlib.backends.backend_svg", "matplotlib.backends.backend_agg"],
+            [],
+        ),
     ],
 )
 def test_prepare_imports_what_the_figure_formats_need(formats, imported, not_imported):
-    """``aerovib run`` calls prepare in a thread while the analyses run: it imports only
-    what the outputs asked for will use (nothing of matplotlib with --figures none)."""
+    """The figure process calls prepare before its first figure: it imports only what the
+    formats asked for will use (nothing of matplotlib with --figures none)."""
     code = (
         "import json, sys\n"
-        "from aerovib.report.output import prepare\n"
+        "from aerovib.report.figures import prepare\n"
         f"prepare({formats!r})\n"
         "print(json.dumps(sorted(sys.modules)))\n"
     )
@@ -374,3 +378,37 @@ def test_prepare_imports_what_the_figure_formats_need(formats, imported, not_imp
     modules = set(json.loads(done.stdout))
     assert all(m in modules for m in imported), done.stderr
     assert not any(m in modules for m in not_imported)
+
+
+def test_arrays_npz_holds_what_np_savez_writes(tmp_path):
+    """arrays.npz is written from each array's memory: every member (its .npy header and
+    bytes) is the one np.savez writes, for C and Fortran order, strided views, complex,
+    integer, boolean and empty arrays; np.load reads each back."""
+    import io
+    import zipfile
+
+    import numpy as np
+
+    rng = np.random.default_rng(1)
+    square = rng.standard_normal((300, 7))
+    arrays = {
+        "c": square,
+        "fortran": np.asfortranarray(square),
+        "strided": square[::3, 1::2],
+        "complex": square[:, :2] @ np.array([1.0, 1j]),
+        "int": np.arange(-5, 5, dtype=np.int32),
+        "bool": square > 0,
+        "empty": np.empty((0, 3)),
+    }
+    ours, theirs = io.BytesIO(), io.BytesIO()
+    output._npz(arrays)(ours)
+    np.savez(theirs, **arrays)
+    with zipfile.ZipFile(ours) as a, zipfile.ZipFile(theirs) as b:
+        assert a.namelist() == b.namelist() == [f"{name}.npy" for name in arrays]
+        for name in a.namelist():
+            assert a.read(name) == b.read(name), name
+    ours.seek(0)
+    with np.load(ours) as npz:
+        for name, array in arrays.items():
+            loaded = npz[name]
+            assert loaded.dtype == array.dtype and np.array_equal(loaded, array), name

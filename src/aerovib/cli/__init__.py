@@ -27,6 +27,7 @@ from pathlib import Path
 from .. import __version__
 from ..errors import AnalysisError, ModelError, OutputError
 from ..model.examples import examples_dir
+from ..numerics.threads import let_idle_blas_threads_sleep
 
 __all__ = [
     "EXIT_ANALYSIS_FAILED",
@@ -178,6 +179,7 @@ def main() -> None:
     command-line parser's own: one line and a pointer to ``--help``, exit 2, like a bad
     model file.
     """
+    let_idle_blas_threads_sleep()
     try:
         code = _plain_check(sys.argv[1:])
         if code is None:

@@ -160,7 +160,8 @@ def run(
     """
     from ..model.loader import load
     from ..model.loader import run as run_model
-    from ..report.output import check_out_dir, write_json_only, write_outputs
+    from ..report.figure_process import START_AFTER, start_after
+    from ..report.output import check_out_dir, saved_formats, write_json_only, write_outputs
 
     _check_choice(figures, "--figures", ("both", "svg", "png", "none"), model)
     shown = not (json or quiet)
@@ -172,36 +173,24 @@ def run(
         sys.stdout.write(_npz_named(write_json_only(result, out_dir), out_dir))
         return
     check_out_dir(out_dir)  # a wrong place is said before the analyses run
-    ready = _preparing(figures)
-    if not shown:
-        result = run_model(loaded)
-        ready.join()
-        write_outputs(result, out_dir, figure_formats=figures)
-        return
-    from .status import AnalysisStatus
+    with start_after(START_AFTER, saved_formats(figures)) as figure_process:
+        if not shown:
+            result = run_model(loaded)
+            write_outputs(result, out_dir, figure_formats=figures, figure_process=figure_process())
+            return
+        from .status import AnalysisStatus
 
-    with AnalysisStatus(status_console(), len(loaded.analyses)) as status:
-        result = run_model(loaded, on_start=status.start, on_done=status.done)
-    ready.join()
-    with status_console().status("writing the report"):
-        written = write_outputs(result, out_dir, figure_formats=figures)
+        with AnalysisStatus(status_console(), len(loaded.analyses)) as status:
+            result = run_model(loaded, on_start=status.start, on_done=status.done)
+        with status_console().status("writing the report"):
+            written = write_outputs(
+                result, out_dir, figure_formats=figures, figure_process=figure_process()
+            )
     _print_summary(result)
     _wrote(out_dir / "report.html", f" and {len(written) - 1} more files")
     if loaded.sweep is not None:
         text = f"this model defines a [sweep]: run it with 'aerovib sweep {model}'"
         console().print(_plain(text))
-
-
-def _preparing(figures: str) -> Any:
-    """A started thread importing what the report needs (matplotlib, the templates) while
-    the analyses run: :func:`aerovib.report.output.prepare`."""
-    import threading
-
-    from ..report.output import prepare
-
-    thread = threading.Thread(target=prepare, args=(figures,), name="aerovib-report-imports")
-    thread.start()
-    return thread
 
 
 def _npz_named(text: str, out_dir: Path) -> str:

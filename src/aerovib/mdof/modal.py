@@ -54,6 +54,7 @@ from ..numerics.assurance import mac, plot_mac
 from ..results import Result, new_axes, value
 from ..schema import analysis
 from ..units import quantity
+from .mode_shape_plots import mode_shapes_plot, plot_mode_shapes
 from .system import MDOF
 
 __all__ = [
@@ -80,8 +81,8 @@ CLUSTER = 1e-8
 OFF_DIAGONAL = 1e-8
 """max |off-diagonal of Phi^T C Phi| / max |Phi^T C Phi| above this is non-proportional."""
 
-PLOT_POINTS = 2000
-"""At most this many DOFs are drawn per mode shape (evenly spaced)."""
+MAC_SELF = "mode (this set)"
+"""Label of the MAC matrix's columns when a set is drawn against itself."""
 
 
 @dataclass(frozen=True)
@@ -497,7 +498,7 @@ class ModalResult(Result):
     def plot_mac(self, other: ModalResult | np.ndarray | None = None, ax: Any = None) -> Any:
         """The MAC matrix between these modes and ``other`` (default: themselves)."""
         theirs = self.mode_shapes if other is None else _shapes_of(other)
-        columns = "mode (other set)" if other is not None else "mode (this set)"
+        columns = "mode (other set)" if other is not None else MAC_SELF
         return plot_mac(mac(self.mode_shapes, theirs), ax, columns=columns)
 
     def figures(self) -> dict[str, Any]:
@@ -507,7 +508,8 @@ class ModalResult(Result):
             )
         }
         if 1 < self.mode_count <= 50:
-            figures["mac"] = lambda ax: self.plot_mac(ax=ax)
+            shapes = self.mode_shapes  # the MAC, not the shapes, for the report's figure process
+            figures["mac"] = functools.partial(plot_mac, mac(shapes, shapes), columns=MAC_SELF)
         return figures
 
 
@@ -532,82 +534,6 @@ def _mode_rows(
     if len(w) > limit:
         rows.append(("...", f"{len(w) - limit} more modes", "see results.json"))
     return rows
-
-
-def mode_shapes_plot(
-    frequencies_rad_s: np.ndarray, shapes: np.ndarray, coordinates: list[str] | None
-) -> Any:
-    """``plot(ax)`` drawing :func:`plot_mode_shapes`, with a ``figure_key`` of its inputs: the
-    report draws the system's mode shapes and those of its ``modes`` analysis once."""
-    plot = functools.partial(plot_mode_shapes, frequencies_rad_s, shapes, coordinates)
-    plot.figure_key = ("mode_shapes", frequencies_rad_s, shapes, tuple(coordinates or ()))
-    return plot
-
-
-def plot_mode_shapes(
-    frequencies_rad_s: np.ndarray,
-    shapes: np.ndarray,
-    coordinates: list[str] | None = None,
-    ax: Any = None,
-    max_modes: int = 6,
-) -> Any:
-    """Mode shapes (one column per mode) as lines over the DOFs, each scaled to a peak of 1.
-
-    Small models get a marker per DOF (named by ``coordinates``); a model of more than
-    :data:`PLOT_POINTS` DOFs is drawn through its min/max envelope (:func:`_envelope`), at
-    most that many points per line, which traces each column's span exactly.
-    """
-    ax = new_axes(ax)
-    shapes = np.asarray(shapes)
-    shapes = shapes[:, None] if shapes.ndim == 1 else shapes
-    dof, count = shapes.shape  # one column per mode
-    columns = PLOT_POINTS // 2 - 1
-    for j, (x, y) in enumerate(_envelope(np.real(shapes[:, :max_modes].T), columns)):
-        peak = np.max(np.abs(y), initial=0.0)  # the envelope keeps each mode's extremes
-        w = frequencies_rad_s[j]
-        label = f"mode {j + 1}: {w / (2 * math.pi):.4g} Hz" if w > 0 else f"mode {j + 1}: rigid"
-        ax.plot(x, y / (peak if peak else 1.0), "o-" if dof <= 30 else "-", ms=4, label=label)
-    ax.axhline(0, color="0.6", lw=0.8)
-    if dof <= 30:
-        index = np.arange(dof)
-        ax.set_xticks(index, coordinates if coordinates else [str(i) for i in index])
-    what = "coordinate" if coordinates and dof <= 30 else "DOF"
-    enveloped = f"{what} (min/max envelope of all {dof})"
-    ax.set_xlabel(what if dof <= PLOT_POINTS else enveloped)
-    ax.set_ylabel("mode shape (peak 1)")
-    more = f" (first {max_modes} of {count})" if count > max_modes else ""
-    ax.set_title("Mode shapes" + more)
-    ax.legend(loc="best", fontsize=8)
-    return ax
-
-
-def _envelope(rows: np.ndarray, columns: int) -> list[tuple[np.ndarray, np.ndarray]]:
-    """Each row's points that its min/max envelope over ``columns`` equal columns keeps.
-
-    The DOFs are cut into at most ``columns`` runs of equal length (the last shorter); in each, the
-    lowest and the highest point are kept, in their order, with the first and last DOF:
-    at most 2 columns + 2 points, whose line spans in each column exactly what the whole
-    row's does. A row of at most :data:`PLOT_POINTS` DOFs is kept whole. One pass over all
-    rows (no loop over the DOFs).
-    """
-    count, dof = rows.shape
-    everything = np.arange(dof)
-    if dof <= PLOT_POINTS:
-        return [(everything, row) for row in rows]
-    width = -(-dof // columns)
-    columns = -(-dof // width)  # none left empty
-    padded = np.empty((count, columns * width))
-    padded[:, :dof] = rows
-    padded[:, dof:] = rows[:, -1:]  # repeats of the last point change no extreme
-    blocks = padded.reshape(count, columns, width)
-    start = np.arange(columns) * width
-    low = np.minimum(start + np.argmin(blocks, axis=2), dof - 1)
-    high = np.minimum(start + np.argmax(blocks, axis=2), dof - 1)
-    out = []
-    for j in range(count):
-        keep = np.unique(np.r_[0, dof - 1, low[j], high[j]])
-        out.append((keep, rows[j, keep]))
-    return out
 
 
 Count = Annotated[int, Field(ge=1)]

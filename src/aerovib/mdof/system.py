@@ -435,14 +435,14 @@ class MDOFProperties(Result):
 
     def plot(self, ax: Any = None) -> Any:
         """The mode shapes, drawn as lines over the DOFs."""
-        from .modal import plot_mode_shapes
+        from .mode_shape_plots import plot_mode_shapes
 
         return plot_mode_shapes(
             self.natural_frequencies_rad_s, self.mode_shapes, self.coordinates, ax=ax
         )
 
     def figures(self) -> dict[str, Any]:
-        from .modal import mode_shapes_plot
+        from .mode_shape_plots import mode_shapes_plot
 
         return {
             "plot": mode_shapes_plot(

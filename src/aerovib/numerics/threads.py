@@ -16,6 +16,14 @@ run side by side on the cores the process may use (:func:`concurrently`), unless
 is one of a pool that already fills them (:func:`keep_to_one_core`, a sweep's worker) or the
 thread is inside :func:`on_one_core` (a serial sweep, whose points are timed by their
 thread's CPU clock). They compute the same numbers either way.
+
+After each call OpenBLAS's threads spin for about 2^28 CPU cycles (0.1 s) before they sleep,
+and a Lanczos calls BLAS more often than that: its threads hold both cores the whole solve,
+also while SuperLU or Python runs on one. ``aerovib`` lets them sleep after 2^20 cycles
+(:func:`let_idle_blas_threads_sleep`, about 0.3 ms), so that the report's figure process gets
+the core they leave (:mod:`aerovib.report.figure_process`). On the 1e6-DOF chain the solve
+took the same time (1.34-1.84 s against 1.70-1.83 s), and a process importing matplotlib
+beside it at nice 19 was ready after 1.15-1.45 s instead of 2.0-2.2 s, after the solve.
 """
 
 from __future__ import annotations
@@ -32,10 +40,21 @@ from typing import Any, TypeVar
 __all__ = ["available_cores", "concurrently", "keep_to_one_core", "on_one_core", "one_blas_thread"]
 
 T = TypeVar("T")
+
+IDLE_SPIN = "20"
+"""``OPENBLAS_THREAD_TIMEOUT`` of the ``aerovib`` command: OpenBLAS's idle threads sleep
+after 2^20 cycles of spinning (its default: 2^28)."""
 _ONE_CORE = False
 _IN_TURN = threading.local()
 """``depth`` > 0: this thread runs :func:`concurrently`'s calls in turn (a pool thread, or
 inside :func:`on_one_core`)."""
+
+
+def let_idle_blas_threads_sleep() -> None:
+    """Have OpenBLAS's idle threads sleep after :data:`IDLE_SPIN` (unless the environment
+    says otherwise). It works only before numpy is first imported: the ``aerovib`` command
+    calls it first."""
+    os.environ.setdefault("OPENBLAS_THREAD_TIMEOUT", IDLE_SPIN)
 
 
 def one_blas_thread() -> Any:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -77,11 +78,8 @@ class PlateModes(Result):
         """The first few elastic mode shapes, one figure each."""
         first = self.rigid_body_modes
         last = min(self.mode_shapes.shape[1], first + FIGURES)
-
-        def drawer(n: int) -> Callable[[Any], Any]:
-            return lambda ax: self.plot(ax, mode=n)
-
-        return {f"mode_{n}": drawer(n) for n in range(first + 1, last + 1)}
+        modes = range(first + 1, last + 1)
+        return {f"mode_{n}": functools.partial(self.plot, mode=n) for n in modes}
 
     def summary(self) -> list[tuple[str, str, str]]:
         rows = super().summary()

@@ -43,6 +43,7 @@ from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     from ..model.loader import RunResult
+    from .figure_process import FigureProcess
 
 __all__ = [
     "DPI",
@@ -53,9 +54,11 @@ __all__ = [
     "envelope",
     "failures",
     "figure_path",
+    "prepare",
     "render",
     "render_figures",
     "same_key",
+    "submit_figures",
 ]
 
 DPI = 120
@@ -167,7 +170,7 @@ def render(
 
 
 def render_figures(
-    run: RunResult, formats: tuple[str, ...] = FORMATS
+    run: RunResult, formats: tuple[str, ...] = FORMATS, process: FigureProcess | None = None
 ) -> dict[str | int, list[Figure]]:
     """Render every figure of a run: the system's and each analysis's, each drawn once.
 
@@ -178,6 +181,9 @@ def render_figures(
     formats : tuple of str, optional
         What each drawing is saved as (see :func:`render`); empty: nothing is drawn and
         every section has no figures.
+    process : FigureProcess, optional
+        A started :class:`~aerovib.report.figure_process.FigureProcess`: it draws the plots
+        that pickle small, this process the others (the same figures either way).
 
     Returns
     -------
@@ -186,17 +192,88 @@ def render_figures(
         then each analysis's under its index (0-based, as in results.json). Every key is
         present, with an empty list when the result has no figures.
     """
+    return submit_figures(run, formats, process)()
+
+
+def submit_figures(
+    run: RunResult, formats: tuple[str, ...] = FORMATS, process: FigureProcess | None = None
+) -> Callable[[], dict[str | int, list[Figure]]]:
+    """:func:`render_figures` in two steps: send ``process`` what it can draw now, and
+    return the function that draws the rest here, waits for the process's figures and
+    gives them all, so that the caller works between the two."""
     kind = run.model.system_kind
     if not formats:
-        return {SYSTEM: [], **{i: [] for i in range(len(run.analyses))}}
-    drawn: list[tuple[tuple, Figure]] = []  # (figure_key, figure) of this run
-    out: dict[str | int, list[Figure]] = {
-        SYSTEM: _render_result(run.properties, f"System ({kind})", formats, drawn)
-    }
-    for i, analysis in enumerate(run.analyses):
-        label = f"{i + 1}. {analysis.kind}"
-        out[i] = _render_result(analysis.result, label, formats, drawn)
-    return out
+        sections: dict[str | int, list[Figure]] = {SYSTEM: []}
+        return lambda: sections | {i: [] for i in range(len(run.analyses))}
+    # each section's figures, in order: a Figure already (a failed figures()), or the index
+    # of its drawing in `jobs`, under its own name and caption
+    entries: dict[str | int, list[Figure | tuple[int, str, str]]] = {}
+    jobs: list[tuple[str, str, Any]] = []
+    keys: list[tuple[tuple, int]] = []  # (figure_key, job) of the keyed drawings
+    results = [(SYSTEM, run.properties, f"System ({kind})")]
+    results += [(i, a.result, f"{i + 1}. {a.kind}") for i, a in enumerate(run.analyses)]
+    for section, result, label in results:
+        entries[section] = []
+        try:
+            plots = dict(result.figures())
+        except Exception as error:
+            entries[section].append(Figure("figures", f"{label}: figures", error=_one_line(error)))
+            continue
+        for name, plotter in plots.items():
+            title = f"{label}: {name.replace('_', ' ')}"
+            key = getattr(plotter, "figure_key", None)
+            same = next((j for k, j in keys if key is not None and same_key(k, key)), None)
+            if same is None:  # a new picture
+                same = len(jobs)
+                jobs.append((name, title, plotter))
+                if key is not None:
+                    keys.append((key, same))
+            entries[section].append((same, name, title))
+    sent = process.submit(jobs) if process is not None else []
+
+    def figures() -> dict[str | int, list[Figure]]:
+        drawn: dict[int, Figure] = {}
+        for i, (name, title, plotter) in enumerate(jobs):  # what the process does not draw
+            if i not in sent:
+                drawn[i] = render(plotter, title, name, formats)
+        for i, figure in zip(sent, process.figures() if sent else [], strict=True):
+            name, title, plotter = jobs[i]
+            drawn[i] = figure if figure is not None else render(plotter, title, name, formats)
+        out: dict[str | int, list[Figure]] = {}
+        for section, items in entries.items():
+            out[section] = [
+                item if isinstance(item, Figure) else _named(drawn[item[0]], *item[1:])
+                for item in items
+            ]
+        return out
+
+    return figures
+
+
+def _named(figure: Figure, name: str, title: str) -> Figure:
+    """A drawing under one of its names and captions (a failed drawing is failed under each:
+    its plot raised, whichever result offered it)."""
+    if figure.name == name and figure.title == title:
+        return figure
+    return replace(figure, name=name, title=title)
+
+
+def prepare(formats: tuple[str, ...] = FORMATS) -> None:
+    """Import matplotlib and the backends of ``formats``: what a first :func:`render`
+    would import. Never raises: what fails here fails again, and is reported, in
+    :func:`render`."""
+    try:
+        if formats:
+            import matplotlib
+            import matplotlib.figure
+            import matplotlib.layout_engine
+        if "svg" in formats:
+            import matplotlib.backends.backend_svg
+        if "png" in formats:
+            import matplotlib.backends.backend_agg  # noqa: F401
+            import PIL.PngImagePlugin  # noqa: F401
+    except Exception:
+        pass
 
 
 def failures(figures: dict[str | int, list[Figure]]) -> list[tuple[str | int, Figure]]:

@@ -45,7 +45,14 @@ if TYPE_CHECKING:
 
     from ..model.loader import RunResult
 
-__all__ = ["analysis_label", "figure_element", "page", "render_report"]
+__all__ = [
+    "REPORT_TEMPLATE",
+    "analysis_label",
+    "environment",
+    "figure_element",
+    "page",
+    "render_report",
+]
 
 MISSING = "—"
 """Shown for a value that does not exist for this case (``None``, ``null`` in JSON)."""
@@ -63,6 +70,10 @@ def analysis_label(index: int, kind: str) -> str:
     '1. flutter'
     """
     return f"{index + 1}. {kind}"
+
+
+REPORT_TEMPLATE = "report.html.j2"
+"""The template of the report page (``report/templates/``)."""
 
 
 @functools.cache
@@ -152,7 +163,7 @@ def render_report(
             f["plot"] = Markup(f["plot"])
     return (
         environment()
-        .get_template("report.html.j2")
+        .get_template(REPORT_TEMPLATE)
         .render(
             model=model,
             version=__version__,

@@ -41,6 +41,7 @@ import shutil
 import sys
 import tempfile
 import threading
+import zipfile
 from collections.abc import Callable, Iterable, Iterator, Mapping
 from pathlib import Path, PurePath
 from typing import TYPE_CHECKING, BinaryIO
@@ -48,11 +49,12 @@ from typing import TYPE_CHECKING, BinaryIO
 import numpy as np
 
 from ..errors import OutputError
-from .figures import SYSTEM, Figure, figure_path, render_figures
-from .html import render_report
+from .figures import SYSTEM, Figure, figure_path, submit_figures
+from .html import REPORT_TEMPLATE, environment, render_report
 
 if TYPE_CHECKING:
     from ..model.loader import RunResult
+    from .figure_process import FigureProcess
 
 __all__ = [
     "ARRAYS",
@@ -64,8 +66,8 @@ __all__ = [
     "OutputError",
     "atomic_write",
     "check_out_dir",
-    "prepare",
     "recover",
+    "saved_formats",
     "write_folder",
     "write_json_only",
     "write_outputs",
@@ -131,6 +133,7 @@ def write_outputs(
     *,
     figures: Mapping[str | int, Iterable[Figure]] | None = None,
     figure_formats: str = "both",
+    figure_process: FigureProcess | None = None,
 ) -> dict[str, Path]:
     """Write results.json, arrays.npz (when needed), ``figures/*.png`` and report.html.
 
@@ -147,6 +150,9 @@ def write_outputs(
         ``both``: SVG in the page and ``figures/*.png``; ``svg``: the page only; ``png``:
         the PNG files, shown in the page; ``none``: no figures (nothing drawn). Each figure
         is drawn once, in the formats asked for.
+    figure_process : FigureProcess, optional
+        A started process that draws the figures it can (:mod:`.figure_process`) while
+        this one writes the JSON and the arrays; the figures are the same without it.
 
     Returns
     -------
@@ -173,11 +179,13 @@ def write_outputs(
     with _Staging(out) as staging:
         if arrays:  # written (and synced) in a thread while the figures are drawn
             staging.write_meanwhile(ARRAYS, _npz(arrays))
-        if figures is None:
-            figures = render_figures(run, formats=_formats(figure_formats))
-        elif figure_formats == "none":
-            figures = {}
-        figures = {key: list(figs) for key, figs in figures.items()}
+        if figures is None:  # sent to the figure process, which draws while this one works
+            drawing = submit_figures(run, saved_formats(figure_formats), figure_process)
+        else:
+            given = {} if figure_formats == "none" else figures
+            drawing = lambda: given  # noqa: E731
+        environment().get_template(REPORT_TEMPLATE)  # compiled while the process draws
+        figures = {key: list(figs) for key, figs in drawing().items()}
         page = render_report(run, figures)
         files: dict[str, Data] = {RESULTS: text, REPORT: page, **_tables(run)}
         if figure_formats in ("both", "png"):
@@ -185,34 +193,12 @@ def write_outputs(
         return staging.commit(files)
 
 
-def prepare(figure_formats: str = "both") -> None:
-    """Import what :func:`write_outputs` will need: matplotlib and the backends of the figure
-    formats asked for, and the report's compiled templates.
+def saved_formats(figure_formats: str) -> tuple[str, ...]:
+    """The formats each figure is saved in for a ``--figures`` choice.
 
-    The same work that writing does on its first figure and page, done beforehand: ``aerovib
-    run`` calls it in a thread while the analyses run (their eigensolvers and LAPACK calls
-    leave the interpreter free), so a report costs less wall time after them. Never raises:
-    what fails here fails again, and is reported, when the outputs are written.
+    >>> saved_formats("both"), saved_formats("none")
+    (('svg', 'png'), ())
     """
-    try:
-        if _formats(figure_formats):
-            import matplotlib
-            import matplotlib.figure
-            import matplotlib.layout_engine
-
-            if "svg" in _formats(figure_formats):
-                import matplotlib.backends.backend_svg
-            if "png" in _formats(figure_formats):
-                import matplotlib.backends.backend_agg  # noqa: F401
-                import PIL.PngImagePlugin  # noqa: F401
-        from .html import environment
-
-        environment().get_template("report.html.j2")
-    except Exception:  # reported by write_outputs, where it matters
-        pass
-
-
-def _formats(figure_formats: str) -> tuple[str, ...]:
     return {"both": ("svg", "png"), "svg": ("svg",), "png": ("png",), "none": ()}[figure_formats]
 
 
@@ -575,9 +561,24 @@ def _json_and_arrays(run: RunResult) -> tuple[str, dict[str, np.ndarray]]:
 
 
 def _npz(arrays: Mapping[str, np.ndarray]) -> Callable[[BinaryIO], object]:
-    """A writer of arrays.npz: ``np.savez`` straight into the file (numeric arrays only:
-    jsonable moves no others), without a copy of it in memory."""
-    return lambda handle: np.savez(handle, **arrays)
+    """A writer of arrays.npz: the file ``np.savez`` writes, each array's bytes written
+    from its own memory (numeric arrays only: jsonable moves no others).
+
+    ``np.savez`` writes an array into a zip member in 16 MB chunks, each a new copy: for the
+    160 MB of a 1e6-DOF chain's two mode-shape sets, the first write of a process took
+    0.20-0.35 s against 0.09-0.10 s from the arrays themselves (the chunks' page faults).
+    """
+
+    def write(handle: BinaryIO) -> None:
+        with zipfile.ZipFile(handle, "w", zipfile.ZIP_STORED, allowZip64=True) as archive:
+            for name, array in arrays.items():
+                header = np.lib.format.header_data_from_array_1_0(array)
+                data = array.T if header["fortran_order"] else np.ascontiguousarray(array)
+                with archive.open(f"{name}.npy", "w", force_zip64=True) as member:
+                    np.lib.format.write_array_header_1_0(member, header)
+                    member.write(data.reshape(-1).view(np.uint8))
+
+    return write
 
 
 def _json_default(obj: object) -> str:
