@@ -168,7 +168,7 @@ def run(quick: bool = False) -> list[Row]:
                 f"{accuracy} (eigsh {error(w_base, big):.1e})",
             )
         )
-    rows.extend(cli_rows(big, rounds=1 if quick else 2))
+    rows.extend(cli_rows(big, rounds=1 if quick else 3))
     return rows
 
 
