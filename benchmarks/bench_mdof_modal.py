@@ -31,23 +31,23 @@ against 2.82-3.16 s on one thread, and in ``make bench`` the CLI row went from 0
 0.82x (4.34 s against 3.55 s; by hand, alternating, best 4.43 s against 3.52 s). The max
 residual moves in its fifth digit with the thread count (1.315227e-4 against 1.315294e-4 on
 one), and is the same from run to run on one set-up.
-Where ``aerovib run`` on the 1e6-DOF chain spends its wall time (three runs, timestamps in
-the process, after the Ritz vectors from the Lanczos factorization,
-``aerovib.numerics.arpack``): the interpreter and the command line 0.05-0.07 s, the
-modules of the model's kinds and scipy.sparse 0.4-0.5 s, the model's K and M 0.12-0.2 s,
-the eigen-solve 2.1-2.9 s (alone in a process 1.7-1.9 s: ARPACK's dsaupd 0.84-1.25 s,
-the 34 tridiagonal solves 0.22 s, the Ritz vectors 0.03-0.19 s, refinement, M-normalization
-and residuals 0.3-0.5 s), the figures 0.55-0.62 s (two, each drawn once and saved as SVG
-and PNG) and the files 0.06 s. The eigen-solve is slower in the CLI because a thread
-imports matplotlib and the report's templates beside it (0.6 s of Python that takes the GIL
-in turns with the solve's own Python): without that thread the solve takes 1.6-1.8 s but
-the imports follow it, and the run ended at the same time (medians 3.37 s and 3.45 s over
-five runs each, and 3.41 s with a 0.5 ms switch interval). The bare script spends about
-0.8 s in SuperLU's factorization, 0.9 s in its 34 solves, 1.5 s in dsaupd and 0.5 s in
-dseupd and its copies. So the run without figures (``--figures none``) keeps up with it
-(3.04-3.66 s against 3.30-3.85 s, alternating), and the figures' matplotlib, 0.6 s to
-import and 0.55 s to draw, are what the row with the report still pays over the bare
-call: 3.66-3.98 s against 2.97-3.45 s (0.80-0.89x) in three runs of this row.
+Where ``aerovib run`` on the 1e6-DOF chain spends its wall time (timestamps in the process,
+with the figure process of ``aerovib.report.figure_process``): the interpreter, the command
+line, the model's modules and its K and M 0.45-0.8 s (the bare script's imports and K:
+0.32-0.34 s), the eigen-solve 1.7-2.3 s (ARPACK's dsaupd 1.1 s, the 34 tridiagonal solves
+0.24 s, the Ritz vectors, refinement, M-normalization and checks 0.4-0.6 s; the bare
+script's eigsh 2.5-2.9 s), then 0.3-0.5 s for the outputs: arrays.npz (the two mode-shape
+sets, 160 MB, 0.12-0.3 s) in a thread, and the figures, sent pickled (0.03 s) to the figure
+process, which draws them in 0.3-0.4 s with a fork of it. Before the figure process a
+thread imported matplotlib beside the solve (0.6 s of Python that took the GIL in turns
+with it: the solve 2.1-2.9 s) and the figures took 0.55-0.62 s after it, so the row was
+0.7-0.89x; with it, 0.9-1.05x, at parity within this machine's noise (the figures cost
+0.1-0.3 s over ``--figures none``). The figure process imports matplotlib in a nice-19
+thread, which gets a core only once OpenBLAS's idle threads sleep: at OpenBLAS's default
+they spin 2^28 cycles after each call, longer than a Lanczos step, and the process was
+ready only after the solve (2.0-2.2 s); the ``aerovib`` command sets
+``OPENBLAS_THREAD_TIMEOUT=20`` (1.15-1.45 s, the solve unchanged). At nice 0 the same
+process lengthened the solve by 0.4-0.6 s.
 Tried and dropped, each measured side by side with main in one script on the loaded
 machine: the figures drawn in two processes (a forked child drawing every second one, its
 parent's objects frozen for the collector): half the parent's drawing CPU, but the same wall

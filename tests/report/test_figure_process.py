@@ -100,6 +100,14 @@ def test_what_does_not_pickle_or_pickles_too_big_is_drawn_here(monkeypatch):
     assert figure == render(jobs[2][2], "sent", "c")
 
 
+def test_the_working_folder_cannot_stand_in_for_a_library(result, tmp_path, monkeypatch):
+    """A model's folder holding a matplotlib.py of its own: the process imports the real
+    one (its working folder is not put first on sys.path) and draws the same figures."""
+    (tmp_path / "matplotlib.py").write_text("raise SystemExit('not the library')\n")
+    monkeypatch.chdir(tmp_path)
+    same(render_figures(result, process=ready_process()), render_figures(result))
+
+
 def test_a_dead_process_leaves_its_figures_here(result):
     process = ready_process()
     process._process.kill()

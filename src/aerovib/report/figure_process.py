@@ -90,7 +90,8 @@ class FigureProcess:
         path = os.pathsep.join([here, *filter(None, [os.environ.get("PYTHONPATH")])])
         one = dict.fromkeys(("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"), "1")
         self._process = subprocess.Popen(
-            [sys.executable, "-m", __name__, ",".join(self.formats)],
+            # -P: not the working folder first on sys.path (it may hold a matplotlib.py)
+            [sys.executable, "-P", "-m", __name__, ",".join(self.formats)],
             stdin=subprocess.PIPE,
             stdout=subprocess.PIPE,
             stderr=subprocess.DEVNULL,
