@@ -37,13 +37,22 @@ from collections.abc import Callable, Iterator
 from concurrent.futures import ThreadPoolExecutor
 from typing import Any, TypeVar
 
-__all__ = ["available_cores", "concurrently", "keep_to_one_core", "on_one_core", "one_blas_thread"]
+__all__ = [
+    "IDLE_SPIN",
+    "available_cores",
+    "concurrently",
+    "keep_to_one_core",
+    "let_idle_blas_threads_sleep",
+    "on_one_core",
+    "one_blas_thread",
+]
 
 T = TypeVar("T")
 
 IDLE_SPIN = "20"
 """``OPENBLAS_THREAD_TIMEOUT`` of the ``aerovib`` command: OpenBLAS's idle threads sleep
 after 2^20 cycles of spinning (its default: 2^28)."""
+
 _ONE_CORE = False
 _IN_TURN = threading.local()
 """``depth`` > 0: this thread runs :func:`concurrently`'s calls in turn (a pool thread, or

@@ -19,6 +19,10 @@ else by value): two plots of equal keys draw the same picture, so a run's figure
 it once (:func:`render_figures`), the system's mode shapes and those of its ``modes``
 analysis for example. The layout is computed once per figure and not again by each save.
 
+A run's figures may come from another process: ``aerovib run`` sends the plots that pickle
+small to its figure process (:mod:`.figure_process`, :func:`submit_figures`), which draws
+them as :func:`render` does here, to the byte.
+
 A plot that raises does not stop the report: its :class:`Figure` records the failure in
 one line, and the report shows that line where the figure would have been.
 
@@ -293,28 +297,6 @@ def figure_path(section: str | int, kind: str, name: str) -> str:
 
 def _safe(text: str) -> str:
     return re.sub(r"[^A-Za-z0-9_.-]+", "_", str(text)).strip("._") or "figure"
-
-
-def _render_result(
-    result: Any, label: str, formats: tuple[str, ...], drawn: list[tuple[tuple, Figure]]
-) -> list[Figure]:
-    try:
-        plots = dict(result.figures())
-    except Exception as error:
-        return [Figure("figures", f"{label}: figures", error=_one_line(error))]
-    figures = []
-    for name, plotter in plots.items():
-        title = f"{label}: {name.replace('_', ' ')}"
-        key = getattr(plotter, "figure_key", None)
-        same = next((f for k, f in drawn if key is not None and same_key(k, key)), None)
-        if same is not None:  # the same picture: drawn once, under each name and caption
-            figures.append(replace(same, name=name, title=title))
-            continue
-        figure = render(plotter, title, name, formats)
-        if key is not None and figure.ok:
-            drawn.append((key, figure))
-        figures.append(figure)
-    return figures
 
 
 def same_key(a: Any, b: Any) -> bool:
