@@ -10,6 +10,7 @@ import pickle
 import subprocess
 import sys
 import time
+import types
 
 import numpy as np
 import pytest
@@ -74,6 +75,38 @@ def test_the_process_draws_the_figures_drawn_here(result, monkeypatch):
     # every drawing came from the process (the system's mode shapes are the modes' ones)
     assert drawn == [True] * 4 and sum(len(v) for v in here.values()) == 5
     assert all(f.ok and f.svg.startswith("<svg") for v in here.values() for f in v)
+
+
+def test_some_plots_there_the_others_here(result, monkeypatch):
+    """A limit that keeps the FRF's plots (their whole result) here and sends the modes'
+    ones: each figure in its place and order, the same as all drawn here."""
+    monkeypatch.setattr(figure_process, "SEND_LIMIT", 20_000)
+    process = ready_process()
+    sent = []
+    real = process.submit
+
+    def recording(jobs):
+        sent.extend(real(jobs))
+        return sent
+
+    monkeypatch.setattr(process, "submit", recording)
+    same(render_figures(result, process=process), render_figures(result))
+    assert sent == [0, 1]  # the mode shapes and the MAC; not the FRF's Bode and Nyquist
+
+
+def test_a_plot_the_process_cannot_unpickle_comes_back_as_none(monkeypatch):
+    """A plot of a module only this process has: None, which render_figures draws here."""
+    here_only = types.ModuleType("aerovib_test_here_only")
+
+    def plot(count, ax):
+        ax.plot(range(count))
+
+    plot.__module__, plot.__qualname__ = here_only.__name__, "plot"
+    here_only.plot = plot
+    monkeypatch.setitem(sys.modules, here_only.__name__, here_only)
+    process = ready_process()
+    assert process.submit([("a", "t", functools.partial(plot, 3))]) == [0]
+    assert process.figures() == [None]
 
 
 def test_one_format_only(result):
