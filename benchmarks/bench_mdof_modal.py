@@ -46,8 +46,8 @@ with it: the solve 2.1-2.9 s) and the figures took 0.55-0.62 s after it, so the 
 thread, which gets a core only once OpenBLAS's idle threads sleep: at OpenBLAS's default
 they spin 2^28 cycles after each call, longer than a Lanczos step, and the process was
 ready only after the solve (2.0-2.2 s); the ``aerovib`` command sets
-``OPENBLAS_THREAD_TIMEOUT=20`` (1.15-1.45 s, the solve unchanged). At nice 0 the same
-process lengthened the solve by 0.4-0.6 s.
+``OPENBLAS_THREAD_TIMEOUT=20`` (1.16-1.45 s, the solve unchanged). At nice 0 the same
+process lengthened the solve by 0.3-0.6 s.
 Tried and dropped, each measured side by side with main in one script on the loaded
 machine: the figures drawn in two processes (a forked child drawing every second one, its
 parent's objects frozen for the collector): half the parent's drawing CPU, but the same wall

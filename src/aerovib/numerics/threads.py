@@ -22,8 +22,9 @@ and a Lanczos calls BLAS more often than that: its threads hold both cores the w
 also while SuperLU or Python runs on one. ``aerovib`` lets them sleep after 2^20 cycles
 (:func:`let_idle_blas_threads_sleep`, about 0.3 ms), so that the report's figure process gets
 the core they leave (:mod:`aerovib.report.figure_process`). On the 1e6-DOF chain the solve
-took the same time (1.34-1.84 s against 1.70-1.83 s), and a process importing matplotlib
-beside it at nice 19 was ready after 1.15-1.45 s instead of 2.0-2.2 s, after the solve.
+took the same time (1.38-1.84 s beside that process, 1.34-1.78 s alone), and the process,
+importing matplotlib at nice 19, was ready after 1.16-1.45 s instead of 2.0-2.2 s, after the
+solve.
 """
 
 from __future__ import annotations
