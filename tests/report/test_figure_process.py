@@ -41,6 +41,13 @@ points = 400
 """
 
 
+@pytest.fixture(autouse=True)
+def _import_at_normal_priority(monkeypatch):
+    """The suite loads every core: a nice-19 import thread would wait for the others' tests
+    (85 s for this file beside another run). The same figures come at any priority."""
+    monkeypatch.setattr(figure_process, "IMPORT_NICE", 0)
+
+
 @pytest.fixture(scope="module")
 def result():
     return run(loads(MODEL))
@@ -167,12 +174,17 @@ def test_a_plot_that_raises_fails_there_as_here():
     assert figure.error.startswith("ValueError: could not convert string to float")
 
 
-def test_start_after_starts_a_process_only_once_the_delay_is_over():
+def test_start_after_starts_a_process_only_once_the_delay_is_over(monkeypatch):
     with start_after(60.0) as started:
         assert started() is None  # stopped before the delay: no process
     with start_after(0.0, ()) as started:
         time.sleep(0.2)
         assert started() is None  # no formats: no figures to draw
+    with monkeypatch.context() as patch:
+        patch.setattr("aerovib.numerics.threads.available_cores", lambda: 1)
+        with start_after(0.0) as started:
+            time.sleep(0.2)
+            assert started() is None  # one core: nothing to draw on beside the analyses
     with start_after(0.0) as started:
         time.sleep(1.0)  # the timer fires at once, in its thread
         process = started()
@@ -205,6 +217,7 @@ def test_aerovib_run_draws_its_figures_in_the_process(aerovib_main, tmp_path, mo
     assert code == 0, captured.err
     monkeypatch.setattr(figure_process, "START_AFTER", 0.0)
     monkeypatch.setattr(figure_process, "READY_WAIT", READY)
+    monkeypatch.setattr("aerovib.numerics.threads.available_cores", lambda: 2)  # any machine
     sent = []
     real = FigureProcess.submit
 

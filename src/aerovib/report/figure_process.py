@@ -3,7 +3,8 @@
 Drawing needs matplotlib, which takes 0.3-0.6 s to import. A thread importing it while the
 analyses run shares the interpreter with their Python: on a 1e6-DOF chain the eigen-solve
 took 2.1-2.9 s beside it, 1.7-1.9 s alone. So ``aerovib run``, once its analyses have run
-:data:`START_AFTER` seconds, starts a process for the figures (:func:`start_after`):
+:data:`START_AFTER` seconds on a machine of two cores or more, starts a process for the
+figures (:func:`start_after`):
 
 1. It imports matplotlib and the backends of the formats asked for, and draws a first small
    figure (the fonts' and renderers' first use), in a thread of the lowest priority (nice
@@ -43,7 +44,15 @@ from typing import Any
 
 from .figures import FORMATS, Figure, prepare, render
 
-__all__ = ["READY_WAIT", "SEND_LIMIT", "START_AFTER", "FigureProcess", "pickled", "start_after"]
+__all__ = [
+    "IMPORT_NICE",
+    "READY_WAIT",
+    "SEND_LIMIT",
+    "START_AFTER",
+    "FigureProcess",
+    "pickled",
+    "start_after",
+]
 
 START_AFTER = 0.25
 """Seconds of analyses after which ``aerovib run`` starts the figure process [s].
@@ -60,6 +69,11 @@ itself unless the machine is loaded; else it is ended and the figures are drawn 
 SEND_LIMIT = 16 * 2**20
 """Largest pickled plot sent to the figure process [bytes]: bigger ones are drawn here."""
 
+IMPORT_NICE = 19
+"""The niceness of the thread in which the figure process imports matplotlib (Linux): the
+lowest priority, so that it takes only what the analyses leave. A test on a loaded machine
+may give 0 (the same figures, sooner)."""
+
 READY = b"R"
 """What the figure process writes on stdout once it can draw."""
 
@@ -75,6 +89,8 @@ class FigureProcess:
     ----------
     formats : tuple of str
         What each figure is saved as (``("svg", "png")``...).
+    nice : int, optional
+        The niceness of its import thread (default :data:`IMPORT_NICE`).
 
     Raises
     ------
@@ -82,16 +98,17 @@ class FigureProcess:
         The process could not be started.
     """
 
-    def __init__(self, formats: tuple[str, ...]) -> None:
+    def __init__(self, formats: tuple[str, ...], nice: int | None = None) -> None:
         import aerovib
 
         self.formats = tuple(formats)
+        nice = IMPORT_NICE if nice is None else int(nice)
         here = str(Path(aerovib.__file__).resolve().parent.parent)  # this aerovib, first
         path = os.pathsep.join([here, *filter(None, [os.environ.get("PYTHONPATH")])])
         one = dict.fromkeys(("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"), "1")
         self._process = subprocess.Popen(
             # -P: not the working folder first on sys.path (it may hold a matplotlib.py)
-            [sys.executable, "-P", "-m", __name__, ",".join(self.formats)],
+            [sys.executable, "-P", "-m", __name__, ",".join(self.formats), str(nice)],
             stdin=subprocess.PIPE,
             stdout=subprocess.PIPE,
             stderr=subprocess.DEVNULL,
@@ -200,16 +217,18 @@ def start_after(
     """Start a :class:`FigureProcess` if the block is still running after ``delay`` seconds.
 
     Yields a function that stops the timer and returns the process if it was started (else
-    None). No process is started for no ``formats``; the process is ended when the block is
-    left.
+    None). No process is started for no ``formats``, nor on one core, where it could only
+    take turns with the analyses; the process is ended when the block is left.
     """
+    from ..numerics.threads import available_cores
+
     started: list[FigureProcess] = []
 
     def start() -> None:
         with contextlib.suppress(OSError):  # no process: the figures are drawn here
             started.append(FigureProcess(formats))
 
-    timer = threading.Timer(delay, start) if formats else None
+    timer = threading.Timer(delay, start) if formats and available_cores() > 1 else None
     if timer is not None:
         timer.daemon = True
         timer.start()
@@ -228,13 +247,13 @@ def start_after(
             process.close()
 
 
-def _serve(formats: tuple[str, ...]) -> None:
+def _serve(formats: tuple[str, ...], nice: int) -> None:
     """The figure process: get ready in a low-priority thread, then draw what stdin sends."""
     out = sys.stdout.buffer
 
     def get_ready() -> None:
         with contextlib.suppress(OSError, AttributeError):  # Linux: this thread only
-            os.setpriority(os.PRIO_PROCESS, threading.get_native_id(), 19)
+            os.setpriority(os.PRIO_PROCESS, threading.get_native_id(), nice)
         prepare(formats)
         render(_first_figure, "", formats=formats)
         out.write(READY)
@@ -306,4 +325,4 @@ def _first_figure(ax: Any) -> None:
 
 
 if __name__ == "__main__":  # pragma: no cover - run as a process by FigureProcess
-    _serve(tuple(filter(None, sys.argv[1].split(","))))
+    _serve(tuple(filter(None, sys.argv[1].split(","))), int(sys.argv[2]))
