@@ -252,8 +252,9 @@ def _serve(formats: tuple[str, ...], nice: int) -> None:
     out = sys.stdout.buffer
 
     def get_ready() -> None:
-        with contextlib.suppress(OSError, AttributeError):  # Linux: this thread only
-            os.setpriority(os.PRIO_PROCESS, threading.get_native_id(), nice)
+        if sys.platform.startswith("linux"):  # a thread's id is a process id there only
+            with contextlib.suppress(OSError):
+                os.setpriority(os.PRIO_PROCESS, threading.get_native_id(), nice)
         prepare(formats)
         render(_first_figure, "", formats=formats)
         out.write(READY)
