@@ -11,6 +11,7 @@ import subprocess
 import sys
 import time
 import types
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -172,6 +173,23 @@ def test_a_plot_that_raises_fails_there_as_here():
     (figure,) = process.figures()
     assert not figure.ok and figure == render(job[2], "broken", "a")
     assert figure.error.startswith("ValueError: could not convert string to float")
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="a thread's niceness: Linux")
+def test_the_process_imports_in_a_thread_of_the_niceness_asked_for():
+    """Its import thread runs at the niceness given (19 in aerovib run), its main thread,
+    which draws, at the normal one: seen in /proc while it imports."""
+    process = FigureProcess(FORMATS, nice=7)
+    pid, seen = process._process.pid, set()
+    while not process.wait_ready(0.002):
+        for stat in Path(f"/proc/{pid}/task").glob("*/stat"):
+            try:
+                fields = stat.read_text().rpartition(")")[2].split()
+            except OSError:  # the thread ended
+                continue
+            seen.add(int(fields[16]))  # field 19 of stat: nice
+    process.close()
+    assert seen == {0, 7}
 
 
 def test_start_after_starts_a_process_only_once_the_delay_is_over(monkeypatch):
