@@ -199,7 +199,7 @@ def test_start_after_starts_a_process_only_once_the_delay_is_over(monkeypatch):
         time.sleep(0.2)
         assert started() is None  # no formats: no figures to draw
     with monkeypatch.context() as patch:
-        patch.setattr("aerovib.numerics.threads.available_cores", lambda: 1)
+        patch.setattr(figure_process, "available_cores", lambda: 1)
         with start_after(0.0) as started:
             time.sleep(0.2)
             assert started() is None  # one core: nothing to draw on beside the analyses
@@ -235,7 +235,7 @@ def test_aerovib_run_draws_its_figures_in_the_process(aerovib_main, tmp_path, mo
     assert code == 0, captured.err
     monkeypatch.setattr(figure_process, "START_AFTER", 0.0)
     monkeypatch.setattr(figure_process, "READY_WAIT", READY)
-    monkeypatch.setattr("aerovib.numerics.threads.available_cores", lambda: 2)  # any machine
+    monkeypatch.setattr(figure_process, "available_cores", lambda: 2)  # any machine
     sent = []
     real = FigureProcess.submit
 

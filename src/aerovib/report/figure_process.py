@@ -42,6 +42,7 @@ from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
+from ..numerics.threads import available_cores
 from .figures import FORMATS, Figure, prepare, render
 
 __all__ = [
@@ -101,21 +102,20 @@ class FigureProcess:
     def __init__(self, formats: tuple[str, ...], nice: int | None = None) -> None:
         import aerovib
 
-        self.formats = tuple(formats)
         nice = IMPORT_NICE if nice is None else int(nice)
         here = str(Path(aerovib.__file__).resolve().parent.parent)  # this aerovib, first
         path = os.pathsep.join([here, *filter(None, [os.environ.get("PYTHONPATH")])])
         one = dict.fromkeys(("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"), "1")
         self._process = subprocess.Popen(
             # -P: not the working folder first on sys.path (it may hold a matplotlib.py)
-            [sys.executable, "-P", "-m", __name__, ",".join(self.formats), str(nice)],
+            [sys.executable, "-P", "-m", __name__, ",".join(formats), str(nice)],
             stdin=subprocess.PIPE,
             stdout=subprocess.PIPE,
             stderr=subprocess.DEVNULL,
             env={**os.environ, "PYTHONPATH": path, **one},
         )
         self._ready = threading.Event()
-        self._sent: list[int] | None = None
+        self._count: int | None = None  # the jobs sent, once submitted
         self._sender: threading.Thread | None = None
         threading.Thread(target=self._read_ready, name="aerovib-figures-ready", daemon=True).start()
 
@@ -136,17 +136,14 @@ class FigureProcess:
         Returns the indexes of the jobs sent, in order: :meth:`figures` gives their figures.
         Sending runs in a thread, so that the caller works meanwhile.
         """
-        if self._sent is not None:
+        if self._count is not None:
             raise RuntimeError("a FigureProcess draws one set of figures")
-        self._sent = []
+        self._count = 0
         if not self.wait_ready(READY_WAIT):
             self.close()
             return []
-        data = []
-        for i, job in enumerate(jobs):
-            if (blob := pickled(job)) is not None:
-                self._sent.append(i)
-                data.append(blob)
+        blobs = {i: blob for i, job in enumerate(jobs) if (blob := pickled(job)) is not None}
+        data, self._count = list(blobs.values()), len(blobs)
         stdin = self._process.stdin
 
         def send() -> None:
@@ -158,14 +155,14 @@ class FigureProcess:
 
         self._sender = threading.Thread(target=send, name="aerovib-figures-send", daemon=True)
         self._sender.start()
-        return list(self._sent)
+        return list(blobs)
 
     def figures(self) -> list[Figure | None]:
         """The figures of the jobs sent, in order, None for each the process did not draw
         (it died, or could not unpickle the plot). Waits for them; then ends the process."""
-        if self._sent is None:
+        count = self._count
+        if count is None:
             raise RuntimeError("submit the jobs first")
-        count = len(self._sent)
         drawn: Any = None
         if self._sender is not None:
             with contextlib.suppress(Exception):  # died, or wrote something else
@@ -220,8 +217,6 @@ def start_after(
     None). No process is started for no ``formats``, nor on one core, where it could only
     take turns with the analyses; the process is ended when the block is left.
     """
-    from ..numerics.threads import available_cores
-
     started: list[FigureProcess] = []
 
     def start() -> None:
@@ -277,22 +272,11 @@ def _draw_all(blobs: Sequence[bytes], formats: tuple[str, ...]) -> list[Figure |
     The parent waits meanwhile, so a core is free: the chain's two figures took 0.30 s one
     after the other. A fork that fails, or dies, leaves its figures to this process.
     """
-    if len(blobs) < 2 or not sys.platform.startswith("linux"):
-        return [_draw(blob, formats) for blob in blobs]
     theirs = blobs[1::2]
-    try:
-        read, write = os.pipe()
-        pid = os.fork()
-    except OSError:
+    fork = _fork_drawing(theirs, formats) if len(blobs) > 1 else None
+    if fork is None:
         return [_draw(blob, formats) for blob in blobs]
-    if pid == 0:  # pragma: no cover - the fork (coverage does not follow it)
-        try:
-            os.close(read)
-            with os.fdopen(write, "wb") as stream:
-                pickle.dump([_draw(b, formats) for b in theirs], stream)
-        finally:
-            os._exit(0)
-    os.close(write)
+    pid, read = fork
     mine = [_draw(blob, formats) for blob in blobs[0::2]]
     drawn: Any = None
     with os.fdopen(read, "rb") as stream, contextlib.suppress(Exception):
@@ -303,6 +287,27 @@ def _draw_all(blobs: Sequence[bytes], formats: tuple[str, ...]) -> list[Figure |
     figures: list[Figure | None] = [None] * len(blobs)
     figures[0::2], figures[1::2] = mine, drawn
     return figures
+
+
+def _fork_drawing(blobs: Sequence[bytes], formats: tuple[str, ...]) -> tuple[int, int] | None:
+    """A fork drawing ``blobs`` and sending its figures down a pipe: its pid and the pipe's
+    reading end, or None where there is no fork (not Linux) or it failed."""
+    if not sys.platform.startswith("linux"):
+        return None
+    try:
+        read, write = os.pipe()
+        pid = os.fork()
+    except OSError:
+        return None
+    if pid == 0:  # pragma: no cover - the fork (coverage does not follow it)
+        try:
+            os.close(read)
+            with os.fdopen(write, "wb") as stream:
+                pickle.dump([_draw(blob, formats) for blob in blobs], stream)
+        finally:
+            os._exit(0)
+    os.close(write)
+    return pid, read
 
 
 def _draw(blob: bytes, formats: tuple[str, ...]) -> Figure | None:

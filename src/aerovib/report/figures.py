@@ -207,8 +207,9 @@ def submit_figures(
     gives them all, so that the caller works between the two."""
     kind = run.model.system_kind
     if not formats:
-        sections: dict[str | int, list[Figure]] = {SYSTEM: []}
-        return lambda: sections | {i: [] for i in range(len(run.analyses))}
+        empty: dict[str | int, list[Figure]] = {SYSTEM: []}
+        empty |= {i: [] for i in range(len(run.analyses))}
+        return lambda: empty
     # each section's figures, in order: a Figure already (a failed figures()), or the index
     # of its drawing in `jobs`, under its own name and caption
     entries: dict[str | int, list[Figure | tuple[int, str, str]]] = {}
@@ -235,14 +236,15 @@ def submit_figures(
             entries[section].append((same, name, title))
     sent = process.submit(jobs) if process is not None else []
 
+    def here(i: int) -> Figure:
+        name, title, plotter = jobs[i]
+        return render(plotter, title, name, formats)
+
     def figures() -> dict[str | int, list[Figure]]:
-        drawn: dict[int, Figure] = {}
-        for i, (name, title, plotter) in enumerate(jobs):  # what the process does not draw
-            if i not in sent:
-                drawn[i] = render(plotter, title, name, formats)
+        # what the process does not draw first, here, while it draws the rest
+        drawn = {i: here(i) for i in sorted(set(range(len(jobs))) - set(sent))}
         for i, figure in zip(sent, process.figures() if sent else [], strict=True):
-            name, title, plotter = jobs[i]
-            drawn[i] = figure if figure is not None else render(plotter, title, name, formats)
+            drawn[i] = figure if figure is not None else here(i)
         out: dict[str | int, list[Figure]] = {}
         for section, items in entries.items():
             out[section] = [
@@ -268,7 +270,6 @@ def prepare(formats: tuple[str, ...] = FORMATS) -> None:
     :func:`render`."""
     try:
         if formats:
-            import matplotlib
             import matplotlib.figure
             import matplotlib.layout_engine
         if "svg" in formats:
