@@ -17,11 +17,15 @@ also gives the CPU time its points took in the workers (per point and in all,
 ``SweepResult.cpu_time``): on a loaded machine the wall-clock speed-ups are noisy, the CPU
 time per point much less so.
 
-The serial sweep and each parallel one are timed in two rounds, serial, processes, Dask and
-again, and each side's shortest counts: this VM's speed moves by a quarter from minute to
-minute (the flutter map's serial sweep took 10.7 to 16.1 s in four runs in one process), and
-one round let a slow minute on one side decide a ratio (2.6x and 2.9x for processes on the
-flutter map in two runs, 1.73-1.9x alternating by hand).
+The serial sweep and each parallel one are timed in :data:`ROUNDS` rounds, serial,
+processes, Dask and again, and each side's shortest counts: this VM's speed moves by a
+quarter from minute to minute (the flutter map's serial sweep took 10.7 to 16.1 s in four
+runs in one process; the same flutter point took 72 to 119 ms of CPU in a worker within ten
+minutes on an otherwise idle machine). One round let a slow minute on one side decide a
+ratio (2.6x and 2.9x for processes on the flutter map in two runs, 1.73-1.9x alternating by
+hand), and so did two: Dask's flutter map at 1.24x the time of processes in one run (109 ms
+of CPU per point against 88 ms), where seven alternating pairs by hand gave 0.85-1.31x,
+median 1.03x, and no difference in CPU per point.
 
 Each parallel row is timed against the serial sweep (speed-up) and checked against it record
 by record (bit-identical), and gives the fixed cost any sweep pays on the kept pool,
@@ -161,6 +165,9 @@ REPEAT_WITHIN = 3.0
 sub-second sweep timed once moves by 15 % from run to run on a quiet machine (the 10,000-point
 Monte Carlo on processes: 0.408-0.484 s in five runs, against serial 0.750-0.765 s)."""
 REPEATS = 5
+ROUNDS = 3
+"""Rounds of serial, processes and Dask, one after the other; each side's shortest counts
+(module docstring)."""
 
 
 def timed(function, repeat: bool = True):
@@ -284,10 +291,12 @@ def study(name, model, loop, baseline_share=1.0):
         t_fixed, _ = timed(lambda: two_points(model, spec, backend))
         return t, result, t_start, t_fixed, note
 
-    # two rounds (module docstring): each side's faster one counts, with its own notes
-    first = {backend: parallel(backend) for backend in PARALLEL}
-    t_serial = min(t_serial, timed(lambda: on("serial"))[0])
-    measured = {b: min(first[b], parallel(b), key=lambda m: m[0]) for b in PARALLEL}
+    # ROUNDS rounds (module docstring): each side's fastest counts, with its own notes
+    rounds = [{backend: parallel(backend) for backend in PARALLEL}]
+    for _ in range(ROUNDS - 1):
+        t_serial = min(t_serial, timed(lambda: on("serial"))[0])
+        rounds.append({backend: parallel(backend) for backend in PARALLEL})
+    measured = {b: min((r[b] for r in rounds), key=lambda m: m[0]) for b in PARALLEL}
     overhead = (t_serial - t_loop) / n * 1e6
     rows = [
         Row(
@@ -296,7 +305,7 @@ def study(name, model, loop, baseline_share=1.0):
             "plain loop calling the analysis",
             t_loop,
             f"{overhead:+.0f} us/point for loading, validating, recording; {cpu(serial)}; "
-            f"{note_serial}; shortest of 2 rounds",
+            f"{note_serial}; shortest of {ROUNDS} rounds",
         ),
         Row(
             f"{name}: the machine's ceiling, plain loop in {WORKERS} interpreters at once",
@@ -334,7 +343,7 @@ def study(name, model, loop, baseline_share=1.0):
                 f"(paid once: the pool is kept); fixed cost per sweep on the kept pool "
                 f"{t_fixed:.3f} s (a two-point sweep); "
                 f"{beyond:+.0f} us/point beyond the serial work; "
-                f"{cpu(result)}; {note}; shortest of 2 rounds",
+                f"{cpu(result)}; {note}; shortest of {ROUNDS} rounds",
             )
         )
     return rows
