@@ -9,6 +9,7 @@ fails those tests instead.
 """
 
 import functools
+import gc
 import os
 import sys
 from pathlib import Path
@@ -171,8 +172,12 @@ def aerovib_main(monkeypatch, capsys):
 
         monkeypatch.setattr(sys, "argv", ["aerovib", *args])
         monkeypatch.delenv("OPENBLAS_THREAD_TIMEOUT", raising=False)  # main sets it
-        with pytest.raises(SystemExit) as info:
-            cli.main()
+        thresholds = gc.get_threshold()  # and these, for its own process
+        try:
+            with pytest.raises(SystemExit) as info:
+                cli.main()
+        finally:
+            gc.set_threshold(*thresholds)
         return info.value.code or 0, capsys.readouterr()
 
     return main

@@ -27,6 +27,7 @@ from pathlib import Path
 from .. import __version__
 from ..errors import AnalysisError, ModelError, OutputError
 from ..model.examples import examples_dir
+from ..numerics.collector import collect_less_often
 from ..numerics.threads import let_idle_blas_threads_sleep
 
 __all__ = [
@@ -179,6 +180,7 @@ def main() -> None:
     command-line parser's own: one line and a pointer to ``--help``, exit 2, like a bad
     model file.
     """
+    collect_less_often()
     let_idle_blas_threads_sleep()
     try:
         code = _plain_check(sys.argv[1:])

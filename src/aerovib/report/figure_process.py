@@ -42,6 +42,7 @@ from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
+from ..numerics.collector import collect_less_often
 from ..numerics.threads import available_cores
 from .figures import FORMATS, Figure, prepare, render
 
@@ -244,6 +245,7 @@ def start_after(
 
 def _serve(formats: tuple[str, ...], nice: int) -> None:
     """The figure process: get ready in a low-priority thread, then draw what stdin sends."""
+    collect_less_often()
     out = sys.stdout.buffer
 
     def get_ready() -> None:

@@ -40,7 +40,6 @@ A record::
 from __future__ import annotations
 
 import contextlib
-import gc
 import json
 import math
 import os
@@ -57,6 +56,7 @@ from .. import __version__
 from ..errors import AnalysisError, ModelError, Problem
 from ..model.loader import Model
 from ..model.sweep import SweepSpec
+from ..numerics.collector import only_new_objects
 from ..numerics.threads import available_cores, on_one_core
 from ..report.output import atomic_write
 from ..results import Result, jsonable, value
@@ -377,7 +377,7 @@ def run_sweep(
     bar = _Bar(spec.size, len(finished), sum(r["status"] != "ok" for r in done), progress)
     pool, workers, cpu = None, pool_workers(spec), 0.0
     try:
-        with bar, _collector_on_new_objects():
+        with bar, only_new_objects():
             if missing:
                 pool = _pool(spec.backend, context, spec.workers, spec.scheduler)
                 workers = pool.workers
@@ -414,30 +414,6 @@ def run_sweep(
         out=folder,
         format=form,
     )
-
-
-@contextlib.contextmanager
-def _collector_on_new_objects() -> Iterator[None]:
-    """Let the garbage collector walk only the objects made from now on, until the end.
-
-    A sweep keeps a record per point, and every point surviving two young collections
-    counts towards a full one: a sweep of 10,000 points set one off, which walked the whole
-    heap (the modules of numpy, scipy, pydantic and aerovib, about 80,000 objects) in the
-    sweep's process. That took 60-80 ms of a 0.5-0.7 s serial Monte Carlo, and 110-590 ms
-    on ``processes``, where the workers fill both cores and wait for the chunks that this
-    process gives out (benchmarks/bench_sweep.py). What existed before the sweep is moved out
-    of the collector's way (:func:`gc.freeze`) and given back at the end; the points' own
-    cyclic garbage is still collected. Nothing is done where something else froze objects
-    already (a pre-fork server, another sweep in another thread): theirs to give back.
-    """
-    if gc.get_freeze_count():
-        yield
-        return
-    gc.freeze()
-    try:
-        yield
-    finally:
-        gc.unfreeze()
 
 
 def pool_workers(spec: SweepSpec) -> int:
