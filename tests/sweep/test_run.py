@@ -126,16 +126,27 @@ def test_a_dask_local_cluster_gives_the_same_records_to_the_bit(section, serial,
     assert on_disk == serial.records
 
 
-def test_an_existing_dask_scheduler_by_its_address(section, serial):
-    from dask.distributed import LocalCluster
+def test_an_existing_dask_scheduler_by_its_address(section, serial, monkeypatch):
+    # the model goes with each chunk, or is scattered once when it is big (a threshold of
+    # 0 bytes here), to two threads of one worker that share its cached context
+    from dask.distributed import Client, LocalCluster
 
+    from aerovib.sweeps import backends
+
+    scattered = []
+    scatter = Client.scatter
+    monkeypatch.setattr(Client, "scatter", lambda *a, **k: scattered.append(1) or scatter(*a, **k))
     with LocalCluster(
         n_workers=1, threads_per_worker=2, processes=False, dashboard_address=None,
         protocol="tcp", host="127.0.0.1",
     ) as cluster:  # fmt: skip
         assert cluster.scheduler_address.startswith("tcp://127.0.0.1:")
-        r = aerovib.sweep(section, backend="dask", scheduler=cluster.scheduler_address)
-    assert r.records == serial.records
+        inline = aerovib.sweep(section, backend="dask", scheduler=cluster.scheduler_address)
+        assert not scattered
+        monkeypatch.setattr(backends, "DASK_INLINE_BYTES", 0)
+        big = aerovib.sweep(section, backend="dask", scheduler=cluster.scheduler_address)
+        assert scattered == [1]
+    assert inline.records == serial.records and big.records == serial.records
 
 
 def test_failed_points_of_the_section(serial):

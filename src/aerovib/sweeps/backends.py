@@ -11,8 +11,9 @@ with one BLAS thread, so that they give the same numbers to the bit.
   sweep and unpickled once per sweep in each worker, a chunk carries its points as arrays;
 - ``dask``: a :mod:`dask.distributed` cluster, a ``LocalCluster`` started here (its workers
   forked from the same forkserver, without Dask's sampling profiler, one thread each) or an
-  existing one; the model is scattered to the workers once and results stream back as they
-  finish.
+  existing one; the model, pickled once per sweep, goes with each chunk (scattered to the
+  workers once when it is big, :data:`DASK_INLINE_BYTES`) and is unpickled once per sweep in
+  each worker, as on processes; results stream back as they finish.
 
 The process pool and the LocalCluster are kept for the next sweep of this process (with the
 same number of workers): only the first sweep pays for starting them. They end with the
@@ -46,6 +47,12 @@ DASK_TARGET_SECONDS = 1.0
 DASK_LEAST_SECONDS = 0.2
 """The most and least work per chunk on Dask: a chunk costs it several times more in
 messages and scheduling than on processes (benchmarks/bench_sweep.py gives the figures)."""
+DASK_INLINE_BYTES = 64 * 1024
+"""The largest pickled model that Dask sends with each chunk; a larger one is scattered to
+every worker once per sweep. A model file's tables pickle to a few kilobytes (2.4 kB for the
+Monte Carlo), and scattering them cost a sweep 12-14 ms before its first chunk could go: a
+round trip to every worker through the scheduler, whose messages wait up to 10 ms to be
+batched (benchmarks/bench_sweep.py)."""
 QUIET_DASK = {
     "distributed.admin.tick.interval": "500ms",
     "distributed.admin.system-monitor.interval": "2s",
@@ -99,16 +106,11 @@ def _run_in_worker(
     """A chunk of the sweep ``key``, whose pickled context is ``payload`` (unpickled once per
     sweep in each worker: the model is not pickled per point, nor per chunk)."""
     global _CONTEXT
-    if _CONTEXT is None or _CONTEXT[0] != key:
-        _CONTEXT = (key, pickle.loads(payload))
-    return run_chunk(_CONTEXT[1], chunk)
-
-
-def _run_dask_chunk(
-    context: PointContext, chunk: Sequence[tuple[int, Sequence[Any]]]
-) -> ChunkResult:
     keep_to_one_core()  # the pool fills the cores; one BLAS thread: the same numbers
-    return run_chunk(context, chunk)
+    context = _CONTEXT  # this thread's, whatever another thread of a Dask worker sets
+    if context is None or context[0] != key:
+        context = _CONTEXT = (key, pickle.loads(payload))
+    return run_chunk(context[1], chunk)
 
 
 # -- backends -----------------------------------------------------------------------------
@@ -243,7 +245,7 @@ class _Dask:
         import dask
         from dask.distributed import Client, LocalCluster
 
-        self.cluster, self.context, self.busy = None, None, False
+        self.cluster, self.payload, self.busy = None, None, False
         if scheduler is None:
             # workers forked from a server that has imported aerovib and distributed once
             # (spawned ones import both before their first chunk), and
@@ -283,16 +285,22 @@ class _Dask:
         )
 
     def begin(self, context: PointContext) -> None:
-        """Serve the sweep of ``context``: scattered to every worker once."""
+        """Serve the sweep of ``context``: pickled once, here; sent with each chunk, or
+        scattered to every worker once when it is over :data:`DASK_INLINE_BYTES`."""
         from dask.distributed import as_completed
 
-        self.context = self.client.scatter(context, broadcast=True, hash=False)
+        self.key, payload = next(_SWEEPS), pickle.dumps(context, pickle.HIGHEST_PROTOCOL)
+        if len(payload) > DASK_INLINE_BYTES:
+            payload = self.client.scatter(payload, broadcast=True, hash=False)
+        self.payload = payload
         # results come back with their futures as they finish: one message, not a round
         # trip per chunk to ask for it
         self.finished = as_completed(with_results=True, raise_errors=False)
 
     def submit(self, chunk: list) -> Any:
-        future = self.client.submit(_run_dask_chunk, self.context, PointChunk.of(chunk), pure=False)
+        future = self.client.submit(
+            _run_in_worker, self.key, self.payload, PointChunk.of(chunk), pure=False
+        )
         self.finished.add(future)
         return future
 
@@ -315,7 +323,7 @@ class _Dask:
     def close(self, cancel: bool = False) -> None:
         """The sweep is over: a LocalCluster waits for the next one (its context released),
         unless ``cancel``; a client of a cluster at an address closes."""
-        self.context, self.finished, self.busy = None, None, False
+        self.payload, self.finished, self.busy = None, None, False
         if cancel or not self.usable or _KEPT.get(self.name) is not self:
             _forget(self)
             self.shutdown()
