@@ -29,7 +29,7 @@ median 1.03x, and no difference in CPU per point.
 
 Each parallel row is timed against the serial sweep (speed-up) and checked against it record
 by record (bit-identical), and gives the fixed cost any sweep pays on the kept pool,
-whatever its points (a two-point sweep timed after the study: scattering the model, the
+whatever its points (a two-point sweep timed after the study: sending the model, the
 first point per worker, the last results); the Dask row also gives its ratio to processes
 with each one's fixed cost taken off, which is what a longer sweep tends to. A process
 pool and a Dask LocalCluster are kept between the sweeps of one process
