@@ -264,7 +264,8 @@ def test_units_parsed_once_give_the_numbers_the_strings_give():
 class FlakyPool:
     """A stand-in for the process pool whose workers die on the submits listed in ``breaks``."""
 
-    name, workers, target, least = "processes", 1, 0.25, 0.05
+    name, workers, target, least, here = "processes", 1, 0.25, 0.05, False
+    point_seconds = 0.25  # what each point is said to take
 
     def __init__(self, context, breaks=(), error=None):
         self.context, self.breaks, self.error = context, set(breaks), error
@@ -285,7 +286,8 @@ class FlakyPool:
             future.set_exception(self.error)
         else:  # each point said to take a quarter of a second: chunks of one point
             result = run_chunk(self.context, chunk)
-            future.set_result(dataclasses.replace(result, seconds=0.25 * len(chunk)))
+            future.set_result(dataclasses.replace(result, seconds=self.point_seconds * len(chunk)))
+        self.sizes = [*getattr(self, "sizes", []), len(chunk)]
         return future
 
     def collect(self, futures):
@@ -321,6 +323,45 @@ def test_a_dead_worker_restarts_the_pool_and_its_points_run_again(context):
     records = schedule(pool, 8)
     assert pool.restarts == 1
     assert sorted(r["index"] for r in records) == list(range(8))  # none lost, none twice
+
+
+class LocalPool(FlakyPool):
+    """A pool of this machine: the sweep's first point is computed here."""
+
+    here = True
+
+    def compute_here(self, chunk):
+        from aerovib.sweeps.point import run_chunk
+
+        self.computed_here = [i for i, _ in chunk]
+        self.submits_before = self.submits
+        return run_chunk(self.context, chunk)
+
+
+def test_a_local_pool_computes_the_first_point_here_while_its_workers_start(context):
+    pool = LocalPool(context)
+    pool.workers = 2
+    records = schedule(pool, 8)
+    # one point per worker went out first, the next point was computed here meanwhile
+    assert pool.submits_before == 2 and pool.computed_here == [2]
+    assert sorted(r["index"] for r in records) == list(range(8))
+    for r in records:  # computed here or there, the same closed form: sqrt(k / m)
+        m = r["parameters"]["system.mass"]
+        assert r["outputs"]["system.natural_frequency_rad_s"] == pytest.approx(
+            (4000 / m) ** 0.5, rel=1e-12
+        )
+
+
+def test_the_last_points_go_out_as_one_chunk_per_worker(context):
+    # points said to take 1 ms: chunks of at least 50 (least = 0.05 s); once fewer than 50
+    # per worker are left, the rest is split in two equal chunks, not one of 50 and a rest
+    pool = FlakyPool(context)
+    pool.workers, pool.point_seconds = 2, 1e-3
+    records = schedule(pool, 400)
+    assert sorted(r["index"] for r in records) == list(range(400))
+    *body, one, other = pool.sizes
+    assert abs(one - other) <= 1 and one + other < 2 * 50
+    assert all(size >= 50 for size in body[2:])  # after the two one-point probes
 
 
 def test_workers_that_never_start_or_keep_dying_stop_the_sweep(context):

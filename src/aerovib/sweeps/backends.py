@@ -155,7 +155,7 @@ def _outcomes(done: Any) -> list[tuple[Any, Any, BaseException | None]]:
 class _Serial:
     """Points computed here, one chunk at a time."""
 
-    name, target, least = "serial", TARGET_SECONDS, LEAST_SECONDS
+    name, target, least, here = "serial", TARGET_SECONDS, LEAST_SECONDS, False
 
     def __init__(self, context: PointContext) -> None:
         self.context, self.workers = context, 1
@@ -179,7 +179,7 @@ class _Processes:
     """A process pool on the local cores (forkserver where there is one, else spawn), kept
     for the next sweep of this process (:func:`close_pools`)."""
 
-    name, target, least = "processes", TARGET_SECONDS, LEAST_SECONDS
+    name, target, least, here = "processes", TARGET_SECONDS, LEAST_SECONDS, True
 
     def __init__(self, workers: int, modules: Sequence[str] = ()) -> None:
         self.workers, self.requested, self.key, self.payload = workers, workers, 0, b""
@@ -204,6 +204,12 @@ class _Processes:
     def begin(self, context: PointContext) -> None:
         """Serve the sweep of ``context`` from now on: pickled once, here."""
         self.key, self.payload = next(_SWEEPS), pickle.dumps(context, pickle.HIGHEST_PROTOCOL)
+        self.context = context
+
+    def compute_here(self, chunk: list) -> ChunkResult:
+        """A chunk computed in this process (the sweep's first point, whose cost sizes the
+        chunks)."""
+        return run_chunk(self.context, chunk)
 
     def submit(self, chunk: list) -> concurrent.futures.Future:
         return self.executor.submit(_run_in_worker, self.key, self.payload, PointChunk.of(chunk))
@@ -219,7 +225,7 @@ class _Processes:
     def close(self, cancel: bool = False) -> None:
         """The sweep is over: the pool waits for the next one, unless ``cancel`` (stopped by
         Ctrl-C or an error), which ends its workers now."""
-        self.payload, self.busy = b"", False
+        self.payload, self.context, self.busy = b"", None, False
         if cancel or not self.usable or _KEPT.get(self.name) is not self:
             _forget(self)
             self.shutdown(cancel=cancel or not self.usable)
@@ -245,7 +251,9 @@ class _Dask:
         import dask
         from dask.distributed import Client, LocalCluster
 
-        self.cluster, self.payload, self.busy = None, None, False
+        self.cluster, self.payload, self.context, self.busy = None, None, None, False
+        self.in_flight: dict[str, int] = {}
+        self.placed: dict[str, str] = {}
         if scheduler is None:
             # workers forked from a server that has imported aerovib and distributed once
             # (spawned ones import both before their first chunk), and
@@ -277,6 +285,11 @@ class _Dask:
                 raise ModelError(problem) from None
         self.requested = workers
         self.workers = max(1, len(self.client.scheduler_info().get("workers", {})) or workers)
+        # a cluster started here computes the sweep's first point here too (its files are
+        # this machine's); one at an address may be elsewhere
+        self.here = self.cluster is not None
+
+    compute_here = _Processes.compute_here
 
     @property
     def usable(self) -> bool:
@@ -290,17 +303,34 @@ class _Dask:
         from dask.distributed import as_completed
 
         self.key, payload = next(_SWEEPS), pickle.dumps(context, pickle.HIGHEST_PROTOCOL)
+        self.context = context
         if len(payload) > DASK_INLINE_BYTES:
             payload = self.client.scatter(payload, broadcast=True, hash=False)
         self.payload = payload
         # results come back with their futures as they finish: one message, not a round
         # trip per chunk to ask for it
         self.finished = as_completed(with_results=True, raise_errors=False)
+        # the workers of a cluster started here, and the chunks each has in flight
+        workers = self.client.scheduler_info().get("workers", {}) if self.cluster else {}
+        self.in_flight, self.placed = dict.fromkeys(workers, 0), {}
 
     def submit(self, chunk: list) -> Any:
+        """A chunk to the worker with the fewest in flight, on a cluster started here: the
+        worker that has just finished one, as a process pool's idle worker takes the next
+        call. Dask's own choice, made when the chunk arrives, left one worker idle for up
+        to a fifth of a second at the end of a sweep while the other ran two chunks more
+        (benchmarks/bench_sweep.py). The worker is a preference: were it gone, another
+        takes the chunk."""
+        where: dict[str, Any] = {}
+        if self.in_flight:
+            address = min(self.in_flight, key=self.in_flight.__getitem__)
+            self.in_flight[address] += 1
+            where = {"workers": [address], "allow_other_workers": True}
         future = self.client.submit(
-            _run_in_worker, self.key, self.payload, PointChunk.of(chunk), pure=False
+            _run_in_worker, self.key, self.payload, PointChunk.of(chunk), pure=False, **where
         )
+        if where:
+            self.placed[future.key] = address
         self.finished.add(future)
         return future
 
@@ -309,6 +339,9 @@ class _Dask:
 
         out = []
         for future, result in self.finished.next_batch(block=True):
+            address = self.placed.pop(future.key, None)
+            if address is not None:
+                self.in_flight[address] -= 1
             if future.status == "error":
                 out.append((future, None, future.exception()))
             elif future.status == "cancelled":
@@ -323,7 +356,7 @@ class _Dask:
     def close(self, cancel: bool = False) -> None:
         """The sweep is over: a LocalCluster waits for the next one (its context released),
         unless ``cancel``; a client of a cluster at an address closes."""
-        self.payload, self.finished, self.busy = None, None, False
+        self.payload, self.context, self.finished, self.busy = None, None, None, False
         if cancel or not self.usable or _KEPT.get(self.name) is not self:
             _forget(self)
             self.shutdown()

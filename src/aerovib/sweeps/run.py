@@ -17,19 +17,23 @@ inputs):
   scheduler address; results stream back as they finish (``as_completed``).
 
 Chunks are sized as the sweep goes: a share of the points left (so that the workers finish
-together), of at least 50 ms of work (a chunk's messages stay a small part of it) and at most
-a quarter of a second (a second on Dask, whose messages cost some milliseconds per chunk), so
-that a sweep of cheap points is not swamped by messages and one of costly points still
-reports often. A chunk goes out as arrays (:class:`~aerovib.sweeps.point.PointChunk`) and comes
-back as one (:class:`~aerovib.sweeps.point.ChunkResult`); the model goes to each worker once
-per sweep. The process pool and a Dask ``LocalCluster`` are kept for the next sweep of the
-process (:func:`~aerovib.sweeps.backends.close_pools` ends them). Records are
-written as chunks arrive, one record per point, each batch atomically (see
-:mod:`aerovib.sweeps.store`): ``DIR/sweep.jsonl`` (JSON Lines, the default) or
-``DIR/records/part-*.parquet`` (``format = "parquet"``). A sweep stopped by Ctrl-C, a crash
-or a killed worker loses no finished point. ``resume`` reads the records back (dropping a
-partial last line), checks that they belong to the same sweep (the fingerprint in
-``DIR/sweep.json``) and computes only the points that are missing.
+together), of at least 50 ms of work (a chunk's messages stay a small part of it) and at
+most a quarter of a second (a second on Dask, whose messages cost some milliseconds per
+chunk), so that a sweep of cheap points is not swamped by messages and one of costly points
+still reports often. What a point costs is learnt from one point per worker and, on the
+pools of this machine, from one point computed here meanwhile (with one BLAS thread, as in a
+worker: the same numbers), which answers without the workers' round trip. When less than
+that least chunk per worker is left, the rest goes out as one chunk per worker. A chunk goes
+out as arrays (:class:`~aerovib.sweeps.point.PointChunk`) and comes back as one
+(:class:`~aerovib.sweeps.point.ChunkResult`); the model goes to each worker once per sweep.
+The process pool and a Dask ``LocalCluster`` are kept for the next sweep of the process
+(:func:`~aerovib.sweeps.backends.close_pools` ends them). Records are written as chunks
+arrive, one record per point, each batch atomically (see :mod:`aerovib.sweeps.store`):
+``DIR/sweep.jsonl`` (JSON Lines, the default) or ``DIR/records/part-*.parquet`` (``format =
+"parquet"``). A sweep stopped by Ctrl-C, a crash or a killed worker loses no finished point.
+``resume`` reads the records back (dropping a partial last line), checks that they belong to
+the same sweep (the fingerprint in ``DIR/sweep.json``) and computes only the points that are
+missing.
 
 A record::
 
@@ -434,22 +438,63 @@ def _schedule(
     """Keep two chunks per worker in flight, each a share of the points left, of at least
     ``pool.least`` and at most ``pool.target`` seconds of work (``LEAST_SECONDS``,
     ``TARGET_SECONDS`` and the Dask ones of the backends), starting with one point per
-    worker to learn what a point costs; write each batch to ``store`` as it arrives.
-    Returns the CPU seconds the chunks took in the workers."""
+    worker, and one here where ``pool.here``, to learn what a point costs; the last points,
+    less than ``pool.least`` per worker, in one chunk per worker; write each batch to
+    ``store`` as it arrives. Returns the CPU seconds the chunks took (in the workers, and
+    here)."""
     window = 1 if pool.name == "serial" else 2 * pool.workers
     in_flight: dict[Any, list] = {}
-    size, per_point, left, restarts, since_start, cpu = 1, None, missing, 0, 0, 0.0
+    per_point, left, restarts, since_start, cpu = None, missing, 0, 0, 0.0
     spent = counted = 0.0
+    most = least = 1
+    tail: int | None = None
 
     def take(n: int) -> list:
         return [point for _, point in zip(range(n), todo, strict=False)]
 
+    def size() -> int:
+        """The next chunk's points: a share of what is left (the last chunks end together),
+        but at least ``least`` (a chunk's messages are then a small part of it) and at most
+        ``most`` (progress is written often); one until a point's cost is known."""
+        nonlocal tail
+        if per_point is None:
+            return 1
+        if tail is None and left < least * pool.workers:
+            # less than `least` per worker is left: one chunk per worker, not chunks of
+            # `least` that one worker runs after the other
+            tail = math.ceil(left / pool.workers)
+        return tail or min(most, max(least, math.ceil(left / window)))
+
+    def arrived(chunk: list, result: Any) -> None:
+        """Record a finished chunk and learn from it what a point costs."""
+        nonlocal cpu, spent, counted, per_point, most, least
+        batch, seconds = result.records(chunk), result.seconds
+        cpu += result.cpu
+        if store is not None:
+            store.append(batch)
+        records.extend(batch)
+        bar.advance(len(batch), sum(r["status"] != "ok" for r in batch))
+        # the cost of a point, weighted by the points of each chunk (a chunk of one
+        # point, the first in a worker, weighs little) and leaning to the latest
+        spent, counted = 0.5 * spent + seconds, 0.5 * counted + len(batch)
+        per_point = spent / counted
+        # pool.target and pool.least seconds of work, in points
+        most = min(MAX_CHUNK, max(1, int(pool.target / max(per_point, 1e-9))))
+        least = min(most, max(1, int(pool.least / max(per_point, 1e-9))))
+
     while True:
         # one point per worker until the first comes back with its cost, then full chunks
         limit = window if per_point is not None else pool.workers
-        while len(in_flight) < limit and (chunk := take(size)):
+        while len(in_flight) < limit and (chunk := take(size())):
             left -= len(chunk)
             in_flight[pool.submit(chunk)] = chunk
+        if per_point is None and pool.here and (chunk := take(1)):
+            # and one point here meanwhile: its cost sizes the next chunks without waiting
+            # for the workers' (a round trip of 20-30 ms on Dask); the same numbers
+            left -= 1
+            with on_one_core():
+                arrived(chunk, pool.compute_here(chunk))
+            continue
         if not in_flight:
             return cpu
         lost: list = []
@@ -464,23 +509,8 @@ def _schedule(
                     f"({type(error).__name__}: {error}); the finished points are recorded "
                     "and resume computes the rest"
                 ) from error
-            batch, seconds = result.records(chunk), result.seconds
             since_start += 1
-            cpu += result.cpu
-            if store is not None:
-                store.append(batch)
-            records.extend(batch)
-            bar.advance(len(batch), sum(r["status"] != "ok" for r in batch))
-            # the cost of a point, weighted by the points of each chunk (a chunk of one
-            # point, the first in a worker, weighs little) and leaning to the latest
-            spent, counted = 0.5 * spent + seconds, 0.5 * counted + len(batch)
-            per_point = spent / counted
-            # a share of what is left (the last chunks end together), but at least
-            # pool.least seconds of work (a chunk's messages are then a small part of it) and at
-            # most pool.target (progress is written often)
-            most = min(MAX_CHUNK, max(1, int(pool.target / max(per_point, 1e-9))))
-            least = min(most, max(1, int(pool.least / max(per_point, 1e-9))))
-            size = min(most, max(least, math.ceil(left / window))) if left else 1
+            arrived(chunk, result)
         if not lost:
             continue
         # a worker died: the pool is broken and its chunks in flight are lost
