@@ -270,6 +270,7 @@ class FlakyPool:
     def __init__(self, context, breaks=(), error=None):
         self.context, self.breaks, self.error = context, set(breaks), error
         self.submits = self.restarts = 0
+        self.sizes = []  # the points of each chunk submitted
 
     def submit(self, chunk):
         import dataclasses
@@ -287,7 +288,7 @@ class FlakyPool:
         else:  # each point said to take a quarter of a second: chunks of one point
             result = run_chunk(self.context, chunk)
             future.set_result(dataclasses.replace(result, seconds=self.point_seconds * len(chunk)))
-        self.sizes = [*getattr(self, "sizes", []), len(chunk)]
+        self.sizes.append(len(chunk))
         return future
 
     def collect(self, futures):

@@ -23,6 +23,7 @@ process, or with :func:`close_pools`; a sweep stopped by Ctrl-C or an error ends
 from __future__ import annotations
 
 import atexit
+import collections
 import concurrent.futures
 import itertools
 import multiprocessing
@@ -152,7 +153,18 @@ def _outcomes(done: Any) -> list[tuple[Any, Any, BaseException | None]]:
     return out
 
 
-class _Serial:
+class _Here:
+    """A backend that can compute a chunk of the sweep it serves in this process."""
+
+    context: PointContext | None = None
+
+    def compute_here(self, chunk: list) -> ChunkResult:
+        """A chunk computed in this process (the serial sweep's chunks; a pool's first
+        point, whose cost sizes its chunks)."""
+        return run_chunk(self.context, chunk)
+
+
+class _Serial(_Here):
     """Points computed here, one chunk at a time."""
 
     name, target, least, here = "serial", TARGET_SECONDS, LEAST_SECONDS, False
@@ -162,7 +174,7 @@ class _Serial:
 
     def submit(self, chunk: list) -> concurrent.futures.Future:
         future: concurrent.futures.Future = concurrent.futures.Future()
-        future.set_result(run_chunk(self.context, chunk))
+        future.set_result(self.compute_here(chunk))
         return future
 
     def collect(self, futures: Any) -> list[tuple[Any, Any, BaseException | None]]:
@@ -175,7 +187,7 @@ class _Serial:
         pass
 
 
-class _Processes:
+class _Processes(_Here):
     """A process pool on the local cores (forkserver where there is one, else spawn), kept
     for the next sweep of this process (:func:`close_pools`)."""
 
@@ -206,11 +218,6 @@ class _Processes:
         self.key, self.payload = next(_SWEEPS), pickle.dumps(context, pickle.HIGHEST_PROTOCOL)
         self.context = context
 
-    def compute_here(self, chunk: list) -> ChunkResult:
-        """A chunk computed in this process (the sweep's first point, whose cost sizes the
-        chunks)."""
-        return run_chunk(self.context, chunk)
-
     def submit(self, chunk: list) -> concurrent.futures.Future:
         return self.executor.submit(_run_in_worker, self.key, self.payload, PointChunk.of(chunk))
 
@@ -239,7 +246,7 @@ class _Processes:
         self._keep.close()
 
 
-class _Dask:
+class _Dask(_Here):
     """A dask.distributed cluster: a LocalCluster started here (kept for the next sweep of
     this process, :func:`close_pools`), or one at an address."""
 
@@ -252,7 +259,7 @@ class _Dask:
         from dask.distributed import Client, LocalCluster
 
         self.cluster, self.payload, self.context, self.busy = None, None, None, False
-        self.in_flight: dict[str, int] = {}
+        self.addresses: list[str] = []
         self.placed: dict[str, str] = {}
         if scheduler is None:
             # workers forked from a server that has imported aerovib and distributed once
@@ -289,8 +296,6 @@ class _Dask:
         # this machine's); one at an address may be elsewhere
         self.here = self.cluster is not None
 
-    compute_here = _Processes.compute_here
-
     @property
     def usable(self) -> bool:
         return self.client.status == "running" and (
@@ -310,9 +315,9 @@ class _Dask:
         # results come back with their futures as they finish: one message, not a round
         # trip per chunk to ask for it
         self.finished = as_completed(with_results=True, raise_errors=False)
-        # the workers of a cluster started here, and the chunks each has in flight
+        # the workers of a cluster started here; where each chunk in flight went
         workers = self.client.scheduler_info().get("workers", {}) if self.cluster else {}
-        self.in_flight, self.placed = dict.fromkeys(workers, 0), {}
+        self.addresses, self.placed = list(workers), {}
 
     def submit(self, chunk: list) -> Any:
         """A chunk to the worker with the fewest in flight, on a cluster started here: the
@@ -322,9 +327,9 @@ class _Dask:
         (benchmarks/bench_sweep.py). The worker is a preference: were it gone, another
         takes the chunk."""
         where: dict[str, Any] = {}
-        if self.in_flight:
-            address = min(self.in_flight, key=self.in_flight.__getitem__)
-            self.in_flight[address] += 1
+        if self.addresses:
+            in_flight = collections.Counter(self.placed.values())
+            address = min(self.addresses, key=in_flight.__getitem__)
             where = {"workers": [address], "allow_other_workers": True}
         future = self.client.submit(
             _run_in_worker, self.key, self.payload, PointChunk.of(chunk), pure=False, **where
@@ -339,9 +344,7 @@ class _Dask:
 
         out = []
         for future, result in self.finished.next_batch(block=True):
-            address = self.placed.pop(future.key, None)
-            if address is not None:
-                self.in_flight[address] -= 1
+            self.placed.pop(future.key, None)
             if future.status == "error":
                 out.append((future, None, future.exception()))
             elif future.status == "cancelled":
