@@ -51,10 +51,14 @@ kept pool), so the study rows start warm. Every note carries the 1-minute load a
 the machine when the row started: other work on the machine slows the parallel rows first.
 
 Figures measured once on 2 cores, moved here from comments in ``aerovib.sweeps``: a chunk
-costs Dask about 7 ms of messages and scheduling (4 ms of them CPU time of the sweep's
-process), against about 1 ms on processes, hence its larger chunks (and Dask walked a chunk
-given as a list of point tuples value by value for futures, about a fifth of a second of the
-sweep's CPU on the 10,000-point Monte Carlo, before the points went as arrays); a Monte Carlo
+costs Dask about 10 ms of CPU in its event loops (the 10,000-point Monte Carlo, ten sweeps
+on a kept cluster, CPU per sweep from ``/proc``: 6.7 chunks, 40 ms in the sweep's event-loop
+thread (client, scheduler and nannies), 13-15 ms in each worker's; its main thread 52 ms),
+against 0.6 ms on processes (17.4 chunks, 10 ms in the executor's threads; main thread 47
+ms), hence its larger chunks and no one-point chunks on a cluster started here (and Dask
+walked a chunk given as a list of point tuples value by value for futures, about a fifth of
+a second of the sweep's CPU on the 10,000-point Monte Carlo, before the points went as
+arrays); a Monte Carlo
 point cost 189 us of CPU through the loader and 75 us through the validated base model,
 against 47 us for the plain loop (one process, ``time.process_time``, on the loaded
 machine); the forkserver's preload took about 2 s when it imported every analysis of the

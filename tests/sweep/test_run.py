@@ -264,7 +264,7 @@ def test_units_parsed_once_give_the_numbers_the_strings_give():
 class FlakyPool:
     """A stand-in for the process pool whose workers die on the submits listed in ``breaks``."""
 
-    name, workers, target, least, here = "processes", 1, 0.25, 0.05, False
+    name, workers, target, least, here, probes = "processes", 1, 0.25, 0.05, False, True
     point_seconds = 0.25  # what each point is said to take
 
     def __init__(self, context, breaks=(), error=None):
@@ -301,11 +301,12 @@ class FlakyPool:
 
 
 def schedule(pool, n):
+    from aerovib.sweeps.point import PointChunk
     from aerovib.sweeps.run import _Bar, _schedule
 
     records = []
     points = ((i, (10.0 + i,)) for i in range(n))
-    _schedule(pool, points, n, records, None, _Bar(n, 0, 0, False))
+    _schedule(pool, PointChunk.of(list(points)), records, None, _Bar(n, 0, 0, False))
     return records
 
 
@@ -332,11 +333,14 @@ class LocalPool(FlakyPool):
     here = True
 
     def compute_here(self, chunk):
+        import dataclasses
+
         from aerovib.sweeps.point import run_chunk
 
         self.computed_here = [i for i, _ in chunk]
         self.submits_before = self.submits
-        return run_chunk(self.context, chunk)
+        result = run_chunk(self.context, chunk)
+        return dataclasses.replace(result, seconds=self.point_seconds * len(chunk))
 
 
 def test_a_local_pool_computes_the_first_point_here_while_its_workers_start(context):
@@ -353,16 +357,62 @@ def test_a_local_pool_computes_the_first_point_here_while_its_workers_start(cont
         )
 
 
-def test_the_last_points_go_out_as_one_chunk_per_worker(context):
-    # points said to take 1 ms: chunks of at least 50 (least = 0.05 s); once fewer than 50
-    # per worker are left, the rest is split in two equal chunks, not one of 50 and a rest
+def test_a_pool_without_probes_sizes_its_first_chunks_by_the_point_computed_here(context):
+    """Dask's LocalCluster: a one-point chunk costs it more than it gives on cheap points."""
+    pool = LocalPool(context)
+    pool.workers, pool.probes, pool.point_seconds, pool.least = 2, False, 1e-3, 0.01
+    records = schedule(pool, 400)
+    assert pool.submits_before == 0 and pool.computed_here == [0]
+    # the point here took 1 ms: the first chunks are shares of the 399 left
+    assert pool.sizes[:2] == [100, 75] and sum(pool.sizes) == 399
+    assert sorted(r["index"] for r in records) == list(range(400))
+
+
+def test_the_chunks_get_smaller_towards_the_end_down_to_the_least(context):
+    # points said to take 1 ms: each chunk a window's share (two per worker) of the points
+    # left, of at least 10 (least = 0.01 s) and at most 250 (target = 0.25 s), so that the
+    # workers end together: what is in flight at the end is a few of the least chunks
     pool = FlakyPool(context)
-    pool.workers, pool.point_seconds = 2, 1e-3
+    pool.workers, pool.point_seconds, pool.least = 2, 1e-3, 0.01
     records = schedule(pool, 400)
     assert sorted(r["index"] for r in records) == list(range(400))
-    *body, one, other = pool.sizes
-    assert abs(one - other) <= 1 and one + other < 2 * 50
-    assert all(size >= 50 for size in body[2:])  # after the two one-point probes
+    expected, left = [1, 1], 398  # the two one-point probes, then the shares
+    while left:
+        expected.append(min(left, 250, max(10, math.ceil(left / 4))))
+        left -= expected[-1]
+    assert pool.sizes == expected
+    assert expected[2:5] == [100, 75, 56] and expected[-4:] == [10, 10, 10, 8]
+
+
+def test_the_next_chunks_go_out_before_the_records_of_the_last_are_made(context):
+    """No worker waits while this process makes records (1-2 us each); and a sweep stopped
+    by a lost chunk still records the points that had arrived."""
+    from aerovib import AnalysisError
+    from aerovib.sweeps.point import PointChunk
+    from aerovib.sweeps.run import _Bar, _schedule
+
+    events = []
+
+    class Logged(FlakyPool):
+        def submit(self, chunk):
+            events.append("submit")
+            return super().submit(chunk)
+
+    class Store:
+        def append(self, batch):
+            events.append("records")
+
+    pool = Logged(context)
+    pool.workers, pool.point_seconds, pool.least = 2, 1e-3, 0.01
+    todo = PointChunk.of([(i, (10.0 + i,)) for i in range(400)])
+    _schedule(pool, todo, [], Store(), _Bar(400, 0, 0, False))
+    # the two probes, then the window refilled (four chunks), then the probes' records
+    assert events[:8] == ["submit"] * 6 + ["records"] * 2
+    records, broken = [], FlakyPool(context, error=OSError("gone"))
+    broken.workers = 2  # the second probe lost in the same batch as the first arrives
+    with pytest.raises(AnalysisError, match="lost a chunk"):
+        _schedule(broken, todo, records, None, _Bar(400, 0, 0, False))
+    assert [r["index"] for r in records] == [0]  # the one that had arrived
 
 
 def test_workers_that_never_start_or_keep_dying_stop_the_sweep(context):
@@ -376,6 +426,38 @@ def test_workers_that_never_start_or_keep_dying_stop_the_sweep(context):
         schedule(dying, 50)
     with pytest.raises(AnalysisError, match=r"lost a chunk of 1 points \(OSError: gone\)"):
         schedule(FlakyPool(context, error=OSError("gone")), 4)
+
+
+def test_a_local_cluster_gives_each_chunk_to_the_worker_with_the_fewest_points_in_flight():
+    """Counting chunks instead would give worker a the larger of each pair (400 + 200
+    against 300 + 100 points here)."""
+    from types import SimpleNamespace
+
+    from aerovib.sweeps.backends import _Dask
+    from aerovib.sweeps.point import PointChunk
+
+    sent = []
+
+    class Client:
+        def submit(self, *args, workers, allow_other_workers, pure):
+            sent.append((len(args[-1]), workers[0]))
+            assert allow_other_workers and not pure  # a preference, each chunk computed
+            return SimpleNamespace(key=f"chunk-{len(sent)}")
+
+    pool = _Dask.__new__(_Dask)
+    pool.client, pool.key, pool.payload = Client(), 1, b""
+
+    class Finished(list):
+        add = list.append
+
+    pool.finished, pool.addresses, pool.placed = Finished(), ["a", "b"], {}
+    futures = [pool.submit(PointChunk.of([(i, (1.0,)) for i in range(n)])) for n in (400, 300)]
+    pool.submit(PointChunk.of([(i, (1.0,)) for i in range(200)]))  # b: 300 < 400
+    pool.submit(PointChunk.of([(i, (1.0,)) for i in range(100)]))  # a: 400 < 500
+    assert sent == [(400, "a"), (300, "b"), (200, "b"), (100, "a")]
+    del pool.placed[futures[0].key]  # a's first chunk done: a holds 100, b 500
+    pool.submit(PointChunk.of([(i, (1.0,)) for i in range(50)]))
+    assert sent[-1] == (50, "a") and len(pool.finished) == 5
 
 
 def test_the_local_cluster_leaves_the_balance_to_the_sweep(section):

@@ -41,13 +41,18 @@ from .point import ChunkResult, PointChunk, PointContext, run_chunk
 TARGET_SECONDS = 0.25
 """The most work per chunk the scheduler gives (serial and processes): progress is written
 often."""
-LEAST_SECONDS = 0.05
-"""The least work per chunk, once a point's cost is known (serial and processes), so that a
-chunk's messages (about 1 ms) stay a small part of it."""
+LEAST_SECONDS = 0.01
+"""The least work per chunk, once a point's cost is known (serial and processes): a chunk's
+messages cost about 1 ms. The chunks shrink to it at a sweep's end, so that the workers end
+within about that of each other: chunks of at least 50 ms, the last points split in one
+chunk per worker, left them 0-32 ms apart on the 10,000-point Monte Carlo (the pool's
+workers 86 % busy), 1-8 ms with these (89 %; benchmarks/bench_sweep.py)."""
 DASK_TARGET_SECONDS = 1.0
-DASK_LEAST_SECONDS = 0.2
-"""The most and least work per chunk on Dask: a chunk costs it several times more in
-messages and scheduling than on processes (benchmarks/bench_sweep.py gives the figures)."""
+DASK_LEAST_SECONDS = 0.1
+"""The most and least work per chunk on Dask: a chunk costs a ``LocalCluster`` about 10 ms
+of CPU in its event loops (client, scheduler and nannies here, each worker's), on the cores
+the points run on, against under 1 ms on processes (benchmarks/bench_sweep.py gives the
+figures)."""
 DASK_INLINE_BYTES = 64 * 1024
 """The largest pickled model that Dask sends with each chunk; a larger one is scattered to
 every worker once per sweep. A model file's tables pickle to a few kilobytes (2.4 kB for the
@@ -101,9 +106,7 @@ def _exit_with_parent(parent_alive: Any) -> None:
     os._exit(1)
 
 
-def _run_in_worker(
-    key: int, payload: bytes, chunk: Sequence[tuple[int, Sequence[Any]]]
-) -> ChunkResult:
+def _run_in_worker(key: int, payload: bytes, chunk: PointChunk) -> ChunkResult:
     """A chunk of the sweep ``key``, whose pickled context is ``payload`` (unpickled once per
     sweep in each worker: the model is not pickled per point, nor per chunk)."""
     global _CONTEXT
@@ -158,7 +161,7 @@ class _Here:
 
     context: PointContext | None = None
 
-    def compute_here(self, chunk: list) -> ChunkResult:
+    def compute_here(self, chunk: PointChunk) -> ChunkResult:
         """A chunk computed in this process (the serial sweep's chunks; a pool's first
         point, whose cost sizes its chunks)."""
         return run_chunk(self.context, chunk)
@@ -167,12 +170,12 @@ class _Here:
 class _Serial(_Here):
     """Points computed here, one chunk at a time."""
 
-    name, target, least, here = "serial", TARGET_SECONDS, LEAST_SECONDS, False
+    name, target, least, here, probes = "serial", TARGET_SECONDS, LEAST_SECONDS, False, True
 
     def __init__(self, context: PointContext) -> None:
         self.context, self.workers = context, 1
 
-    def submit(self, chunk: list) -> concurrent.futures.Future:
+    def submit(self, chunk: PointChunk) -> concurrent.futures.Future:
         future: concurrent.futures.Future = concurrent.futures.Future()
         future.set_result(self.compute_here(chunk))
         return future
@@ -191,7 +194,7 @@ class _Processes(_Here):
     """A process pool on the local cores (forkserver where there is one, else spawn), kept
     for the next sweep of this process (:func:`close_pools`)."""
 
-    name, target, least, here = "processes", TARGET_SECONDS, LEAST_SECONDS, True
+    name, target, least, here, probes = "processes", TARGET_SECONDS, LEAST_SECONDS, True, True
 
     def __init__(self, workers: int, modules: Sequence[str] = ()) -> None:
         self.workers, self.requested, self.key, self.payload = workers, workers, 0, b""
@@ -218,8 +221,8 @@ class _Processes(_Here):
         self.key, self.payload = next(_SWEEPS), pickle.dumps(context, pickle.HIGHEST_PROTOCOL)
         self.context = context
 
-    def submit(self, chunk: list) -> concurrent.futures.Future:
-        return self.executor.submit(_run_in_worker, self.key, self.payload, PointChunk.of(chunk))
+    def submit(self, chunk: PointChunk) -> concurrent.futures.Future:
+        return self.executor.submit(_run_in_worker, self.key, self.payload, chunk)
 
     def collect(self, futures: Any) -> list[tuple[Any, Any, BaseException | None]]:
         done, _ = concurrent.futures.wait(futures, return_when=concurrent.futures.FIRST_COMPLETED)
@@ -251,6 +254,7 @@ class _Dask(_Here):
     this process, :func:`close_pools`), or one at an address."""
 
     name, target, least = "dask", DASK_TARGET_SECONDS, DASK_LEAST_SECONDS
+    probes = False  # no one-point chunks on a cluster here: DASK_LEAST_SECONDS says why
 
     def __init__(self, workers: int, scheduler: str | None, modules: Sequence[str] = ()) -> None:
         import logging
@@ -260,7 +264,7 @@ class _Dask(_Here):
 
         self.cluster, self.payload, self.context, self.busy = None, None, None, False
         self.addresses: list[str] = []
-        self.placed: dict[str, str] = {}
+        self.placed: dict[str, tuple[str, int]] = {}
         if scheduler is None:
             # workers forked from a server that has imported aerovib and distributed once
             # (spawned ones import both before their first chunk), and
@@ -316,26 +320,31 @@ class _Dask(_Here):
         # trip per chunk to ask for it
         self.finished = as_completed(with_results=True, raise_errors=False)
         # the workers of a cluster started here; where each chunk in flight went
-        workers = self.client.scheduler_info().get("workers", {}) if self.cluster else {}
+        # (the cluster's own copy of the scheduler's record: no round trip)
+        workers = self.cluster.scheduler_info.get("workers", {}) if self.cluster else {}
         self.addresses, self.placed = list(workers), {}
 
-    def submit(self, chunk: list) -> Any:
-        """A chunk to the worker with the fewest in flight, on a cluster started here: the
-        worker that has just finished one, as a process pool's idle worker takes the next
-        call. Dask's own choice, made when the chunk arrives, left one worker idle for up
-        to a fifth of a second at the end of a sweep while the other ran two chunks more
+    def submit(self, chunk: PointChunk) -> Any:
+        """A chunk to the worker with the fewest points in flight, on a cluster started
+        here: the worker that has just finished one, as a process pool's idle worker takes
+        the next call. Dask's own choice, made when the chunk arrives, left one worker idle
+        for up to a fifth of a second at the end of a sweep while the other ran two chunks
+        more; a count of chunks in flight, not of points, gave one worker the larger of
+        each pair of the shrinking chunks, up to a tenth of a second more work at the end
         (benchmarks/bench_sweep.py). The worker is a preference: were it gone, another
         takes the chunk."""
         where: dict[str, Any] = {}
         if self.addresses:
-            in_flight = collections.Counter(self.placed.values())
+            in_flight: collections.Counter[str] = collections.Counter()
+            for where_to, points in self.placed.values():
+                in_flight[where_to] += points
             address = min(self.addresses, key=in_flight.__getitem__)
             where = {"workers": [address], "allow_other_workers": True}
         future = self.client.submit(
-            _run_in_worker, self.key, self.payload, PointChunk.of(chunk), pure=False, **where
+            _run_in_worker, self.key, self.payload, chunk, pure=False, **where
         )
         if where:
-            self.placed[future.key] = address
+            self.placed[future.key] = (address, len(chunk))
         self.finished.add(future)
         return future
 

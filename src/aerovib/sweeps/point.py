@@ -190,30 +190,43 @@ class ChunkResult:
     seconds: float = 0.0
     cpu: float = 0.0
 
-    def records(self, chunk: Sequence[tuple[int, Sequence[Any]]]) -> list[dict[str, Any]]:
-        """The records of the chunk's ``(index, values)`` points, by their place in it."""
-        if isinstance(self.values, np.ndarray):
-            rows = self.values.tolist()
-            if np.isnan(self.values).any():
-                rows = [[None if x != x else x for x in row] for row in rows]
-        else:
-            rows = self.values
+    def records(self, chunk: PointChunk | Sequence[tuple[int, Any]]) -> list[dict[str, Any]]:
+        """The records of the chunk's ``(index, values)`` points, by their place in it.
+
+        The chunk's arrays become Python numbers in one pass each (``tolist``), a missing
+        output None: what is left per point is making its record.
+        """
+        sent = chunk if isinstance(chunk, PointChunk) else PointChunk.of(chunk)
         paths, outputs = self.paths, self.outputs
+        # each row has a value per path by construction; strict zips cost a third more
         out = [
             {
                 "index": index,
-                "parameters": dict(zip(paths, map(_plain, values), strict=True)),
-                "outputs": dict(zip(outputs, row, strict=True)),
+                "parameters": dict(zip(paths, values, strict=False)),
+                "outputs": dict(zip(outputs, row, strict=False)),
                 "status": "ok",
                 "error": None,
             }
-            for (index, values), row in zip(chunk, rows, strict=True)
+            for index, values, row in zip(
+                sent.indices.tolist(), sent.plain_values(), _rows(self.values), strict=True
+            )
         ]
         for place, error in self.errors.items():
             out[place]["status"], out[place]["error"] = "failed", error
         for place, notes in self.warnings.items():
             out[place]["warnings"] = notes
         return out
+
+
+def _rows(values: Any) -> list[list[Any]]:
+    """A chunk's outputs as rows of Python values, NaN (a missing output) as None."""
+    if not isinstance(values, np.ndarray):
+        return values
+    missing = np.isnan(values)
+    if missing.any():
+        values = values.astype(object)
+        values[missing] = None
+    return values.tolist()
 
 
 def _plain(value: Any) -> Any:
@@ -234,12 +247,25 @@ class PointChunk:
     def of(cls, chunk: Sequence[tuple[int, Sequence[Any]]]) -> PointChunk:
         indices = np.fromiter((i for i, _ in chunk), dtype=np.int64, count=len(chunk))
         values: Any = [v for _, v in chunk]
-        if all(type(x) is float for v in values for x in v):
+        if values and all(type(x) is float for v in values for x in v):
             values = np.array(values, dtype=float).reshape(len(chunk), -1)
         return cls(indices, values)
 
     def __len__(self) -> int:
         return len(self.indices)
+
+    def __getitem__(self, where: slice) -> PointChunk:
+        """The points of a slice of this chunk (views of its arrays)."""
+        return PointChunk(self.indices[where], self.values[where])
+
+    def plain_values(self) -> list[list[Any]]:
+        """The points' values as a record holds them (JSON-ready: an infinity None)."""
+        values = self.values
+        if isinstance(values, np.ndarray) and np.isfinite(values).all():
+            return values.tolist()
+        if isinstance(values, np.ndarray):
+            values = values.tolist()
+        return [list(map(_plain, v)) for v in values]
 
     def __iter__(self) -> Iterator[tuple[int, Sequence[Any]]]:
         values = self.values
@@ -318,7 +344,7 @@ def evaluate(context: PointContext, index: int, values: Sequence[Any]) -> dict[s
         ``index``, ``parameters``, ``outputs``, ``status`` (``ok`` or ``failed``), ``error``
         and, when the point warned, ``warnings``.
     """
-    chunk = [(index, values)]
+    chunk = PointChunk.of([(index, values)])
     return run_chunk(context, chunk).records(chunk)[0]
 
 

@@ -16,14 +16,16 @@ inputs):
   forked from the same forkserver, without Dask's sampling profiler) or an existing one at a
   scheduler address; results stream back as they finish (``as_completed``).
 
-Chunks are sized as the sweep goes: a share of the points left (so that the workers finish
-together), of at least 50 ms of work (a chunk's messages stay a small part of it) and at
-most a quarter of a second (a second on Dask, whose messages cost some milliseconds per
-chunk), so that a sweep of cheap points is not swamped by messages and one of costly points
-still reports often. What a point costs is learnt from one point per worker and, on the
-pools of this machine, from one point computed here meanwhile (with one BLAS thread, as in a
-worker: the same numbers), which answers without the workers' round trip. When less than
-that least chunk per worker is left, the rest goes out as one chunk per worker. A chunk goes
+Chunks are sized as the sweep goes: a share of the points left, so that the chunks get
+smaller towards the end and the workers finish together, of at least 10 ms of work (a
+chunk's messages stay a small part of it) and at most a quarter of a second (0.1 s and a
+second on Dask, whose chunks cost some milliseconds each), so that a sweep of cheap points
+is not swamped by messages and one of costly points still reports often. What a point costs
+is learnt from one point per worker and, on the pools of this machine, from one point
+computed here (with one BLAS thread, as in a worker: the same numbers), which answers
+without the workers' round trip; a Dask ``LocalCluster`` started here waits for that one
+instead of computing one-point chunks. The next chunks go out before the records of the
+last are made, so that no worker waits for them. A chunk goes
 out as arrays (:class:`~aerovib.sweeps.point.PointChunk`) and comes back as one
 (:class:`~aerovib.sweeps.point.ChunkResult`); the model goes to each worker once per sweep.
 The process pool and a Dask ``LocalCluster`` are kept for the next sweep of the process
@@ -46,9 +48,10 @@ from __future__ import annotations
 import contextlib
 import json
 import math
+import operator
 import os
 import time
-from collections.abc import Callable, Iterator, Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -65,7 +68,7 @@ from ..numerics.threads import available_cores, on_one_core
 from ..report.output import atomic_write
 from ..results import Result, jsonable, value
 from .backends import _pool
-from .point import PointContext, evaluate, parsed_once
+from .point import PointChunk, PointContext, evaluate, parsed_once
 from .store import PARTS, RECORDS, clear, pyarrow_modules, read_records, stored_format, writer
 
 __all__ = [
@@ -374,8 +377,8 @@ def run_sweep(
         atomic_write(folder / DEFINITION, text)
         store = writer(folder, form, spec.paths, spec.outputs)
     finished = {r["index"] for r in done}
-    todo = ((i, p) for i, p in enumerate(spec.points) if i not in finished)
-    missing = spec.size - len(finished)
+    todo = PointChunk.of([(i, p) for i, p in enumerate(spec.points) if i not in finished])
+    missing = len(todo)
 
     records = list(done)
     bar = _Bar(spec.size, len(finished), sum(r["status"] != "ok" for r in done), progress)
@@ -387,7 +390,7 @@ def run_sweep(
                 workers = pool.workers
                 alone = on_one_core() if spec.backend == "serial" else contextlib.nullcontext()
                 with alone:
-                    cpu = _schedule(pool, todo, missing, records, store, bar)
+                    cpu = _schedule(pool, todo, records, store, bar)
         if store is not None and len(records) == spec.size:
             store.finish(records)  # every point is in: the store may tidy up (merge parts)
     except BaseException:
@@ -400,8 +403,8 @@ def run_sweep(
             pool.close()
         if store is not None:
             store.close()
-    records.sort(key=lambda r: r["index"])
-    ok = sum(r["status"] == "ok" for r in records)
+    records.sort(key=operator.itemgetter("index"))
+    ok = len(records) - bar.failed
     return SweepResult(
         model=model,
         spec=spec,
@@ -429,106 +432,117 @@ def pool_workers(spec: SweepSpec) -> int:
 
 def _schedule(
     pool: Any,
-    todo: Iterator[tuple[int, Any]],
-    missing: int,
+    todo: PointChunk,
     records: list[dict[str, Any]],
     store: Any,
     bar: _Bar,
 ) -> float:
-    """Keep two chunks per worker in flight, each a share of the points left, of at least
-    ``pool.least`` and at most ``pool.target`` seconds of work (``LEAST_SECONDS``,
-    ``TARGET_SECONDS`` and the Dask ones of the backends), starting with one point per
-    worker, and one here where ``pool.here``, to learn what a point costs; the last points,
-    less than ``pool.least`` per worker, in one chunk per worker; write each batch to
-    ``store`` as it arrives. Returns the CPU seconds the chunks took (in the workers, and
-    here)."""
+    """Keep two chunks per worker in flight, each a share of the points left (so the
+    chunks shrink towards the end), of at least ``pool.least`` and at most ``pool.target``
+    seconds of work (``LEAST_SECONDS``, ``TARGET_SECONDS`` and the Dask ones of the
+    backends), starting with one point per worker (unless ``pool.probes`` is False), and one
+    here where ``pool.here``, to learn what a point costs; write each batch to ``store``
+    once the next chunks have gone out, and every batch that has arrived when the sweep
+    stops. Returns the CPU seconds the chunks took (in the workers, and here)."""
     window = 1 if pool.name == "serial" else 2 * pool.workers
-    in_flight: dict[Any, list] = {}
-    per_point, left, restarts, since_start, cpu = None, missing, 0, 0, 0.0
+    in_flight: dict[Any, PointChunk] = {}
+    finished: list[tuple[PointChunk, Any]] = []  # arrived, not yet recorded
+    per_point, left, taken, restarts, since_start, cpu = None, len(todo), 0, 0, 0, 0.0
     spent = counted = 0.0
     most = least = 1
-    tail: int | None = None
+    # one point per worker while the first is computed here, where that pays
+    probes = 0 if pool.here and not pool.probes else pool.workers
 
-    def take(n: int) -> list:
-        return [point for _, point in zip(range(n), todo, strict=False)]
+    def take(n: int) -> PointChunk:
+        nonlocal taken, left
+        chunk = todo[taken : taken + n]
+        taken, left = taken + len(chunk), left - len(chunk)
+        return chunk
 
     def size() -> int:
-        """The next chunk's points: a share of what is left (the last chunks end together),
-        but at least ``least`` (a chunk's messages are then a small part of it) and at most
-        ``most`` (progress is written often); one until a point's cost is known."""
-        nonlocal tail
+        """The next chunk's points: a share of what is left, so that the chunks get smaller
+        towards the end and the workers end together, but at least ``least`` (a chunk's
+        messages are then a small part of it) and at most ``most`` (progress is written
+        often); one until a point's cost is known."""
         if per_point is None:
             return 1
-        if tail is None and left < least * pool.workers:
-            # less than `least` per worker is left: one chunk per worker, not chunks of
-            # `least` that one worker runs after the other
-            tail = math.ceil(left / pool.workers)
-        return tail or min(most, max(least, math.ceil(left / window)))
+        return min(most, max(least, math.ceil(left / window)))
 
-    def arrived(chunk: list, result: Any) -> None:
-        """Record a finished chunk and learn from it what a point costs."""
+    def learn(chunk: PointChunk, result: Any) -> None:
+        """Learn from a finished chunk what a point costs (before its records are made)."""
         nonlocal cpu, spent, counted, per_point, most, least
-        batch, seconds = result.records(chunk), result.seconds
         cpu += result.cpu
-        if store is not None:
-            store.append(batch)
-        records.extend(batch)
-        bar.advance(len(batch), sum(r["status"] != "ok" for r in batch))
-        # the cost of a point, weighted by the points of each chunk (a chunk of one
-        # point, the first in a worker, weighs little) and leaning to the latest
-        spent, counted = 0.5 * spent + seconds, 0.5 * counted + len(batch)
+        finished.append((chunk, result))
+        # weighted by the points of each chunk (a chunk of one point, the first in a
+        # worker, weighs little) and leaning to the latest
+        spent, counted = 0.5 * spent + result.seconds, 0.5 * counted + len(chunk)
         per_point = spent / counted
         # pool.target and pool.least seconds of work, in points
         most = min(MAX_CHUNK, max(1, int(pool.target / max(per_point, 1e-9))))
         least = min(most, max(1, int(pool.least / max(per_point, 1e-9))))
 
-    while True:
-        # one point per worker until the first comes back with its cost, then full chunks
-        limit = window if per_point is not None else pool.workers
-        while len(in_flight) < limit and (chunk := take(size())):
-            left -= len(chunk)
-            in_flight[pool.submit(chunk)] = chunk
-        if per_point is None and pool.here and (chunk := take(1)):
-            # and one point here meanwhile: its cost sizes the next chunks without waiting
-            # for the workers' (a round trip of 20-30 ms on Dask); the same numbers
-            left -= 1
-            with on_one_core():
-                arrived(chunk, pool.compute_here(chunk))
-            continue
-        if not in_flight:
-            return cpu
-        lost: list = []
-        for future, result, error in pool.collect(in_flight):
-            chunk = in_flight.pop(future)
-            if isinstance(error, BrokenProcessPool):
-                lost.append(chunk)
+    def record() -> None:
+        """Make and write the records of the finished chunks."""
+        while finished:
+            chunk, result = finished.pop(0)
+            batch = result.records(chunk)
+            if store is not None:
+                store.append(batch)
+            records.extend(batch)
+            bar.advance(len(batch), len(result.errors))
+
+    try:
+        while True:
+            # one point per worker until the first comes back with its cost, then full
+            # chunks; the next chunks go out before the records of the last are made, so
+            # that no worker waits for them
+            limit = window if per_point is not None else probes
+            while len(in_flight) < limit and (chunk := take(size())):
+                in_flight[pool.submit(chunk)] = chunk
+            record()
+            if per_point is None and pool.here and (chunk := take(1)):
+                # and one point here meanwhile: its cost sizes the next chunks without
+                # waiting for the workers' (a round trip of 20-30 ms on Dask); the same
+                # numbers
+                with on_one_core():
+                    learn(chunk, pool.compute_here(chunk))
                 continue
-            if error is not None:  # the cluster, not a point: points catch their own
+            if not in_flight:
+                return cpu
+            lost: list[PointChunk] = []
+            for future, result, error in pool.collect(in_flight):
+                chunk = in_flight.pop(future)
+                if isinstance(error, BrokenProcessPool):
+                    lost.append(chunk)
+                    continue
+                if error is not None:  # the cluster, not a point: points catch their own
+                    raise AnalysisError(
+                        f"the {pool.name} backend lost a chunk of {len(chunk)} points "
+                        f"({type(error).__name__}: {error}); the finished points are "
+                        "recorded and resume computes the rest"
+                    ) from error
+                since_start += 1
+                learn(chunk, result)
+            if not lost:
+                continue
+            # a worker died: the pool is broken and its chunks in flight are lost
+            if since_start == 0:
+                raise AnalysisError(NO_START)
+            restarts += 1
+            lost += list(in_flight.values())
+            in_flight.clear()
+            if restarts > MAX_RESTARTS:
+                n = sum(len(c) for c in lost)
                 raise AnalysisError(
-                    f"the {pool.name} backend lost a chunk of {len(chunk)} points "
-                    f"({type(error).__name__}: {error}); the finished points are recorded "
-                    "and resume computes the rest"
-                ) from error
-            since_start += 1
-            arrived(chunk, result)
-        if not lost:
-            continue
-        # a worker died: the pool is broken and its chunks in flight are lost
-        if since_start == 0:
-            raise AnalysisError(NO_START)
-        restarts += 1
-        lost += list(in_flight.values())
-        in_flight.clear()
-        if restarts > MAX_RESTARTS:
-            n = sum(len(c) for c in lost)
-            raise AnalysisError(
-                f"worker processes died {restarts} times; {n} points in flight were not "
-                "computed (resume computes them)"
-            )
-        pool.restart()
-        since_start = 0
-        for chunk in lost:
-            in_flight[pool.submit(chunk)] = chunk
+                    f"worker processes died {restarts} times; {n} points in flight were "
+                    "not computed (resume computes them)"
+                )
+            pool.restart()
+            since_start = 0
+            for chunk in lost:
+                in_flight[pool.submit(chunk)] = chunk
+    finally:
+        record()  # a sweep stopped by an error or Ctrl-C keeps every finished point
 
 
 NO_START = (
