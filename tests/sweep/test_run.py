@@ -471,6 +471,25 @@ def test_the_local_cluster_leaves_the_balance_to_the_sweep(section):
     assert {w.nthreads for w in cluster.scheduler.workers.values()} == {1}
 
 
+def test_the_workers_collect_less_often(section):
+    """Forked from the forkserver (its thresholds) or started by the pool (its initializer):
+    a young collection every YOUNG_OBJECTS new objects, the older generations CPython's."""
+    import gc
+
+    from aerovib.numerics.collector import YOUNG_OBJECTS
+    from aerovib.sweeps import backends
+
+    default = gc.get_threshold()  # this process's: a library's caller keeps its own
+    expected = (YOUNG_OBJECTS, *default[1:])
+    aerovib.sweep(section, {"system.x_theta": [0.2, 0.2]}, backend="processes", workers=2)
+    executor = backends._KEPT["processes"].executor
+    assert executor.submit(gc.get_threshold).result() == expected
+    aerovib.sweep(section, {"system.x_theta": [0.2, 0.2]}, backend="dask", workers=2)
+    client = backends._KEPT["dask"].client
+    assert set(client.run(gc.get_threshold).values()) == {expected}
+    assert gc.get_threshold() == default
+
+
 def test_a_sweep_keeps_the_collector_to_its_own_objects(monkeypatch):
     # the objects from before the sweep are frozen while it runs (tests/test_collector.py)
     import gc

@@ -13,6 +13,10 @@ record per point: both set off full collections that walk the whole heap and fin
   in ``aerovib run`` on it from 131-165 ms (two full collections) to 46-60 ms (one young
   one), of 0.5 and 1.6-1.8 s in all (``benchmarks/bench_startup.py``); in ``aerovib run``
   on the 1e6-DOF chain from 82 ms to 4 ms.
+- the workers of a sweep's process pool and Dask ``LocalCluster`` collect less often too
+  (:mod:`aerovib.sweeps._preloaded`): each worker of a new pool ran 125-129 young
+  collections in its first 10,000-point Monte Carlo, 48-64 ms of its 0.24-0.35 s of CPU, and
+  none with it.
 - :func:`only_new_objects`: while a sweep runs, the objects that existed before it are
   moved out of the collector's way (:func:`gc.freeze`) and given back at the end. A
   10,000-point Monte Carlo set off one full collection of about 80,000 objects: 60-80 ms of
@@ -39,8 +43,8 @@ some megabytes."""
 def collect_less_often() -> None:
     """Let :data:`YOUNG_OBJECTS` new objects come between young collections, in this process.
 
-    For the ``aerovib`` command's own processes, not for a library's caller: the older
-    generations' thresholds stay CPython's.
+    For the ``aerovib`` command's own processes and a sweep's workers, not for a library's
+    caller: the older generations' thresholds stay CPython's.
     """
     _, older, oldest = gc.get_threshold()
     gc.set_threshold(YOUNG_OBJECTS, older, oldest)

@@ -35,6 +35,7 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 from ..errors import ModelError, Problem
+from ..numerics.collector import collect_less_often
 from ..numerics.threads import available_cores, keep_to_one_core
 from .point import ChunkResult, PointChunk, PointContext, run_chunk
 
@@ -89,6 +90,7 @@ _CONTEXT: tuple[int, PointContext] | None = None
 
 def _init_worker(parent_alive: Any) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle
+    collect_less_often()  # as the forkserver's children do (spawned ones too)
     threading.Thread(target=_exit_with_parent, args=(parent_alive,), daemon=True).start()
     keep_to_one_core()  # the pool fills the cores; one BLAS thread: the same numbers
 
