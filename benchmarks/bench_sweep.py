@@ -176,8 +176,8 @@ ROUNDS = 3
 
 def timed(function, repeat: bool = True):
     """The shortest wall time of ``function()``: once, or up to :data:`REPEATS` times while
-    the runs take under :data:`REPEAT_WITHIN` seconds in all (``repeat``); and the last
-    run's value."""
+    the runs take under :data:`REPEAT_WITHIN` seconds in all (``repeat``); and that run's
+    value."""
     return best_of(function, REPEATS if repeat else 1, within=REPEAT_WITHIN)
 
 
@@ -271,7 +271,7 @@ def study(name, model, loop, baseline_share=1.0):
         return aerovib.sweep(model, backend=backend, workers=WORKERS)
 
     note_serial = load()
-    t_serial, serial = timed(lambda: on("serial"))
+    serial_rounds = [timed(lambda: on("serial"))]
     # the baseline on every k-th point (it is the slow reference for big studies), k prime
     # to the grid's sizes so that the share samples every value of every parameter
     k = max(1, round(1 / baseline_share))
@@ -298,8 +298,9 @@ def study(name, model, loop, baseline_share=1.0):
     # ROUNDS rounds (module docstring): each side's fastest counts, with its own notes
     rounds = [{backend: parallel(backend) for backend in PARALLEL}]
     for _ in range(ROUNDS - 1):
-        t_serial = min(t_serial, timed(lambda: on("serial"))[0])
+        serial_rounds.append(timed(lambda: on("serial")))
         rounds.append({backend: parallel(backend) for backend in PARALLEL})
+    t_serial, serial = min(serial_rounds, key=lambda m: m[0])  # its CPU of the same run
     measured = {b: min((r[b] for r in rounds), key=lambda m: m[0]) for b in PARALLEL}
     overhead = (t_serial - t_loop) / n * 1e6
     rows = [

@@ -43,8 +43,8 @@ class Row:
 def best_of(
     function: Callable[[], object], repeat: int = 3, within: float | None = None
 ) -> tuple[float, object]:
-    """The shortest wall time of ``repeat`` calls, and the last call's value; with
-    ``within``, the calls after the first only while they all take under ``within`` seconds."""
+    """The shortest wall time of ``repeat`` calls, and that call's value; with ``within``,
+    the calls after the first only while they all take under ``within`` seconds."""
 
     def wall() -> tuple[float, object]:
         start = time.perf_counter()
@@ -58,13 +58,16 @@ def least_of(
     measure: Callable[[], tuple[float, object]], repeat: int = 3, within: float | None = None
 ) -> tuple[float, object]:
     """The least of the seconds that ``measure()`` returns with a value (a time it measures
-    itself), repeated as :func:`best_of` repeats; and the last value."""
+    itself), repeated as :func:`best_of` repeats; and the value of that run (what it reports
+    beside the time, the CPU a sweep's points took say, is then of the same run)."""
     best, spent, value = float("inf"), 0.0, None
     for run in range(repeat):
         if run and within is not None and spent + best >= within:
             break
-        seconds, value = measure()
-        best, spent = min(best, seconds), spent + seconds
+        seconds, result = measure()
+        if seconds < best:
+            best, value = seconds, result
+        spent += seconds
     return best, value
 
 
