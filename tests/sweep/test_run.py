@@ -469,6 +469,9 @@ def test_the_local_cluster_leaves_the_balance_to_the_sweep(section):
     cluster = backends._KEPT["dask"].cluster
     assert "stealing" not in cluster.scheduler.extensions
     assert {w.nthreads for w in cluster.scheduler.workers.values()} == {1}
+    # its results fetched from the workers, which are on this machine, not through the
+    # scheduler
+    assert backends._KEPT["dask"].client.direct_to_workers is True
 
 
 def test_the_workers_collect_less_often(section):

@@ -13,7 +13,8 @@ with one BLAS thread, so that they give the same numbers to the bit.
   forked from the same forkserver, without Dask's sampling profiler, one thread each) or an
   existing one; the model, pickled once per sweep, goes with each chunk (scattered to the
   workers once when it is big, :data:`DASK_INLINE_BYTES`) and is unpickled once per sweep in
-  each worker, as on processes; results stream back as they finish.
+  each worker, as on processes; results stream back as they finish (from a LocalCluster's
+  workers directly, not through its scheduler).
 
 The process pool and the LocalCluster are kept for the next sweep of this process (with the
 same number of workers): only the first sweep pays for starting them. They end with the
