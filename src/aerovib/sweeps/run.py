@@ -447,16 +447,16 @@ def _schedule(
     window = 1 if pool.name == "serial" else 2 * pool.workers
     in_flight: dict[Any, PointChunk] = {}
     finished: list[tuple[PointChunk, Any]] = []  # arrived, not yet recorded
-    per_point, left, taken, restarts, since_start, cpu = None, len(todo), 0, 0, 0, 0.0
+    per_point, taken, restarts, since_start, cpu = None, 0, 0, 0, 0.0
     spent = counted = 0.0
     most = least = 1
     # one point per worker while the first is computed here, where that pays
     probes = 0 if pool.here and not pool.probes else pool.workers
 
     def take(n: int) -> PointChunk:
-        nonlocal taken, left
+        nonlocal taken
         chunk = todo[taken : taken + n]
-        taken, left = taken + len(chunk), left - len(chunk)
+        taken += len(chunk)
         return chunk
 
     def size() -> int:
@@ -466,7 +466,7 @@ def _schedule(
         often); one until a point's cost is known."""
         if per_point is None:
             return 1
-        return min(most, max(least, math.ceil(left / window)))
+        return min(most, max(least, math.ceil((len(todo) - taken) / window)))
 
     def learn(chunk: PointChunk, result: Any) -> None:
         """Learn from a finished chunk what a point costs (before its records are made)."""
