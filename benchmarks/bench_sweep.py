@@ -58,15 +58,14 @@ against 0.6 ms on processes (17.4 chunks, 10 ms in the executor's threads; main 
 ms), hence its larger chunks and no one-point chunks on a cluster started here (and Dask
 walked a chunk given as a list of point tuples value by value for futures, about a fifth of
 a second of the sweep's CPU on the 10,000-point Monte Carlo, before the points went as
-arrays); a Monte Carlo
-point cost 189 us of CPU through the loader and 75 us through the validated base model,
-against 47 us for the plain loop (one process, ``time.process_time``, on the loaded
-machine); the forkserver's preload took about 2 s when it imported every analysis of the
-registry (1.3 s of CPU on the loaded machine, against 0.43 s for the modules of an sdof model
-and 1.0 s for those of the typical section's flutter, which it now imports instead), and
-each spawned Dask worker would pay about 3 s of imports before its first chunk; without
-``gc.freeze`` in the forkserver, each worker's first full collection makes about 10,000
-copy-on-write page faults and takes about 0.25 s.
+arrays); a Monte Carlo point cost 189 us of CPU through the loader and 75 us through the
+validated base model, against 47 us for the plain loop (one process, ``time.process_time``,
+on the loaded machine); the forkserver's preload took about 2 s when it imported every
+analysis of the registry (1.3 s of CPU on the loaded machine, against 0.43 s for the modules
+of an sdof model and 1.0 s for those of the typical section's flutter, which it now imports
+instead), and each spawned Dask worker would pay about 3 s of imports before its first
+chunk; without ``gc.freeze`` in the forkserver, each worker's first full collection makes
+about 10,000 copy-on-write page faults and takes about 0.25 s.
 
 Dask's work stealing, off on the LocalCluster a sweep starts (``QUIET_DASK`` in
 ``aerovib.sweeps.backends``): the 10,000-point Monte Carlo on a kept two-worker cluster,

@@ -285,7 +285,7 @@ class FlakyPool:
             future.set_exception(BrokenProcessPool("a worker died"))
         elif self.error is not None and self.submits > 1:
             future.set_exception(self.error)
-        else:  # each point said to take a quarter of a second: chunks of one point
+        else:  # each point said to take point_seconds (a quarter of a second: chunks of one)
             result = run_chunk(self.context, chunk)
             future.set_result(dataclasses.replace(result, seconds=self.point_seconds * len(chunk)))
         self.sizes.append(len(chunk))
@@ -300,13 +300,14 @@ class FlakyPool:
         self.restarts += 1
 
 
-def schedule(pool, n):
+def schedule(pool, n, store=None, records=None):
+    """The records of ``n`` points scheduled on ``pool`` (into ``records``, if given)."""
     from aerovib.sweeps.point import PointChunk
     from aerovib.sweeps.run import _Bar, _schedule
 
-    records = []
-    points = ((i, (10.0 + i,)) for i in range(n))
-    _schedule(pool, PointChunk.of(list(points)), records, None, _Bar(n, 0, 0, False))
+    records = [] if records is None else records
+    todo = PointChunk.of([(i, (10.0 + i,)) for i in range(n)])
+    _schedule(pool, todo, records, store, _Bar(n, 0, 0, False))
     return records
 
 
@@ -388,8 +389,6 @@ def test_the_next_chunks_go_out_before_the_records_of_the_last_are_made(context)
     """No worker waits while this process makes records (1-2 us each); and a sweep stopped
     by a lost chunk still records the points that had arrived."""
     from aerovib import AnalysisError
-    from aerovib.sweeps.point import PointChunk
-    from aerovib.sweeps.run import _Bar, _schedule
 
     events = []
 
@@ -404,14 +403,13 @@ def test_the_next_chunks_go_out_before_the_records_of_the_last_are_made(context)
 
     pool = Logged(context)
     pool.workers, pool.point_seconds, pool.least = 2, 1e-3, 0.01
-    todo = PointChunk.of([(i, (10.0 + i,)) for i in range(400)])
-    _schedule(pool, todo, [], Store(), _Bar(400, 0, 0, False))
+    schedule(pool, 400, store=Store())
     # the two probes, then the window refilled (four chunks), then the probes' records
     assert events[:8] == ["submit"] * 6 + ["records"] * 2
     records, broken = [], FlakyPool(context, error=OSError("gone"))
     broken.workers = 2  # the second probe lost in the same batch as the first arrives
     with pytest.raises(AnalysisError, match="lost a chunk"):
-        _schedule(broken, todo, records, None, _Bar(400, 0, 0, False))
+        schedule(broken, 400, records=records)
     assert [r["index"] for r in records] == [0]  # the one that had arrived
 
 

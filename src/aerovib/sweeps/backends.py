@@ -164,6 +164,12 @@ class _Here:
 
     context: PointContext | None = None
 
+    def begin(self, context: PointContext) -> None:
+        """Serve the sweep of ``context`` from now on: pickled once, here, under a key of
+        its own (a worker unpickles it once per sweep)."""
+        self.key, self.payload = next(_SWEEPS), pickle.dumps(context, pickle.HIGHEST_PROTOCOL)
+        self.context = context
+
     def compute_here(self, chunk: PointChunk) -> ChunkResult:
         """A chunk computed in this process (the serial sweep's chunks; a pool's first
         point, whose cost sizes its chunks)."""
@@ -218,11 +224,6 @@ class _Processes(_Here):
         return not getattr(self.executor, "_broken", False) and not getattr(
             self.executor, "_shutdown_thread", False
         )
-
-    def begin(self, context: PointContext) -> None:
-        """Serve the sweep of ``context`` from now on: pickled once, here."""
-        self.key, self.payload = next(_SWEEPS), pickle.dumps(context, pickle.HIGHEST_PROTOCOL)
-        self.context = context
 
     def submit(self, chunk: PointChunk) -> concurrent.futures.Future:
         return self.executor.submit(_run_in_worker, self.key, self.payload, chunk)
@@ -316,11 +317,9 @@ class _Dask(_Here):
         scattered to every worker once when it is over :data:`DASK_INLINE_BYTES`."""
         from dask.distributed import as_completed
 
-        self.key, payload = next(_SWEEPS), pickle.dumps(context, pickle.HIGHEST_PROTOCOL)
-        self.context = context
-        if len(payload) > DASK_INLINE_BYTES:
-            payload = self.client.scatter(payload, broadcast=True, hash=False)
-        self.payload = payload
+        super().begin(context)
+        if len(self.payload) > DASK_INLINE_BYTES:
+            self.payload = self.client.scatter(self.payload, broadcast=True, hash=False)
         # results come back with their futures as they finish: one message, not a round
         # trip per chunk to ask for it
         self.finished = as_completed(with_results=True, raise_errors=False)

@@ -261,9 +261,9 @@ class PointChunk:
     def plain_values(self) -> list[list[Any]]:
         """The points' values as a record holds them (JSON-ready: an infinity None)."""
         values = self.values
-        if isinstance(values, np.ndarray) and np.isfinite(values).all():
-            return values.tolist()
         if isinstance(values, np.ndarray):
+            if np.isfinite(values).all():
+                return values.tolist()
             values = values.tolist()
         return [list(map(_plain, v)) for v in values]
 

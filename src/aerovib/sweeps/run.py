@@ -378,14 +378,13 @@ def run_sweep(
         store = writer(folder, form, spec.paths, spec.outputs)
     finished = {r["index"] for r in done}
     todo = PointChunk.of([(i, p) for i, p in enumerate(spec.points) if i not in finished])
-    missing = len(todo)
 
     records = list(done)
     bar = _Bar(spec.size, len(finished), sum(r["status"] != "ok" for r in done), progress)
     pool, workers, cpu = None, pool_workers(spec), 0.0
     try:
         with bar, only_new_objects():
-            if missing:
+            if todo:
                 pool = _pool(spec.backend, context, spec.workers, spec.scheduler)
                 workers = pool.workers
                 alone = on_one_core() if spec.backend == "serial" else contextlib.nullcontext()
