@@ -17,15 +17,19 @@ also gives the CPU time its points took in the workers (per point and in all,
 ``SweepResult.cpu_time``): on a loaded machine the wall-clock speed-ups are noisy, the CPU
 time per point much less so.
 
-The serial sweep and each parallel one are timed in :data:`ROUNDS` rounds, serial,
-processes, Dask and again, and each side's shortest counts: this VM's speed moves by a
-quarter from minute to minute (the flutter map's serial sweep took 10.7 to 16.1 s in four
-runs in one process; the same flutter point took 72 to 119 ms of CPU in a worker within ten
-minutes on an otherwise idle machine). One round let a slow minute on one side decide a
-ratio (2.6x and 2.9x for processes on the flutter map in two runs, 1.73-1.9x alternating by
-hand), and so did two: Dask's flutter map at 1.24x the time of processes in one run (109 ms
-of CPU per point against 88 ms), where seven alternating pairs by hand gave 0.85-1.31x,
-median 1.03x, and no difference in CPU per point.
+The serial sweep and each parallel one are timed in :data:`ROUNDS` rounds, each of serial,
+processes and Dask back to back, in that order and then in the reverse one, and each ratio
+is the median of the rounds' own ratios (every round's is printed beside it): this VM's
+speed moves by a quarter from minute to minute (the flutter map's serial sweep took 10.7 to
+16.1 s in four runs in one process; the same flutter point took 72 to 119 ms of CPU in a
+worker within ten minutes on an otherwise idle machine, 82 to 129 ms in another hour), so
+that two sweeps timed a minute apart compare the minutes as much as the backends. One round
+let a slow minute on one side decide a ratio (2.6x and 2.9x for processes on the flutter map
+in two runs, 1.73-1.9x alternating by hand), and so did each side's shortest of three
+rounds: Dask's flutter map at 1.30x and 1.33x the time of processes in two runs (105-112 ms
+of CPU per point against 82-89 ms: the points, not the messages), where six rounds back to
+back gave 0.88-1.13x, median 1.05x. The reversed order of every other round cancels a
+drift within a round.
 
 Each parallel row is timed against the serial sweep (speed-up) and checked against it record
 by record (bit-identical), and gives the fixed cost any sweep pays on the kept pool,
@@ -168,9 +172,9 @@ REPEAT_WITHIN = 3.0
 sub-second sweep timed once moves by 15 % from run to run on a quiet machine (the 10,000-point
 Monte Carlo on processes: 0.408-0.484 s in five runs, against serial 0.750-0.765 s)."""
 REPEATS = 5
-ROUNDS = 3
-"""Rounds of serial, processes and Dask, one after the other; each side's shortest counts
-(module docstring)."""
+ROUNDS = 5
+"""Rounds of serial, processes and Dask back to back (in turn forwards and backwards); each
+ratio is the median of the rounds' (module docstring)."""
 
 
 def timed(function, repeat: bool = True):
@@ -269,8 +273,6 @@ def study(name, model, loop, baseline_share=1.0):
     def on(backend):  # the study's sweep (serial has no workers to give)
         return aerovib.sweep(model, backend=backend, workers=WORKERS)
 
-    note_serial = load()
-    serial_rounds = [timed(lambda: on("serial"))]
     # the baseline on every k-th point (it is the slow reference for big studies), k prime
     # to the grid's sizes so that the share samples every value of every parameter
     k = max(1, round(1 / baseline_share))
@@ -294,13 +296,16 @@ def study(name, model, loop, baseline_share=1.0):
         t_fixed, _ = timed(lambda: two_points(model, spec, backend))
         return t, result, t_start, t_fixed, note
 
-    # ROUNDS rounds (module docstring): each side's fastest counts, with its own notes
-    rounds = [{backend: parallel(backend) for backend in PARALLEL}]
-    for _ in range(ROUNDS - 1):
-        serial_rounds.append(timed(lambda: on("serial")))
-        rounds.append({backend: parallel(backend) for backend in PARALLEL})
-    t_serial, serial = min(serial_rounds, key=lambda m: m[0])  # its CPU of the same run
-    measured = {b: min((r[b] for r in rounds), key=lambda m: m[0]) for b in PARALLEL}
+    def measure(side):
+        return parallel(side) if side != "serial" else (*timed(lambda: on("serial")), load())
+
+    # ROUNDS rounds of the three back to back, forwards and backwards (module docstring)
+    sides = ("serial", *PARALLEL)
+    rounds = [
+        {side: measure(side) for side in (sides if r % 2 == 0 else sides[::-1])}
+        for r in range(ROUNDS)
+    ]
+    t_serial, serial, note_serial = min((r["serial"] for r in rounds), key=lambda m: m[0])
     overhead = (t_serial - t_loop) / n * 1e6
     rows = [
         Row(
@@ -319,35 +324,47 @@ def study(name, model, loop, baseline_share=1.0):
             f"the most {WORKERS} workers can give here now; {note_ceiling}",
         ),
     ]
-    seconds, fixed = {"serial": t_serial}, {}
     for backend in PARALLEL:
-        t, result, t_start, t_fixed, note = measured[backend]
-        same = result.records == serial.records
-        beyond = (WORKERS * t - t_serial) / n * 1e6
-        seconds[backend], fixed[backend] = t, t_fixed
+        # each round's speed-up over its own serial sweep; Dask's time over its round's
+        # processes; the row is the round of the median
+        ratio = {
+            "processes": [r["serial"][0] / r["processes"][0] for r in rounds],
+            "dask": [r["dask"][0] / r["processes"][0] for r in rounds],
+        }[backend]
+        median = sorted(range(ROUNDS), key=ratio.__getitem__)[ROUNDS // 2]
+        here = rounds[median]
+        t, result, t_start, t_fixed, note = here[backend]
+        t_round = here["serial"][0]
+        each = ", ".join(f"{x:.2f}" for x in ratio)
         if backend == "processes":
             goal = GOALS["processes"]
-            verdict = f"goal >= {goal:g}x: {'met' if t_serial / t >= goal else 'NOT met'}"
-        else:
-            ratio = t / seconds["processes"]
-            points_ratio = (t - t_fixed) / max(seconds["processes"] - fixed["processes"], 1e-9)
             verdict = (
-                f"{ratio:.2f}x the time of processes (goal <= 1.2x): "
-                + ("met" if ratio <= 1.2 else "NOT met")
-                + f"; {points_ratio:.2f}x less each one's fixed cost per sweep"
+                f"goal >= {goal:g}x: {'met' if ratio[median] >= goal else 'NOT met'} "
+                f"(the median of {ROUNDS} rounds, each against its own serial sweep: {each})"
             )
+        else:
+            p_time, p_fixed = here["processes"][0], here["processes"][3]
+            points_ratio = (t - t_fixed) / max(p_time - p_fixed, 1e-9)
+            verdict = (
+                f"{ratio[median]:.2f}x the time of processes (goal <= 1.2x): "
+                + ("met" if ratio[median] <= 1.2 else "NOT met")
+                + f" (the median of {ROUNDS} rounds, each against the processes sweep "
+                f"beside it: {each}); {points_ratio:.2f}x less each one's fixed cost per sweep"
+            )
+        same = result.records == serial.records
+        beyond = (WORKERS * t - t_round) / n * 1e6
         rows.append(
             Row(
                 f"{name}: {backend}, {WORKERS} workers",
                 t,
-                "the serial sweep",
-                t_serial,
+                "the serial sweep of its round",
+                t_round,
                 f"{verdict}; {'bit-identical' if same else 'DIFFERENT'} to serial; "
-                f"{t_serial / t / best:.0%} of the ceiling's speed-up; start-up {t_start:.2f} s "
+                f"{t_round / t / best:.0%} of the ceiling's speed-up; start-up {t_start:.2f} s "
                 f"(paid once: the pool is kept); fixed cost per sweep on the kept pool "
                 f"{t_fixed:.3f} s (a two-point sweep); "
                 f"{beyond:+.0f} us/point beyond the serial work; "
-                f"{cpu(result)}; {note}; shortest of {ROUNDS} rounds",
+                f"{cpu(result)}; {note}",
             )
         )
     return rows
