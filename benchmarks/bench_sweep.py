@@ -18,8 +18,9 @@ also gives the CPU time its points took in the workers (per point and in all,
 time per point much less so.
 
 The serial sweep and each parallel one are timed in :data:`ROUNDS` rounds, each of serial,
-processes and Dask back to back, in that order and then in the reverse one, and each ratio
-is the median of the rounds' own ratios (every round's is printed beside it): this VM's
+processes and Dask back to back, in that order and then in the reverse one, and each
+parallel ratio is the median of the rounds' own (every round's is printed beside it; the
+serial row against the plain loop takes the shortest serial sweep): this VM's
 speed moves by a quarter from minute to minute (the flutter map's serial sweep took 10.7 to
 16.1 s in four runs in one process; the same flutter point took 72 to 119 ms of CPU in a
 worker within ten minutes on an otherwise idle machine, 82 to 129 ms in another hour), so
@@ -28,8 +29,8 @@ let a slow minute on one side decide a ratio (2.6x and 2.9x for processes on the
 in two runs, 1.73-1.9x alternating by hand), and so did each side's shortest of three
 rounds: Dask's flutter map at 1.30x and 1.33x the time of processes in two runs (105-112 ms
 of CPU per point against 82-89 ms: the points, not the messages), where six rounds back to
-back gave 0.88-1.13x, median 1.05x. The reversed order of every other round cancels a
-drift within a round.
+back gave 0.88-1.13x, median 1.05x. The order is reversed every other round, so that a
+steady drift of the machine's speed favours neither side.
 
 Each parallel row is timed against the serial sweep (speed-up) and checked against it record
 by record (bit-identical), and gives the fixed cost any sweep pays on the kept pool,
