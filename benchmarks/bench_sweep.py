@@ -85,6 +85,7 @@ import os
 import subprocess
 import sys
 from pathlib import Path
+from typing import NamedTuple
 
 from run import Row, best_of, least_of
 
@@ -265,6 +266,17 @@ def two_points(model, spec, backend):
     return aerovib.sweep(model, backend=backend, workers=WORKERS, samples=2)
 
 
+class Timing(NamedTuple):
+    """One side's sweep in a round: its time and result, the load when it started, and for a
+    parallel one the start-up of a fresh pool and the fixed cost of a sweep on it."""
+
+    seconds: float
+    result: object
+    note: str
+    start: float | None = None
+    fixed: float | None = None
+
+
 def study(name, model, loop, baseline_share=1.0):
     """Rows for one study: serial against the plain loop, then processes and Dask."""
     spec = spec_of(model)
@@ -295,10 +307,13 @@ def study(name, model, loop, baseline_share=1.0):
         note = load()
         t, result = timed(lambda: on(backend))
         t_fixed, _ = timed(lambda: two_points(model, spec, backend))
-        return t, result, t_start, t_fixed, note
+        return Timing(t, result, note, t_start, t_fixed)
 
     def measure(side):
-        return parallel(side) if side != "serial" else (*timed(lambda: on("serial")), load())
+        if side != "serial":
+            return parallel(side)
+        note = load()
+        return Timing(*timed(lambda: on("serial")), note)
 
     # ROUNDS rounds of the three back to back, forwards and backwards (module docstring)
     sides = ("serial", *PARALLEL)
@@ -306,7 +321,13 @@ def study(name, model, loop, baseline_share=1.0):
         {side: measure(side) for side in (sides if r % 2 == 0 else sides[::-1])}
         for r in range(ROUNDS)
     ]
-    t_serial, serial, note_serial = min((r["serial"] for r in rounds), key=lambda m: m[0])
+    t_serial, serial, note_serial, _, _ = min((r["serial"] for r in rounds), key=lambda m: m[0])
+    # each round's speed-up of processes over its own serial sweep, and Dask's time over
+    # the processes sweep beside it
+    ratios = {
+        "processes": [r["serial"].seconds / r["processes"].seconds for r in rounds],
+        "dask": [r["dask"].seconds / r["processes"].seconds for r in rounds],
+    }
     overhead = (t_serial - t_loop) / n * 1e6
     rows = [
         Row(
@@ -326,16 +347,11 @@ def study(name, model, loop, baseline_share=1.0):
         ),
     ]
     for backend in PARALLEL:
-        # each round's speed-up over its own serial sweep; Dask's time over its round's
-        # processes; the row is the round of the median
-        ratio = {
-            "processes": [r["serial"][0] / r["processes"][0] for r in rounds],
-            "dask": [r["dask"][0] / r["processes"][0] for r in rounds],
-        }[backend]
+        ratio = ratios[backend]  # the row is the round of the median
         median = sorted(range(ROUNDS), key=ratio.__getitem__)[ROUNDS // 2]
         here = rounds[median]
-        t, result, t_start, t_fixed, note = here[backend]
-        t_round = here["serial"][0]
+        t, result, note, t_start, t_fixed = here[backend]
+        t_round = here["serial"].seconds
         each = ", ".join(f"{x:.2f}" for x in ratio)
         if backend == "processes":
             goal = GOALS["processes"]
@@ -344,8 +360,8 @@ def study(name, model, loop, baseline_share=1.0):
                 f"(the median of {ROUNDS} rounds, each against its own serial sweep: {each})"
             )
         else:
-            p_time, p_fixed = here["processes"][0], here["processes"][3]
-            points_ratio = (t - t_fixed) / max(p_time - p_fixed, 1e-9)
+            processes = here["processes"]
+            points_ratio = (t - t_fixed) / max(processes.seconds - processes.fixed, 1e-9)
             verdict = (
                 f"{ratio[median]:.2f}x the time of processes (goal <= 1.2x): "
                 + ("met" if ratio[median] <= 1.2 else "NOT met")

@@ -99,7 +99,8 @@ def test_chunks_are_compact_and_give_the_records_of_single_points(model):
     result = point.run_chunk(context, chunk)
     assert isinstance(result.values, np.ndarray) and result.values.shape == (3, 1)
     assert list(result.errors) == [1]
-    assert result.records(chunk) == [point.evaluate(context, i, v) for i, v in chunk]
+    records = result.records(point.PointChunk.of(chunk))
+    assert records == [point.evaluate(context, i, v) for i, v in chunk]
     # outputs that are not all numbers travel as rows; values that are not, as tuples
     context = point.PointContext(
         data, SDOF, "m.toml", ("system.coordinate",), ("system.damping_class",)

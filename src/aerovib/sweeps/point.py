@@ -190,13 +190,12 @@ class ChunkResult:
     seconds: float = 0.0
     cpu: float = 0.0
 
-    def records(self, chunk: PointChunk | Sequence[tuple[int, Any]]) -> list[dict[str, Any]]:
+    def records(self, chunk: PointChunk) -> list[dict[str, Any]]:
         """The records of the chunk's ``(index, values)`` points, by their place in it.
 
         The chunk's arrays become Python numbers in one pass each (``tolist``), a missing
         output None: what is left per point is making its record.
         """
-        sent = chunk if isinstance(chunk, PointChunk) else PointChunk.of(chunk)
         paths, outputs = self.paths, self.outputs
         # each row has a value per path by construction; strict zips cost a third more
         out = [
@@ -208,7 +207,7 @@ class ChunkResult:
                 "error": None,
             }
             for index, values, row in zip(
-                sent.indices.tolist(), sent.plain_values(), _rows(self.values), strict=True
+                chunk.indices.tolist(), chunk.plain_values(), _rows(self.values), strict=True
             )
         ]
         for place, error in self.errors.items():

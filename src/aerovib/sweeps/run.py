@@ -448,7 +448,6 @@ def _schedule(
     finished: list[tuple[PointChunk, Any]] = []  # arrived, not yet recorded
     per_point, taken, restarts, since_start, cpu = None, 0, 0, 0, 0.0
     spent = counted = 0.0
-    most = least = 1
     # one point per worker while the first is computed here, where that pays
     probes = 0 if pool.here and not pool.probes else pool.workers
 
@@ -465,20 +464,20 @@ def _schedule(
         often); one until a point's cost is known."""
         if per_point is None:
             return 1
+        # pool.target and pool.least seconds of work, in points
+        most = min(MAX_CHUNK, max(1, int(pool.target / max(per_point, 1e-9))))
+        least = min(most, max(1, int(pool.least / max(per_point, 1e-9))))
         return min(most, max(least, math.ceil((len(todo) - taken) / window)))
 
     def learn(chunk: PointChunk, result: Any) -> None:
         """Learn from a finished chunk what a point costs (before its records are made)."""
-        nonlocal cpu, spent, counted, per_point, most, least
+        nonlocal cpu, spent, counted, per_point
         cpu += result.cpu
         finished.append((chunk, result))
         # weighted by the points of each chunk (a chunk of one point, the first in a
         # worker, weighs little) and leaning to the latest
         spent, counted = 0.5 * spent + result.seconds, 0.5 * counted + len(chunk)
         per_point = spent / counted
-        # pool.target and pool.least seconds of work, in points
-        most = min(MAX_CHUNK, max(1, int(pool.target / max(per_point, 1e-9))))
-        least = min(most, max(1, int(pool.least / max(per_point, 1e-9))))
 
     def record() -> None:
         """Make and write the records of the finished chunks."""
