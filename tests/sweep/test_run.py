@@ -264,7 +264,7 @@ def test_units_parsed_once_give_the_numbers_the_strings_give():
 class FlakyPool:
     """A stand-in for the process pool whose workers die on the submits listed in ``breaks``."""
 
-    name, workers, target, least, here, probes = "processes", 1, 0.25, 0.05, False, True
+    name, workers, target, least, here = "processes", 1, 0.25, 0.05, False
     point_seconds = 0.25  # what each point is said to take
 
     def __init__(self, context, breaks=(), error=None):
@@ -296,8 +296,11 @@ class FlakyPool:
 
         return _outcomes(futures)
 
-    def restart(self):
-        self.restarts += 1
+    def restart(self, in_flight):
+        self.restarts += 1  # as the process pool: every chunk in flight is lost
+        lost = list(in_flight.values())
+        in_flight.clear()
+        return lost
 
 
 def schedule(pool, n, store=None, records=None):
@@ -358,17 +361,6 @@ def test_a_local_pool_computes_the_first_point_here_while_its_workers_start(cont
         )
 
 
-def test_a_pool_without_probes_sizes_its_first_chunks_by_the_point_computed_here(context):
-    """Dask's LocalCluster: a one-point chunk costs it more than it gives on cheap points."""
-    pool = LocalPool(context)
-    pool.workers, pool.probes, pool.point_seconds, pool.least = 2, False, 1e-3, 0.01
-    records = schedule(pool, 400)
-    assert pool.submits_before == 0 and pool.computed_here == [0]
-    # the point here took 1 ms: the first chunks are shares of the 399 left
-    assert pool.sizes[:2] == [100, 75] and sum(pool.sizes) == 399
-    assert sorted(r["index"] for r in records) == list(range(400))
-
-
 def test_the_chunks_get_smaller_towards_the_end_down_to_the_least(context):
     # points said to take 1 ms: each chunk a window's share (two per worker) of the points
     # left, of at least 10 (least = 0.01 s) and at most 250 (target = 0.25 s), so that the
@@ -426,36 +418,114 @@ def test_workers_that_never_start_or_keep_dying_stop_the_sweep(context):
         schedule(FlakyPool(context, error=OSError("gone")), 4)
 
 
-def test_a_local_cluster_gives_each_chunk_to_the_worker_with_the_fewest_points_in_flight():
-    """Counting chunks instead would give worker a the larger of each pair (400 + 200
-    against 300 + 100 points here)."""
+def local_dask(actors, scheduler_workers=()):
+    """A LocalCluster backend whose actors are ``actors`` (address: actor) and whose calls
+    run at once, without a cluster."""
+    import asyncio
     from types import SimpleNamespace
 
-    from aerovib.sweeps.backends import _Dask
+    from aerovib.sweeps.backends import _LocalDask
+
+    pool = _LocalDask.__new__(_LocalDask)
+    loop = SimpleNamespace(add_callback=lambda call: asyncio.run(call()))
+    info = {"workers": dict.fromkeys(scheduler_workers)}
+    pool.client = SimpleNamespace(loop=loop, scheduler_info=lambda: info)
+    # each actor's own future: "finished" while its worker lives, "error" once it is lost
+    pool.actors = {a: (SimpleNamespace(status="finished"), x) for a, x in actors.items()}
+    pool.workers, pool.key, pool.payload, pool.placed = len(actors), 1, b"m", {}
+    pool.served, pool.lost = set(), set()
+    return pool
+
+
+def points(n):
     from aerovib.sweeps.point import PointChunk
 
+    return PointChunk.of([(i, (1.0,)) for i in range(n)])
+
+
+class Actor:
+    """A stand-in for a worker's actor: records each call."""
+
+    def __init__(self, name, sent):
+        self.name, self.sent = name, sent
+
+    async def run(self, key, payload, chunk):
+        self.sent.append((len(chunk), self.name, payload))
+        return len(chunk)
+
+
+def test_a_local_cluster_gives_each_chunk_to_the_worker_with_the_fewest_points_in_flight():
+    """Counting chunks instead would give worker a the larger of each pair (400 + 200
+    against 300 + 100 points here); the model goes with the calls to a worker until it has
+    returned one."""
     sent = []
+    pool = local_dask({"a": Actor("a", sent), "b": Actor("b", sent)})
+    futures = [pool.submit(points(n)) for n in (400, 300)]
+    pool.submit(points(200))  # b: 300 < 400
+    pool.submit(points(100))  # a: 400 < 500
+    assert [s[:2] for s in sent] == [(400, "a"), (300, "b"), (200, "b"), (100, "a")]
+    assert {s[2] for s in sent} == {b"m"}
+    assert pool.collect([futures[0]]) == [(futures[0], 400, None)]
+    pool.submit(points(50))  # a's first chunk done: a holds 100, b 500
+    assert sent[-1] == (50, "a", None)  # and a has the model
 
-    class Client:
-        def submit(self, *args, workers, allow_other_workers, pure):
-            sent.append((len(args[-1]), workers[0]))
-            assert allow_other_workers and not pure  # a preference, each chunk computed
-            return SimpleNamespace(key=f"chunk-{len(sent)}")
 
-    pool = _Dask.__new__(_Dask)
-    pool.client, pool.key, pool.payload = Client(), 1, b""
+def test_a_local_cluster_that_loses_every_worker_stops_the_sweep(monkeypatch):
+    from aerovib import AnalysisError
+    from aerovib.sweeps import backends
 
-    class Finished(list):
-        add = list.append
+    monkeypatch.setattr(backends, "DASK_REPLACE_SECONDS", 0.0)
+    sent = []
+    pool = local_dask({"a": Actor("a", sent), "b": Actor("b", sent)}, ["a", "b"])
+    in_flight = {pool.submit(points(n)): n for n in (30, 20, 10)}  # on a, b, b
+    assert pool.restart(in_flight) == [] and len(in_flight) == 3  # no worker lost
+    pool.actors["a"][0].status = "error"  # lost (the scheduler still lists it)
+    assert pool.restart(in_flight) == [30] and sorted(in_flight.values()) == [10, 20]
+    assert list(pool.actors) == ["b"]  # no worker in a's place: the sweep goes on with b
+    pool.actors["b"][0].status = "error"
+    with pytest.raises(AnalysisError, match="lost its workers and started none"):
+        pool.restart(in_flight)
 
-    pool.finished, pool.addresses, pool.placed = Finished(), ["a", "b"], {}
-    futures = [pool.submit(PointChunk.of([(i, (1.0,)) for i in range(n)])) for n in (400, 300)]
-    pool.submit(PointChunk.of([(i, (1.0,)) for i in range(200)]))  # b: 300 < 400
-    pool.submit(PointChunk.of([(i, (1.0,)) for i in range(100)]))  # a: 400 < 500
-    assert sent == [(400, "a"), (300, "b"), (200, "b"), (100, "a")]
-    del pool.placed[futures[0].key]  # a's first chunk done: a holds 100, b 500
-    pool.submit(PointChunk.of([(i, (1.0,)) for i in range(50)]))
-    assert sent[-1] == (50, "a") and len(pool.finished) == 5
+
+def test_a_dask_worker_killed_mid_sweep_is_replaced_and_no_point_is_lost(section):
+    """The worker with the most points in flight is killed (SIGKILL) while the sweep waits
+    for its second batch: its chunks go again, on the worker the nanny starts in its place,
+    and the records are the serial sweep's."""
+    import os
+    import signal
+    import threading
+
+    from aerovib.sweeps import backends
+
+    grid = {"system.mu": list(range(10, 40)), "system.x_theta": [0.05, 0.1]}
+    reference = aerovib.sweep(section, grid, backend="serial")
+    aerovib.sweep(section, {"system.x_theta": [0.2, 0.2]}, backend="dask", workers=2)
+    pool = backends._KEPT["dask"]
+    pids, killed, calls, collect = pool.client.run(os.getpid), [], [], pool.collect
+
+    def collect_and_kill(futures):
+        calls.append(len(futures))
+        if len(calls) == 2:
+            in_flight: dict = {}
+            for address, n in pool.placed.values():
+                in_flight[address] = in_flight.get(address, 0) + n
+            killed.append(max(in_flight, key=in_flight.get))
+            os.kill(pids[killed[0]], signal.SIGKILL)
+        return collect(futures)
+
+    pool.collect = collect_and_kill
+    out = []
+    thread = threading.Thread(
+        target=lambda: out.append(aerovib.sweep(section, grid, backend="dask", workers=2)),
+        daemon=True,
+    )
+    thread.start()
+    thread.join(120)
+    del pool.collect
+    assert not thread.is_alive(), "the sweep hung on its lost worker"
+    assert killed and out and out[0].records == reference.records
+    assert killed[0] not in pool.actors and len(pool.actors) == 2 and pool.usable
+    assert backends._KEPT["dask"] is pool  # kept for the next sweep, with its new worker
 
 
 def test_the_local_cluster_leaves_the_balance_to_the_sweep(section):

@@ -1,20 +1,23 @@
 """Where a sweep's chunks of points run: ``serial``, ``processes`` or ``dask``.
 
 Each backend has ``submit(chunk)`` (a future of :func:`aerovib.sweeps.point.run_chunk`'s
-records), ``collect(futures)`` (the finished ones), ``restart()`` and ``close()``; the
-scheduler in :mod:`aerovib.sweeps.run` keeps them busy. Every backend computes each point
-with one BLAS thread, so that they give the same numbers to the bit.
+records), ``collect(futures)`` (the finished ones), ``restart(in_flight)`` (after a worker
+died: the chunks lost with it) and ``close()``; the scheduler in :mod:`aerovib.sweeps.run`
+keeps them busy. Every backend computes each point with one BLAS thread, so that they give
+the same numbers to the bit.
 
 - ``serial``: in this process;
 - ``processes``: a :class:`concurrent.futures.ProcessPoolExecutor`, its workers forked from a
   forkserver that has imported aerovib once (:data:`PRELOAD`); the model is pickled once per
   sweep and unpickled once per sweep in each worker, a chunk carries its points as arrays;
-- ``dask``: a :mod:`dask.distributed` cluster, a ``LocalCluster`` started here (its workers
-  forked from the same forkserver, without Dask's sampling profiler, one thread each) or an
-  existing one; the model, pickled once per sweep, goes with each chunk (scattered to the
-  workers once when it is big, :data:`DASK_INLINE_BYTES`) and is unpickled once per sweep in
-  each worker, as on processes; results stream back as they finish (from a LocalCluster's
-  workers directly, not through its scheduler).
+- ``dask`` on a ``LocalCluster`` started here (:class:`_LocalDask`): its workers forked from
+  the same forkserver, without Dask's sampling profiler, one thread each, and one actor on
+  each worker; a chunk is a call from this process to an actor, which the scheduler does
+  not see (a call costs the cluster about a fifth of what a task does), the model goes with
+  the calls to a worker until it has returned one;
+- ``dask`` on an existing cluster at an address (:class:`_Dask`): each chunk a task; the
+  model goes with each (scattered to the workers once when it is big,
+  :data:`DASK_INLINE_BYTES`); results stream back as they finish.
 
 The process pool and the LocalCluster are kept for the next sweep of this process (with the
 same number of workers): only the first sweep pays for starting them. They end with the
@@ -32,29 +35,37 @@ import os
 import pickle
 import signal
 import threading
+import time
 from collections.abc import Mapping, Sequence
 from typing import Any
 
-from ..errors import ModelError, Problem
+from ..errors import AnalysisError, ModelError, Problem
 from ..numerics.collector import collect_less_often
 from ..numerics.threads import available_cores, keep_to_one_core
 from .point import ChunkResult, PointChunk, PointContext, run_chunk
 
 TARGET_SECONDS = 0.25
-"""The most work per chunk the scheduler gives (serial and processes): progress is written
-often."""
+"""The most work per chunk the scheduler gives on this machine (serial, processes and a Dask
+``LocalCluster`` started here): progress is written often."""
 LEAST_SECONDS = 0.01
 """The least work per chunk, once a point's cost is known (serial and processes): a chunk's
 messages cost about 1 ms. The chunks shrink to it at a sweep's end, so that the workers end
 within about that of each other: chunks of at least 50 ms, the last points split in one
 chunk per worker, left them 0-32 ms apart on the 10,000-point Monte Carlo (the pool's
 workers 86 % busy), 1-8 ms with these (89 %; benchmarks/bench_sweep.py)."""
+DASK_ACTOR_LEAST_SECONDS = 0.02
+"""The least work per chunk on a Dask ``LocalCluster`` started here, whose chunks are calls
+to an actor on each worker: a call costs about 2 ms of CPU in the event loops, here and in
+the worker, against 0.6 ms on processes (benchmarks/bench_sweep.py)."""
 DASK_TARGET_SECONDS = 1.0
 DASK_LEAST_SECONDS = 0.1
-"""The most and least work per chunk on Dask: a chunk costs a ``LocalCluster`` about 10 ms
-of CPU in its event loops (client, scheduler and nannies here, each worker's), on the cores
-the points run on, against under 1 ms on processes (benchmarks/bench_sweep.py gives the
-figures)."""
+"""The most and least work per chunk on a Dask cluster at an address, whose chunks are
+tasks of its scheduler: a task cost a ``LocalCluster`` about 10 ms of CPU in its event loops
+(client, scheduler, the worker's), on the cores the points run on
+(benchmarks/bench_sweep.py gives the figures)."""
+DASK_REPLACE_SECONDS = 30.0
+"""How long a sweep on a Dask ``LocalCluster`` waits for the worker its nanny starts in place
+of one that died (0.6 s on this project's machine) before it goes on with those left."""
 DASK_INLINE_BYTES = 64 * 1024
 """The largest pickled model that Dask sends with each chunk; a larger one is scattered to
 every worker once per sweep. A model file's tables pickle to a few kilobytes (2.4 kB for the
@@ -109,15 +120,33 @@ def _exit_with_parent(parent_alive: Any) -> None:
     os._exit(1)
 
 
-def _run_in_worker(key: int, payload: bytes, chunk: PointChunk) -> ChunkResult:
+def _run_in_worker(key: int, payload: bytes | None, chunk: PointChunk) -> ChunkResult:
     """A chunk of the sweep ``key``, whose pickled context is ``payload`` (unpickled once per
-    sweep in each worker: the model is not pickled per point, nor per chunk)."""
+    sweep in each worker: the model is not pickled per point, nor per chunk; None where this
+    worker has it already)."""
     global _CONTEXT
     keep_to_one_core()  # the pool fills the cores; one BLAS thread: the same numbers
     context = _CONTEXT  # this thread's, whatever another thread of a Dask worker sets
     if context is None or context[0] != key:
         context = _CONTEXT = (key, pickle.loads(payload))
     return run_chunk(context[1], chunk)
+
+
+class _Runner:
+    """The actor on each worker of a :class:`_LocalDask`: a chunk is one call to it."""
+
+    def __init__(self) -> None:
+        # as the forkserver's children do: a worker the nanny starts in place of a lost one
+        # is spawned (Dask reads its start method when it starts one)
+        collect_less_often()
+
+    def run(self, key: int, payload: bytes | None, chunk: PointChunk) -> ChunkResult:
+        return _run_in_worker(key, payload, chunk)
+
+
+class WorkerLost(concurrent.futures.BrokenExecutor):
+    """A worker died with a chunk in flight (a process pool's is ``BrokenProcessPool``): the
+    backend's ``restart`` replaces it and the chunk goes again."""
 
 
 # -- backends -----------------------------------------------------------------------------
@@ -179,7 +208,7 @@ class _Here:
 class _Serial(_Here):
     """Points computed here, one chunk at a time."""
 
-    name, target, least, here, probes = "serial", TARGET_SECONDS, LEAST_SECONDS, False, True
+    name, target, least, here = "serial", TARGET_SECONDS, LEAST_SECONDS, False
 
     def __init__(self, context: PointContext) -> None:
         self.context, self.workers = context, 1
@@ -192,8 +221,8 @@ class _Serial(_Here):
     def collect(self, futures: Any) -> list[tuple[Any, Any, BaseException | None]]:
         return _outcomes(futures)
 
-    def restart(self) -> None:  # pragma: no cover - nothing can break
-        pass
+    def restart(self, in_flight: dict[Any, PointChunk]) -> list[PointChunk]:  # pragma: no cover
+        return []  # nothing can break
 
     def close(self, cancel: bool = False) -> None:
         pass
@@ -203,7 +232,7 @@ class _Processes(_Here):
     """A process pool on the local cores (forkserver where there is one, else spawn), kept
     for the next sweep of this process (:func:`close_pools`)."""
 
-    name, target, least, here, probes = "processes", TARGET_SECONDS, LEAST_SECONDS, True, True
+    name, target, least, here = "processes", TARGET_SECONDS, LEAST_SECONDS, True
 
     def __init__(self, workers: int, modules: Sequence[str] = ()) -> None:
         self.workers, self.requested, self.key, self.payload = workers, workers, 0, b""
@@ -232,9 +261,14 @@ class _Processes(_Here):
         done, _ = concurrent.futures.wait(futures, return_when=concurrent.futures.FIRST_COMPLETED)
         return _outcomes(done)
 
-    def restart(self) -> None:
+    def restart(self, in_flight: dict[Any, PointChunk]) -> list[PointChunk]:
+        """A worker died: the pool is broken, every chunk in flight is lost (returned to go
+        again) and a new pool starts."""
         self.shutdown(cancel=True)
         self.executor = self._start()
+        lost = list(in_flight.values())
+        in_flight.clear()
+        return lost
 
     def close(self, cancel: bool = False) -> None:
         """The sweep is over: the pool waits for the next one, unless ``cancel`` (stopped by
@@ -254,63 +288,25 @@ class _Processes(_Here):
 
 
 class _Dask(_Here):
-    """A dask.distributed cluster: a LocalCluster started here (kept for the next sweep of
-    this process, :func:`close_pools`), or one at an address."""
+    """A dask.distributed cluster at an address: each chunk a task of its scheduler."""
 
-    name, target, least = "dask", DASK_TARGET_SECONDS, DASK_LEAST_SECONDS
-    probes = False  # no one-point chunks on a cluster here: DASK_LEAST_SECONDS says why
+    name, target, least, here = "dask", DASK_TARGET_SECONDS, DASK_LEAST_SECONDS, False
 
-    def __init__(self, workers: int, scheduler: str | None, modules: Sequence[str] = ()) -> None:
-        import logging
+    def __init__(self, workers: int, scheduler: str) -> None:
+        from dask.distributed import Client
 
-        import dask
-        from dask.distributed import Client, LocalCluster
-
-        self.cluster, self.payload, self.context, self.busy = None, None, None, False
-        self.addresses: list[str] = []
-        self.placed: dict[str, tuple[str, int]] = {}
-        if scheduler is None:
-            # workers forked from a server that has imported aerovib and distributed once
-            # (spawned ones import both before their first chunk), and
-            # without the sampling profiler, which takes the GIL every 10 ms for a
-            # dashboard that is not shown
-            settings: dict[str, Any] = {"distributed.worker.profile.enabled": False, **QUIET_DASK}
-            if _forkserver("distributed", *modules) is not None:
-                from multiprocessing import forkserver
-
-                forkserver.ensure_running()  # with this preload, whoever asks next
-                settings["distributed.worker.multiprocessing-method"] = "forkserver"
-            with dask.config.set(settings):
-                self.cluster = LocalCluster(
-                    n_workers=workers,
-                    threads_per_worker=1,
-                    processes=True,
-                    dashboard_address=None,
-                    # its HTTP server on a free port, not Dask's default 8787 (the cluster
-                    # is kept: a LocalCluster started later would find 8787 taken)
-                    scheduler_kwargs={"dashboard_address": "127.0.0.1:0"},
-                    silence_logs=logging.ERROR,
-                )
-            # results fetched from the workers, not through the scheduler: the workers are
-            # on this machine (the sweep's process spent 14 ms less CPU per Monte Carlo sweep)
-            self.client = Client(self.cluster, direct_to_workers=True)
-        else:
-            try:
-                self.client = Client(scheduler, timeout="10s")
-            except (OSError, TimeoutError, ValueError) as error:
-                problem = Problem("scheduler", f"cannot reach {scheduler!r} ({error})")
-                raise ModelError(problem) from None
+        self.payload, self.context, self.busy, self.cluster = None, None, False, None
+        try:
+            self.client = Client(scheduler, timeout="10s")
+        except (OSError, TimeoutError, ValueError) as error:
+            problem = Problem("scheduler", f"cannot reach {scheduler!r} ({error})")
+            raise ModelError(problem) from None
         self.requested = workers
         self.workers = max(1, len(self.client.scheduler_info().get("workers", {})) or workers)
-        # a cluster started here computes the sweep's first point here too (its files are
-        # this machine's); one at an address may be elsewhere
-        self.here = self.cluster is not None
 
     @property
     def usable(self) -> bool:
-        return self.client.status == "running" and (
-            self.cluster is None or self.cluster.status.name == "running"
-        )
+        return self.client.status == "running"
 
     def begin(self, context: PointContext) -> None:
         """Serve the sweep of ``context``: pickled once, here; sent with each chunk, or
@@ -323,64 +319,183 @@ class _Dask(_Here):
         # results come back with their futures as they finish: one message, not a round
         # trip per chunk to ask for it
         self.finished = as_completed(with_results=True, raise_errors=False)
-        # the workers of a cluster started here; where each chunk in flight went
-        # (the cluster's own copy of the scheduler's record: no round trip)
-        workers = self.cluster.scheduler_info.get("workers", {}) if self.cluster else {}
-        self.addresses, self.placed = list(workers), {}
 
     def submit(self, chunk: PointChunk) -> Any:
-        """A chunk to the worker with the fewest points in flight, on a cluster started
-        here: the worker that has just finished one, as a process pool's idle worker takes
-        the next call. Dask's own choice, made when the chunk arrives, left one worker idle
-        for up to a fifth of a second at the end of a sweep while the other ran two chunks
-        more; a count of chunks in flight, not of points, gave one worker the larger of
-        each pair of the shrinking chunks, up to a tenth of a second more work at the end
-        (benchmarks/bench_sweep.py). The worker is a preference: were it gone, another
-        takes the chunk."""
-        where: dict[str, Any] = {}
-        if self.addresses:
-            in_flight: collections.Counter[str] = collections.Counter()
-            for where_to, points in self.placed.values():
-                in_flight[where_to] += points
-            address = min(self.addresses, key=in_flight.__getitem__)
-            where = {"workers": [address], "allow_other_workers": True}
-        future = self.client.submit(
-            _run_in_worker, self.key, self.payload, chunk, pure=False, **where
-        )
-        if where:
-            self.placed[future.key] = (address, len(chunk))
+        future = self.client.submit(_run_in_worker, self.key, self.payload, chunk, pure=False)
         self.finished.add(future)
         return future
 
     def collect(self, futures: Any) -> list[tuple[Any, Any, BaseException | None]]:
-        from concurrent.futures import CancelledError
-
         out = []
         for future, result in self.finished.next_batch(block=True):
-            self.placed.pop(future.key, None)
             if future.status == "error":
                 out.append((future, None, future.exception()))
             elif future.status == "cancelled":
-                out.append((future, None, CancelledError(f"chunk {future.key} was cancelled")))
+                error = concurrent.futures.CancelledError(f"chunk {future.key} was cancelled")
+                out.append((future, None, error))
             else:
                 out.append((future, result, None))
         return out
 
-    def restart(self) -> None:  # pragma: no cover - dask reschedules lost tasks itself
-        pass
+    def restart(self, in_flight: dict[Any, PointChunk]) -> list[PointChunk]:  # pragma: no cover
+        return []  # dask computes the tasks of a lost worker again itself
 
     def close(self, cancel: bool = False) -> None:
-        """The sweep is over: a LocalCluster waits for the next one (its context released),
-        unless ``cancel``; a client of a cluster at an address closes."""
+        """The sweep is over: the client closes."""
         self.payload, self.context, self.finished, self.busy = None, None, None, False
+        self.shutdown()
+
+    def shutdown(self, cancel: bool = False) -> None:
+        self.client.close()
+
+
+class _LocalDask(_Here):
+    """A dask.distributed ``LocalCluster`` started here, kept for the next sweep of this
+    process (:func:`close_pools`), with one :class:`_Runner` actor per worker: each chunk is
+    a call from this process to a worker, as on the process pool, not a task of the
+    scheduler."""
+
+    name, target, least, here = "dask", TARGET_SECONDS, DASK_ACTOR_LEAST_SECONDS, True
+
+    def __init__(self, workers: int, modules: Sequence[str] = ()) -> None:
+        import logging
+
+        import dask
+        from dask.distributed import Client, LocalCluster
+
+        self.payload, self.context, self.busy = None, None, False
+        self.requested = self.workers = workers
+        # workers forked from a server that has imported aerovib and distributed once
+        # (spawned ones import both before their first chunk), and without the sampling
+        # profiler, which takes the GIL every 10 ms for a dashboard that is not shown
+        settings: dict[str, Any] = {"distributed.worker.profile.enabled": False, **QUIET_DASK}
+        if _forkserver("distributed", *modules) is not None:
+            from multiprocessing import forkserver
+
+            forkserver.ensure_running()  # with this preload, whoever asks next
+            settings["distributed.worker.multiprocessing-method"] = "forkserver"
+        with dask.config.set(settings):
+            self.cluster = LocalCluster(
+                n_workers=workers,
+                threads_per_worker=1,
+                processes=True,
+                dashboard_address=None,
+                # its HTTP server on a free port, not Dask's default 8787 (the cluster is
+                # kept: a LocalCluster started later would find 8787 taken)
+                scheduler_kwargs={"dashboard_address": "127.0.0.1:0"},
+                silence_logs=logging.ERROR,
+            )
+        # the actors' calls go to the workers directly, not through the scheduler: the
+        # workers are on this machine
+        self.client = Client(self.cluster, direct_to_workers=True)
+        self.actors: dict[str, tuple[Any, Any]] = {}  # address: (its future, the actor)
+        self.lost: set[str] = set()  # the workers that died (the scheduler may list them)
+        self._place_actors(set(self.cluster.scheduler_info.get("workers", {})))
+
+    def _place_actors(self, addresses: set[str]) -> None:
+        """A :class:`_Runner` actor on each live worker of ``addresses`` that has none."""
+        for address in sorted(addresses - set(self.actors) - self.lost):
+            future = self.client.submit(_Runner, workers=[address], actor=True, pure=False)
+            try:
+                self.actors[address] = (future, future.result(timeout=DASK_REPLACE_SECONDS))
+            except Exception:  # the worker is gone too
+                self.lost.add(address)
+
+    @property
+    def usable(self) -> bool:
+        return (
+            self.client.status == "running"
+            and self.cluster.status.name == "running"
+            and len(self.actors) == self.workers
+            and all(future.status == "finished" for future, _ in self.actors.values())
+        )
+
+    def begin(self, context: PointContext) -> None:
+        """Serve the sweep of ``context``: pickled once, here; sent with each call to a
+        worker until that worker has returned one (it is unpickled once per sweep there)."""
+        super().begin(context)
+        self.placed: dict[Any, tuple[str, int]] = {}  # a call in flight: (worker, points)
+        self.served: set[str] = set()  # the workers that hold this sweep's model
+
+    def submit(self, chunk: PointChunk) -> concurrent.futures.Future:
+        """A chunk to the worker with the fewest points in flight: the worker that has
+        just finished one, as a process pool's idle worker takes the next call. A count of
+        chunks in flight, not of points, gave one worker the larger of each pair of the
+        shrinking chunks, up to a tenth of a second more work at the end of a sweep
+        (benchmarks/bench_sweep.py)."""
+        in_flight: collections.Counter[str] = collections.Counter()
+        for address, points in self.placed.values():
+            in_flight[address] += points
+        address = min(self.actors, key=in_flight.__getitem__)
+        actor = self.actors[address][1]
+        payload = None if address in self.served else self.payload
+        future: concurrent.futures.Future = concurrent.futures.Future()
+        key = self.key
+
+        async def call() -> None:  # on the client's event loop
+            try:
+                result = await actor.run(key, payload, chunk)
+            except OSError as error:  # its worker is gone
+                future.set_exception(WorkerLost(f"the Dask worker {address} was lost ({error})"))
+            except BaseException as error:
+                future.set_exception(error)
+            else:
+                future.set_result(result)
+
+        self.client.loop.add_callback(call)
+        self.placed[future] = (address, len(chunk))
+        return future
+
+    def collect(self, futures: Any) -> list[tuple[Any, Any, BaseException | None]]:
+        done, _ = concurrent.futures.wait(futures, return_when=concurrent.futures.FIRST_COMPLETED)
+        outcomes = _outcomes(done)
+        for future, _, error in outcomes:
+            address, _ = self.placed.pop(future)
+            if error is None:
+                self.served.add(address)
+        return outcomes
+
+    def restart(self, in_flight: dict[Any, PointChunk]) -> list[PointChunk]:
+        """A worker died: its actor and the chunks in flight on it are dropped (returned to
+        go again), and the worker that the cluster's nanny starts in its place gets an
+        actor; the other workers' chunks go on. The dead worker is the one the scheduler
+        reports lost (14 ms after a SIGKILL here; a call to its actor could wait 30 s for a
+        connection first). Waits up to :data:`DASK_REPLACE_SECONDS` in all; without a new
+        worker by then, the sweep goes on with the workers left."""
+        deadline = time.monotonic() + DASK_REPLACE_SECONDS
+        while not (dead := {a for a, (f, _) in self.actors.items() if f.status != "finished"}):
+            if time.monotonic() > deadline:
+                break
+            time.sleep(0.01)
+        for address in dead:
+            del self.actors[address]
+        self.lost |= dead
+        while len(self.actors) < self.workers:
+            self._place_actors(set(self.client.scheduler_info().get("workers", {})))
+            if len(self.actors) >= self.workers or time.monotonic() > deadline:
+                break
+            time.sleep(0.05)
+        if not self.actors:
+            raise AnalysisError(
+                f"the Dask LocalCluster lost its workers and started none in their place "
+                f"within {DASK_REPLACE_SECONDS:g} s"
+            )
+        lost = [future for future in in_flight if self.placed[future][0] in dead]
+        for future in lost:
+            del self.placed[future]
+        return [in_flight.pop(future) for future in lost]
+
+    def close(self, cancel: bool = False) -> None:
+        """The sweep is over: the cluster waits for the next one (its context released),
+        unless ``cancel`` (stopped by Ctrl-C or an error), which ends it now."""
+        self.payload, self.context, self.busy = None, None, False
         if cancel or not self.usable or _KEPT.get(self.name) is not self:
             _forget(self)
             self.shutdown()
 
     def shutdown(self, cancel: bool = False) -> None:
         self.client.close()
-        if self.cluster is not None:
-            self.cluster.close()
+        self.cluster.close()
 
 
 _SWEEPS = itertools.count(1)
@@ -414,7 +529,7 @@ def _pool(backend: str, context: PointContext, workers: int | None, scheduler: s
     if backend == "serial":
         return _Serial(context)
     if backend == "dask" and scheduler is not None:
-        pool = _Dask(n, scheduler)  # not kept
+        pool: Any = _Dask(n, scheduler)  # not kept
     else:
         with _CHOOSING:
             pool = _KEPT.get(backend)
@@ -437,7 +552,7 @@ def _pool(backend: str, context: PointContext, workers: int | None, scheduler: s
 
 def _new(backend: str, n: int, context: PointContext) -> Any:
     modules = model_modules(context)
-    return _Processes(n, modules) if backend == "processes" else _Dask(n, None, modules)
+    return _Processes(n, modules) if backend == "processes" else _LocalDask(n, modules)
 
 
 _CHOOSING = threading.Lock()

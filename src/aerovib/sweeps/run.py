@@ -13,19 +13,21 @@ inputs):
   (:data:`~aerovib.sweeps.backends.PRELOAD`), so that no worker pays for the imports again,
   and kept for the next sweep;
 - ``dask``: a :mod:`dask.distributed` cluster, a ``LocalCluster`` started here (its workers
-  forked from the same forkserver, without Dask's sampling profiler) or an existing one at a
-  scheduler address; results stream back as they finish (``as_completed``).
+  forked from the same forkserver, without Dask's sampling profiler, each chunk a call to
+  an actor on a worker) or an existing one at a scheduler address (each chunk a task,
+  results streaming back as they finish).
 
 Chunks are sized as the sweep goes: a share of the points left, so that the chunks get
 smaller towards the end and the workers finish together, of at least 10 ms of work (a
-chunk's messages stay a small part of it) and at most a quarter of a second (0.1 s and a
-second on Dask, whose chunks cost some milliseconds each), so that a sweep of cheap points
-is not swamped by messages and one of costly points still reports often. What a point costs
-is learnt from one point per worker and, on the pools of this machine, from one point
-computed here (with one BLAS thread, as in a worker: the same numbers), which answers
-without the workers' round trip; a Dask ``LocalCluster`` started here waits for that one
-instead of computing one-point chunks. The next chunks go out before the records of the
-last are made, so that no worker waits for them. A chunk goes
+chunk's messages stay a small part of it; 20 ms on a ``LocalCluster``) and at most a
+quarter of a second (0.1 s and a second on a cluster at an address, whose tasks cost some
+milliseconds each), so that a sweep of cheap points is not swamped by messages and one of
+costly points still reports often. What a point costs is learnt from one point per worker
+and, on the pools of this machine, from one point computed here (with one BLAS thread, as
+in a worker: the same numbers), which answers without the workers' round trip. The next
+chunks go out before the records of the last are made, so that no worker waits for them.
+A worker that dies loses no point: the backend replaces it and the chunks lost with it go
+again. A chunk goes
 out as arrays (:class:`~aerovib.sweeps.point.PointChunk`) and comes back as one
 (:class:`~aerovib.sweeps.point.ChunkResult`); the model goes to each worker once per sweep.
 The process pool and a Dask ``LocalCluster`` are kept for the next sweep of the process
@@ -52,7 +54,7 @@ import operator
 import os
 import time
 from collections.abc import Callable, Mapping, Sequence
-from concurrent.futures.process import BrokenProcessPool
+from concurrent.futures import BrokenExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -439,8 +441,8 @@ def _schedule(
     """Keep two chunks per worker in flight, each a share of the points left (so the
     chunks shrink towards the end), of at least ``pool.least`` and at most ``pool.target``
     seconds of work (``LEAST_SECONDS``, ``TARGET_SECONDS`` and the Dask ones of the
-    backends), starting with one point per worker (unless ``pool.probes`` is False), and one
-    here where ``pool.here``, to learn what a point costs; write each batch to ``store``
+    backends), starting with one point per worker, and one here where ``pool.here``, to
+    learn what a point costs; write each batch to ``store``
     once the next chunks have gone out, and every batch that has arrived when the sweep
     stops. Returns the CPU seconds the chunks took (in the workers, and here)."""
     window = 1 if pool.name == "serial" else 2 * pool.workers
@@ -448,8 +450,6 @@ def _schedule(
     finished: list[tuple[PointChunk, Any]] = []  # arrived, not yet recorded
     per_point, taken, restarts, since_start, cpu = None, 0, 0, 0, 0.0
     spent = counted = 0.0
-    # one point per worker while the first is computed here, where that pays
-    probes = 0 if pool.here and not pool.probes else pool.workers
 
     def take(n: int) -> PointChunk:
         nonlocal taken
@@ -494,13 +494,13 @@ def _schedule(
             # one point per worker until the first comes back with its cost, then full
             # chunks; the next chunks go out before the records of the last are made, so
             # that no worker waits for them
-            limit = window if per_point is not None else probes
+            limit = window if per_point is not None else pool.workers
             while len(in_flight) < limit and (chunk := take(size())):
                 in_flight[pool.submit(chunk)] = chunk
             record()
             if per_point is None and pool.here and (chunk := take(1)):
                 # and one point here meanwhile: its cost sizes the next chunks without
-                # waiting for the workers' (a round trip of 20-30 ms on Dask); the same
+                # waiting for the workers' (while they start, or a round trip); the same
                 # numbers
                 with on_one_core():
                     learn(chunk, pool.compute_here(chunk))
@@ -510,7 +510,7 @@ def _schedule(
             lost: list[PointChunk] = []
             for future, result, error in pool.collect(in_flight):
                 chunk = in_flight.pop(future)
-                if isinstance(error, BrokenProcessPool):
+                if isinstance(error, BrokenExecutor):  # a worker died with it
                     lost.append(chunk)
                     continue
                 if error is not None:  # the cluster, not a point: points catch their own
@@ -523,19 +523,18 @@ def _schedule(
                 learn(chunk, result)
             if not lost:
                 continue
-            # a worker died: the pool is broken and its chunks in flight are lost
+            # a worker died: the chunks in flight on it are lost too
             if since_start == 0:
                 raise AnalysisError(NO_START)
             restarts += 1
-            lost += list(in_flight.values())
-            in_flight.clear()
             if restarts > MAX_RESTARTS:
+                lost += list(in_flight.values())
                 n = sum(len(c) for c in lost)
                 raise AnalysisError(
                     f"worker processes died {restarts} times; {n} points in flight were "
                     "not computed (resume computes them)"
                 )
-            pool.restart()
+            lost += pool.restart(in_flight)
             since_start = 0
             for chunk in lost:
                 in_flight[pool.submit(chunk)] = chunk
