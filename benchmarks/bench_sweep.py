@@ -56,11 +56,18 @@ kept pool), so the study rows start warm. Every note carries the 1-minute load a
 the machine when the row started: other work on the machine slows the parallel rows first.
 
 Figures measured once on 2 cores, moved here from comments in ``aerovib.sweeps``: a chunk
-costs Dask about 10 ms of CPU in its event loops (the 10,000-point Monte Carlo, ten sweeps
-on a kept cluster, CPU per sweep from ``/proc``: 6.7 chunks, 40 ms in the sweep's event-loop
-thread (client, scheduler and nannies), 13-15 ms in each worker's; its main thread 52 ms),
-against 0.6 ms on processes (17.4 chunks, 10 ms in the executor's threads; main thread 47
-ms), hence its larger chunks and no one-point chunks on a cluster started here (and Dask
+as a task costs Dask about 10 ms of CPU in its event loops (the 10,000-point Monte Carlo,
+ten sweeps on a kept cluster, CPU per sweep from ``/proc``: 6.7 chunks, 40 ms in the sweep's
+event-loop thread (client, scheduler and nannies), 13-15 ms in each worker's; its main
+thread 52 ms), against 0.6 ms on processes (17.4 chunks, 10 ms in the executor's threads;
+main thread 47 ms), hence the larger chunks on a cluster at an address. On a
+``LocalCluster`` started here each chunk is a call to an actor on its worker, which the
+scheduler does not see: 1.9-2.1 ms of CPU beyond its work against 8.0-9.5 ms for a task, a
+round trip of 3.3 ms against 16-17 ms (5-ms chunks, two workers); with tasks, chunks of
+0.1 to 1 s and no one-point probes, Dask's Monte Carlo took 1.215x the time of processes
+(median of eight rounds back to back; 1.26x and 1.38x in two runs of this benchmark), with
+actors, chunks of 0.02 to 0.25 s and probes 1.08x (eight rounds; 1.07x and 1.09x in two
+runs of this benchmark, the flutter map 1.05x in both) (and Dask
 walked a chunk given as a list of point tuples value by value for futures, about a fifth of
 a second of the sweep's CPU on the 10,000-point Monte Carlo, before the points went as
 arrays); a Monte Carlo point cost 189 us of CPU through the loader and 75 us through the

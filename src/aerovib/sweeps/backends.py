@@ -295,7 +295,7 @@ class _Dask(_Here):
     def __init__(self, workers: int, scheduler: str) -> None:
         from dask.distributed import Client
 
-        self.payload, self.context, self.busy, self.cluster = None, None, False, None
+        self.payload, self.context, self.busy = None, None, False
         try:
             self.client = Client(scheduler, timeout="10s")
         except (OSError, TimeoutError, ValueError) as error:
@@ -303,10 +303,6 @@ class _Dask(_Here):
             raise ModelError(problem) from None
         self.requested = workers
         self.workers = max(1, len(self.client.scheduler_info().get("workers", {})) or workers)
-
-    @property
-    def usable(self) -> bool:
-        return self.client.status == "running"
 
     def begin(self, context: PointContext) -> None:
         """Serve the sweep of ``context``: pickled once, here; sent with each chunk, or
