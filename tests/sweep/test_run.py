@@ -494,6 +494,7 @@ def test_a_dask_worker_killed_mid_sweep_is_replaced_and_no_point_is_lost(section
     import os
     import signal
     import threading
+    import time
 
     from aerovib.sweeps import backends
 
@@ -526,6 +527,15 @@ def test_a_dask_worker_killed_mid_sweep_is_replaced_and_no_point_is_lost(section
     assert killed and out and out[0].records == reference.records
     assert killed[0] not in pool.actors and len(pool.actors) == 2 and pool.usable
     assert backends._KEPT["dask"] is pool  # kept for the next sweep, with its new worker
+    # a worker that dies between sweeps: the kept cluster is no longer usable, and the next
+    # sweep starts another
+    os.kill(pool.client.run(os.getpid)[next(iter(pool.actors))], signal.SIGKILL)
+    deadline = time.monotonic() + 30
+    while pool.usable and time.monotonic() < deadline:
+        time.sleep(0.01)
+    assert not pool.usable
+    again = aerovib.sweep(section, grid, backend="dask", workers=2)
+    assert again.records == reference.records and backends._KEPT["dask"] is not pool
 
 
 def test_the_local_cluster_leaves_the_balance_to_the_sweep(section):

@@ -27,9 +27,9 @@ and, on the pools of this machine, from one point computed here (with one BLAS t
 in a worker: the same numbers), which answers without the workers' round trip. The next
 chunks go out before the records of the last are made, so that no worker waits for them.
 A worker that dies loses no point: the backend replaces it and the chunks lost with it go
-again. A chunk goes
-out as arrays (:class:`~aerovib.sweeps.point.PointChunk`) and comes back as one
-(:class:`~aerovib.sweeps.point.ChunkResult`); the model goes to each worker once per sweep.
+again. A chunk goes out as arrays (:class:`~aerovib.sweeps.point.PointChunk`) and comes
+back as one (:class:`~aerovib.sweeps.point.ChunkResult`); each worker unpickles the model
+once per sweep.
 The process pool and a Dask ``LocalCluster`` are kept for the next sweep of the process
 (:func:`~aerovib.sweeps.backends.close_pools` ends them). Records are written as chunks
 arrive, one record per point, each batch atomically (see :mod:`aerovib.sweeps.store`):
@@ -442,9 +442,10 @@ def _schedule(
     chunks shrink towards the end), of at least ``pool.least`` and at most ``pool.target``
     seconds of work (``LEAST_SECONDS``, ``TARGET_SECONDS`` and the Dask ones of the
     backends), starting with one point per worker, and one here where ``pool.here``, to
-    learn what a point costs; write each batch to ``store``
-    once the next chunks have gone out, and every batch that has arrived when the sweep
-    stops. Returns the CPU seconds the chunks took (in the workers, and here)."""
+    learn what a point costs; write each batch to ``store`` once the next chunks have gone
+    out, and every batch that has arrived when the sweep stops; after a worker died, send
+    again the chunks lost with it (``pool.restart``). Returns the CPU seconds the chunks
+    took (in the workers, and here)."""
     window = 1 if pool.name == "serial" else 2 * pool.workers
     in_flight: dict[Any, PointChunk] = {}
     finished: list[tuple[PointChunk, Any]] = []  # arrived, not yet recorded
