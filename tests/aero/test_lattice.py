@@ -365,3 +365,23 @@ def test_aics_are_kept_by_geometry_mach_and_frequency(monkeypatch):
     assert small.get(("key", 0)) is None and small.get(("key", 2)) is not None
     assert small.size == 2 * first[0].nbytes
     lattice.clear_aic_cache()
+
+
+def test_the_lattices_leave_the_root_logger_unconfigured(monkeypatch, capsys):
+    """PanelAero's ``logging.debug`` would otherwise call ``logging.basicConfig`` (Python's
+    rule for the module's functions on a root logger without handlers); its warnings still
+    reach stderr through the last-resort handler."""
+    import logging
+
+    from aerovib.numerics import lattice
+
+    root = logging.getLogger()
+    monkeypatch.setattr(root, "handlers", [])  # a process that configured no logging
+    lattice.clear_aic_cache()
+    p = wing(6.0, spanwise=4, chordwise=2).panels()
+    unsteady_aic(p, 0.5, [0.0, 0.3], 0.5, "symmetric")
+    assert root.handlers == []
+    with lattice._root_logger_kept():
+        logging.warning("flipped panels")
+    assert root.handlers == []
+    assert "flipped panels" in capsys.readouterr().err

@@ -43,10 +43,13 @@ Q_RR - Q_RL (antisymmetric).
 
 from __future__ import annotations
 
+import contextlib
 import copy
 import hashlib
+import logging
 import threading
 from collections import OrderedDict
+from collections.abc import Iterator
 from dataclasses import dataclass
 from functools import cached_property
 from typing import Any, Literal
@@ -247,6 +250,29 @@ def _panelaero() -> tuple[Any, Any]:
     return VLM, DLM
 
 
+@contextlib.contextmanager
+def _root_logger_kept() -> Iterator[None]:
+    """The root logger left as the caller has it while PanelAero runs.
+
+    PanelAero logs through the logging module's own functions (``logging.debug`` on every
+    doublet-lattice call), and these configure the root logger when it has no handler
+    (``logging.basicConfig``): after one lattice, a process printed every propagated record
+    of its libraries (Dask's INFO lines in a sweep), and the user's own ``basicConfig`` did
+    nothing. PanelAero's warnings still reach stderr, through Python's last-resort handler,
+    as any unconfigured warning does.
+    """
+    root = logging.getLogger()
+    if root.handlers:
+        yield
+        return
+    handler = logging.lastResort or logging.NullHandler()
+    root.addHandler(handler)
+    try:
+        yield
+    finally:
+        root.removeHandler(handler)
+
+
 def _full(panels: PanelSet, symmetry: Symmetry) -> PanelSet:
     wide = panels.aspect_ratios > ASPECT_MAX
     if np.any(wide):
@@ -277,7 +303,8 @@ def vlm_downwash(panels: PanelSet, mach: float = 0.0) -> np.ndarray:
     """The vortex lattice's downwash matrix A (n, n): w = A Delta c_p (so Q = -A^-1)."""
     _check_mach(mach)
     VLM, _ = _panelaero()
-    with np.errstate(all="ignore"):  # self-induced terms are 0/0, set to zero by PanelAero
+    # self-induced terms are 0/0, set to zero by PanelAero
+    with np.errstate(all="ignore"), _root_logger_kept():
         a, _ = VLM.calc_Ajj(aerogrid=panels.aerogrid(), Ma=float(mach))
     return a
 
@@ -374,7 +401,7 @@ def unsteady_aic(
     full = _full(panels, symmetry)
     grid = full.aerogrid()
     steady = vlm_downwash(full, mach)
-    with np.errstate(all="ignore"):
+    with np.errstate(all="ignore"), _root_logger_kept():
         for i in missing:
             a = steady.astype(complex)
             if k[i] > 0:
