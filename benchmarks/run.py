@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import importlib.util
+import logging
 import sys
 import time
 from collections.abc import Callable
@@ -77,6 +78,10 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--quick", action="store_true", help="smaller sizes, for a smoke run")
     args = parser.parse_args(argv)
     sys.path.insert(0, str(HERE))
+    # warnings to stderr, as with no logging configured; and no basicConfig from the first
+    # baseline that logs through the logging module's functions (PanelAero's), after which
+    # every library's INFO records printed (Dask's, in the sweep rows)
+    logging.getLogger().addHandler(logging.lastResort)
     from rich.console import Console
     from rich.table import Table
     from threadpoolctl import threadpool_info
