@@ -386,7 +386,8 @@ class _LocalDask(_Here):
         self.client = Client(self.cluster, direct_to_workers=True)
         self.actors: dict[str, tuple[Any, Any]] = {}  # address: (its future, the actor)
         self.lost: set[str] = set()  # the workers that died (the scheduler may list them)
-        self._place_actors(set(self.cluster.scheduler_info.get("workers", {})))
+        self.client.wait_for_workers(workers, timeout=DASK_REPLACE_SECONDS)
+        self._place_actors(set(self.client.scheduler_info().get("workers", {})))
 
     def _place_actors(self, addresses: set[str]) -> None:
         """A :class:`_Runner` actor on each live worker of ``addresses`` that has none."""
