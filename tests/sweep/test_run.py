@@ -507,9 +507,7 @@ def test_a_dask_worker_killed_mid_sweep_is_replaced_and_no_point_is_lost(section
     def collect_and_kill(futures):
         calls.append(len(futures))
         if len(calls) == 2:
-            in_flight: dict = {}
-            for address, n in pool.placed.values():
-                in_flight[address] = in_flight.get(address, 0) + n
+            in_flight = pool.points_in_flight()
             killed.append(max(in_flight, key=in_flight.get))
             os.kill(pids[killed[0]], signal.SIGKILL)
         return collect(futures)

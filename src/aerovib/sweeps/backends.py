@@ -188,6 +188,12 @@ def _outcomes(done: Any) -> list[tuple[Any, Any, BaseException | None]]:
     return out
 
 
+def _first_done(futures: Any) -> list[tuple[Any, Any, BaseException | None]]:
+    """:func:`_outcomes` of the futures that have finished, once one has."""
+    done, _ = concurrent.futures.wait(futures, return_when=concurrent.futures.FIRST_COMPLETED)
+    return _outcomes(done)
+
+
 class _Here:
     """A backend that can compute a chunk of the sweep it serves in this process."""
 
@@ -203,6 +209,26 @@ class _Here:
         """A chunk computed in this process (the serial sweep's chunks; a pool's first
         point, whose cost sizes its chunks)."""
         return run_chunk(self.context, chunk)
+
+    def restart(self, in_flight: dict[Any, PointChunk]) -> list[PointChunk]:  # pragma: no cover
+        """The chunks lost with a worker that died: none here (serial has no workers, and a
+        cluster at an address computes a lost worker's tasks again itself)."""
+        return []
+
+
+class _Kept(_Here):
+    """A pool of this machine that is kept for the next sweep of this process
+    (:func:`close_pools`)."""
+
+    busy = False  # serving a sweep (another thread's sweep then starts a pool of its own)
+
+    def close(self, cancel: bool = False) -> None:
+        """The sweep is over: the pool waits for the next one (its context released), unless
+        ``cancel`` (stopped by Ctrl-C or an error), which ends its workers now."""
+        self.payload, self.context, self.busy = None, None, False
+        if cancel or not self.usable or _KEPT.get(self.name) is not self:
+            _forget(self)
+            self.shutdown(cancel=cancel or not self.usable)
 
 
 class _Serial(_Here):
@@ -221,22 +247,19 @@ class _Serial(_Here):
     def collect(self, futures: Any) -> list[tuple[Any, Any, BaseException | None]]:
         return _outcomes(futures)
 
-    def restart(self, in_flight: dict[Any, PointChunk]) -> list[PointChunk]:  # pragma: no cover
-        return []  # nothing can break
-
     def close(self, cancel: bool = False) -> None:
         pass
 
 
-class _Processes(_Here):
+class _Processes(_Kept):
     """A process pool on the local cores (forkserver where there is one, else spawn), kept
     for the next sweep of this process (:func:`close_pools`)."""
 
     name, target, least, here = "processes", TARGET_SECONDS, LEAST_SECONDS, True
 
     def __init__(self, workers: int, modules: Sequence[str] = ()) -> None:
-        self.workers, self.requested, self.key, self.payload = workers, workers, 0, b""
-        self.modules, self.busy = tuple(modules), False
+        self.workers = self.requested = workers
+        self.modules = tuple(modules)
         self.executor = self._start()
 
     def _start(self) -> concurrent.futures.ProcessPoolExecutor:
@@ -258,8 +281,7 @@ class _Processes(_Here):
         return self.executor.submit(_run_in_worker, self.key, self.payload, chunk)
 
     def collect(self, futures: Any) -> list[tuple[Any, Any, BaseException | None]]:
-        done, _ = concurrent.futures.wait(futures, return_when=concurrent.futures.FIRST_COMPLETED)
-        return _outcomes(done)
+        return _first_done(futures)
 
     def restart(self, in_flight: dict[Any, PointChunk]) -> list[PointChunk]:
         """A worker died: the pool is broken, every chunk in flight is lost (returned to go
@@ -269,14 +291,6 @@ class _Processes(_Here):
         lost = list(in_flight.values())
         in_flight.clear()
         return lost
-
-    def close(self, cancel: bool = False) -> None:
-        """The sweep is over: the pool waits for the next one, unless ``cancel`` (stopped by
-        Ctrl-C or an error), which ends its workers now."""
-        self.payload, self.context, self.busy = b"", None, False
-        if cancel or not self.usable or _KEPT.get(self.name) is not self:
-            _forget(self)
-            self.shutdown(cancel=cancel or not self.usable)
 
     def shutdown(self, cancel: bool = False) -> None:
         if cancel:  # stop now: the points in flight are not finished, none is lost
@@ -295,13 +309,11 @@ class _Dask(_Here):
     def __init__(self, workers: int, scheduler: str) -> None:
         from dask.distributed import Client
 
-        self.payload, self.context, self.busy = None, None, False
         try:
             self.client = Client(scheduler, timeout="10s")
         except (OSError, TimeoutError, ValueError) as error:
             problem = Problem("scheduler", f"cannot reach {scheduler!r} ({error})")
             raise ModelError(problem) from None
-        self.requested = workers
         self.workers = max(1, len(self.client.scheduler_info().get("workers", {})) or workers)
 
     def begin(self, context: PointContext) -> None:
@@ -333,19 +345,12 @@ class _Dask(_Here):
                 out.append((future, result, None))
         return out
 
-    def restart(self, in_flight: dict[Any, PointChunk]) -> list[PointChunk]:  # pragma: no cover
-        return []  # dask computes the tasks of a lost worker again itself
-
     def close(self, cancel: bool = False) -> None:
-        """The sweep is over: the client closes."""
-        self.payload, self.context, self.finished, self.busy = None, None, None, False
-        self.shutdown()
-
-    def shutdown(self, cancel: bool = False) -> None:
+        """The sweep is over: the client closes (a cluster at an address is not kept)."""
         self.client.close()
 
 
-class _LocalDask(_Here):
+class _LocalDask(_Kept):
     """A dask.distributed ``LocalCluster`` started here, kept for the next sweep of this
     process (:func:`close_pools`), with one :class:`_Runner` actor per worker: each chunk is
     a call from this process to a worker, as on the process pool, not a task of the
@@ -359,7 +364,6 @@ class _LocalDask(_Here):
         import dask
         from dask.distributed import Client, LocalCluster
 
-        self.payload, self.context, self.busy = None, None, False
         self.requested = self.workers = workers
         # workers forked from a server that has imported aerovib and distributed once
         # (spawned ones import both before their first chunk), and without the sampling
@@ -420,9 +424,7 @@ class _LocalDask(_Here):
         chunks in flight, not of points, gave one worker the larger of each pair of the
         shrinking chunks, up to a tenth of a second more work at the end of a sweep
         (benchmarks/bench_sweep.py)."""
-        in_flight: collections.Counter[str] = collections.Counter()
-        for address, points in self.placed.values():
-            in_flight[address] += points
+        in_flight = self.points_in_flight()
         address = min(self.actors, key=in_flight.__getitem__)
         actor = self.actors[address][1]
         payload = None if address in self.served else self.payload
@@ -443,9 +445,15 @@ class _LocalDask(_Here):
         self.placed[future] = (address, len(chunk))
         return future
 
+    def points_in_flight(self) -> collections.Counter[str]:
+        """The points each worker has in flight, by its address."""
+        in_flight: collections.Counter[str] = collections.Counter()
+        for address, points in self.placed.values():
+            in_flight[address] += points
+        return in_flight
+
     def collect(self, futures: Any) -> list[tuple[Any, Any, BaseException | None]]:
-        done, _ = concurrent.futures.wait(futures, return_when=concurrent.futures.FIRST_COMPLETED)
-        outcomes = _outcomes(done)
+        outcomes = _first_done(futures)
         for future, _, error in outcomes:
             address, _ = self.placed.pop(future)
             if error is None:
@@ -482,15 +490,8 @@ class _LocalDask(_Here):
             del self.placed[future]
         return [in_flight.pop(future) for future in lost]
 
-    def close(self, cancel: bool = False) -> None:
-        """The sweep is over: the cluster waits for the next one (its context released),
-        unless ``cancel`` (stopped by Ctrl-C or an error), which ends it now."""
-        self.payload, self.context, self.busy = None, None, False
-        if cancel or not self.usable or _KEPT.get(self.name) is not self:
-            _forget(self)
-            self.shutdown()
-
     def shutdown(self, cancel: bool = False) -> None:
+        """End the cluster (its workers stop, whatever they were computing)."""
         self.client.close()
         self.cluster.close()
 
